@@ -291,7 +291,7 @@ fn simulate(
             if let (true, Some(r)) = (record_now, rec.as_mut()) {
                 r.time(t);
                 r.ship(&ship);
-                r.winch(scene, s.length[0] - model.p.length0_m);
+                r.winch(scene, s.length[0] - model.p.length0_m, None);
                 r.compensation(bk.p.z - zb0, s.load_p[1] - z_static);
                 let g = [s.load_p[0], 0.0, s.load_p[1]];
                 r.rope(

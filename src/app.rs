@@ -168,6 +168,10 @@ pub fn summarize(
             1.0 - (l.max - l.min) / (b.max - b.min),
         );
     }
+    for (k, v) in &series.events {
+        metrics.insert(k.clone(), *v);
+    }
+    let stopped_by_escape = series.events.get("stopped_by_escape") == Some(&1.0);
     Summary {
         ahcsim_version: env!("CARGO_PKG_VERSION").into(),
         scene_name: scene.name.clone(),
@@ -176,6 +180,8 @@ pub fn summarize(
         model: format!("{:?}", scene.model).to_lowercase(),
         status: if failure.is_some() {
             "incomplete".into()
+        } else if stopped_by_escape {
+            "stopped: sheave escape".into()
         } else {
             "complete".into()
         },

@@ -7,6 +7,7 @@
 
 use rapier3d_f64::math::Vector as V3;
 
+use crate::contact::SheaveContact;
 use crate::control::Controller;
 use crate::error::Error;
 use crate::output::TimeSeries;
@@ -150,6 +151,19 @@ pub struct FlexibleSim<'a> {
     load_az: f64,
     top_tension: f64,
     slack: usize,
+    /// The rope–sheave contact model, when the scene has `[contact]`.
+    pub contact: Option<SheaveContact>,
+    /// An escape that began on the last step.
+    pub new_escape: Option<crate::contact::EscapeEvent>,
+}
+
+/// The output columns of a flexible run of `scene`.
+pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
+    let mut c = COLUMNS.to_vec();
+    if scene.contact.is_some() && scene.bare_line.is_none() {
+        c.extend_from_slice(crate::contact::COLUMNS);
+    }
+    c
 }
 
 impl<'a> FlexibleSim<'a> {
@@ -206,6 +220,16 @@ impl<'a> FlexibleSim<'a> {
         let mut rig = Rig::build(scene, top0);
         rig.load_static_z -= top0.z - rest[2];
         let top_tension = rig.static_tension_n[0];
+        let contact = match (&scene.contact, &drive) {
+            (Some(c), Drive::Ship { motion, .. }) => Some(SheaveContact::new(
+                scene,
+                c,
+                &motion.state(0.0),
+                ws.payout_m,
+                top_tension,
+            )),
+            _ => None,
+        };
         Ok(FlexibleSim {
             rig,
             drive,
@@ -218,7 +242,18 @@ impl<'a> FlexibleSim<'a> {
             load_az: 0.0,
             top_tension,
             slack: 0,
+            contact,
+            new_escape: None,
         })
+    }
+
+    /// The output columns of this run.
+    pub fn columns(&self) -> Vec<(&'static str, &'static str)> {
+        let mut c = COLUMNS.to_vec();
+        if self.contact.is_some() {
+            c.extend_from_slice(crate::contact::COLUMNS);
+        }
+        c
     }
 
     /// Simulated time.
@@ -228,6 +263,7 @@ impl<'a> FlexibleSim<'a> {
 
     /// One step: drive → controller → slack → hydrodynamics → rapier.
     pub fn step(&mut self) -> Result<(), Error> {
+        self.new_escape = None;
         let t_next = (self.steps + 1) as f64 * self.dt;
         let d = self.drive.at(t_next, self.top_z);
         let ws = self
@@ -243,6 +279,28 @@ impl<'a> FlexibleSim<'a> {
         self.load_az = (vz - self.last_load_vz) / self.dt;
         self.last_load_vz = vz;
         self.top_tension = self.rig.axial(0).tension_n;
+        if let (Some(c), Drive::Ship { motion, .. }) = (&mut self.contact, &self.drive) {
+            let st = motion.state(t_next);
+            let bodies = &self.rig.world.bodies;
+            let top = bodies[self.rig.top].translation();
+            let s0 = &self.rig.segments[0];
+            let bottom =
+                bodies[s0.body]
+                    .position()
+                    .transform_point(V3::new(0.0, -s0.length_m / 2.0, 0.0));
+            let down = (bottom - top).normalize_or(V3::new(0.0, 0.0, -1.0));
+            if let Some(e) = c.step(t_next, &st, ws.payout_m, self.top_tension, down) {
+                self.new_escape = Some(e);
+            }
+            if let Some(what) = c.check() {
+                return Err(Error::Numerical {
+                    time_s: t_next,
+                    body: what,
+                    quantity: "position or velocity".into(),
+                    hint: "increase contact.substeps or contact.segment_length_m".into(),
+                });
+            }
+        }
         self.check()
     }
 
@@ -322,6 +380,9 @@ impl<'a> FlexibleSim<'a> {
             self.load_az,
             self.slack as f64,
         ]
+        .into_iter()
+        .chain(self.contact.iter().flat_map(|c| c.row()))
+        .collect()
     }
 }
 
@@ -337,7 +398,7 @@ pub fn run_with(
     motion: &ShipMotion,
     rec: Option<&mut Recorder>,
 ) -> (TimeSeries, Option<Error>) {
-    simulate(scene, motion, rec, TimeSeries::new(COLUMNS))
+    simulate(scene, motion, rec, TimeSeries::new(&columns_for(scene)))
 }
 
 /// As [`run_with`], streaming the series to a CSV file instead of keeping it.
@@ -347,9 +408,10 @@ pub fn run_streamed(
     rec: Option<&mut Recorder>,
     csv: &std::path::Path,
 ) -> (TimeSeries, Option<Error>) {
-    match TimeSeries::streaming(COLUMNS, csv) {
+    let cols = columns_for(scene);
+    match TimeSeries::streaming(&cols, csv) {
         Ok(series) => simulate(scene, motion, rec, series),
-        Err(e) => (TimeSeries::new(COLUMNS), Some(e)),
+        Err(e) => (TimeSeries::new(&cols), Some(e)),
     }
 }
 
@@ -383,7 +445,30 @@ fn simulate(
                 r.time(sim.time());
                 r.event("ERROR", &e.to_string());
             }
+            escape_metrics(&sim, &mut series);
             return (series, Some(e));
+        }
+        if let (Some(e), Some(r)) = (sim.new_escape, rec.as_deref_mut()) {
+            r.time(e.time_s);
+            r.event(
+                "WARN",
+                &format!(
+                    "sheave escape at t = {:.3} s: segment {}, lateral offset {:.1} mm, tension before {:.1} kN, ship heave {:.2} m pitch {:.2}° roll {:.2}°",
+                    e.time_s,
+                    e.segment,
+                    e.lateral_m * 1e3,
+                    e.tension_before_n / 1e3,
+                    e.ship[0],
+                    e.ship[1].to_degrees(),
+                    e.ship[2].to_degrees()
+                ),
+            );
+        }
+        if sim.contact.as_ref().is_some_and(|c| c.stop()) {
+            series.push(&sim.row());
+            series.events.insert("stopped_by_escape".into(), 1.0);
+            escape_metrics(&sim, &mut series);
+            return (series, None);
         }
         // The row is built only on steps that output or record.
         let output_now = sim.steps % every == 0;
@@ -404,7 +489,26 @@ fn simulate(
             series.push(&row);
         }
     }
+    escape_metrics(&sim, &mut series);
     (series, None)
+}
+
+/// Puts the contact model's escape record into the series' event figures.
+fn escape_metrics(sim: &FlexibleSim, series: &mut TimeSeries) {
+    let Some(c) = &sim.contact else {
+        return;
+    };
+    let ev = &mut series.events;
+    ev.insert("escape_events".into(), c.escapes.len() as f64);
+    if let Some(e) = c.escapes.first() {
+        ev.insert("first_escape_time_s".into(), e.time_s);
+        ev.insert("first_escape_segment".into(), e.segment as f64);
+        ev.insert("first_escape_tension_before_n".into(), e.tension_before_n);
+        ev.insert("first_escape_lateral_offset_m".into(), e.lateral_m);
+        ev.insert("first_escape_ship_heave_m".into(), e.ship[0]);
+        ev.insert("first_escape_ship_pitch_rad".into(), e.ship[1]);
+        ev.insert("first_escape_ship_roll_rad".into(), e.ship[2]);
+    }
 }
 
 impl FlexibleSim<'_> {
@@ -414,7 +518,15 @@ impl FlexibleSim<'_> {
         r.time(t);
         if let Drive::Ship { .. } = self.drive {
             r.ship(&motion.state(t));
-            r.winch(scene, self.controller.state.payout_m);
+            r.winch(
+                scene,
+                self.controller.state.payout_m,
+                self.contact.as_ref().map(|c| c.wheel_angle_rad()),
+            );
+            if let Some(c) = &self.contact {
+                let (pts, out) = c.rope_points();
+                r.sheave_rope(&pts, out);
+            }
         }
         let bodies = &self.rig.world.bodies;
         let mut centres = Vec::with_capacity(self.rig.segments.len());
@@ -452,7 +564,7 @@ impl FlexibleSim<'_> {
                 .expect("known column")]
         };
         r.compensation(col("b_heave_m"), col("load_displacement_z_m"));
-        r.scalars(COLUMNS, row);
+        r.scalars(&self.columns(), row);
     }
 }
 

@@ -13,6 +13,7 @@
 
 pub mod analytic;
 pub mod app;
+pub mod contact;
 pub mod control;
 pub mod error;
 pub mod flexible;
@@ -24,6 +25,8 @@ pub mod rope;
 pub mod rope_plan;
 pub mod scene;
 pub mod sea;
+pub mod sheave;
+pub mod sheave_rig;
 pub mod source;
 pub mod sweep;
 pub mod vessel;

@@ -112,6 +112,9 @@ pub struct TimeSeries {
     running: Vec<Running>,
     slack: Option<(usize, usize, Option<usize>, usize, SlackStats)>,
     sink: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    /// Figures the model reports beside the series (events such as a sheave
+    /// escape); they go into the summary's metrics.
+    pub events: BTreeMap<String, f64>,
 }
 
 impl TimeSeries {
@@ -139,6 +142,7 @@ impl TimeSeries {
             running: vec![Running::new(); columns.len()],
             slack,
             sink: None,
+            events: BTreeMap::new(),
         }
     }
 

@@ -254,10 +254,10 @@ impl Recorder {
         Ok(())
     }
 
-    /// Sheave and drum poses for a payout: both turn as the wire passes without
-    /// slip (drum angle = payout / barrel radius, sheave angle = payout / pitch
-    /// radius). Kinematic until sheave and drum become bodies of the rig.
-    pub fn winch(&self, scene: &Scene, payout_m: f64) {
+    /// Sheave and drum poses for a payout: the drum turns as the wire passes
+    /// without slip (angle = payout / barrel radius); so does the sheave (payout /
+    /// pitch radius) unless the contact model gives its angle `sheave_angle`.
+    pub fn winch(&self, scene: &Scene, payout_m: f64, sheave_angle: Option<f64>) {
         if scene.bare_line.is_some() {
             return;
         }
@@ -271,7 +271,7 @@ impl Recorder {
             "world/ship/sheave",
             &rerun::Transform3D::from_translation_rotation(
                 v3([pb.x + r_s, 0.0, pb.z]),
-                spin(payout_m / r_s),
+                spin(sheave_angle.unwrap_or(payout_m / r_s)),
             ),
         );
         let d = &scene.drum;
@@ -386,6 +386,23 @@ impl Recorder {
         );
     }
 
+    /// The contact model's rope over the sheave (world frame), red while it is out
+    /// of the groove.
+    pub fn sheave_rope(&self, points: &[[f64; 3]], escaped: bool) {
+        let strip: Vec<[f32; 3]> = points.iter().map(|&p| v3(p)).collect();
+        let color = if escaped {
+            rerun::Color::from_rgb(230, 40, 40)
+        } else {
+            rerun::Color::from_rgb(60, 60, 60)
+        };
+        let _ = self.rec.log(
+            "world/sheave_contact/rope",
+            &rerun::LineStrips3D::new([strip])
+                .with_colors([color])
+                .with_radii([0.016f32]),
+        );
+    }
+
     /// Load pose (centre, quaternion x, y, z, w of the body; the box is drawn in
     /// world axes when `quat` is the rig's q₀).
     pub fn load(&self, centre: [f64; 3]) {
@@ -443,6 +460,22 @@ pub const SCALARS: &[(&str, &str, f64)] = &[
     ("plots/b/heave_m", "b_heave_m", 1.0),
     ("plots/winch/payout_m", "payout_m", 1.0),
     ("plots/winch/speed_m_s", "payout_speed_m_s", 1.0),
+    (
+        "plots/sheave/wrap_deg",
+        "sheave_wrap_rad",
+        57.29577951308232,
+    ),
+    (
+        "plots/sheave/contact_force_kN",
+        "sheave_contact_force_n",
+        1e-3,
+    ),
+    ("plots/sheave/slip_m_s", "sheave_slip_m_s", 1.0),
+    (
+        "plots/sheave/lateral_offset_mm",
+        "rope_lateral_offset_m",
+        1e3,
+    ),
 ];
 
 /// Blue (slack) → green (static) → red (twice static and above).

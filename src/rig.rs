@@ -261,65 +261,14 @@ impl Rig {
 
     /// Axial stretch, its rate and the tension of joint `j`.
     pub fn axial(&self, j: usize) -> JointAxial {
-        let jt = &self.joints[j];
-        let b1 = &self.world.bodies[jt.upper];
-        let b2 = &self.world.bodies[jt.lower];
-        let p1 = b1.position().transform_point(jt.anchor_upper);
-        let p2 = b2.position().transform_point(jt.anchor_lower);
-        let axis = b1.rotation() * Vector::new(0.0, -1.0, 0.0);
-        let v1 = b1.velocity_at_point(p1);
-        let v2 = b2.velocity_at_point(p2);
-        let stretch = (p2 - p1).dot(axis);
-        let rate = (v2 - v1).dot(axis);
-        let tension = if stretch > 0.0 {
-            (jt.stiffness[0] * stretch + jt.damping[0] * rate).max(0.0)
-        } else {
-            0.0
-        };
-        JointAxial {
-            stretch_m: stretch,
-            rate_m_s: rate,
-            tension_n: tension,
-        }
+        joint_axial(&self.world, &self.joints[j])
     }
 
     /// The wire cannot push: disengages the axial spring of every joint that is in
     /// compression and re-engages it when stretched again. Returns the number of
     /// slack joints.
     pub fn update_slack(&mut self) -> usize {
-        let dt = self.world.integration_parameters.dt;
-        let mut slack = 0;
-        for j in 0..self.joints.len() {
-            // Engage on the stretch predicted at the end of the step: a joint that
-            // re-tensions within the step must not overshoot unrestrained until the
-            // next one (that instability appeared in snap loading at dt = 5 ms).
-            let a = self.axial(j);
-            let taut = a.stretch_m + a.rate_m_s * dt > 0.0;
-            if !taut {
-                slack += 1;
-            }
-            let jt = &mut self.joints[j];
-            if taut != jt.taut {
-                jt.taut = taut;
-                if let Some(joint) = self.world.impulse_joints.get_mut(jt.handle, false) {
-                    if taut {
-                        joint.data.set_motor_position(
-                            JointAxis::LinX,
-                            0.0,
-                            jt.stiffness[0],
-                            jt.damping[0],
-                        );
-                    } else {
-                        // Take the axis off the motor mask: a motor with zero stiffness
-                        // and damping is a rigid velocity constraint in rapier (its
-                        // coefficients become 0), which would freeze the joint and let
-                        // it push.
-                        joint.data.motor_axes.remove(JointAxesMask::LIN_X);
-                    }
-                }
-            }
-        }
-        slack
+        update_slack(&mut self.world, &mut self.joints)
     }
 
     /// Resets and re-applies buoyancy and drag on every segment and the load.
@@ -355,8 +304,84 @@ impl Rig {
     }
 }
 
+/// Axial stretch, its rate and the tension of a rope joint.
+pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
+    let b1 = &world.bodies[jt.upper];
+    let b2 = &world.bodies[jt.lower];
+    let p1 = b1.position().transform_point(jt.anchor_upper);
+    let p2 = b2.position().transform_point(jt.anchor_lower);
+    let axis = b1.rotation() * Vector::new(0.0, -1.0, 0.0);
+    let v1 = b1.velocity_at_point(p1);
+    let v2 = b2.velocity_at_point(p2);
+    let stretch = (p2 - p1).dot(axis);
+    let rate = (v2 - v1).dot(axis);
+    let tension = if stretch > 0.0 {
+        (jt.stiffness[0] * stretch + jt.damping[0] * rate).max(0.0)
+    } else {
+        0.0
+    };
+    JointAxial {
+        stretch_m: stretch,
+        rate_m_s: rate,
+        tension_n: tension,
+    }
+}
+
+/// Axial force the solver applied in a joint's spring-damper over the last substep
+/// (its motor impulse ÷ the substep length; positive in tension). On short stiff
+/// joints this is the reliable tension: their stretch is below the solver's
+/// convergence error, so K·stretch is not.
+pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
+    let ip = &world.integration_parameters;
+    let h = ip.dt / ip.num_solver_iterations.max(1) as f64;
+    match world.impulse_joints.get(jt.handle) {
+        Some(j) if jt.taut => j.data.motors[0].impulse / h,
+        _ => 0.0,
+    }
+}
+
+/// The wire cannot push: disengages the axial spring of every joint in compression
+/// and re-engages it when stretched again. Returns the number of slack joints.
+pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
+    let dt = world.integration_parameters.dt;
+    let mut slack = 0;
+    for jt in joints.iter_mut() {
+        // Engage on the stretch predicted at the end of the step: a joint that
+        // re-tensions within the step must not overshoot unrestrained until the
+        // next one (that instability appeared in snap loading at dt = 5 ms).
+        let a = joint_axial(world, jt);
+        // A joint laid exactly at its rest length counts as taut (not slack).
+        let taut = a.stretch_m + a.rate_m_s * dt > -1e-12;
+        if !taut {
+            slack += 1;
+        }
+        if taut != jt.taut {
+            jt.taut = taut;
+            if let Some(joint) = world.impulse_joints.get_mut(jt.handle, false) {
+                if taut {
+                    joint.data.set_motor_position(
+                        JointAxis::LinX,
+                        0.0,
+                        jt.stiffness[0],
+                        jt.damping[0],
+                    );
+                } else {
+                    // Take the axis off the motor mask: a motor with zero stiffness
+                    // and damping is a rigid velocity constraint in rapier (its
+                    // coefficients become 0), which would freeze the joint and let
+                    // it push.
+                    joint.data.motor_axes.remove(JointAxesMask::LIN_X);
+                }
+            }
+        }
+    }
+    slack
+}
+
+/// Inserts a 6-DOF bushing joint (Eq 11) between two bodies; the joint's x axis
+/// is local −Y of both, so its axial coordinate is the stretch.
 #[allow(clippy::too_many_arguments)]
-fn make_joint(
+pub fn make_joint(
     world: &mut PhysicsWorld,
     upper: RigidBodyHandle,
     lower: RigidBodyHandle,

@@ -54,6 +54,9 @@ pub struct Scene {
     /// Winch drum on deck.
     #[serde(default)]
     pub drum: Drum,
+    /// Rope–sheave contact model (flexible model with a ship): the local model of
+    /// the rope over the grooved sheave, for wrap, slip and sheave escape.
+    pub contact: Option<Contact>,
     /// The wire rope.
     pub rope: Rope,
     /// The underwater load.
@@ -379,6 +382,82 @@ impl Default for Sheave {
             throat_angle_deg: default_throat(),
         }
     }
+}
+
+/// What a run does when the rope leaves the sheave groove.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum OnEscape {
+    /// Record the event and go on.
+    #[default]
+    Continue,
+    /// Record the event and end the run there.
+    Stop,
+}
+
+/// The local rope–sheave contact model: the rope over the grooved sheave as short
+/// capsule segments touching the wheel through rapier contacts, driven by the
+/// ship, the winch payout and the tension of the line below.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Contact {
+    /// Segment length over the sheave (paper: 0.1 m).
+    #[serde(default = "default_contact_segment")]
+    pub segment_length_m: f64,
+    /// Coulomb friction coefficient rope–sheave.
+    #[serde(default = "default_contact_friction")]
+    pub friction: f64,
+    /// Length of rope modelled from the sheave towards the drum.
+    #[serde(default = "default_contact_leg")]
+    pub drum_side_length_m: f64,
+    /// Length of rope modelled below the sheave, towards the load.
+    #[serde(default = "default_contact_leg")]
+    pub load_side_length_m: f64,
+    /// Mass of the body at the lower end that carries the line's tension.
+    #[serde(default = "default_contact_end_mass")]
+    pub end_mass_kg: f64,
+    /// Multiplier on Eq 12's solid-section bending stiffness (a stranded rope
+    /// bends at a fraction of it; 1 is the paper's value).
+    #[serde(default = "default_bending_scale")]
+    pub bending_scale: f64,
+    /// Multiplier on the segments' inertia, not their weight (mass scaling, as in
+    /// explicit finite elements: docs/contact.md).
+    #[serde(default = "default_mass_scale")]
+    pub mass_scale: f64,
+    /// rapier substeps of the contact model per step.
+    #[serde(default = "default_contact_substeps")]
+    pub substeps: u32,
+    /// PGS iterations per substep.
+    #[serde(default = "default_contact_pgs")]
+    pub pgs_iterations: u32,
+    /// Whether an escape ends the run.
+    #[serde(default)]
+    pub on_escape: OnEscape,
+}
+
+fn default_contact_segment() -> f64 {
+    0.1
+}
+fn default_contact_friction() -> f64 {
+    0.15
+}
+fn default_contact_leg() -> f64 {
+    2.0
+}
+fn default_contact_end_mass() -> f64 {
+    200.0
+}
+fn default_bending_scale() -> f64 {
+    0.1
+}
+fn default_mass_scale() -> f64 {
+    100.0
+}
+fn default_contact_substeps() -> u32 {
+    16
+}
+fn default_contact_pgs() -> u32 {
+    2
 }
 
 /// Winch drum on deck.
@@ -1123,6 +1202,53 @@ impl Scene {
                      heavier than the water it displaces",
                     l.mass_kg, buoyant
                 ),
+            );
+        }
+
+        if let Some(c) = &self.contact {
+            v.check(
+                self.model == Model::Flexible,
+                "contact",
+                "the contact model needs model = \"flexible\"",
+            );
+            v.check(
+                self.bare_line.is_none(),
+                "contact",
+                "a bare line has no sheave: remove [contact] or [bare_line]",
+            );
+            v.range_hint(
+                "contact.segment_length_m",
+                c.segment_length_m,
+                0.02,
+                1.0,
+                "m",
+                Some("shorter than the groove arc it resolves, longer than 2 cm"),
+            );
+            v.range("contact.friction", c.friction, 0.0, 1.0, "");
+            v.range(
+                "contact.drum_side_length_m",
+                c.drum_side_length_m,
+                0.5,
+                50.0,
+                "m",
+            );
+            v.range(
+                "contact.load_side_length_m",
+                c.load_side_length_m,
+                0.5,
+                50.0,
+                "m",
+            );
+            v.range("contact.end_mass_kg", c.end_mass_kg, 0.1, 1e4, "kg");
+            v.range("contact.bending_scale", c.bending_scale, 0.0, 1.0, "");
+            v.range("contact.mass_scale", c.mass_scale, 1.0, 1e4, "");
+            v.range("contact.substeps", c.substeps as f64, 1.0, 256.0, "");
+            v.range(
+                "contact.pgs_iterations",
+                c.pgs_iterations as f64,
+                1.0,
+                64.0,
+                "",
             );
         }
 

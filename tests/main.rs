@@ -5,6 +5,7 @@
 mod analytic;
 mod cli;
 mod common;
+mod contact;
 mod flexible;
 mod paper_trends;
 mod reliability;

@@ -1,16 +1,20 @@
 //! Bad input: every file in tests/bad_scenes states the field and message fragment
-//! it must produce (`# expect-field:` and `# expect:` lines); `ahcsim check` and
+//! it must produce (`# expect-field:` and `# expect:` lines, and `# expect-file:` where
+//! the error is in a record file the scene names); `ahcsim check` and
 //! `ahcsim run` must exit 2 with that message and write nothing.
 
 use std::process::Command;
 
 use crate::common::{bin, root};
 
-fn expectation(bytes: &[u8], key: &str) -> String {
+fn lookup(bytes: &[u8], key: &str) -> Option<String> {
     let text = String::from_utf8_lossy(bytes);
     text.lines()
         .find_map(|l| l.strip_prefix(&format!("# {key}: ")).map(str::to_string))
-        .unwrap_or_else(|| panic!("no `# {key}:` line"))
+}
+
+fn expectation(bytes: &[u8], key: &str) -> String {
+    lookup(bytes, key).unwrap_or_else(|| panic!("no `# {key}:` line"))
 }
 
 #[test]
@@ -29,6 +33,8 @@ fn every_bad_scene_fails_with_its_message_and_exit_code_2() {
         let field = expectation(&bytes, "expect-field");
         let frag = expectation(&bytes, "expect");
         let name = f.file_name().unwrap().to_string_lossy().to_string();
+        // The file the message must name: the scene, or the record it points to.
+        let named = lookup(&bytes, "expect-file").unwrap_or_else(|| name.clone());
         for verb in ["check", "run"] {
             let out_dir = out_root.path().join(&name);
             let mut cmd = Command::new(bin());
@@ -40,8 +46,8 @@ fn every_bad_scene_fails_with_its_message_and_exit_code_2() {
             let err = String::from_utf8_lossy(&out.stderr);
             assert_eq!(out.status.code(), Some(2), "{name} ({verb}): {err}");
             assert!(
-                err.contains(&name),
-                "{name}: message does not name the file: {err}"
+                err.contains(&named),
+                "{name}: message does not name {named}: {err}"
             );
             assert!(
                 err.contains(&format!("field `{field}`")),

@@ -1,0 +1,312 @@
+//! Rope–sheave contact on the local sheave model, against closed-form mechanics:
+//! the capstan equation, the force balance of the wrap, rolling without slip, and
+//! the escape criterion.
+
+use ahcsim::rope::RopeProps;
+use ahcsim::sheave::SheaveGeometry;
+use ahcsim::sheave_rig::{End, SheaveRig, SheaveRigSpec};
+use rapier3d_f64::math::Vector;
+
+use crate::common::root;
+
+const DT: f64 = 0.002;
+
+/// 0.1 m segments (the paper's length) of the 32 mm wire over the default
+/// D/d = 40 sheave; 200 kg hangs on end A, end B is held kinematically.
+fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
+    let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
+    let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
+    let rp = g.pitch_radius_m;
+    SheaveRigSpec {
+        geometry: g,
+        rope: RopeProps::from_scene(&scene),
+        // The capstan law is for a perfectly flexible rope: bending stiffness off.
+        bending_scale: 1e-3,
+        axial_scale: 1.0,
+        mass_scale: 1.0,
+        segment_length_m: 0.1,
+        end_a: ([-rp, -1.5], End::Mass { mass_kg: 200.0 }),
+        end_b: (end_b, End::Kinematic),
+        free_wheel,
+        friction,
+        dt_s: DT,
+        substeps: 32,
+        pgs_iterations: 4,
+        gravity_m_s2: 9.81,
+        initial_tension_n: 200.0 * 9.81,
+        origin: rapier3d_f64::math::Pose::IDENTITY,
+        mount_kinematic: false,
+    }
+}
+
+/// Runs `steps`, moving end B from its start by `path(t)`, and returns the means
+/// of `probe` over the last `window` steps.
+fn run<const N: usize>(
+    rig: &mut SheaveRig,
+    steps: usize,
+    window: usize,
+    path: impl Fn(f64) -> [f64; 3],
+    probe: impl Fn(&SheaveRig) -> [f64; N],
+) -> [f64; N] {
+    let b0 = rig.world.bodies[rig.ends[1]].translation();
+    let mut acc = [0.0; N];
+    for k in 0..steps {
+        let t = (k + 1) as f64 * DT;
+        let d = path(t);
+        rig.set_end_target(1, b0 + Vector::new(d[0], d[1], d[2]));
+        rig.step();
+        if k >= steps - window {
+            for (a, v) in acc.iter_mut().zip(probe(rig)) {
+                *a += v / window as f64;
+            }
+        }
+    }
+    acc
+}
+
+#[test]
+fn capstan_ratio_at_the_slip_limit() {
+    // Fixed sheave, μ = 0.2, half a turn of wrap; end B rises slowly so the 200 kg
+    // on end A drags the rope over the sheave: sliding friction at the limit, so
+    // T_A / T_B = e^(μθ) (Euler–Eytelwein).
+    let mu = 0.2;
+    let s = spec(mu, false, [0.0, -1.5]);
+    let mut s = s;
+    s.end_b.0 = [s.geometry.pitch_radius_m, -1.5];
+    let mut rig = SheaveRig::build(&s);
+    let theta = rig.initial_wrap_rad;
+    assert!((theta - std::f64::consts::PI).abs() < 1e-6);
+    let [ja, jb] = rig.tangent_joints;
+    let [ta, tb] = run(
+        &mut rig,
+        3000,
+        1000,
+        |t| [0.0, 0.0, 0.05 * (t - 1.0).max(0.0)],
+        |r| [r.tension_n(ja), r.tension_n(jb)],
+    );
+    let ratio = ta / tb;
+    let exact = (mu * theta).exp();
+    eprintln!("capstan: T_A {ta:.1} N, T_B {tb:.1} N, ratio {ratio:.4}, e^(μθ) {exact:.4}");
+    assert!(
+        (ratio / exact - 1.0).abs() < 0.05,
+        "T_A/T_B = {ratio:.4}, e^(μθ) = {exact:.4} (T_A {ta:.0} N, T_B {tb:.0} N)"
+    );
+}
+
+#[test]
+fn normal_force_balances_the_tension_resultant() {
+    // Frictionless fixed sheave, end B held off to the side: the rope is in
+    // equilibrium with equal tension T on both legs, and the contact forces on the
+    // wheel sum to the resultant of the two leg pulls, 2·T·sin(θ/2) along the
+    // bisector, plus the weight of the rope between the cuts (3 % of the
+    // resultant here, so it is added rather than ignored).
+    let s0 = spec(0.0, false, [0.0, 0.0]);
+    let rp = s0.geometry.pitch_radius_m;
+    let mut s = s0;
+    s.end_b.0 = [rp + 1.2, -1.0];
+    // Near-zero bending stiffness: a bent rope's shear force at the tangent points
+    // (dM/ds with M = EI/r) would otherwise add to the leg pulls.
+    s.bending_scale = 1e-5;
+    let mut rig = SheaveRig::build(&s);
+    let theta = rig.initial_wrap_rad;
+    assert!(theta > 2.0 && theta < 3.2, "wrap {theta}");
+    // Cut the rope five joints (0.5 m) down each leg from the tangent points, so
+    // that every segment touching the wheel lies between the cuts.
+    let [ja, jb] = rig.tangent_joints;
+    let (ja, jb) = (ja - 5, jb + 5);
+    let [ta, tb, fx, fz] = run(
+        &mut rig,
+        2000,
+        500,
+        |_| [0.0; 3],
+        |r| {
+            let c = r.contact();
+            [r.tension_n(ja), r.tension_n(jb), c.force_n.x, c.force_n.z]
+        },
+    );
+    let t = 0.5 * (ta + tb);
+    // Equal tension over a frictionless wheel, less the legs' weight below the cuts.
+    assert!((ta / tb - 1.0).abs() < 0.03, "legs {ta:.0} / {tb:.0} N");
+    // Leg A hangs straight down; leg B leaves at the tangent angle φ_B = π − θ.
+    let phi_b = std::f64::consts::PI - theta;
+    let leg_b = [phi_b.sin(), -phi_b.cos()];
+    let weight = s.rope.mass_per_m * 9.81 * rig.lengths[0] * (jb - ja) as f64;
+    let ex = tb * leg_b[0];
+    let ez = -ta + tb * leg_b[1] - weight;
+    let exact = (ex * ex + ez * ez).sqrt();
+    let f = (fx * fx + fz * fz).sqrt();
+    let resultant = 2.0 * t * (theta / 2.0).sin();
+    eprintln!(
+        "wrap balance: F ({fx:.1}, {fz:.1}) expected ({ex:.1}, {ez:.1}); |F| {f:.1} N, expected {exact:.1} N, 2T·sin(θ/2) {resultant:.1} N, θ {theta:.4}"
+    );
+    assert!(
+        (f / exact - 1.0).abs() < 0.03,
+        "contact resultant {f:.1} N, expected {exact:.1} N (2T·sin(θ/2) = {resultant:.1} N, \
+         T {t:.0} N, θ {theta:.3}, rope weight on the wheel {weight:.1} N)"
+    );
+    let angle = (fx * ez - fz * ex).atan2(fx * ex + fz * ez);
+    assert!(angle.abs() < 0.03, "direction off by {angle:.3} rad");
+}
+
+#[test]
+fn free_sheave_turns_without_slip() {
+    // Free sheave (its inertia on a revolute joint), μ = 0.3: end B is pulled down at
+    // 0.2 m/s, lifting the 200 kg; at steady state the rim moves with the rope.
+    let s0 = spec(0.3, true, [0.0, 0.0]);
+    let rp = s0.geometry.pitch_radius_m;
+    let mut s = s0;
+    s.end_b.0 = [rp, -1.5];
+    let mut rig = SheaveRig::build(&s);
+    let v = 0.2;
+    let [rim, slip] = run(
+        &mut rig,
+        2500,
+        500,
+        |t| {
+            // Smooth start over 1 s, then constant speed.
+            let u = (t / 1.0).min(1.0);
+            let ramp = if t < 1.0 { t * u / 2.0 } else { t - 0.5 };
+            [0.0, 0.0, -v * ramp]
+        },
+        |r| [-r.wheel_speed_rad_s() * rp, r.contact().slip_m_s],
+    );
+    eprintln!("free sheave: rim {rim:.5} m/s, rope {v} m/s, slip {slip:.6} m/s");
+    assert!(
+        (rim.abs() / v - 1.0).abs() < 0.02,
+        "rim speed {rim:.4} m/s for rope speed {v} m/s (mean slip {slip:.5} m/s)"
+    );
+}
+
+#[test]
+fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
+    let s0 = spec(0.2, true, [0.0, 0.0]);
+    let rp = s0.geometry.pitch_radius_m;
+    let mut s = s0;
+    s.end_b.0 = [rp, -1.5];
+    // Held still: the rope stays in the groove.
+    let mut rig = SheaveRig::build(&s);
+    let mut worst: f64 = 0.0;
+    for _ in 0..1000 {
+        rig.step();
+        assert!(rig.escape().is_none());
+        worst = worst.max(rig.max_lateral_on_wheel_m());
+    }
+    assert!(
+        worst < 0.5 * rig.geometry.lip_offset_m(),
+        "drifted {worst} m"
+    );
+    // End B pulled sideways along the axle by 1 m over 2 s: the leg leans 34°,
+    // far past what the throat holds, and the rope climbs out over the flange.
+    let mut rig = SheaveRig::build(&s);
+    let b0 = rig.world.bodies[rig.ends[1]].translation();
+    let mut first = None;
+    for k in 0..2000 {
+        let t = (k + 1) as f64 * DT;
+        rig.set_end_target(1, b0 + Vector::new(0.0, 0.5 * t.min(2.0), 0.0));
+        rig.step();
+        if let Some(e) = rig.escape() {
+            first = Some((t, e));
+            break;
+        }
+    }
+    let (t, e) = first.expect("no escape under a 1 m sideways pull");
+    eprintln!(
+        "escape: t {t:.3} s, segment {}, lateral {:.4} m (lip {:.4} m); still: max lateral {worst:.5} m",
+        e.segment,
+        e.lateral_m,
+        rig.geometry.lip_offset_m()
+    );
+    assert!(e.lateral_m > rig.geometry.lip_offset_m());
+    assert!(
+        t > 0.05,
+        "escaped at once (t = {t} s): the criterion fires on the initial state"
+    );
+}
+
+/// The contact model in a flexible run, ship still: the rope lies over the arc
+/// that the A-frame and drum geometry give (the tangent from the drum barrel's top
+/// to the pitch circle, and the vertical line) and nothing escapes.
+#[test]
+fn coupled_still_ship_wrap_force_and_no_escape() {
+    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    s.ahc.mode = ahcsim::scene::AhcMode::Off;
+    let motion = ahcsim::vessel::ShipMotion::calm();
+    let mut sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
+    let (mut wrap, mut force, mut tension, mut n) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..1500 {
+        sim.step().unwrap();
+        assert!(
+            sim.new_escape.is_none(),
+            "escape in a still sea at step {k}"
+        );
+        if k >= 1000 {
+            let c = sim.contact.as_ref().unwrap();
+            wrap += c.report.wrap_rad;
+            force += c.report.force_n.length();
+            tension += sim.rig.axial(0).tension_n;
+            n += 1.0;
+        }
+    }
+    let c = sim.contact.as_ref().unwrap();
+    let (wrap, force, tension) = (wrap / n, force / n, tension / n);
+    let theta = c.geometric_wrap_rad;
+    // Resolution: one segment's angle on the pitch circle.
+    let seg = s.contact.as_ref().unwrap().segment_length_m / c.rig.geometry.pitch_radius_m;
+    eprintln!(
+        "coupled still: wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}), |F| {force:.0} N, \
+         2T·sin(θ/2) {:.0} N (T {tension:.0} N)",
+        2.0 * tension * (theta / 2.0).sin()
+    );
+    assert!(
+        (wrap - theta).abs() <= seg,
+        "wrap {wrap} rad, geometry {theta} rad"
+    );
+    // The force balance itself is checked on the pinned-end model above: here the
+    // drum-side end is clamped (kinematic), and its clamp carries shear.
+    assert!(c.rig.max_lateral_on_wheel_m() < 0.1 * c.rig.geometry.lip_offset_m());
+}
+
+/// The paper baseline with ideal AHC in sea state 3 (ship heaving, pitching and
+/// rolling): the rope stays in the groove and turns the sheave with the payout.
+#[test]
+fn coupled_ahc_run_does_not_escape() {
+    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    s.simulation.duration_s = 20.0;
+    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    assert!(err.is_none(), "{err:?}");
+    assert_eq!(series.events.get("escape_events"), Some(&0.0));
+    let lat = series.column("rope_lateral_offset_m").unwrap();
+    let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let worst = lat.iter().cloned().fold(0.0, f64::max);
+    eprintln!("coupled AHC: max lateral offset {worst:.5} m (lip {lip:.4} m)");
+    assert!(worst < 0.5 * lip);
+}
+
+/// Same sea state 4 (seas 20° off the beam, the ship rolling ~6° within the first
+/// second), same seed, no AHC: the shallow groove (lip 19 mm from the mid-plane)
+/// lets the rope out, the standard one (lip 31 mm) holds it.
+#[test]
+fn shallow_groove_escapes_where_the_standard_groove_holds() {
+    let run = |rel: &str| {
+        let mut s = crate::common::scene(rel);
+        s.simulation.duration_s = 2.0;
+        let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::flexible::run(&s, &motion);
+        assert!(err.is_none(), "{rel}: {err:?}");
+        let lat = series.column("rope_lateral_offset_m").unwrap();
+        let worst = lat.iter().cloned().fold(0.0, f64::max);
+        (series.events.clone(), worst)
+    };
+    let (shallow, lat_s) = run("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
+    let (standard, lat_n) = run("scenes/contact/ss4-55kN-no-ahc-contact.toml");
+    eprintln!(
+        "escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)"
+    );
+    assert!(shallow["escape_events"] >= 1.0);
+    let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
+    let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    assert!(shallow["first_escape_lateral_offset_m"].abs() > lip);
+    assert!(shallow["first_escape_tension_before_n"] > 0.0);
+    assert_eq!(standard["escape_events"], 0.0);
+}
