@@ -44,6 +44,10 @@ fn flexible_model(c: &mut Criterion) {
             "paper 55 kN / 1000 m / level 3, AHC ideal, 1 s simulated",
             "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml",
         ),
+        (
+            "55 kN / 1000 m / sea state 3, AHC ideal, sheave contact, 1 s simulated",
+            "scenes/contact/ss3-55kN-ahc-contact.toml",
+        ),
     ] {
         let mut scene = Scene::load(&root.join(rel)).unwrap();
         scene.simulation.duration_s = 1.0;

@@ -28,6 +28,7 @@ pub mod sea;
 pub mod sheave;
 pub mod sheave_rig;
 pub mod source;
+pub mod study;
 pub mod sweep;
 pub mod vessel;
 

@@ -60,6 +60,24 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Monte-Carlo sheave-escape study: a sweep file whose base scene has [contact];
+    /// escape probability per condition with Wilson 95 % intervals (escape_study.csv/.md).
+    EscapeStudy {
+        /// Study file (a sweep file, optionally with [stop]).
+        study: PathBuf,
+        /// Output folder (default: the file's out, else runs/sweeps/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run only the K-th of N deterministic slices (not with [stop]).
+        #[arg(long)]
+        shard: Option<ahcsim::sweep::Shard>,
+        /// Skip runs already in the output folder's results.jsonl.
+        #[arg(long)]
+        resume: bool,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Merge the output folders of a sweep's shards into one.
     Merge {
         /// Sweep file the shards ran.
@@ -163,6 +181,38 @@ fn main() -> ExitCode {
             let dir = sw.out_dir(out.as_deref());
             let results = ahcsim::sweep::run(&sw, &dir, shard, resume, true)?;
             println!("{} runs in {}", results.len(), dir.display());
+            Ok(())
+        })(),
+        Command::EscapeStudy {
+            study,
+            out,
+            shard,
+            resume,
+            threads,
+        } => (|| {
+            if let Some(n) = threads {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global()
+                    .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
+            }
+            let sw = ahcsim::sweep::Sweep::load(&study)?;
+            let dir = sw.out_dir(out.as_deref());
+            let table = ahcsim::study::run(&sw, &dir, shard, resume, true)?;
+            for c in &table {
+                let label: Vec<String> =
+                    c.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+                println!(
+                    "{}: {}/{} escaped, p = {:.3} (95 % {:.3}–{:.3})",
+                    if label.is_empty() { "all".into() } else { label.join(", ") },
+                    c.escaped,
+                    c.runs - c.failed,
+                    c.probability,
+                    c.interval.0,
+                    c.interval.1
+                );
+            }
+            println!("wrote {}", dir.join("escape_study.md").display());
             Ok(())
         })(),
         Command::Merge { sweep, shards, out } => (|| {

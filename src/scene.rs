@@ -168,6 +168,11 @@ pub struct Sea {
     pub heading_deg: f64,
     /// Motion record CSV (source = "record"), relative to the scene file.
     pub record: Option<PathBuf>,
+    /// Start-up ramp: the ship's motion grows from rest over this time
+    /// (3u² − 2u³, u = t/ramp_s), so a run does not start with the sea's full
+    /// velocity as a shock; 0 starts at full motion.
+    #[serde(default)]
+    pub ramp_s: f64,
 }
 
 impl Default for Sea {
@@ -186,6 +191,7 @@ impl Default for Sea {
             jitter: true,
             heading_deg: default_heading(),
             record: None,
+            ramp_s: 0.0,
         }
     }
 }
@@ -1369,6 +1375,7 @@ impl Scene {
             format!("must be 1..=100000 (got {})", sea.components),
         );
         v.range("sea.heading_deg", sea.heading_deg, -360.0, 360.0, "deg");
+        v.range("sea.ramp_s", sea.ramp_s, 0.0, 3600.0, "s");
         match sea.source {
             SeaSource::Spectrum => {
                 v.check(

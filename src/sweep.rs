@@ -38,6 +38,26 @@ pub struct SweepSpec {
     /// Axes to vary.
     #[serde(default, rename = "axis")]
     pub axes: Vec<Axis>,
+    /// Escape studies only: stop a condition once its escape probability is known
+    /// well enough.
+    pub stop: Option<StopRule>,
+}
+
+/// The stopping rule of an escape study: seeds run in batches per condition, and
+/// a condition stops once its Wilson 95 % interval is narrower than
+/// `interval_width` (or its seeds run out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StopRule {
+    /// Width of the 95 % interval at which a condition stops (0–1).
+    pub interval_width: f64,
+    /// Seeds per batch.
+    #[serde(default = "default_batch")]
+    pub batch: usize,
+}
+
+fn default_batch() -> usize {
+    4
 }
 
 /// One axis: a dotted scene field and the values it takes.
@@ -111,6 +131,19 @@ impl Sweep {
             .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
         let map = SourceMap::new(&text);
         let spec: SweepSpec = toml::from_str(&text).map_err(|e| map.input_error(&e, path))?;
+        if let Some(st) = &spec.stop {
+            if !(st.interval_width > 0.0 && st.interval_width <= 1.0) {
+                return Err(sweep_err(
+                    path,
+                    "stop.interval_width",
+                    format!("{} is outside the allowed range 0 to 1", st.interval_width),
+                )
+                .into());
+            }
+            if st.batch == 0 {
+                return Err(sweep_err(path, "stop.batch", "must be at least 1").into());
+            }
+        }
         if spec.axes.iter().any(|a| a.values.is_empty()) {
             return Err(
                 sweep_err(path, "axis.values", "every axis needs at least one value").into(),
@@ -345,9 +378,39 @@ pub fn run(
     resume: bool,
     progress: bool,
 ) -> Result<Vec<RunResult>> {
+    let results_path = dir.join("results.jsonl");
+    let mut done = previous_results(sweep, dir, resume)?;
+    let mine: Vec<&RunPlan> = sweep
+        .runs
+        .iter()
+        .filter(|r| shard.is_none_or(|s| r.index % s.n == s.k - 1))
+        .collect();
+    let todo: Vec<&RunPlan> = mine
+        .iter()
+        .filter(|r| !done.contains_key(&r.index))
+        .copied()
+        .collect();
+    for r in run_plans(sweep, &results_path, &todo, progress)? {
+        done.insert(r.run, r);
+    }
+    let results: Vec<RunResult> = mine
+        .iter()
+        .filter_map(|p| done.get(&p.index).cloned())
+        .collect();
+    write_tables(sweep, dir, &results)?;
+    Ok(results)
+}
+
+/// The results already in `dir/results.jsonl` with `resume` (checked to be this
+/// sweep's), else none (and the file is removed).
+pub fn previous_results(
+    sweep: &Sweep,
+    dir: &Path,
+    resume: bool,
+) -> Result<BTreeMap<usize, RunResult>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let results_path = dir.join("results.jsonl");
-    let mut done: BTreeMap<usize, RunResult> = BTreeMap::new();
+    let mut done = BTreeMap::new();
     if resume {
         for r in read_results(&results_path)? {
             if r.sweep_sha256 != sweep.sha256 {
@@ -362,21 +425,22 @@ pub fn run(
     } else if results_path.exists() {
         std::fs::remove_file(&results_path).map_err(|e| Error::io(&results_path, e))?;
     }
-    let mine: Vec<&RunPlan> = sweep
-        .runs
-        .iter()
-        .filter(|r| shard.is_none_or(|s| r.index % s.n == s.k - 1))
-        .collect();
-    let todo: Vec<&RunPlan> = mine
-        .iter()
-        .filter(|r| !done.contains_key(&r.index))
-        .copied()
-        .collect();
+    Ok(done)
+}
+
+/// Runs `todo` in parallel, appending each result to `results_path` (flushed and
+/// synced) as it finishes.
+pub fn run_plans(
+    sweep: &Sweep,
+    results_path: &Path,
+    todo: &[&RunPlan],
+    progress: bool,
+) -> Result<Vec<RunResult>> {
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
-        .open(&results_path)
-        .map_err(|e| Error::io(&results_path, e))?;
+        .open(results_path)
+        .map_err(|e| Error::io(results_path, e))?;
     let sink = Mutex::new(file);
     let bar = if progress {
         let b = indicatif::ProgressBar::new(todo.len() as u64);
@@ -402,22 +466,13 @@ pub fn run(
             f.write_all(line.as_bytes())
                 .and_then(|_| f.flush())
                 .and_then(|_| f.sync_data())
-                .map_err(|e| Error::io(&results_path, e))?;
+                .map_err(|e| Error::io(results_path, e))?;
             bar.inc(1);
             Ok(r)
         })
         .collect();
     bar.finish_and_clear();
-    for r in fresh {
-        let r = r?;
-        done.insert(r.run, r);
-    }
-    let results: Vec<RunResult> = mine
-        .iter()
-        .filter_map(|p| done.get(&p.index).cloned())
-        .collect();
-    write_tables(sweep, dir, &results)?;
-    Ok(results)
+    fresh.into_iter().collect()
 }
 
 /// Merges shard folders into `dir`: the results must come from one sweep (same
@@ -483,7 +538,8 @@ const TABLE: &[(&str, &str, &str, f64)] = &[
     ("tension_max_kN", "rope_tension_n", "max", 1e-3),
 ];
 
-fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<()> {
+/// Writes `summary.csv` and `summary.md` for `results`.
+pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<()> {
     let fields: Vec<&str> = sweep.spec.axes.iter().map(|a| a.field.as_str()).collect();
     let mut header: Vec<String> = vec!["run".into()];
     header.extend(fields.iter().map(|f| f.to_string()));

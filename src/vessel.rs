@@ -375,6 +375,8 @@ enum Source {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShipMotion {
     source: Source,
+    /// Start-up ramp length (0: none).
+    ramp_s: f64,
 }
 
 impl ShipMotion {
@@ -382,6 +384,7 @@ impl ShipMotion {
     pub fn calm() -> Self {
         ShipMotion {
             source: Source::Calm,
+            ramp_s: 0.0,
         }
     }
 
@@ -420,6 +423,7 @@ impl ShipMotion {
                 pitch,
                 roll,
             },
+            ramp_s: 0.0,
         })
     }
 
@@ -427,11 +431,22 @@ impl ShipMotion {
     pub fn from_record(rec: MotionRecord) -> Self {
         ShipMotion {
             source: Source::Record(rec),
+            ramp_s: 0.0,
         }
+    }
+
+    /// The same motion, grown from rest over `ramp_s` seconds.
+    pub fn with_ramp(mut self, ramp_s: f64) -> Self {
+        self.ramp_s = ramp_s;
+        self
     }
 
     /// Builds the motion a validated scene asks for.
     pub fn from_scene(scene: &Scene) -> Result<Self, InputErrors> {
+        Self::unramped(scene).map(|m| m.with_ramp(scene.sea.ramp_s))
+    }
+
+    fn unramped(scene: &Scene) -> Result<Self, InputErrors> {
         let sea = &scene.sea;
         match sea.source {
             SeaSource::Calm => Ok(ShipMotion::calm()),
@@ -489,6 +504,25 @@ impl ShipMotion {
 
     /// Ship state at time t.
     pub fn state(&self, t: f64) -> ShipState {
+        let full = self.full_state(t);
+        if self.ramp_s <= 0.0 || t >= self.ramp_s {
+            return full;
+        }
+        // x·g(t) with g = 3u² − 2u³: (x g)' = ẋ g + x g', (x g)'' = ẍ g + 2 ẋ g' + x g''.
+        let r = self.ramp_s;
+        let u = (t / r).max(0.0);
+        let g = 3.0 * u * u - 2.0 * u * u * u;
+        let gd = (6.0 * u - 6.0 * u * u) / r;
+        let gdd = (6.0 - 12.0 * u) / (r * r);
+        let ramp = |[x, v, a]: [f64; 3]| [x * g, v * g + x * gd, a * g + 2.0 * v * gd + x * gdd];
+        ShipState {
+            heave: ramp(full.heave),
+            pitch: ramp(full.pitch),
+            roll: ramp(full.roll),
+        }
+    }
+
+    fn full_state(&self, t: f64) -> ShipState {
         match &self.source {
             Source::Calm => ShipState::default(),
             Source::Spectral {

@@ -283,14 +283,15 @@ fn coupled_ahc_run_does_not_escape() {
     assert!(worst < 0.5 * lip);
 }
 
-/// Same sea state 4 (seas 20° off the beam, the ship rolling ~6° within the first
-/// second), same seed, no AHC: the shallow groove (lip 19 mm from the mid-plane)
-/// lets the rope out, the standard one (lip 31 mm) holds it.
+/// Same sea state 4 (seas 20° off the beam, the ship rolling 7° by t = 4.6 s after
+/// a 5 s start-up ramp), same seed, no AHC, 6 s: the worn groove (0.3·d deep, lip
+/// 15.3 mm from the mid-plane) lets the rope out, the standard one (lip 31.2 mm)
+/// holds it.
 #[test]
 fn shallow_groove_escapes_where_the_standard_groove_holds() {
     let run = |rel: &str| {
         let mut s = crate::common::scene(rel);
-        s.simulation.duration_s = 2.0;
+        s.simulation.duration_s = 6.0;
         let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
         let (series, err) = ahcsim::flexible::run(&s, &motion);
         assert!(err.is_none(), "{rel}: {err:?}");
@@ -300,13 +301,61 @@ fn shallow_groove_escapes_where_the_standard_groove_holds() {
     };
     let (shallow, lat_s) = run("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
     let (standard, lat_n) = run("scenes/contact/ss4-55kN-no-ahc-contact.toml");
-    eprintln!(
-        "escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)"
-    );
+    eprintln!("escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)");
     assert!(shallow["escape_events"] >= 1.0);
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
     let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
     assert!(shallow["first_escape_lateral_offset_m"].abs() > lip);
     assert!(shallow["first_escape_tension_before_n"] > 0.0);
+    assert!(shallow["first_escape_time_s"] > 1.0, "an escape in the start-up ramp");
     assert_eq!(standard["escape_events"], 0.0);
+}
+
+/// An escape study with a stopping rule: two groove depths over seeds, one seed
+/// per batch, stop once the Wilson 95 % interval is narrower than 0.75. Checks
+/// the bookkeeping against the per-run results: counts, intervals, and that every
+/// condition stopped for a reason the rule allows.
+#[test]
+fn escape_study_stops_on_the_interval_width() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = crate::common::root().join("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
+    let study = dir.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"t\"\nbase = \"{}\"\nseeds = [4, 5, 6]\nduration_s = 6.0\n\
+             [[axis]]\nfield = \"sheave.groove_depth_ratio\"\nvalues = [0.3, 1.5]\n\
+             [stop]\ninterval_width = 0.75\nbatch = 1\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let sw = ahcsim::sweep::Sweep::load(&study).unwrap();
+    let out = dir.path().join("out");
+    let table = ahcsim::study::run(&sw, &out, None, false, false).unwrap();
+    assert_eq!(table.len(), 2);
+    let lines = std::fs::read_to_string(out.join("results.jsonl")).unwrap();
+    let results: Vec<ahcsim::sweep::RunResult> =
+        lines.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    for c in &table {
+        let mine: Vec<_> = results.iter().filter(|r| r.params == c.params).collect();
+        assert_eq!(mine.len(), c.runs);
+        let k = mine
+            .iter()
+            .filter(|r| r.metrics["escape_events"] > 0.0)
+            .count();
+        assert_eq!(k, c.escaped);
+        let (lo, hi) = ahcsim::sweep::wilson_interval(k as u64, c.runs as u64, 1.959963984540054);
+        assert!((c.interval.0 - lo).abs() < 1e-12 && (c.interval.1 - hi).abs() < 1e-12);
+        // One run never settles it (n = 1 gives a width of 0.79); all three seeds
+        // run only if the first two disagree.
+        assert!(c.runs >= 2);
+        if c.stopped_by == "interval" {
+            assert!(hi - lo < 0.75);
+        } else {
+            assert_eq!(c.runs, 3);
+        }
+        eprintln!("study: {:?}: {}/{} escaped, ({lo:.3}, {hi:.3}), {}", c.params, k, c.runs, c.stopped_by);
+    }
+    assert!(out.join("escape_study.md").is_file() && out.join("escape_study.csv").is_file());
 }

@@ -55,6 +55,7 @@ fn pure_pitch_rotates_b_as_eq3_and_eq5() {
 /// central differences of its position (checks Ṙ and R̈).
 #[test]
 fn b_velocity_and_acceleration_match_finite_differences() {
+    // Against central differences of B's position, with and without the ramp.
     let sea = IrregularSea {
         components: vec![
             WaveComponent {
@@ -71,7 +72,11 @@ fn b_velocity_and_acceleration_match_finite_differences() {
         d_omega: 0.1,
     };
     let table = RaoTable::closed_form(&hull(), 135.0, 0.1, 2.0, 200);
-    let motion = ShipMotion::from_sea(sea, Some(&table)).unwrap();
+    let plain = ShipMotion::from_sea(sea, Some(&table)).unwrap();
+    // The start-up ramp (8 s) included: t = 1 and 7.3 s lie inside it.
+    let motion = plain.clone().with_ramp(8.0);
+    assert_eq!(motion.state(20.0), plain.state(20.0));
+    assert_eq!(motion.state(0.0).point(&Vector3::zeros()).v, Vector3::zeros());
     let b = Vector3::new(39.2, 1.5, 4.2);
     let h = 1e-4;
     for t in [1.0, 7.3, 20.0] {
