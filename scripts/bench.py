@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Wall time per simulated second and real-time factor of ahcsim on the bundled
+benchmark scenes, and, where MoorDyn is installed (PyPI `moordyn`), MoorDyn on the
+same vertical line in the same run, with the ratio and the agreement of the
+tension extremes.
+
+Each ahcsim figure is the wall time of one `ahcsim run` process (start-up and
+output included) on a copy of the scene with its duration set here.
+
+usage: bench.py AHCSIM_BINARY [SECONDS]
+"""
+
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENES = [
+    ("bare 1000 m line, 50 segments, still", "scenes/bare/line-1000m-still.toml"),
+    ("paper 55 kN / 1000 m / level 3, ideal AHC", "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml"),
+    ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact", "scenes/contact/ss3-55kN-ahc-contact.toml"),
+]
+
+
+def run_scene(binary, rel, seconds, workdir):
+    src = os.path.join(ROOT, rel)
+    with open(src) as f:
+        text = f.read()
+    text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", text, count=1)
+    # Keep relative paths (records) valid: write the copy beside the original.
+    copy = os.path.join(os.path.dirname(src), f".bench-{os.getpid()}.toml")
+    with open(copy, "w") as f:
+        f.write(text)
+    try:
+        out = os.path.join(workdir, os.path.basename(rel))
+        start = time.perf_counter()
+        subprocess.run([binary, "run", copy, "--out", out], check=True, capture_output=True)
+        return time.perf_counter() - start
+    finally:
+        os.remove(copy)
+
+
+def main():
+    binary = sys.argv[1]
+    seconds = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
+    print(f"ahcsim, {seconds:g} s simulated per scene (wall time of `ahcsim run`):\n")
+    print("| Scene | Wall per simulated s | Real-time factor |")
+    print("|---|---|---|")
+    with tempfile.TemporaryDirectory() as work:
+        for name, rel in SCENES:
+            wall = run_scene(binary, rel, seconds, work)
+            print(f"| {name} | {1000 * wall / seconds:.1f} ms | {seconds / wall:.1f}× |")
+    try:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import moordyn_crosscheck as mc
+    except ImportError as e:
+        print(f"\nMoorDyn not available ({e}): pip install moordyn==2.7.2 for the comparison")
+        return
+    # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes.
+    mc.DURATION = 120.0
+    amp, period = 0.5, 5.0
+    with tempfile.TemporaryDirectory() as work:
+        a = mc.figures(*mc.ahcsim_case(binary, work, amp, period))
+        m = mc.figures(*mc.moordyn_case(work, amp, period))
+    ta, tm = mc.TIMES["ahcsim"], mc.TIMES["moordyn"]
+    print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave, dt {mc.DT} s:\n")
+    print("| Code | Wall time | Per simulated s | Top tension max / min (kN) |")
+    print("|---|---|---|---|")
+    print(f"| ahcsim (whole process) | {ta:.2f} s | {1000 * ta / mc.DURATION:.1f} ms | {a[0] / 1e3:.2f} / {a[1] / 1e3:.2f} |")
+    print(f"| MoorDyn {mc.importlib.metadata.version('moordyn')} (its stepping loop) | {tm:.2f} s | {1000 * tm / mc.DURATION:.1f} ms | {m[0] / 1e3:.2f} / {m[1] / 1e3:.2f} |")
+    print(
+        f"\nahcsim / MoorDyn wall time: {ta / tm:.2f} (target ≤ 0.5); tension extremes differ by "
+        f"{100 * abs(a[0] - m[0]) / m[0]:.2f} % (max) and {100 * abs(a[1] - m[1]) / m[1]:.2f} % (min)"
+    )
+
+
+if __name__ == "__main__":
+    main()
