@@ -19,6 +19,7 @@ pub mod error;
 pub mod flexible;
 pub mod hydro;
 pub mod output;
+pub mod plot;
 pub mod record;
 pub mod rig;
 pub mod rope;

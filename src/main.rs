@@ -78,6 +78,17 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// PNG plots: time histories of run folders (overlaid), or the escape
+    /// probability of an escape-study folder.
+    Plot {
+        /// Run folders, or one escape-study folder.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output PNG (default: time_histories.png or escape_probability.png in the
+        /// first folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Merge the output folders of a sweep's shards into one.
     Merge {
         /// Sweep file the shards ran.
@@ -204,7 +215,11 @@ fn main() -> ExitCode {
                     c.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
                 println!(
                     "{}: {}/{} escaped, p = {:.3} (95 % {:.3}–{:.3})",
-                    if label.is_empty() { "all".into() } else { label.join(", ") },
+                    if label.is_empty() {
+                        "all".into()
+                    } else {
+                        label.join(", ")
+                    },
                     c.escaped,
                     c.runs - c.failed,
                     c.probability,
@@ -213,6 +228,22 @@ fn main() -> ExitCode {
                 );
             }
             println!("wrote {}", dir.join("escape_study.md").display());
+            Ok(())
+        })(),
+        Command::Plot { dirs, out } => (|| {
+            let study = dirs[0].join("escape_study.csv").is_file();
+            let default = if study {
+                "escape_probability.png"
+            } else {
+                "time_histories.png"
+            };
+            let out = out.unwrap_or_else(|| dirs[0].join(default));
+            if study {
+                ahcsim::plot::escape_probability(&dirs[0], &out)?;
+            } else {
+                ahcsim::plot::time_histories(&dirs, &out)?;
+            }
+            println!("wrote {}", out.display());
             Ok(())
         })(),
         Command::Merge { sweep, shards, out } => (|| {

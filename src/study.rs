@@ -62,7 +62,10 @@ fn conditions(sweep: &Sweep) -> Vec<Vec<&RunPlan>> {
 }
 
 fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
-    let ok: Vec<&&RunResult> = results.iter().filter(|r| r.status != "incomplete").collect();
+    let ok: Vec<&&RunResult> = results
+        .iter()
+        .filter(|r| r.status != "incomplete")
+        .collect();
     let escaped: Vec<&&&RunResult> = ok
         .iter()
         .filter(|r| r.metrics.get("escape_events").copied().unwrap_or(0.0) > 0.0)
@@ -77,7 +80,10 @@ fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     };
     let all_mean = |key: &str| -> f64 {
-        let v: Vec<f64> = ok.iter().filter_map(|r| r.metrics.get(key).copied()).collect();
+        let v: Vec<f64> = ok
+            .iter()
+            .filter_map(|r| r.metrics.get(key).copied())
+            .collect();
         if v.is_empty() {
             0.0
         } else {
@@ -86,7 +92,10 @@ fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
     };
     let narrow = width.is_some_and(|w| interval.1 - interval.0 < w);
     ConditionStats {
-        params: results.first().map(|r| r.params.clone()).unwrap_or_default(),
+        params: results
+            .first()
+            .map(|r| r.params.clone())
+            .unwrap_or_default(),
         runs: results.len(),
         failed: results.len() - ok.len(),
         escaped: escaped.len(),

@@ -23,7 +23,12 @@ fn run_in(
 #[test]
 fn every_bundled_scene_checks() {
     let mut scenes = vec![];
-    for dir in ["scenes/paper", "scenes/examples", "scenes/bare"] {
+    for dir in [
+        "scenes/paper",
+        "scenes/examples",
+        "scenes/bare",
+        "scenes/contact",
+    ] {
         for e in std::fs::read_dir(root().join(dir)).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "toml") {
@@ -199,4 +204,57 @@ fn scene_option_records_into_the_run_folder() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+/// `ahcsim plot` on two run folders writes a PNG of the stated size whose pixels
+/// are not all one colour (the PNG's own header and a byte count bound).
+#[test]
+fn plot_writes_a_png_of_two_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut outs = vec![];
+    for (name, mode) in [("on", "ideal"), ("off", "off")] {
+        let scene = dir.path().join(format!("{name}.toml"));
+        let text =
+            std::fs::read_to_string(root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
+                .unwrap()
+                .replace("mode = \"ideal\"", &format!("mode = \"{mode}\""));
+        let text = regex_free_duration(&text, 20.0);
+        std::fs::write(&scene, text).unwrap();
+        let out = dir.path().join(name);
+        let r = run_in(dir.path(), &scene, &out);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        outs.push(out);
+    }
+    let png = dir.path().join("th.png");
+    let r = Command::new(bin())
+        .arg("plot")
+        .args(&outs)
+        .arg("--out")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((w, h), (1200, 1400));
+    // A blank 1200×1400 canvas compresses to a few kB; four panels of curves do not.
+    assert!(bytes.len() > 50_000, "{} bytes", bytes.len());
+}
+
+/// The scene text with its first `duration_s` set to `d`.
+fn regex_free_duration(text: &str, d: f64) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            if !done && l.trim_start().starts_with("duration_s") {
+                done = true;
+                format!("duration_s = {d}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }

@@ -301,13 +301,18 @@ fn shallow_groove_escapes_where_the_standard_groove_holds() {
     };
     let (shallow, lat_s) = run("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
     let (standard, lat_n) = run("scenes/contact/ss4-55kN-no-ahc-contact.toml");
-    eprintln!("escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)");
+    eprintln!(
+        "escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)"
+    );
     assert!(shallow["escape_events"] >= 1.0);
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
     let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
     assert!(shallow["first_escape_lateral_offset_m"].abs() > lip);
     assert!(shallow["first_escape_tension_before_n"] > 0.0);
-    assert!(shallow["first_escape_time_s"] > 1.0, "an escape in the start-up ramp");
+    assert!(
+        shallow["first_escape_time_s"] > 1.0,
+        "an escape in the start-up ramp"
+    );
     assert_eq!(standard["escape_events"], 0.0);
 }
 
@@ -335,8 +340,10 @@ fn escape_study_stops_on_the_interval_width() {
     let table = ahcsim::study::run(&sw, &out, None, false, false).unwrap();
     assert_eq!(table.len(), 2);
     let lines = std::fs::read_to_string(out.join("results.jsonl")).unwrap();
-    let results: Vec<ahcsim::sweep::RunResult> =
-        lines.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let results: Vec<ahcsim::sweep::RunResult> = lines
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     for c in &table {
         let mine: Vec<_> = results.iter().filter(|r| r.params == c.params).collect();
         assert_eq!(mine.len(), c.runs);
@@ -355,7 +362,10 @@ fn escape_study_stops_on_the_interval_width() {
         } else {
             assert_eq!(c.runs, 3);
         }
-        eprintln!("study: {:?}: {}/{} escaped, ({lo:.3}, {hi:.3}), {}", c.params, k, c.runs, c.stopped_by);
+        eprintln!(
+            "study: {:?}: {}/{} escaped, ({lo:.3}, {hi:.3}), {}",
+            c.params, k, c.runs, c.stopped_by
+        );
     }
     assert!(out.join("escape_study.md").is_file() && out.join("escape_study.csv").is_file());
 }

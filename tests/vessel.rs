@@ -76,7 +76,10 @@ fn b_velocity_and_acceleration_match_finite_differences() {
     // The start-up ramp (8 s) included: t = 1 and 7.3 s lie inside it.
     let motion = plain.clone().with_ramp(8.0);
     assert_eq!(motion.state(20.0), plain.state(20.0));
-    assert_eq!(motion.state(0.0).point(&Vector3::zeros()).v, Vector3::zeros());
+    assert_eq!(
+        motion.state(0.0).point(&Vector3::zeros()).v,
+        Vector3::zeros()
+    );
     let b = Vector3::new(39.2, 1.5, 4.2);
     let h = 1e-4;
     for t in [1.0, 7.3, 20.0] {
