@@ -78,8 +78,8 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
-    /// PNG plots: time histories of run folders (overlaid), or the escape
-    /// probability of an escape-study folder.
+    /// PNG plots: time histories of run folders (overlaid), the escape probability
+    /// of an escape-study folder, or the tension extremes of a sweep folder.
     Plot {
         /// Run folders, or one escape-study folder.
         #[arg(required = true)]
@@ -232,14 +232,19 @@ fn main() -> ExitCode {
         })(),
         Command::Plot { dirs, out } => (|| {
             let study = dirs[0].join("escape_study.csv").is_file();
+            let sweep = !study && dirs[0].join("summary.csv").is_file();
             let default = if study {
                 "escape_probability.png"
+            } else if sweep {
+                "tension_extremes.png"
             } else {
                 "time_histories.png"
             };
             let out = out.unwrap_or_else(|| dirs[0].join(default));
             if study {
                 ahcsim::plot::escape_probability(&dirs[0], &out)?;
+            } else if sweep {
+                ahcsim::plot::sweep_extremes(&dirs[0], &out)?;
             } else {
                 ahcsim::plot::time_histories(&dirs, &out)?;
             }

@@ -235,3 +235,114 @@ pub fn escape_probability(dir: &Path, out: &Path) -> Result<()> {
     root.present().map_err(|e| plot_err(out, e))?;
     Ok(())
 }
+
+/// Tension extremes of a sweep (`summary.csv` in `dir`) against its first axis, one
+/// line per value of the other axes (a convergence study: segment length against
+/// substeps, say), into `out` (PNG).
+pub fn sweep_extremes(dir: &Path, out: &Path) -> Result<()> {
+    font();
+    let path = dir.join("summary.csv");
+    let mut rdr = csv::Reader::from_path(&path).map_err(|e| {
+        crate::error::InputErrors::single(&path, "(file)", format!("cannot read: {e}"))
+    })?;
+    let headers: Vec<String> = rdr
+        .headers()
+        .map_err(|e| Error::Other(e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let idx = |n: &str| headers.iter().position(|h| h == n);
+    let (Some(seed), Some(tmax), Some(tmin)) =
+        (idx("seed"), idx("tension_max_kN"), idx("tension_min_kN"))
+    else {
+        return Err(
+            crate::error::InputErrors::single(&path, "(header)", "not a sweep summary").into(),
+        );
+    };
+    // Columns 1..seed are the axes; the first is the abscissa.
+    if seed < 2 {
+        return Err(crate::error::InputErrors::single(
+            &path,
+            "(header)",
+            "the sweep has no axis to plot against",
+        )
+        .into());
+    }
+    let mut groups: Vec<(String, Vec<(f64, f64, f64)>)> = vec![];
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Other(e.to_string()))?;
+        let (Ok(x), Ok(hi), Ok(lo)) = (
+            rec[1].parse::<f64>(),
+            rec[tmax].parse::<f64>(),
+            rec[tmin].parse::<f64>(),
+        ) else {
+            continue; // incomplete runs have no extremes
+        };
+        let key: Vec<String> = (2..seed)
+            .map(|i| format!("{} = {}", headers[i], &rec[i]))
+            .collect();
+        let key = key.join(", ");
+        match groups.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push((x, hi, lo)),
+            None => groups.push((key, vec![(x, hi, lo)])),
+        }
+    }
+    let root = BitMapBackend::new(out, (1000, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(out, e))?;
+    let halves = root.split_evenly((2, 1));
+    let colors = [BLUE, RED, GREEN, BLACK, MAGENTA, CYAN];
+    for (h, (which, title)) in halves
+        .iter()
+        .zip([(1usize, "maximum top tension (kN)"), (2, "minimum top tension (kN)")])
+    {
+        let pick = |p: &(f64, f64, f64)| if which == 1 { p.1 } else { p.2 };
+        let pts = groups.iter().flat_map(|g| g.1.iter());
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in pts {
+            x0 = x0.min(p.0);
+            x1 = x1.max(p.0);
+            y0 = y0.min(pick(p));
+            y1 = y1.max(pick(p));
+        }
+        if x0 > x1 {
+            continue;
+        }
+        let padx = ((x1 - x0) * 0.05).max(1e-6);
+        let pady = ((y1 - y0) * 0.1).max(0.5);
+        let mut chart = ChartBuilder::on(h)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .caption(title, ("sans-serif", 20))
+            .build_cartesian_2d((x0 - padx)..(x1 + padx), (y0 - pady)..(y1 + pady))
+            .map_err(|e| plot_err(out, e))?;
+        chart
+            .configure_mesh()
+            .x_desc(headers[1].as_str())
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| plot_err(out, e))?;
+        for (i, (name, pts)) in groups.iter().enumerate() {
+            let c = colors[i % colors.len()];
+            let mut line: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, pick(p))).collect();
+            line.sort_by(|a, b| a.0.total_cmp(&b.0));
+            chart
+                .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
+                .map_err(|e| plot_err(out, e))?
+                .label(if name.is_empty() { "runs" } else { name.as_str() })
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+            chart
+                .draw_series(line.into_iter().map(|p| Circle::new(p, 4, c.filled())))
+                .map_err(|e| plot_err(out, e))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(|e| plot_err(out, e))?;
+    }
+    root.present().map_err(|e| plot_err(out, e))?;
+    Ok(())
+}
