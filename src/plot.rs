@@ -291,10 +291,10 @@ pub fn sweep_extremes(dir: &Path, out: &Path) -> Result<()> {
     root.fill(&WHITE).map_err(|e| plot_err(out, e))?;
     let halves = root.split_evenly((2, 1));
     let colors = [BLUE, RED, GREEN, BLACK, MAGENTA, CYAN];
-    for (h, (which, title)) in halves
-        .iter()
-        .zip([(1usize, "maximum top tension (kN)"), (2, "minimum top tension (kN)")])
-    {
+    for (h, (which, title)) in halves.iter().zip([
+        (1usize, "maximum top tension (kN)"),
+        (2, "minimum top tension (kN)"),
+    ]) {
         let pick = |p: &(f64, f64, f64)| if which == 1 { p.1 } else { p.2 };
         let pts = groups.iter().flat_map(|g| g.1.iter());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -329,7 +329,11 @@ pub fn sweep_extremes(dir: &Path, out: &Path) -> Result<()> {
             chart
                 .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
                 .map_err(|e| plot_err(out, e))?
-                .label(if name.is_empty() { "runs" } else { name.as_str() })
+                .label(if name.is_empty() {
+                    "runs"
+                } else {
+                    name.as_str()
+                })
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
             chart
                 .draw_series(line.into_iter().map(|p| Circle::new(p, 4, c.filled())))
