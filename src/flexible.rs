@@ -32,6 +32,16 @@ use crate::vessel::{ShipMotion, a_frame_points};
 /// A speed no part of the rig reaches unless the integration is unstable.
 const MAX_SPEED_M_S: f64 = 100.0;
 
+/// Steps over which the top tension must stay near its static value when the rope
+/// starts in static equilibrium (50 ms at dt = 2 ms): a solver that cannot hold
+/// the chain shows it there, long before the strain limit.
+const CONVERGENCE_STEPS: u64 = 25;
+
+/// Allowed departure of the top tension from static over those steps, on top of
+/// the physical change a moving start causes: the line's impedance √(EA·m)
+/// (2.1·10⁴ N·s/m for the paper's wire) times the top's speed, counted twice.
+const CONVERGENCE_TOLERANCE: f64 = 0.05;
+
 /// Column names and units of the flexible model's time series.
 pub const COLUMNS: &[(&str, &str)] = &[
     ("time_s", "s"),
@@ -151,6 +161,12 @@ pub struct FlexibleSim<'a> {
     load_az: f64,
     top_tension: f64,
     slack: usize,
+    /// Static top tension to hold over the first steps (None: the rope does not
+    /// start in equilibrium).
+    static_check_n: Option<f64>,
+    /// √(EA·m) of the rope and the top's speed on the last step.
+    impedance: f64,
+    top_speed: f64,
     /// The rope–sheave contact model, when the scene has `[contact]`.
     pub contact: Option<SheaveContact>,
     /// An escape that began on the last step.
@@ -242,6 +258,11 @@ impl<'a> FlexibleSim<'a> {
             load_az: 0.0,
             top_tension,
             slack: 0,
+            static_check_n: scene.rope.prestretch.then_some(top_tension),
+            impedance: (crate::rope::RopeProps::from_scene(scene).ea()
+                * scene.rope.mass_per_length_kg_m)
+                .sqrt(),
+            top_speed: 0.0,
             contact,
             new_escape: None,
         })
@@ -266,6 +287,7 @@ impl<'a> FlexibleSim<'a> {
         self.new_escape = None;
         let t_next = (self.steps + 1) as f64 * self.dt;
         let d = self.drive.at(t_next, self.top_z);
+        self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt();
         let ws = self
             .controller
             .update(self.dt, d.p[2] - self.rest[2], d.v[2], self.top_tension);
@@ -308,6 +330,28 @@ impl<'a> FlexibleSim<'a> {
     /// or on a stretch no steel wire survives (2 % strain).
     fn check(&self) -> Result<(), Error> {
         let t = self.time();
+        if let Some(t0) = self.static_check_n
+            && self.steps <= CONVERGENCE_STEPS
+            && (self.top_tension - t0).abs()
+                > CONVERGENCE_TOLERANCE * t0 + 2.0 * self.impedance * self.top_speed
+        {
+            return Err(Error::Numerical {
+                time_s: t,
+                body: "rope joint 0".into(),
+                quantity: format!(
+                    "top tension {:.1} kN against {:.1} kN static after {} steps from equilibrium",
+                    self.top_tension / 1e3,
+                    t0 / 1e3,
+                    self.steps
+                ),
+                hint: format!(
+                    "rapier's solver is not converging on this chain of {} segments: increase \
+                     simulation.substeps (about in proportion to the segment count) or use fewer, \
+                     longer segments",
+                    self.rig.segments.len()
+                ),
+            });
+        }
         let bodies = &self.rig.world.bodies;
         for (i, s) in self.rig.segments.iter().enumerate() {
             let p = bodies[s.body].translation();

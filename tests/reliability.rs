@@ -129,3 +129,49 @@ fn sigint_stops_a_run_and_keeps_its_files() {
     assert!(std::fs::metadata(&rrd).unwrap().len() > 10_000);
     assert!(!rrd.with_extension("rrd.partial").exists());
 }
+
+/// The converged tension as the chain gets long: a still 1000 m line cut into 50
+/// and 200 segments holds its static top tension within 2 % at the default 8
+/// substeps; cut into 1000 the solver cannot hold it, and the run stops within its
+/// first steps saying so instead of reporting the unconverged tension (it used to
+/// finish 2000 segments "complete" at 13× the static tension).
+#[test]
+fn converged_tension_or_a_stop_as_the_chain_gets_long() {
+    for n in [50usize, 200, 1000] {
+        let mut s = scene("scenes/bare/line-1000m-still.toml");
+        let seg = s.rope.length_m / n as f64;
+        s.rope.segments.fine_length_m = seg;
+        s.rope.segments.coarse_length_m = seg;
+        s.simulation.duration_s = 1.0;
+        let motion = ShipMotion::calm();
+        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        let statics = sim.rig.static_tension_n[0];
+        let mut mean = 0.0;
+        let mut result = Ok(());
+        for k in 0..500 {
+            result = sim.step();
+            if result.is_err() {
+                break;
+            }
+            if k >= 400 {
+                mean += sim.rig.axial(0).tension_n / 100.0;
+            }
+        }
+        if n <= 200 {
+            assert!(result.is_ok(), "{n} segments: {result:?}");
+            assert!(
+                (mean / statics - 1.0).abs() < 0.02,
+                "{n}: {mean} vs {statics}"
+            );
+        } else {
+            let e = result
+                .expect_err("1000 segments at 8 substeps ran on")
+                .to_string();
+            assert!(
+                e.contains("not converging") && e.contains("1000 segments"),
+                "{e}"
+            );
+            assert!(sim.steps <= 25, "stopped only at step {}", sim.steps);
+        }
+    }
+}
