@@ -4,7 +4,8 @@
 1. Runs 20 s of the paper's 55 kN / 1000 m / level 3 scene (AHC off, so slack
    events appear) with --record.
 2. `rerun rrd verify` must accept the file.
-3. `rerun rrd stats` must list the sim_time timeline and the expected entities.
+3. `rerun rrd stats` must list the sim_time timeline and the expected entities; a
+   2 s recording of a sheave-contact scene must list the contact model's entities.
 4. A headless viewer screenshot (Vulkan on the CPU, mesa's llvmpipe) must not be
    a blank image: it needs many distinct colours and a spread of brightness.
 
@@ -68,6 +69,25 @@ def main():
         if missing or "sim_time" not in lines:
             sys.exit(f"recording lacks {missing or ''} {'' if 'sim_time' in lines else 'sim_time'}")
         print(f"entities and sim_time timeline present ({len(EXPECTED)} checked)")
+
+        # The sheave contact model adds its rope over the wheel and its scalar plots.
+        cbase = os.path.join(root, "scenes/contact/ss3-55kN-ahc-contact.toml")
+        ctext = open(cbase).read().replace("duration_s = 120.0", "duration_s = 2.0")
+        cscene = os.path.join(wd, "contact.toml")
+        open(cscene, "w").write(ctext)
+        crrd = os.path.join(wd, "contact.rrd")
+        subprocess.run([binary, "run", cscene, "--out", os.path.join(wd, "crun"), "--record", crrd],
+                       check=True, capture_output=True)
+        subprocess.run(["rerun", "rrd", "verify", crrd], check=True)
+        cstats = subprocess.run(["rerun", "rrd", "stats", crrd], check=True,
+                                capture_output=True, text=True).stdout
+        clines = {l.split(":")[0].strip() for l in cstats.splitlines()}
+        want = ["/world/sheave_contact/rope", "/plots/sheave/wrap_deg",
+                "/plots/sheave/contact_force_kN", "/plots/sheave/lateral_offset_mm"]
+        cmissing = [e for e in want if e not in clines]
+        if cmissing:
+            sys.exit(f"contact recording lacks {cmissing}")
+        print(f"contact recording: {len(want)} entities present")
 
         shot = os.path.join(wd, "shot.png")
         env = dict(os.environ, WGPU_BACKEND="vulkan")

@@ -266,11 +266,13 @@ impl Recorder {
             let (s, c) = (angle / 2.0).sin_cos();
             rerun::Quaternion::from_xyzw([0.0, s as f32, 0.0, c as f32])
         };
+        // The line hangs from B, on the wheel's aft rim: its axle is one pitch
+        // radius forward (as in the contact model), the drum's lead comes over the top.
         let r_s = scene.sheave.diameter_m / 2.0;
         let _ = self.rec.log(
             "world/ship/sheave",
             &rerun::Transform3D::from_translation_rotation(
-                v3([pb.x + r_s, 0.0, pb.z]),
+                v3([pb.x - r_s, 0.0, pb.z]),
                 spin(sheave_angle.unwrap_or(payout_m / r_s)),
             ),
         );
