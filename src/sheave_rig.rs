@@ -223,6 +223,8 @@ impl SheaveRig {
         ip.normalized_prediction_distance = 0.005;
         // Fresh manifolds every step: a turning wheel under a sliding rope is
         // exactly what recycled (world-frozen) contact points get wrong.
+        // (Clustering merges per-point friction: measured, it moved the capstan
+        // ratio from 1.85 to 2.03.)
         ip.contact_recycling = false;
         ip.contact_clustering = false;
 
