@@ -41,6 +41,9 @@ pub struct EscapeEvent {
     pub lateral_m: f64,
     /// Ship heave, pitch and roll at that moment.
     pub ship: [f64; 3],
+    /// Whether the line was slack then or within the 2 s before: such escapes are
+    /// not to be trusted yet (docs/contact.md).
+    pub line_slack: bool,
 }
 
 /// The contact model of a run.
@@ -155,6 +158,7 @@ impl SheaveContact {
         payout_m: f64,
         tension_n: f64,
         down: Vector,
+        line_slack: bool,
     ) -> Option<EscapeEvent> {
         let rot = ship_rotation(st);
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
@@ -174,6 +178,7 @@ impl SheaveContact {
                     tension_before_n: tension_n,
                     lateral_m: e.lateral_m,
                     ship: [st.heave[0], st.pitch[0], st.roll[0]],
+                    line_slack,
                 };
                 self.escapes.push(ev);
                 Some(ev)

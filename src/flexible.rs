@@ -171,6 +171,8 @@ pub struct FlexibleSim<'a> {
     pub contact: Option<SheaveContact>,
     /// An escape that began on the last step.
     pub new_escape: Option<crate::contact::EscapeEvent>,
+    /// Last time a joint of the line was slack.
+    last_slack_s: f64,
 }
 
 /// The output columns of a flexible run of `scene`.
@@ -265,6 +267,7 @@ impl<'a> FlexibleSim<'a> {
             top_speed: 0.0,
             contact,
             new_escape: None,
+            last_slack_s: f64::NEG_INFINITY,
         })
     }
 
@@ -311,7 +314,11 @@ impl<'a> FlexibleSim<'a> {
                     .position()
                     .transform_point(V3::new(0.0, -s0.length_m / 2.0, 0.0));
             let down = (bottom - top).normalize_or(V3::new(0.0, 0.0, -1.0));
-            if let Some(e) = c.step(t_next, &st, ws.payout_m, self.top_tension, down) {
+            if self.slack > 0 {
+                self.last_slack_s = t_next;
+            }
+            let slack = t_next - self.last_slack_s < 2.0;
+            if let Some(e) = c.step(t_next, &st, ws.payout_m, self.top_tension, down, slack) {
                 self.new_escape = Some(e);
             }
             if let Some(what) = c.check() {
@@ -497,14 +504,19 @@ fn simulate(
             r.event(
                 "WARN",
                 &format!(
-                    "sheave escape at t = {:.3} s: segment {}, lateral offset {:.1} mm, tension before {:.1} kN, ship heave {:.2} m pitch {:.2}° roll {:.2}°",
+                    "sheave escape at t = {:.3} s: segment {}, lateral offset {:.1} mm, tension before {:.1} kN, ship heave {:.2} m pitch {:.2}° roll {:.2}°{}",
                     e.time_s,
                     e.segment,
                     e.lateral_m * 1e3,
                     e.tension_before_n / 1e3,
                     e.ship[0],
                     e.ship[1].to_degrees(),
-                    e.ship[2].to_degrees()
+                    e.ship[2].to_degrees(),
+                    if e.line_slack {
+                        " (line slack within 2 s: not to be trusted yet)"
+                    } else {
+                        ""
+                    }
                 ),
             );
         }
@@ -544,6 +556,10 @@ fn escape_metrics(sim: &FlexibleSim, series: &mut TimeSeries) {
     };
     let ev = &mut series.events;
     ev.insert("escape_events".into(), c.escapes.len() as f64);
+    ev.insert(
+        "escape_events_near_slack".into(),
+        c.escapes.iter().filter(|e| e.line_slack).count() as f64,
+    );
     if let Some(e) = c.escapes.first() {
         ev.insert("first_escape_time_s".into(), e.time_s);
         ev.insert("first_escape_segment".into(), e.segment as f64);

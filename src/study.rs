@@ -29,6 +29,9 @@ pub struct ConditionStats {
     pub failed: usize,
     /// Runs with at least one escape.
     pub escaped: usize,
+    /// Of those, runs whose escapes all came with the line slack (within 2 s):
+    /// not to be trusted yet (docs/contact.md).
+    pub escaped_only_near_slack: usize,
     /// Escape probability (escaped / trials).
     pub probability: f64,
     /// Wilson 95 % interval.
@@ -99,6 +102,10 @@ fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
         runs: results.len(),
         failed: results.len() - ok.len(),
         escaped: escaped.len(),
+        escaped_only_near_slack: escaped
+            .iter()
+            .filter(|r| r.metrics.get("escape_events_near_slack") == r.metrics.get("escape_events"))
+            .count(),
         probability: if n > 0 { k as f64 / n as f64 } else { 0.0 },
         interval,
         first_escape_mean_s: mean("first_escape_time_s", |x| x),
@@ -205,6 +212,7 @@ fn write_study(sweep: &Sweep, dir: &Path, table: &[ConditionStats]) -> Result<()
             "runs",
             "failed",
             "escaped",
+            "escaped_only_near_slack",
             "probability",
             "wilson95_low",
             "wilson95_high",
@@ -234,6 +242,7 @@ fn write_study(sweep: &Sweep, dir: &Path, table: &[ConditionStats]) -> Result<()
             c.runs.to_string(),
             c.failed.to_string(),
             c.escaped.to_string(),
+            c.escaped_only_near_slack.to_string(),
             format!("{:.4}", c.probability),
             format!("{:.4}", c.interval.0),
             format!("{:.4}", c.interval.1),

@@ -313,6 +313,8 @@ fn shallow_groove_escapes_where_the_standard_groove_holds() {
         shallow["first_escape_time_s"] > 1.0,
         "an escape in the start-up ramp"
     );
+    // The line stays taut: no escape comes with slack.
+    assert_eq!(shallow["escape_events_near_slack"], 0.0);
     assert_eq!(standard["escape_events"], 0.0);
 }
 
