@@ -189,6 +189,12 @@ fn main() -> ExitCode {
                     .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
             }
             let sw = ahcsim::sweep::Sweep::load(&sweep)?;
+            if sw.spec.stop.is_some() {
+                eprintln!(
+                    "note: {}: [stop] is read by `ahcsim escape-study` only; `ahcsim sweep` runs every seed",
+                    sweep.display()
+                );
+            }
             let dir = sw.out_dir(out.as_deref());
             let results = ahcsim::sweep::run(&sw, &dir, shard, resume, true)?;
             println!("{} runs in {}", results.len(), dir.display());
