@@ -115,11 +115,7 @@ pub fn static_tensions(scene: &Scene) -> (f64, f64) {
     let load = scene.load_submerged_weight_n();
     let top = match scene.model {
         Model::Rigid => load,
-        Model::Flexible => {
-            load + crate::rope::RopeProps::from_scene(scene)
-                .wet_weight_per_m(scene.simulation.gravity_m_s2)
-                * scene.rope.length_m
-        }
+        Model::Flexible => crate::rope::static_top_tension_n(scene),
     };
     (load, top)
 }

@@ -13,7 +13,7 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 
 use crate::rope::RopeProps;
 use crate::scene::{Contact, OnEscape, Scene};
-use crate::sheave::{ContactReport, SheaveGeometry};
+use crate::sheave::SheaveGeometry;
 use crate::sheave_rig::{End, SheaveRig, SheaveRigSpec, tangent_angles};
 use crate::vessel::{ShipState, a_frame_points};
 
@@ -60,8 +60,6 @@ pub struct SheaveContact {
     pub on_escape: OnEscape,
     /// Wrap angle of the rope path for the A-frame and drum geometry.
     pub geometric_wrap_rad: f64,
-    /// Last contact report.
-    pub report: ContactReport,
     /// Escapes so far (one per spell out of the groove).
     pub escapes: Vec<EscapeEvent>,
     out_of_groove: bool,
@@ -124,11 +122,9 @@ impl SheaveContact {
             origin: Pose::from_parts(Self::world_point(st0, b_local), ship_rotation(st0)),
             mount_kinematic: true,
         };
-        let mut rig = SheaveRig::build(&spec);
-        // Bilateral joints: the line below carries the slack (its tension, hence the
-        // pull on the end, falls to zero); per-step slack switching on this stiff
-        // short chain excited it (measured).
-        rig.unilateral = false;
+        // The line below carries the slack: its tension, hence the pull on the end,
+        // falls to zero.
+        let rig = SheaveRig::build(&spec);
         let span_dir = Vector::new(u[0], 0.0, u[1]);
         SheaveContact {
             rig,
@@ -137,7 +133,6 @@ impl SheaveContact {
             geometric_wrap_rad: phi_a.rem_euclid(std::f64::consts::TAU),
             payout0_m,
             on_escape: c.on_escape,
-            report: ContactReport::default(),
             escapes: vec![],
             out_of_groove: false,
         }
@@ -168,7 +163,6 @@ impl SheaveContact {
         self.rig.set_end_target(0, pose.transform_point(a));
         self.rig.set_end_force(1, down * tension_n);
         self.rig.step();
-        self.report = self.rig.contact();
         match self.rig.escape() {
             Some(e) if !self.out_of_groove => {
                 self.out_of_groove = true;
@@ -217,12 +211,13 @@ impl SheaveContact {
 
     /// The values of [`COLUMNS`] now.
     pub fn row(&self) -> [f64; 7] {
+        let report = self.rig.contact();
         [
-            self.report.wrap_rad,
-            self.report.force_n.length(),
-            self.report.normal_sum_n,
+            report.wrap_rad,
+            report.force_n.length(),
+            report.normal_sum_n,
             self.rig.wheel_speed_rad_s(),
-            self.report.slip_m_s,
+            report.slip_m_s,
             self.rig.max_lateral_on_wheel_m(),
             self.escapes.len() as f64,
         ]

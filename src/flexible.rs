@@ -13,21 +13,9 @@ use crate::error::Error;
 use crate::output::TimeSeries;
 use crate::record::Recorder;
 use crate::rig::Rig;
-
-/// Static quantities of a scene's rope, before a rig exists.
-struct RigProbe;
-
-impl RigProbe {
-    fn static_top_tension(scene: &Scene) -> f64 {
-        scene.load_submerged_weight_n()
-            + crate::rope::RopeProps::from_scene(scene)
-                .wet_weight_per_m(scene.simulation.gravity_m_s2)
-                * scene.rope.length_m
-    }
-}
 use crate::scene::{Scene, TopMotion};
 use crate::sea::MotionRecord;
-use crate::vessel::{ShipMotion, a_frame_points};
+use crate::vessel::{ShipMotion, ShipState, a_frame_points};
 
 /// A speed no part of the rig reaches unless the integration is unstable.
 const MAX_SPEED_M_S: f64 = 100.0;
@@ -81,12 +69,19 @@ enum Drive<'a> {
 }
 
 /// One state of the driven point: position, velocity (inertial frame), and the
-/// ship's [heave, pitch, roll] for the outputs.
+/// ship's state (for a bare line: its top's heave as the ship's).
 struct DriveState {
     p: [f64; 3],
     v: [f64; 3],
-    ship: [f64; 3],
-    wave: f64,
+    ship: ShipState,
+}
+
+/// A ship state that only heaves.
+fn heaving(z: f64, zd: f64) -> ShipState {
+    ShipState {
+        heave: [z, zd, 0.0],
+        ..ShipState::default()
+    }
 }
 
 impl Drive<'_> {
@@ -98,8 +93,7 @@ impl Drive<'_> {
                 DriveState {
                     p: [k.p.x, k.p.y, k.p.z],
                     v: [k.v.x, k.v.y, k.v.z],
-                    ship: [st.heave[0], st.pitch[0], st.roll[0]],
-                    wave: motion.wave_elevation(t),
+                    ship: st,
                 }
             }
             Drive::Sinusoid {
@@ -119,11 +113,11 @@ impl Drive<'_> {
                 };
                 let (s, c) = (omega * t).sin_cos();
                 let z = amplitude * g * s;
+                let zd = amplitude * (gd * s + g * omega * c);
                 DriveState {
                     p: [0.0, 0.0, top_z + z],
-                    v: [0.0, 0.0, amplitude * (gd * s + g * omega * c)],
-                    ship: [z, 0.0, 0.0],
-                    wave: 0.0,
+                    v: [0.0, 0.0, zd],
+                    ship: heaving(z, zd),
                 }
             }
             Drive::Record(r) => {
@@ -131,16 +125,23 @@ impl Drive<'_> {
                 DriveState {
                     p: [0.0, 0.0, top_z + z],
                     v: [0.0, 0.0, zd],
-                    ship: [z, 0.0, 0.0],
-                    wave: z,
+                    ship: heaving(z, zd),
                 }
             }
             Drive::Still => DriveState {
                 p: [0.0, 0.0, top_z],
                 v: [0.0; 3],
-                ship: [0.0; 3],
-                wave: 0.0,
+                ship: ShipState::default(),
             },
+        }
+    }
+
+    /// Wave elevation for the outputs (a bare line's record: its heave).
+    fn wave(&self, t: f64) -> f64 {
+        match self {
+            Drive::Ship { motion, .. } => motion.wave_elevation(t),
+            Drive::Record(r) => r.heave.eval(t)[0],
+            Drive::Sinusoid { .. } | Drive::Still => 0.0,
         }
     }
 }
@@ -173,9 +174,14 @@ pub struct FlexibleSim<'a> {
     pub new_escape: Option<crate::contact::EscapeEvent>,
     /// Last time a joint of the line was slack.
     last_slack_s: f64,
+    /// The driven point now.
+    now: DriveState,
+    /// Output columns.
+    columns: Vec<(&'static str, &'static str)>,
 }
 
-/// The output columns of a flexible run of `scene`.
+/// The output columns of a flexible run of `scene`: [`COLUMNS`], and the contact
+/// model's when it has a ship and `[contact]`.
 pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
     let mut c = COLUMNS.to_vec();
     if scene.contact.is_some() && scene.bare_line.is_none() {
@@ -227,7 +233,7 @@ impl<'a> FlexibleSim<'a> {
         // a run starts without a transient; the load's static height is referred to
         // the rest position.
         let d0 = drive.at(0.0, top_z);
-        let static_top = RigProbe::static_top_tension(scene);
+        let static_top = crate::rope::static_top_tension_n(scene);
         let ws = controller.update(
             scene.simulation.dt_s,
             d0.p[2] - rest[2],
@@ -239,10 +245,10 @@ impl<'a> FlexibleSim<'a> {
         rig.load_static_z -= top0.z - rest[2];
         let top_tension = rig.static_tension_n[0];
         let contact = match (&scene.contact, &drive) {
-            (Some(c), Drive::Ship { motion, .. }) => Some(SheaveContact::new(
+            (Some(c), Drive::Ship { .. }) => Some(SheaveContact::new(
                 scene,
                 c,
-                &motion.state(0.0),
+                &d0.ship,
                 ws.payout_m,
                 top_tension,
             )),
@@ -268,16 +274,14 @@ impl<'a> FlexibleSim<'a> {
             contact,
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
+            now: d0,
+            columns: columns_for(scene),
         })
     }
 
     /// The output columns of this run.
-    pub fn columns(&self) -> Vec<(&'static str, &'static str)> {
-        let mut c = COLUMNS.to_vec();
-        if self.contact.is_some() {
-            c.extend_from_slice(crate::contact::COLUMNS);
-        }
-        c
+    pub fn columns(&self) -> &[(&'static str, &'static str)] {
+        &self.columns
     }
 
     /// Simulated time.
@@ -304,8 +308,7 @@ impl<'a> FlexibleSim<'a> {
         self.load_az = (vz - self.last_load_vz) / self.dt;
         self.last_load_vz = vz;
         self.top_tension = self.rig.axial(0).tension_n;
-        if let (Some(c), Drive::Ship { motion, .. }) = (&mut self.contact, &self.drive) {
-            let st = motion.state(t_next);
+        if let Some(c) = &mut self.contact {
             let bodies = &self.rig.world.bodies;
             let top = bodies[self.rig.top].translation();
             let s0 = &self.rig.segments[0];
@@ -318,7 +321,7 @@ impl<'a> FlexibleSim<'a> {
                 self.last_slack_s = t_next;
             }
             let slack = t_next - self.last_slack_s < 2.0;
-            if let Some(e) = c.step(t_next, &st, ws.payout_m, self.top_tension, down, slack) {
+            if let Some(e) = c.step(t_next, &d.ship, ws.payout_m, self.top_tension, down, slack) {
                 self.new_escape = Some(e);
             }
             if let Some(what) = c.check() {
@@ -330,6 +333,7 @@ impl<'a> FlexibleSim<'a> {
                 });
             }
         }
+        self.now = d;
         self.check()
     }
 
@@ -405,17 +409,17 @@ impl<'a> FlexibleSim<'a> {
     /// The output row at the current time.
     pub fn row(&self) -> Vec<f64> {
         let t = self.time();
-        let d = self.drive.at(t, self.top_z);
+        let d = &self.now;
         let load = &self.rig.world.bodies[self.rig.load];
         let lp = load.translation();
         let n = self.rig.joints.len();
         let ws = self.controller.state;
-        vec![
+        let mut row = vec![
             t,
-            d.wave,
-            d.ship[0],
-            d.ship[1],
-            d.ship[2],
+            self.drive.wave(t),
+            d.ship.heave[0],
+            d.ship.pitch[0],
+            d.ship.roll[0],
             d.p[2] - self.rest[2],
             d.v[2],
             ws.payout_m,
@@ -430,10 +434,11 @@ impl<'a> FlexibleSim<'a> {
             load.linvel().z,
             self.load_az,
             self.slack as f64,
-        ]
-        .into_iter()
-        .chain(self.contact.iter().flat_map(|c| c.row()))
-        .collect()
+        ];
+        if let Some(c) = &self.contact {
+            row.extend(c.row());
+        }
+        row
     }
 }
 
@@ -624,7 +629,7 @@ impl FlexibleSim<'_> {
                 .expect("known column")]
         };
         r.compensation(col("b_heave_m"), col("load_displacement_z_m"));
-        r.scalars(&self.columns(), row);
+        r.scalars(&self.columns, row);
     }
 }
 

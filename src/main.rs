@@ -5,7 +5,39 @@ use std::process::ExitCode;
 
 use ahcsim::app::{self, RecordParams};
 use ahcsim::scene::SpectrumKind;
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// How a sweep or an escape study runs.
+#[derive(Args)]
+struct Batch {
+    /// Output folder (default: the file's out, else runs/sweeps/<name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run only the K-th of N deterministic slices, e.g. 2/8.
+    #[arg(long)]
+    shard: Option<ahcsim::sweep::Shard>,
+    /// Skip runs already in the output folder's results.jsonl.
+    #[arg(long)]
+    resume: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+impl Batch {
+    /// Sets the thread count and loads the sweep file; returns it and its folder.
+    fn start(&self, file: &std::path::Path) -> ahcsim::Result<(ahcsim::sweep::Sweep, PathBuf)> {
+        if let Some(n) = self.threads {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build_global()
+                .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
+        }
+        let sw = ahcsim::sweep::Sweep::load(file)?;
+        let dir = sw.out_dir(self.out.as_deref());
+        Ok((sw, dir))
+    }
+}
 
 #[derive(Parser)]
 #[command(
@@ -47,36 +79,16 @@ enum Command {
     Sweep {
         /// Sweep file.
         sweep: PathBuf,
-        /// Output folder (default: the sweep's out, else runs/sweeps/<name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Run only the K-th of N deterministic slices, e.g. 2/8.
-        #[arg(long)]
-        shard: Option<ahcsim::sweep::Shard>,
-        /// Skip runs already in the output folder's results.jsonl.
-        #[arg(long)]
-        resume: bool,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        batch: Batch,
     },
     /// Monte-Carlo sheave-escape study: a sweep file whose base scene has [contact];
     /// escape probability per condition with Wilson 95 % intervals (escape_study.csv/.md).
     EscapeStudy {
-        /// Study file (a sweep file, optionally with [stop]).
+        /// Study file (a sweep file, optionally with [stop]; shards only without it).
         study: PathBuf,
-        /// Output folder (default: the file's out, else runs/sweeps/<name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Run only the K-th of N deterministic slices (not with [stop]).
-        #[arg(long)]
-        shard: Option<ahcsim::sweep::Shard>,
-        /// Skip runs already in the output folder's results.jsonl.
-        #[arg(long)]
-        resume: bool,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        batch: Batch,
     },
     /// PNG plots: time histories of run folders (overlaid), the escape probability
     /// of an escape-study folder, or the tension extremes of a sweep folder.
@@ -175,47 +187,21 @@ fn main() -> ExitCode {
                 }
             }),
         Command::Replay { recording } => app::replay(&recording),
-        Command::Sweep {
-            sweep,
-            out,
-            shard,
-            resume,
-            threads,
-        } => (|| {
-            if let Some(n) = threads {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global()
-                    .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
-            }
-            let sw = ahcsim::sweep::Sweep::load(&sweep)?;
+        Command::Sweep { sweep, batch } => (|| {
+            let (sw, dir) = batch.start(&sweep)?;
             if sw.spec.stop.is_some() {
                 eprintln!(
                     "note: {}: [stop] is read by `ahcsim escape-study` only; `ahcsim sweep` runs every seed",
                     sweep.display()
                 );
             }
-            let dir = sw.out_dir(out.as_deref());
-            let results = ahcsim::sweep::run(&sw, &dir, shard, resume, true)?;
+            let results = ahcsim::sweep::run(&sw, &dir, batch.shard, batch.resume, true)?;
             println!("{} runs in {}", results.len(), dir.display());
             Ok(())
         })(),
-        Command::EscapeStudy {
-            study,
-            out,
-            shard,
-            resume,
-            threads,
-        } => (|| {
-            if let Some(n) = threads {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global()
-                    .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
-            }
-            let sw = ahcsim::sweep::Sweep::load(&study)?;
-            let dir = sw.out_dir(out.as_deref());
-            let table = ahcsim::study::run(&sw, &dir, shard, resume, true)?;
+        Command::EscapeStudy { study, batch } => (|| {
+            let (sw, dir) = batch.start(&study)?;
+            let table = ahcsim::study::run(&sw, &dir, batch.shard, batch.resume, true)?;
             for c in &table {
                 let label: Vec<String> =
                     c.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();

@@ -491,3 +491,31 @@ pub fn table2_markdown(summary: &Summary) -> String {
     }
     s
 }
+
+/// Writes a table as `dir/<stem>.csv` and as `dir/<stem>.md`: a Markdown table
+/// after `preamble` (a title and any text, ending in a blank line).
+pub fn write_table(
+    dir: &Path,
+    stem: &str,
+    preamble: &str,
+    header: &[String],
+    rows: &[Vec<String>],
+) -> Result<()> {
+    let mut csv = csv::Writer::from_writer(vec![]);
+    let mut md = format!(
+        "{preamble}| {} |\n|{}\n",
+        header.join(" | "),
+        "---|".repeat(header.len())
+    );
+    csv.write_record(header)
+        .map_err(|e| Error::Other(e.to_string()))?;
+    for row in rows {
+        md.push_str(&format!("| {} |\n", row.join(" | ")));
+        csv.write_record(row)
+            .map_err(|e| Error::Other(e.to_string()))?;
+    }
+    let bytes = csv.into_inner().map_err(|e| Error::Other(e.to_string()))?;
+    std::fs::write(dir.join(format!("{stem}.csv")), bytes).map_err(|e| Error::io(dir, e))?;
+    std::fs::write(dir.join(format!("{stem}.md")), md).map_err(|e| Error::io(dir, e))?;
+    Ok(())
+}

@@ -342,7 +342,7 @@ pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
 
 /// The wire cannot push: disengages the axial spring of every joint in compression
 /// and re-engages it when stretched again. Returns the number of slack joints.
-pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
+fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
     let dt = world.integration_parameters.dt;
     let mut slack = 0;
     for jt in joints.iter_mut() {

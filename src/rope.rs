@@ -75,3 +75,11 @@ impl RopeProps {
         (self.mass_per_m - self.displaced_per_m) * g
     }
 }
+
+/// Static tension at the top of a hanging line: the load's submerged weight plus
+/// the rope's submerged weight (the rope taken as all under water).
+pub fn static_top_tension_n(scene: &Scene) -> f64 {
+    scene.load_submerged_weight_n()
+        + RopeProps::from_scene(scene).wet_weight_per_m(scene.simulation.gravity_m_s2)
+            * scene.rope.length_m
+}

@@ -12,6 +12,9 @@ use crate::scene::Sheave as SheaveScene;
 /// Points per circle in the polyhedral flanks (chord sag 0.05 % of the radius).
 const CIRCLE_POINTS: usize = 96;
 
+/// `user_data` of a rope segment's collider, so contact pairs can tell the rope.
+pub const ROPE_COLLIDER: u128 = 1;
+
 /// Groove and flange dimensions of a sheave, derived from the scene and rope.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SheaveGeometry {
@@ -61,6 +64,12 @@ impl SheaveGeometry {
     /// centre farther out than this has left the groove.
     pub fn lip_offset_m(&self) -> f64 {
         self.bottom_half_width_m + self.depth_m * self.flank_half_angle_rad.tan()
+    }
+
+    /// Whether a rope centre at `radial_m` from the axle is on the wheel or just off
+    /// it (within one rope diameter of the flange tips).
+    pub fn near_wheel(&self, radial_m: f64) -> bool {
+        radial_m < self.flange_radius_m() + 2.0 * self.rope_radius_m
     }
 
     /// Half the overall width of the wheel.
@@ -117,14 +126,14 @@ pub struct ContactReport {
     pub slip_m_s: f64,
 }
 
-/// Reads the contacts between `wheel` (a collider) and the rope's colliders after
-/// a step of length `dt`. `segment_of` maps a collider to its segment index.
+/// Reads the contacts between `wheel` (a collider) and the rope's colliders
+/// (tagged [`ROPE_COLLIDER`], segments `segment_length_m` long) after a step of
+/// length `dt`.
 pub fn contact_report(
     world: &PhysicsWorld,
     wheel: ColliderHandle,
     dt: f64,
-    segment_of: impl Fn(ColliderHandle) -> Option<usize>,
-    segment_length_m: impl Fn(usize) -> f64,
+    segment_length_m: f64,
 ) -> ContactReport {
     let mut rep = ContactReport::default();
     let wheel_body = match world.colliders[wheel].parent() {
@@ -133,6 +142,9 @@ pub fn contact_report(
     };
     let centre = wheel_body.translation();
     let axle = wheel_body.rotation() * Vector::Y;
+    // Angles about the axle from an arbitrary reference.
+    let e1 = axle.any_orthonormal_vector();
+    let e2 = axle.cross(e1);
     let mut angles: Vec<(f64, f64)> = Vec::new();
     let mut slip = 0.0;
     for pair in world.narrow_phase.contact_pairs_with(wheel) {
@@ -144,9 +156,9 @@ pub fn contact_report(
         } else {
             pair.collider1
         };
-        let Some(seg) = segment_of(other) else {
+        if world.colliders[other].user_data != ROPE_COLLIDER {
             continue;
-        };
+        }
         // The manifold normal points from collider1 to collider2; the force on the
         // wheel points away from the rope.
         let sign = if pair.collider1 == wheel { -1.0 } else { 1.0 };
@@ -171,11 +183,8 @@ pub fn contact_report(
             let rel = b.translation() - centre;
             let radial = rel - axle * rel.dot(axle);
             let rho = radial.length().max(1e-9);
-            // Angle about the axle from an arbitrary reference.
-            let e1 = axle.any_orthonormal_vector();
-            let e2 = axle.cross(e1);
             let ang = radial.dot(e2).atan2(radial.dot(e1));
-            angles.push((ang, segment_length_m(seg) / rho));
+            angles.push((ang, segment_length_m / rho));
             // Rim velocity at the rope's position versus the rope's velocity, along
             // the circumferential direction.
             let tangent = axle.cross(radial / rho);
@@ -219,5 +228,5 @@ pub fn groove_coordinates(sheave_pose: &Pose, p: Vector) -> (f64, f64) {
 /// rope diameter of the axle (on the wheel, or just off it) lies farther from the
 /// groove mid-plane than the flange lip.
 pub fn escaped(g: &SheaveGeometry, lateral_m: f64, radial_m: f64) -> bool {
-    radial_m < g.flange_radius_m() + 2.0 * g.rope_radius_m && lateral_m.abs() > g.lip_offset_m()
+    g.near_wheel(radial_m) && lateral_m.abs() > g.lip_offset_m()
 }

@@ -1,18 +1,20 @@
 //! A local model of the rope on the sheave: a grooved wheel (fixed, or free on a
 //! revolute joint with its inertia), and a rope of short capsule segments joined
 //! by the Eq 11–12 bushings, laid over the top of the wheel between two ends.
-//! Rope and wheel touch through rapier's contacts with Coulomb friction.
+//! Rope and wheel touch through rapier's contacts with Coulomb friction. The
+//! joints are bilateral: per-step slack switching on this stiff short chain blew
+//! it up (measured), so a slack local rope can carry compression (docs/contact.md).
 //!
 //! World frame: z up, the wheel's axle along world y through the origin, so the
 //! rope runs in the x–z plane and a lateral offset is along y.
 
 use rapier3d_f64::prelude::*;
 
-use crate::rig::{
-    JointAxial, RopeJoint, joint_axial, joint_solver_tension, make_joint, update_slack,
-};
+use crate::rig::{JointAxial, RopeJoint, joint_axial, joint_solver_tension, make_joint};
 use crate::rope::RopeProps;
-use crate::sheave::{ContactReport, SheaveGeometry, contact_report, escaped, groove_coordinates};
+use crate::sheave::{
+    ContactReport, ROPE_COLLIDER, SheaveGeometry, contact_report, escaped, groove_coordinates,
+};
 
 /// How one end of the rope is held.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,18 +89,14 @@ pub struct SheaveRig {
     pub ends: [RigidBodyHandle; 2],
     /// Rope segment bodies from A to B.
     pub segments: Vec<RigidBodyHandle>,
-    /// Segment colliders, same order.
-    pub segment_colliders: Vec<ColliderHandle>,
-    /// Segment lengths.
-    pub lengths: Vec<f64>,
+    /// Length of every segment.
+    pub segment_length_m: f64,
     /// Joints from A to B (joint 0 joins end A to segment 0).
     pub joints: Vec<RopeJoint>,
     /// Joints at the two tangent points (where the rope meets and leaves the wheel).
     pub tangent_joints: [usize; 2],
     /// Wrap angle of the initial rope path.
     pub initial_wrap_rad: f64,
-    /// Whether slack joints lose their axial spring.
-    pub unilateral: bool,
     /// The wheel's mount (fixed or kinematic).
     pub mount: RigidBodyHandle,
     /// Positions of the two ends at t = 0 in the wheel's frame.
@@ -331,7 +329,6 @@ impl SheaveRig {
             spec.end_a.1,
         );
         let mut segments = Vec::with_capacity(n);
-        let mut segment_colliders = Vec::with_capacity(n);
         let mut joints = Vec::with_capacity(n + 1);
         let mut upper = end_a;
         let mut upper_anchor = Vector::ZERO;
@@ -348,11 +345,12 @@ impl SheaveRig {
                     .can_sleep(false)
                     .build(),
             );
-            let c = world.colliders.insert_with_parent(
+            world.colliders.insert_with_parent(
                 ColliderBuilder::capsule_y(half, radius)
                     .mass(spec.rope.mass_per_m * ds * spec.mass_scale)
                     .friction(spec.friction)
                     .collision_groups(rope_groups)
+                    .user_data(ROPE_COLLIDER)
                     .build(),
                 body,
                 &mut world.bodies,
@@ -369,7 +367,6 @@ impl SheaveRig {
                 damping,
             ));
             segments.push(body);
-            segment_colliders.push(c);
             upper = body;
             upper_anchor = -anchor;
         }
@@ -397,12 +394,10 @@ impl SheaveRig {
             wheel_collider,
             ends: [end_a, end_b],
             segments,
-            segment_colliders,
-            lengths: vec![ds; n],
+            segment_length_m: ds,
             joints,
             tangent_joints,
             initial_wrap_rad: wrap,
-            unilateral: false,
             mount,
             ends_local: end_pts,
         }
@@ -433,11 +428,8 @@ impl SheaveRig {
         self.world.bodies[self.ends[end]].translation()
     }
 
-    /// One step: slack bookkeeping (if the rope is unilateral), then rapier.
+    /// One rapier step.
     pub fn step(&mut self) {
-        if self.unilateral {
-            update_slack(&mut self.world, &mut self.joints);
-        }
         self.world.step();
     }
 
@@ -453,13 +445,11 @@ impl SheaveRig {
 
     /// Contact of the rope on the wheel over the last step.
     pub fn contact(&self) -> ContactReport {
-        let cols = &self.segment_colliders;
         contact_report(
             &self.world,
             self.wheel_collider,
             self.world.integration_parameters.dt,
-            |c| cols.iter().position(|&x| x == c),
-            |k| self.lengths[k],
+            self.segment_length_m,
         )
     }
 
@@ -491,11 +481,10 @@ impl SheaveRig {
     /// Largest lateral offset of any rope centre on the wheel (m).
     pub fn max_lateral_on_wheel_m(&self) -> f64 {
         let pose = *self.world.bodies[self.wheel].position();
-        let limit = self.geometry.flange_radius_m() + 2.0 * self.geometry.rope_radius_m;
         self.segments
             .iter()
             .map(|&b| groove_coordinates(&pose, self.world.bodies[b].translation()))
-            .filter(|&(_, rad)| rad < limit)
+            .filter(|&(_, rad)| self.geometry.near_wheel(rad))
             .map(|(lat, _)| lat.abs())
             .fold(0.0, f64::max)
     }

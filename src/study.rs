@@ -226,13 +226,7 @@ fn write_study(sweep: &Sweep, dir: &Path, table: &[ConditionStats]) -> Result<()
         ]
         .map(String::from),
     );
-    let mut csv = header.join(",") + "\n";
-    let mut md = format!(
-        "# Escape study {}\n\nEscape probability per condition with its Wilson 95 % interval.\n\n| {} |\n|{}\n",
-        sweep.spec.name,
-        header.join(" | "),
-        "---|".repeat(header.len())
-    );
+    let mut rows = Vec::with_capacity(table.len());
     for c in table {
         let mut row: Vec<String> = fields
             .iter()
@@ -254,11 +248,16 @@ fn write_study(sweep: &Sweep, dir: &Path, table: &[ConditionStats]) -> Result<()
             format!("{:.2}", c.slack_events_mean),
             c.stopped_by.clone(),
         ]);
-        csv.push_str(&row.join(","));
-        csv.push('\n');
-        md.push_str(&format!("| {} |\n", row.join(" | ")));
+        rows.push(row);
     }
-    std::fs::write(dir.join("escape_study.csv"), csv).map_err(|e| Error::io(dir, e))?;
-    std::fs::write(dir.join("escape_study.md"), md).map_err(|e| Error::io(dir, e))?;
-    Ok(())
+    crate::output::write_table(
+        dir,
+        "escape_study",
+        &format!(
+            "# Escape study {}\n\nEscape probability per condition with its Wilson 95 % interval.\n\n",
+            sweep.spec.name
+        ),
+        &header,
+        &rows,
+    )
 }

@@ -549,13 +549,7 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
         "compensation_efficiency_std".into(),
         "slack_fraction".into(),
     ]);
-    let mut csv = csv::Writer::from_writer(vec![]);
-    let mut md = format!(
-        "# Sweep {}\n\n| {} |\n|{}\n",
-        sweep.spec.name,
-        header.join(" | "),
-        "---|".repeat(header.len())
-    );
+    let mut rows = Vec::with_capacity(results.len());
     for r in results {
         let mut row: Vec<String> = vec![r.run.to_string()];
         row.extend(
@@ -580,14 +574,13 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
                     .map_or(String::new(), |v| format!("{v:.4}")),
             );
         }
-        md.push_str(&format!("| {} |\n", row.join(" | ")));
-        csv.write_record(&row)
-            .map_err(|e| Error::Other(e.to_string()))?;
+        rows.push(row);
     }
-    let mut bytes = header.join(",").into_bytes();
-    bytes.push(b'\n');
-    bytes.extend(csv.into_inner().map_err(|e| Error::Other(e.to_string()))?);
-    std::fs::write(dir.join("summary.csv"), bytes).map_err(|e| Error::io(dir, e))?;
-    std::fs::write(dir.join("summary.md"), md).map_err(|e| Error::io(dir, e))?;
-    Ok(())
+    crate::output::write_table(
+        dir,
+        "summary",
+        &format!("# Sweep {}\n\n", sweep.spec.name),
+        &header,
+        &rows,
+    )
 }

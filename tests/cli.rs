@@ -2,7 +2,7 @@
 
 use std::process::Command;
 
-use crate::common::{bin, root};
+use crate::common::{ahcsim, assert_ok, bin, root};
 
 /// Runs `ahcsim run SCENE --out OUT` from `cwd`.
 fn run_in(
@@ -42,11 +42,7 @@ fn every_bundled_scene_checks() {
         .args(&scenes)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
 }
 
 #[test]
@@ -57,11 +53,7 @@ fn run_writes_csv_json_and_markdown_deterministically() {
     for k in 0..2 {
         let out_dir = dir.path().join(format!("run{k}"));
         let out = run_in(&root(), &scene, &out_dir);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_ok(&out);
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(stdout.contains("| Rope |"), "{stdout}");
         let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
@@ -105,11 +97,7 @@ fn a_flexible_scene_runs_from_the_command_line() {
         &root().join("scenes/bare/line-1000m-still.toml"),
         &dir.path().join("x"),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let json = std::fs::read_to_string(dir.path().join("x/summary.json")).unwrap();
     assert!(json.contains("\"model\": \"flexible\""));
 }
@@ -138,11 +126,7 @@ fn recording_changes_no_result_and_stays_small() {
             .arg(&rrd)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_ok(&out);
         for f in ["timeseries.csv", "summary.json"] {
             assert_eq!(
                 std::fs::read(plain.join(f)).unwrap(),
@@ -211,29 +195,30 @@ fn scene_option_records_into_the_run_folder() {
 #[test]
 fn plot_writes_a_png_of_two_runs() {
     let dir = tempfile::tempdir().unwrap();
+    let base =
+        std::fs::read_to_string(root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
+            .unwrap()
+            .replace("duration_s = 600.0", "duration_s = 20.0");
     let mut outs = vec![];
     for (name, mode) in [("on", "ideal"), ("off", "off")] {
         let scene = dir.path().join(format!("{name}.toml"));
-        let text =
-            std::fs::read_to_string(root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
-                .unwrap()
-                .replace("mode = \"ideal\"", &format!("mode = \"{mode}\""));
-        let text = regex_free_duration(&text, 20.0);
-        std::fs::write(&scene, text).unwrap();
+        std::fs::write(
+            &scene,
+            base.replace("mode = \"ideal\"", &format!("mode = \"{mode}\"")),
+        )
+        .unwrap();
         let out = dir.path().join(name);
-        let r = run_in(dir.path(), &scene, &out);
-        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert_ok(&run_in(dir.path(), &scene, &out));
         outs.push(out);
     }
     let png = dir.path().join("th.png");
-    let r = Command::new(bin())
-        .arg("plot")
-        .args(&outs)
-        .arg("--out")
-        .arg(&png)
-        .output()
-        .unwrap();
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_ok(&ahcsim(&[
+        "plot".as_ref(),
+        outs[0].as_os_str(),
+        outs[1].as_os_str(),
+        "--out".as_ref(),
+        png.as_os_str(),
+    ]));
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
@@ -241,20 +226,4 @@ fn plot_writes_a_png_of_two_runs() {
     assert_eq!((w, h), (1200, 1400));
     // A blank 1200×1400 canvas compresses to a few kB; four panels of curves do not.
     assert!(bytes.len() > 50_000, "{} bytes", bytes.len());
-}
-
-/// The scene text with its first `duration_s` set to `d`.
-fn regex_free_duration(text: &str, d: f64) -> String {
-    let mut done = false;
-    text.lines()
-        .map(|l| {
-            if !done && l.trim_start().starts_with("duration_s") {
-                done = true;
-                format!("duration_s = {d}")
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }

@@ -130,7 +130,7 @@ fn normal_force_balances_the_tension_resultant() {
     // Leg A hangs straight down; leg B leaves at the tangent angle φ_B = π − θ.
     let phi_b = std::f64::consts::PI - theta;
     let leg_b = [phi_b.sin(), -phi_b.cos()];
-    let weight = s.rope.mass_per_m * 9.81 * rig.lengths[0] * (jb - ja) as f64;
+    let weight = s.rope.mass_per_m * 9.81 * rig.segment_length_m * (jb - ja) as f64;
     let ex = tb * leg_b[0];
     let ez = -ta + tb * leg_b[1] - weight;
     let exact = (ex * ex + ez * ez).sqrt();
@@ -241,8 +241,9 @@ fn coupled_still_ship_wrap_force_and_no_escape() {
         );
         if k >= 1000 {
             let c = sim.contact.as_ref().unwrap();
-            wrap += c.report.wrap_rad;
-            force += c.report.force_n.length();
+            let report = c.rig.contact();
+            wrap += report.wrap_rad;
+            force += report.force_n.length();
             tension += sim.rig.axial(0).tension_n;
             n += 1.0;
         }

@@ -2,7 +2,7 @@
 
 use std::process::Command;
 
-use crate::common::{bin, root};
+use crate::common::{ahcsim, assert_ok, bin, root};
 
 fn sweep_cmd(args: &[&str]) -> std::process::Output {
     Command::new(bin())
@@ -25,11 +25,7 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     let s = |p: std::path::PathBuf| p.to_str().unwrap().to_string();
 
     let out = sweep_cmd(&[spec, "--out", &s(d("plain")), "--threads", "2"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let summary = file(&d("plain"), "summary.csv");
     assert_eq!(String::from_utf8_lossy(&summary).lines().count(), 1 + 12);
 
@@ -44,23 +40,16 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
         ]);
         assert!(out.status.success());
     }
-    let out = Command::new(bin())
-        .args([
-            "merge",
-            spec,
-            &s(d("shard1")),
-            &s(d("shard2")),
-            &s(d("shard3")),
-            "--out",
-            &s(d("merged")),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = ahcsim(&[
+        "merge",
+        spec,
+        &s(d("shard1")),
+        &s(d("shard2")),
+        &s(d("shard3")),
+        "--out",
+        &s(d("merged")),
+    ]);
+    assert_ok(&out);
     assert_eq!(file(&d("merged"), "summary.csv"), summary);
     assert_eq!(
         file(&d("merged"), "summary.md"),
@@ -68,31 +57,25 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     );
 
     // A shard given twice, or a shard missing, is refused.
-    let out = Command::new(bin())
-        .args([
-            "merge",
-            spec,
-            &s(d("shard1")),
-            &s(d("shard1")),
-            &s(d("shard3")),
-            "--out",
-            &s(d("bad")),
-        ])
-        .output()
-        .unwrap();
+    let out = ahcsim(&[
+        "merge",
+        spec,
+        &s(d("shard1")),
+        &s(d("shard1")),
+        &s(d("shard3")),
+        "--out",
+        &s(d("bad")),
+    ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("more than one shard"));
-    let out = Command::new(bin())
-        .args([
-            "merge",
-            spec,
-            &s(d("shard1")),
-            &s(d("shard2")),
-            "--out",
-            &s(d("bad2")),
-        ])
-        .output()
-        .unwrap();
+    let out = ahcsim(&[
+        "merge",
+        spec,
+        &s(d("shard1")),
+        &s(d("shard2")),
+        "--out",
+        &s(d("bad2")),
+    ]);
     assert!(!out.status.success());
 
     // One thread gives the same numbers as two.
@@ -112,11 +95,7 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     partial.push_str(&lines[3][..lines[3].len() / 2]);
     std::fs::write(d("killed").join("results.jsonl"), partial).unwrap();
     let out = sweep_cmd(&[spec, "--out", &s(d("killed")), "--resume"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert_eq!(file(&d("killed"), "summary.csv"), summary);
 }
 
