@@ -53,6 +53,26 @@ def main():
         for name, rel in SCENES:
             wall = run_scene(binary, rel, seconds, work)
             print(f"| {name} | {1000 * wall / seconds:.1f} ms | {seconds / wall:.1f}× |")
+    # Escape-study throughput: two contact runs side by side, as a study runs them.
+    rel = "scenes/contact/ss4-55kN-no-ahc-contact.toml"
+    with tempfile.TemporaryDirectory() as work:
+        start = time.perf_counter()
+        procs = []
+        for k in range(2):
+            src = os.path.join(ROOT, rel)
+            with open(src) as f:
+                text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", f.read(), count=1)
+            copy = os.path.join(work, f"s{k}.toml")
+            with open(copy, "w") as f:
+                f.write(text)
+            procs.append(subprocess.Popen([binary, "run", copy, "--out", os.path.join(work, f"r{k}")],
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        for p in procs:
+            p.wait()
+        wall = time.perf_counter() - start
+    per_run = wall * 600.0 / seconds
+    print(f"\nEscape-study throughput: two {seconds:g} s runs of {rel} side by side took {wall:.1f} s, "
+          f"so about {2 * 3600 / per_run:.0f} runs of 600 s per hour on 2 cores (goal 200)")
     try:
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         import moordyn_crosscheck as mc
