@@ -160,13 +160,16 @@ impl Rig {
         world.gravity = Vector::new(0.0, 0.0, -sim.gravity_m_s2);
         world.integration_parameters.dt = sim.dt_s;
         world.integration_parameters.num_solver_iterations = sim.substeps as usize;
+        world.integration_parameters.num_internal_pgs_iterations = sim.pgs_iterations as usize;
+        world
+            .integration_parameters
+            .num_internal_stabilization_iterations = sim.stabilization_iterations as usize;
         let q = q0();
         let top_body = world.bodies.insert(
             RigidBodyBuilder::kinematic_position_based()
                 .pose(Pose::from_parts(top, q))
                 .build(),
         );
-        let groups = InteractionGroups::none();
         let mut segments = Vec::with_capacity(n);
         let mut joints = Vec::with_capacity(n + 1);
         let mut upper = top_body;
@@ -177,20 +180,20 @@ impl Rig {
             z -= stretch[i];
             let centre = z - l / 2.0;
             z -= l;
+            // No colliders: the line touches nothing, and colliderless bodies skip
+            // the broad phase. The capsule only supplies the mass properties.
+            let half = (l / 2.0 - radius).max(l / 4.0);
             let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .pose(Pose::from_parts(Vector::new(top.x, top.y, centre), q))
                     .can_sleep(false)
+                    .additional_mass_properties(
+                        ColliderBuilder::capsule_y(half, radius)
+                            .mass(rope.mass_per_m * l)
+                            .build()
+                            .mass_properties(),
+                    )
                     .build(),
-            );
-            let half = (l / 2.0 - radius).max(l / 4.0);
-            world.colliders.insert_with_parent(
-                ColliderBuilder::capsule_y(half, radius)
-                    .mass(rope.mass_per_m * l)
-                    .collision_groups(groups)
-                    .build(),
-                body,
-                &mut world.bodies,
             );
             let anchor = Vector::new(0.0, l / 2.0, 0.0);
             joints.push(make_joint(
@@ -211,6 +214,13 @@ impl Rig {
         let [sx, sy, sz] = load.size_m;
         z -= stretch[n];
         let load_static_z = z - sz / 2.0;
+        // The added mass scales the box's inertia with it.
+        // Local Y is world z: half extents (x, z, y).
+        let mut load_mass = ColliderBuilder::cuboid(sx / 2.0, sz / 2.0, sy / 2.0)
+            .mass(load.mass_kg)
+            .build()
+            .mass_properties();
+        load_mass.set_mass(load.mass_kg + load_hydro.added_mass_kg, true);
         let load_body = world.bodies.insert(
             RigidBodyBuilder::dynamic()
                 .pose(Pose::from_parts(
@@ -218,17 +228,8 @@ impl Rig {
                     q,
                 ))
                 .can_sleep(false)
-                .additional_mass(load_hydro.added_mass_kg)
+                .additional_mass_properties(load_mass)
                 .build(),
-        );
-        world.colliders.insert_with_parent(
-            // Local Y is world z: half extents (x, z, y).
-            ColliderBuilder::cuboid(sx / 2.0, sz / 2.0, sy / 2.0)
-                .mass(load.mass_kg)
-                .collision_groups(groups)
-                .build(),
-            load_body,
-            &mut world.bodies,
         );
         joints.push(make_joint(
             &mut world,

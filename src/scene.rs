@@ -92,6 +92,14 @@ pub struct Simulation {
     /// rapier substeps per step (flexible model).
     #[serde(default = "default_substeps")]
     pub substeps: u32,
+    /// rapier PGS iterations per substep (flexible model). Iterations are cheaper
+    /// than substeps and converge the chain as well on a taut line; substeps add
+    /// time resolution, which snap loads need (docs/convergence.md).
+    #[serde(default = "default_pgs")]
+    pub pgs_iterations: u32,
+    /// rapier stabilization (bias-free) iterations per substep (flexible model).
+    #[serde(default = "default_stabilization")]
+    pub stabilization_iterations: u32,
 }
 
 fn default_output_interval() -> f64 {
@@ -105,6 +113,12 @@ fn default_rho() -> f64 {
 }
 fn default_substeps() -> u32 {
     4
+}
+fn default_pgs() -> u32 {
+    1
+}
+fn default_stabilization() -> u32 {
+    1
 }
 
 /// Where the sea comes from.
@@ -957,6 +971,16 @@ impl Scene {
             (1..=1000).contains(&s.substeps),
             "simulation.substeps",
             format!("must be 1..=1000 (got {})", s.substeps),
+        );
+        v.check(
+            (1..=1000).contains(&s.pgs_iterations),
+            "simulation.pgs_iterations",
+            format!("must be 1..=1000 (got {})", s.pgs_iterations),
+        );
+        v.check(
+            s.stabilization_iterations <= 100,
+            "simulation.stabilization_iterations",
+            format!("must be 0..=100 (got {})", s.stabilization_iterations),
         );
 
         self.validate_sea(&mut v);
