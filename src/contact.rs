@@ -1,15 +1,16 @@
-//! Rope–sheave contact in a flexible run: the local sheave model
-//! ([`crate::sheave_rig`]) placed at the A-frame tip B and driven every step by
-//! the ship (the wheel's mount moves with it), the winch payout (the drum-side
-//! end moves along the span) and the line below (its top tension, along its top
-//! segment, pulls the load-side end).
+//! Rope–sheave contact in a flexible run: the rope over the sheave
+//! ([`crate::sheave_rig`]) at the A-frame tip B, and the line hanging from its
+//! load-side end, as one chain in one rapier world. The ship moves the wheel's
+//! mount; the winch payout moves the drum-side end along the span, so the rope
+//! runs over the wheel into the line.
 //!
-//! The coupling is one way: the line does not feel the local model. The rope
-//! and wheel inertia the local model adds (a few kg of rope, I/r² ≈ 240 kg for
-//! the default wheel) against a 9 t load and a 4 t line is below 1 % of the
-//! tension at AHC accelerations of 1 m/s².
+//! The rope over the sheave has mass-scaled inertia (docs/contact.md): about
+//! 1.5 t of extra inertia for the default 5.5 m of local rope, which moves with
+//! the ship and along its path. Against a 9 t load and a 4 t line that is below
+//! 1 % of the tension at the ship accelerations of sea state 4 (about 1 m/s²).
 
 use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use crate::rope::RopeProps;
 use crate::scene::{Contact, OnEscape, Scene};
@@ -46,9 +47,10 @@ pub struct EscapeEvent {
     pub line_slack: bool,
 }
 
-/// The contact model of a run.
+/// The contact model of a run: its bodies live in the run's one world
+/// ([`crate::rig::Rig::world`]).
 pub struct SheaveContact {
-    /// The local rapier model.
+    /// The rope over the sheave.
     pub rig: SheaveRig,
     /// Sheave centre in the ship frame (one pitch radius forward of B).
     b_local: Vector,
@@ -56,6 +58,8 @@ pub struct SheaveContact {
     span_dir: Vector,
     /// Payout at t = 0 (the rope is laid for it).
     payout0_m: f64,
+    /// Payout run from `payout0_m` (haul-in, pay-out) the local rope can take.
+    stroke_m: [f64; 2],
     /// What to do on an escape.
     pub on_escape: OnEscape,
     /// Wrap angle of the rope path for the A-frame and drum geometry.
@@ -71,20 +75,21 @@ pub fn ship_rotation(st: &ShipState) -> Rotation {
 }
 
 impl SheaveContact {
-    /// Builds the local model for a scene with a `[contact]` section, the ship in
-    /// the state `st0`, the winch payout `payout0_m` and the line's static top
-    /// tension `tension_n`.
+    /// Builds the rope over the sheave for a scene with a `[contact]` section, the
+    /// ship in the state `st0`, the winch payout `payout0_m` and the line's static
+    /// top tension `tension_n`, in a new world with the contact model's integration
+    /// parameters. The line is to hang from [`SheaveContact::junction`] in it.
     pub fn new(
         scene: &Scene,
         c: &Contact,
         st0: &ShipState,
         payout0_m: f64,
         tension_n: f64,
-    ) -> SheaveContact {
+    ) -> (SheaveContact, PhysicsWorld) {
         let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
         let rp = g.pitch_radius_m;
-        // The line hangs from B (the flexible rig's top), so the wheel's centre is
-        // one pitch radius forward of B and the rope leaves its rim at B.
+        // The line hangs from B, so the wheel's centre is one pitch radius forward
+        // of B and the rope leaves its rim at B.
         let b = a_frame_points(&scene.a_frame).1;
         let b = nalgebra::Vector3::new(b.x - rp, b.y, b.z);
         let b_local = Vector::new(b.x, b.y, b.z);
@@ -98,18 +103,21 @@ impl SheaveContact {
         let u = [(ta[0] - drum[0]) / span, (ta[1] - drum[1]) / span];
         let leg = c.drum_side_length_m.min(span);
         let end_a = [ta[0] - u[0] * leg, ta[1] - u[1] * leg];
+        let rope = RopeProps::from_scene(scene);
         let spec = SheaveRigSpec {
             geometry: g,
-            rope: RopeProps::from_scene(scene),
+            rope,
             bending_scale: c.bending_scale,
             axial_scale: 1.0,
             mass_scale: c.mass_scale,
             segment_length_m: c.segment_length_m,
             end_a: (end_a, End::Kinematic),
+            // The junction with the line: as heavy as one (mass-scaled) segment,
+            // and weightless like them (their weight is carried physically).
             end_b: (
                 [rp, -c.load_side_length_m],
                 End::Force {
-                    mass_kg: c.end_mass_kg,
+                    mass_kg: rope.mass_per_m * c.segment_length_m * c.mass_scale,
                 },
             ),
             free_wheel: true,
@@ -122,20 +130,25 @@ impl SheaveContact {
             origin: Pose::from_parts(Self::world_point(st0, b_local), ship_rotation(st0)),
             mount_kinematic: true,
         };
-        // The line below carries the slack: its tension, hence the pull on the end,
-        // falls to zero.
-        let rig = SheaveRig::build(&spec);
-        let span_dir = Vector::new(u[0], 0.0, u[1]);
-        SheaveContact {
+        let mut world = SheaveRig::world(&spec);
+        let rig = SheaveRig::build(&mut world, &spec);
+        // Two segments short of either end reaching the wheel.
+        let margin = 2.0 * c.segment_length_m;
+        let contact = SheaveContact {
             rig,
             b_local,
-            span_dir,
+            span_dir: Vector::new(u[0], 0.0, u[1]),
             geometric_wrap_rad: phi_a.rem_euclid(std::f64::consts::TAU),
             payout0_m,
+            stroke_m: [
+                -(c.load_side_length_m - margin).max(0.0),
+                (leg - margin).max(0.0),
+            ],
             on_escape: c.on_escape,
             escapes: vec![],
             out_of_groove: false,
-        }
+        };
+        (contact, world)
     }
 
     fn world_point(st: &ShipState, local: Vector) -> Vector {
@@ -143,27 +156,58 @@ impl SheaveContact {
         Vector::new(k.p.x, k.p.y, k.p.z)
     }
 
-    /// One step to the ship state `st` at the end of the step, with the winch
-    /// payout `payout_m` and the line's top tension `tension_n` along the unit
-    /// vector `down` (from B into the line). Returns a new escape, if one began.
-    pub fn step(
+    /// The body the line hangs from (the rope's load-side end) and its position.
+    pub fn junction(&self, world: &PhysicsWorld) -> (RigidBodyHandle, Vector) {
+        let h = self.rig.ends[1];
+        (h, world.bodies[h].translation())
+    }
+
+    /// Length of rope the local model holds below B at t = 0 (the line below it is
+    /// that much shorter).
+    pub fn leg_below_b_m(&self, world: &PhysicsWorld) -> f64 {
+        let wheel = world.bodies[self.rig.wheel].position();
+        let p = wheel.inverse_transform_point(self.junction(world).1);
+        -p.z
+    }
+
+    /// Before the step to the ship state `st` with the winch payout `payout_m`:
+    /// moves the wheel's mount with the ship and the drum-side end along the span.
+    /// Fails when the payout has run the rope past what the local model holds.
+    pub fn prepare(
         &mut self,
-        time_s: f64,
+        world: &mut PhysicsWorld,
         st: &ShipState,
         payout_m: f64,
-        tension_n: f64,
-        down: Vector,
-        line_slack: bool,
-    ) -> Option<EscapeEvent> {
+    ) -> Result<(), String> {
+        let run = payout_m - self.payout0_m;
+        if run < self.stroke_m[0] || run > self.stroke_m[1] {
+            return Err(format!(
+                "winch stroke {run:.2} m is outside the {:.2} to {:.2} m of rope the sheave \
+                 contact model holds",
+                self.stroke_m[0], self.stroke_m[1]
+            ));
+        }
         let rot = ship_rotation(st);
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
-        self.rig.set_mount_target(pose);
+        self.rig.set_mount_target(world, pose);
         // Paying out moves the drum-side end towards the sheave.
-        let a = self.rig.ends_local[0] + self.span_dir * (payout_m - self.payout0_m);
-        self.rig.set_end_target(0, pose.transform_point(a));
-        self.rig.set_end_force(1, down * tension_n);
-        self.rig.step();
-        match self.rig.escape() {
+        let a = self.rig.ends_local[0] + self.span_dir * run;
+        self.rig.set_end_target(world, 0, pose.transform_point(a));
+        Ok(())
+    }
+
+    /// After the step: records a new escape from the groove, if one began.
+    /// `tension_n` is the line's top tension, `line_slack` whether the line was
+    /// slack lately.
+    pub fn after_step(
+        &mut self,
+        world: &PhysicsWorld,
+        time_s: f64,
+        st: &ShipState,
+        tension_n: f64,
+        line_slack: bool,
+    ) -> Option<EscapeEvent> {
+        match self.rig.escape(world) {
             Some(e) if !self.out_of_groove => {
                 self.out_of_groove = true;
                 let ev = EscapeEvent {
@@ -186,17 +230,17 @@ impl SheaveContact {
     }
 
     /// The wheel's angle about its axle relative to its mount (rad, in (−π, π]).
-    pub fn wheel_angle_rad(&self) -> f64 {
-        let w = &self.rig.world.bodies[self.rig.wheel];
-        let m = &self.rig.world.bodies[self.rig.mount];
+    pub fn wheel_angle_rad(&self, world: &PhysicsWorld) -> f64 {
+        let w = &world.bodies[self.rig.wheel];
+        let m = &world.bodies[self.rig.mount];
         let q = m.rotation().inverse() * *w.rotation();
         2.0 * q.y.atan2(q.w)
     }
 
     /// Rope centreline of the local model (world frame), drum side first, and
     /// whether the rope is out of the groove now.
-    pub fn rope_points(&self) -> (Vec<[f64; 3]>, bool) {
-        let b = &self.rig.world.bodies;
+    pub fn rope_points(&self, world: &PhysicsWorld) -> (Vec<[f64; 3]>, bool) {
+        let b = &world.bodies;
         let mut pts = vec![];
         let p = b[self.rig.ends[0]].translation();
         pts.push([p.x, p.y, p.z]);
@@ -210,15 +254,15 @@ impl SheaveContact {
     }
 
     /// The values of [`COLUMNS`] now.
-    pub fn row(&self) -> [f64; 7] {
-        let report = self.rig.contact();
+    pub fn row(&self, world: &PhysicsWorld) -> [f64; 7] {
+        let report = self.rig.contact(world);
         [
             report.wrap_rad,
             report.force_n.length(),
             report.normal_sum_n,
-            self.rig.wheel_speed_rad_s(),
+            self.rig.wheel_speed_rad_s(world),
             report.slip_m_s,
-            self.rig.max_lateral_on_wheel_m(),
+            self.rig.max_lateral_on_wheel_m(world),
             self.escapes.len() as f64,
         ]
     }
@@ -229,9 +273,9 @@ impl SheaveContact {
     }
 
     /// Finds numerical trouble in the local model: a non-finite or runaway body.
-    pub fn check(&self) -> Option<String> {
+    pub fn check(&self, world: &PhysicsWorld) -> Option<String> {
         for (k, &b) in self.rig.segments.iter().enumerate() {
-            let body = &self.rig.world.bodies[b];
+            let body = &world.bodies[b];
             if !body.translation().is_finite() || !body.linvel().is_finite() {
                 return Some(format!(
                     "sheave contact model, rope segment {k}: not a number"

@@ -85,6 +85,17 @@ pub enum Error {
         /// What to try.
         hint: String,
     },
+    /// The run went past what the model holds (not a numerical failure): exit
+    /// code 3, outputs so far kept and marked incomplete.
+    #[error("model limit reached at t = {time_s:.4} s: {what}. Remedy: {hint}")]
+    ModelLimit {
+        /// Simulated time of detection.
+        time_s: f64,
+        /// What went past the limit.
+        what: String,
+        /// What to change in the scene.
+        hint: String,
+    },
     /// The run was interrupted (Ctrl-C): exit code 130. Outputs so far are kept and
     /// marked incomplete.
     #[error(
@@ -112,7 +123,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Input(_) => 2,
-            Error::Numerical { .. } => 3,
+            Error::Numerical { .. } | Error::ModelLimit { .. } => 3,
             Error::Interrupted { .. } => 130,
             Error::Io { .. } | Error::Other(_) => 1,
         }

@@ -240,20 +240,26 @@ impl<'a> FlexibleSim<'a> {
             d0.v[2],
             static_top,
         );
-        let top0 = V3::new(d0.p[0], d0.p[1], d0.p[2] - ws.payout_m);
-        let mut rig = Rig::build(scene, top0);
-        rig.load_static_z -= top0.z - rest[2];
-        let top_tension = rig.static_tension_n[0];
-        let contact = match (&scene.contact, &drive) {
-            (Some(c), Drive::Ship { .. }) => Some(SheaveContact::new(
-                scene,
-                c,
-                &d0.ship,
-                ws.payout_m,
-                top_tension,
-            )),
-            _ => None,
+        let (rig, contact) = match (&scene.contact, &drive) {
+            // One world: the rope over the sheave, and the line hanging from it.
+            (Some(c), Drive::Ship { .. }) => {
+                let (contact, world) =
+                    SheaveContact::new(scene, c, &d0.ship, ws.payout_m, static_top);
+                let (junction, p) = contact.junction(&world);
+                let leg = contact.leg_below_b_m(&world);
+                let mut rig =
+                    Rig::build_hanging(scene, world, junction, p, scene.rope.length_m - leg);
+                rig.load_static_z -= p.z - (rest[2] - leg);
+                (rig, Some(contact))
+            }
+            _ => {
+                let top0 = V3::new(d0.p[0], d0.p[1], d0.p[2] - ws.payout_m);
+                let mut rig = Rig::build(scene, top0);
+                rig.load_static_z -= top0.z - rest[2];
+                (rig, None)
+            }
         };
+        let top_tension = rig.static_tension_n[0];
         Ok(FlexibleSim {
             rig,
             drive,
@@ -298,8 +304,20 @@ impl<'a> FlexibleSim<'a> {
         let ws = self
             .controller
             .update(self.dt, d.p[2] - self.rest[2], d.v[2], self.top_tension);
-        self.rig
-            .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - ws.payout_m));
+        match &mut self.contact {
+            Some(c) => c
+                .prepare(&mut self.rig.world, &d.ship, ws.payout_m)
+                .map_err(|what| Error::ModelLimit {
+                    time_s: t_next,
+                    what,
+                    hint: "lengthen contact.drum_side_length_m (paying out) or \
+                           contact.load_side_length_m (hauling in)"
+                        .into(),
+                })?,
+            None => self
+                .rig
+                .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - ws.payout_m)),
+        }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
         self.rig.step();
@@ -309,22 +327,15 @@ impl<'a> FlexibleSim<'a> {
         self.last_load_vz = vz;
         self.top_tension = self.rig.axial(0).tension_n;
         if let Some(c) = &mut self.contact {
-            let bodies = &self.rig.world.bodies;
-            let top = bodies[self.rig.top].translation();
-            let s0 = &self.rig.segments[0];
-            let bottom =
-                bodies[s0.body]
-                    .position()
-                    .transform_point(V3::new(0.0, -s0.length_m / 2.0, 0.0));
-            let down = (bottom - top).normalize_or(V3::new(0.0, 0.0, -1.0));
             if self.slack > 0 {
                 self.last_slack_s = t_next;
             }
             let slack = t_next - self.last_slack_s < 2.0;
-            if let Some(e) = c.step(t_next, &d.ship, ws.payout_m, self.top_tension, down, slack) {
+            let world = &self.rig.world;
+            if let Some(e) = c.after_step(world, t_next, &d.ship, self.top_tension, slack) {
                 self.new_escape = Some(e);
             }
-            if let Some(what) = c.check() {
+            if let Some(what) = c.check(world) {
                 return Err(Error::Numerical {
                     time_s: t_next,
                     body: what,
@@ -436,7 +447,7 @@ impl<'a> FlexibleSim<'a> {
             self.slack as f64,
         ];
         if let Some(c) = &self.contact {
-            row.extend(c.row());
+            row.extend(c.row(&self.rig.world));
         }
         row
     }
@@ -586,10 +597,12 @@ impl FlexibleSim<'_> {
             r.winch(
                 scene,
                 self.controller.state.payout_m,
-                self.contact.as_ref().map(|c| c.wheel_angle_rad()),
+                self.contact
+                    .as_ref()
+                    .map(|c| c.wheel_angle_rad(&self.rig.world)),
             );
             if let Some(c) = &self.contact {
-                let (pts, out) = c.rope_points();
+                let (pts, out) = c.rope_points(&self.rig.world);
                 r.sheave_rope(&pts, out);
             }
         }

@@ -74,7 +74,8 @@ pub struct JointAxial {
 pub struct Rig {
     /// rapier's world.
     pub world: PhysicsWorld,
-    /// Kinematic top body (hoisting point).
+    /// Top body: kinematic (the hoisting point, moved by
+    /// [`Rig::set_top_target`]), or the dynamic end of the rope over the sheave.
     pub top: RigidBodyHandle,
     /// Rope segments, top to bottom.
     pub segments: Vec<Segment>,
@@ -103,6 +104,44 @@ impl Rig {
     /// scene says otherwise.
     pub fn build(scene: &Scene, top: Vector) -> Rig {
         let sim = &scene.simulation;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -sim.gravity_m_s2);
+        world.integration_parameters.dt = sim.dt_s;
+        world.integration_parameters.num_solver_iterations = sim.substeps as usize;
+        world.integration_parameters.num_internal_pgs_iterations = sim.pgs_iterations as usize;
+        world
+            .integration_parameters
+            .num_internal_stabilization_iterations = sim.stabilization_iterations as usize;
+        let top_body = world.bodies.insert(
+            RigidBodyBuilder::kinematic_position_based()
+                .pose(Pose::from_parts(top, q0()))
+                .build(),
+        );
+        Self::assemble(scene, world, top_body, top, scene.rope.length_m)
+    }
+
+    /// Builds the line into `world` (whose integration parameters it keeps),
+    /// hanging `length_m` of the scene's rope straight down from the dynamic body
+    /// `top_body`, whose centre is at `top`: one chain with what holds that body
+    /// (the rope over the sheave, [`crate::sheave_rig`]).
+    pub fn build_hanging(
+        scene: &Scene,
+        world: PhysicsWorld,
+        top_body: RigidBodyHandle,
+        top: Vector,
+        length_m: f64,
+    ) -> Rig {
+        Self::assemble(scene, world, top_body, top, length_m)
+    }
+
+    fn assemble(
+        scene: &Scene,
+        mut world: PhysicsWorld,
+        top_body: RigidBodyHandle,
+        top: Vector,
+        length_m: f64,
+    ) -> Rig {
+        let sim = &scene.simulation;
         let rope = RopeProps::from_scene(scene);
         let water = Water {
             rho: sim.water_density_kg_m3,
@@ -116,7 +155,9 @@ impl Rig {
             drag_z: 0.5 * water.rho * load.drag_coefficient_z * load.drag_area_z_m2,
             added_mass_kg: scene.load_added_mass_kg(),
         };
-        let lengths = segment_lengths(&scene.rope);
+        let mut plan = scene.rope.clone();
+        plan.length_m = length_m;
+        let lengths = segment_lengths(&plan);
         let n = lengths.len();
 
         // Elastic length per joint: half of each neighbouring segment.
@@ -156,20 +197,7 @@ impl Rig {
             })
             .collect();
 
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -sim.gravity_m_s2);
-        world.integration_parameters.dt = sim.dt_s;
-        world.integration_parameters.num_solver_iterations = sim.substeps as usize;
-        world.integration_parameters.num_internal_pgs_iterations = sim.pgs_iterations as usize;
-        world
-            .integration_parameters
-            .num_internal_stabilization_iterations = sim.stabilization_iterations as usize;
         let q = q0();
-        let top_body = world.bodies.insert(
-            RigidBodyBuilder::kinematic_position_based()
-                .pose(Pose::from_parts(top, q))
-                .build(),
-        );
         let mut segments = Vec::with_capacity(n);
         let mut joints = Vec::with_capacity(n + 1);
         let mut upper = top_body;

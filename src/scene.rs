@@ -415,9 +415,9 @@ pub enum OnEscape {
     Stop,
 }
 
-/// The local rope–sheave contact model: the rope over the grooved sheave as short
-/// capsule segments touching the wheel through rapier contacts, driven by the
-/// ship, the winch payout and the tension of the line below.
+/// The rope–sheave contact model: the rope over the grooved sheave as short
+/// capsule segments touching the wheel through rapier contacts, moved by the ship
+/// and the winch payout, with the line hanging from it in the same world.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Contact {
@@ -433,9 +433,6 @@ pub struct Contact {
     /// Length of rope modelled below the sheave, towards the load.
     #[serde(default = "default_contact_leg")]
     pub load_side_length_m: f64,
-    /// Mass of the body at the lower end that carries the line's tension.
-    #[serde(default = "default_contact_end_mass")]
-    pub end_mass_kg: f64,
     /// Multiplier on Eq 12's solid-section bending stiffness (a stranded rope
     /// bends at a fraction of it; 1 is the paper's value).
     #[serde(default = "default_bending_scale")]
@@ -444,7 +441,8 @@ pub struct Contact {
     /// explicit finite elements: docs/contact.md).
     #[serde(default = "default_mass_scale")]
     pub mass_scale: f64,
-    /// rapier substeps of the contact model per step.
+    /// rapier substeps per step of the whole rig (the line hangs from the contact
+    /// model in one world, so `simulation.substeps` does not apply).
     #[serde(default = "default_contact_substeps")]
     pub substeps: u32,
     /// PGS iterations per substep.
@@ -463,9 +461,6 @@ fn default_contact_friction() -> f64 {
 }
 fn default_contact_leg() -> f64 {
     2.0
-}
-fn default_contact_end_mass() -> f64 {
-    200.0
 }
 fn default_bending_scale() -> f64 {
     0.1
@@ -1269,7 +1264,6 @@ impl Scene {
                 50.0,
                 "m",
             );
-            v.range("contact.end_mass_kg", c.end_mass_kg, 0.1, 1e4, "kg");
             v.range("contact.bending_scale", c.bending_scale, 0.0, 1.0, "");
             v.range("contact.mass_scale", c.mass_scale, 1.0, 1e4, "");
             v.range("contact.substeps", c.substeps as f64, 1.0, 256.0, "");

@@ -7,6 +7,10 @@
 //!
 //! World frame: z up, the wheel's axle along world y through the origin, so the
 //! rope runs in the x–z plane and a lateral offset is along y.
+//!
+//! [`SheaveRig`] is a set of bodies and joints in a world it does not own: the
+//! flexible rig ([`crate::rig::Rig`]) hangs its line from end B in the same world.
+//! [`SheaveModel`] is the sheave model alone, in a world of its own.
 
 use rapier3d_f64::prelude::*;
 
@@ -75,10 +79,9 @@ pub struct SheaveRigSpec {
     pub mount_kinematic: bool,
 }
 
-/// The assembled local model.
+/// The bodies and joints of the local model, in a world owned elsewhere.
+#[derive(Debug, Clone)]
 pub struct SheaveRig {
-    /// rapier's world.
-    pub world: PhysicsWorld,
     /// Wheel geometry.
     pub geometry: SheaveGeometry,
     /// The wheel body.
@@ -139,9 +142,37 @@ pub fn tangent_angles(a: [f64; 2], b: [f64; 2], r: f64) -> (f64, f64) {
 }
 
 impl SheaveRig {
-    /// Builds the wheel and lays the rope from end A over the top to end B, each
-    /// joint pre-stretched for the spec's initial tension.
-    pub fn build(spec: &SheaveRigSpec) -> SheaveRig {
+    /// An empty world with the integration parameters this model needs: the
+    /// spec's dt, substeps and PGS iterations, no stabilization pass, Coulomb
+    /// friction, and the contact slop of Table 4.
+    pub fn world(spec: &SheaveRigSpec) -> PhysicsWorld {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -spec.gravity_m_s2);
+        let ip = &mut world.integration_parameters;
+        ip.dt = spec.dt_s;
+        ip.num_solver_iterations = spec.substeps;
+        ip.num_internal_pgs_iterations = spec.pgs_iterations;
+        // The stabilization pass made fine stiff chains blow up (measured); contacts
+        // are corrected in the main pass instead.
+        ip.num_internal_stabilization_iterations = 0;
+        ip.friction_model = FrictionModel::Coulomb;
+        // Table 4's penetration depth (0.1 mm) as the contact slop; rapier's default
+        // (5 mm) would sink a 32 mm rope onto the groove flanks.
+        ip.normalized_allowed_linear_error = 1e-4;
+        ip.normalized_prediction_distance = 0.005;
+        // Fresh manifolds every step: a turning wheel under a sliding rope is
+        // exactly what recycled (world-frozen) contact points get wrong.
+        // (Clustering merges per-point friction: measured, it moved the capstan
+        // ratio from 1.85 to 2.03.)
+        ip.contact_recycling = false;
+        ip.contact_clustering = false;
+
+        world
+    }
+
+    /// Builds the wheel into `world` and lays the rope from end A over the top to
+    /// end B, each joint pre-stretched for the spec's initial tension.
+    pub fn build(world: &mut PhysicsWorld, spec: &SheaveRigSpec) -> SheaveRig {
         let g = spec.geometry;
         let rp = g.pitch_radius_m;
         let (phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
@@ -204,27 +235,6 @@ impl SheaveRig {
             .map(|k| (vec3(verts[k]), vec3(verts[k + 1])))
             .collect();
         let end_pts = [vec3(verts[0]), vec3(verts[n])];
-
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -spec.gravity_m_s2);
-        let ip = &mut world.integration_parameters;
-        ip.dt = spec.dt_s;
-        ip.num_solver_iterations = spec.substeps;
-        ip.num_internal_pgs_iterations = spec.pgs_iterations;
-        // The stabilization pass made fine stiff chains blow up (measured); contacts
-        // are corrected in the main pass instead.
-        ip.num_internal_stabilization_iterations = 0;
-        ip.friction_model = FrictionModel::Coulomb;
-        // Table 4's penetration depth (0.1 mm) as the contact slop; rapier's default
-        // (5 mm) would sink a 32 mm rope onto the groove flanks.
-        ip.normalized_allowed_linear_error = 1e-4;
-        ip.normalized_prediction_distance = 0.005;
-        // Fresh manifolds every step: a turning wheel under a sliding rope is
-        // exactly what recycled (world-frozen) contact points get wrong.
-        // (Clustering merges per-point friction: measured, it moved the capstan
-        // ratio from 1.85 to 2.03.)
-        ip.contact_recycling = false;
-        ip.contact_clustering = false;
 
         let rope_groups =
             InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
@@ -323,7 +333,7 @@ impl SheaveRig {
             }
         };
         let end_a = make_end(
-            &mut world,
+            world,
             o.transform_point(end_pts[0]),
             rot_of(0),
             spec.end_a.1,
@@ -357,7 +367,7 @@ impl SheaveRig {
             );
             let anchor = Vector::new(0.0, ds / 2.0, 0.0);
             joints.push(make_joint(
-                &mut world,
+                world,
                 upper,
                 body,
                 upper_anchor,
@@ -371,13 +381,13 @@ impl SheaveRig {
             upper_anchor = -anchor;
         }
         let end_b = make_end(
-            &mut world,
+            world,
             o.transform_point(end_pts[1]),
             rot_of(n - 1),
             spec.end_b.1,
         );
         joints.push(make_joint(
-            &mut world,
+            world,
             upper,
             end_b,
             upper_anchor,
@@ -388,7 +398,6 @@ impl SheaveRig {
         ));
         let tangent_joints = [arc_start, arc_end];
         SheaveRig {
-            world,
             geometry: g,
             wheel,
             wheel_collider,
@@ -404,68 +413,58 @@ impl SheaveRig {
     }
 
     /// Moves a kinematic end (0 = A, 1 = B) to `p` by the end of the next step.
-    pub fn set_end_target(&mut self, end: usize, p: Vector) {
-        let b = &mut self.world.bodies[self.ends[end]];
+    pub fn set_end_target(&self, world: &mut PhysicsWorld, end: usize, p: Vector) {
+        let b = &mut world.bodies[self.ends[end]];
         let rot = *b.rotation();
         b.set_next_kinematic_position(Pose::from_parts(p, rot));
     }
 
     /// Moves the kinematic mount (and so the wheel's axle) to `pose` by the end of
     /// the next step.
-    pub fn set_mount_target(&mut self, pose: Pose) {
-        self.world.bodies[self.mount].set_next_kinematic_position(pose);
+    pub fn set_mount_target(&self, world: &mut PhysicsWorld, pose: Pose) {
+        world.bodies[self.mount].set_next_kinematic_position(pose);
     }
 
     /// Sets the force on a [`End::Force`] end (0 = A, 1 = B) for the next step.
-    pub fn set_end_force(&mut self, end: usize, f: Vector) {
-        let b = &mut self.world.bodies[self.ends[end]];
+    pub fn set_end_force(&self, world: &mut PhysicsWorld, end: usize, f: Vector) {
+        let b = &mut world.bodies[self.ends[end]];
         b.reset_forces(false);
         b.add_force(f, false);
     }
 
-    /// World position of end `end`.
-    pub fn end_position(&self, end: usize) -> Vector {
-        self.world.bodies[self.ends[end]].translation()
-    }
-
-    /// One rapier step.
-    pub fn step(&mut self) {
-        self.world.step();
-    }
-
     /// Axial state of joint `j`.
-    pub fn axial(&self, j: usize) -> JointAxial {
-        joint_axial(&self.world, &self.joints[j])
+    pub fn axial(&self, world: &PhysicsWorld, j: usize) -> JointAxial {
+        joint_axial(world, &self.joints[j])
     }
 
     /// Tension in joint `j` from the solver's impulse (see [`joint_solver_tension`]).
-    pub fn tension_n(&self, j: usize) -> f64 {
-        joint_solver_tension(&self.world, &self.joints[j])
+    pub fn tension_n(&self, world: &PhysicsWorld, j: usize) -> f64 {
+        joint_solver_tension(world, &self.joints[j])
     }
 
     /// Contact of the rope on the wheel over the last step.
-    pub fn contact(&self) -> ContactReport {
+    pub fn contact(&self, world: &PhysicsWorld) -> ContactReport {
         contact_report(
-            &self.world,
+            world,
             self.wheel_collider,
-            self.world.integration_parameters.dt,
+            world.integration_parameters.dt,
             self.segment_length_m,
         )
     }
 
     /// Angular speed of the wheel about its axle, relative to its mount (rad/s).
-    pub fn wheel_speed_rad_s(&self) -> f64 {
-        let b = &self.world.bodies[self.wheel];
-        let m = &self.world.bodies[self.mount];
+    pub fn wheel_speed_rad_s(&self, world: &PhysicsWorld) -> f64 {
+        let b = &world.bodies[self.wheel];
+        let m = &world.bodies[self.mount];
         (b.angvel() - m.angvel()).dot(b.rotation() * Vector::Y)
     }
 
     /// The segment farthest out of the groove, if any has left it.
-    pub fn escape(&self) -> Option<EscapeState> {
-        let pose = *self.world.bodies[self.wheel].position();
+    pub fn escape(&self, world: &PhysicsWorld) -> Option<EscapeState> {
+        let pose = *world.bodies[self.wheel].position();
         let mut worst: Option<EscapeState> = None;
         for (k, &b) in self.segments.iter().enumerate() {
-            let (lat, rad) = groove_coordinates(&pose, self.world.bodies[b].translation());
+            let (lat, rad) = groove_coordinates(&pose, world.bodies[b].translation());
             if escaped(&self.geometry, lat, rad)
                 && worst.is_none_or(|w| lat.abs() > w.lateral_m.abs())
             {
@@ -479,13 +478,70 @@ impl SheaveRig {
     }
 
     /// Largest lateral offset of any rope centre on the wheel (m).
-    pub fn max_lateral_on_wheel_m(&self) -> f64 {
-        let pose = *self.world.bodies[self.wheel].position();
+    pub fn max_lateral_on_wheel_m(&self, world: &PhysicsWorld) -> f64 {
+        let pose = *world.bodies[self.wheel].position();
         self.segments
             .iter()
-            .map(|&b| groove_coordinates(&pose, self.world.bodies[b].translation()))
+            .map(|&b| groove_coordinates(&pose, world.bodies[b].translation()))
             .filter(|&(_, rad)| self.geometry.near_wheel(rad))
             .map(|(lat, _)| lat.abs())
             .fold(0.0, f64::max)
+    }
+}
+
+/// The local model alone, in a world of its own (the contact tests use it).
+pub struct SheaveModel {
+    /// rapier's world, holding only the model.
+    pub world: PhysicsWorld,
+    /// The model's bodies and joints.
+    pub rig: SheaveRig,
+}
+
+impl SheaveModel {
+    /// Builds the model of `spec` in a new world.
+    pub fn build(spec: &SheaveRigSpec) -> SheaveModel {
+        let mut world = SheaveRig::world(spec);
+        let rig = SheaveRig::build(&mut world, spec);
+        SheaveModel { world, rig }
+    }
+
+    /// One rapier step.
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+
+    /// Moves a kinematic end to `p` by the end of the next step.
+    pub fn set_end_target(&mut self, end: usize, p: Vector) {
+        self.rig.set_end_target(&mut self.world, end, p);
+    }
+
+    /// World position of end `end`.
+    pub fn end_position(&self, end: usize) -> Vector {
+        self.world.bodies[self.rig.ends[end]].translation()
+    }
+
+    /// Tension in joint `j` from the solver's impulse.
+    pub fn tension_n(&self, j: usize) -> f64 {
+        self.rig.tension_n(&self.world, j)
+    }
+
+    /// Contact of the rope on the wheel over the last step.
+    pub fn contact(&self) -> ContactReport {
+        self.rig.contact(&self.world)
+    }
+
+    /// Angular speed of the wheel about its axle (rad/s).
+    pub fn wheel_speed_rad_s(&self) -> f64 {
+        self.rig.wheel_speed_rad_s(&self.world)
+    }
+
+    /// The segment farthest out of the groove, if any has left it.
+    pub fn escape(&self) -> Option<EscapeState> {
+        self.rig.escape(&self.world)
+    }
+
+    /// Largest lateral offset of any rope centre on the wheel (m).
+    pub fn max_lateral_on_wheel_m(&self) -> f64 {
+        self.rig.max_lateral_on_wheel_m(&self.world)
     }
 }

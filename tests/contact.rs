@@ -4,7 +4,7 @@
 
 use ahcsim::rope::RopeProps;
 use ahcsim::sheave::SheaveGeometry;
-use ahcsim::sheave_rig::{End, SheaveRig, SheaveRigSpec};
+use ahcsim::sheave_rig::{End, SheaveModel, SheaveRigSpec};
 use rapier3d_f64::math::Vector;
 
 use crate::common::root;
@@ -42,13 +42,13 @@ fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
 /// Runs `steps`, moving end B from its start by `path(t)`, and returns the means
 /// of `probe` over the last `window` steps.
 fn run<const N: usize>(
-    rig: &mut SheaveRig,
+    rig: &mut SheaveModel,
     steps: usize,
     window: usize,
     path: impl Fn(f64) -> [f64; 3],
-    probe: impl Fn(&SheaveRig) -> [f64; N],
+    probe: impl Fn(&SheaveModel) -> [f64; N],
 ) -> [f64; N] {
-    let b0 = rig.world.bodies[rig.ends[1]].translation();
+    let b0 = rig.end_position(1);
     let mut acc = [0.0; N];
     for k in 0..steps {
         let t = (k + 1) as f64 * DT;
@@ -73,10 +73,10 @@ fn capstan_ratio_at_the_slip_limit() {
     let s = spec(mu, false, [0.0, -1.5]);
     let mut s = s;
     s.end_b.0 = [s.geometry.pitch_radius_m, -1.5];
-    let mut rig = SheaveRig::build(&s);
-    let theta = rig.initial_wrap_rad;
+    let mut rig = SheaveModel::build(&s);
+    let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
-    let [ja, jb] = rig.tangent_joints;
+    let [ja, jb] = rig.rig.tangent_joints;
     let [ta, tb] = run(
         &mut rig,
         3000,
@@ -107,12 +107,12 @@ fn normal_force_balances_the_tension_resultant() {
     // Near-zero bending stiffness: a bent rope's shear force at the tangent points
     // (dM/ds with M = EI/r) would otherwise add to the leg pulls.
     s.bending_scale = 1e-5;
-    let mut rig = SheaveRig::build(&s);
-    let theta = rig.initial_wrap_rad;
+    let mut rig = SheaveModel::build(&s);
+    let theta = rig.rig.initial_wrap_rad;
     assert!(theta > 2.0 && theta < 3.2, "wrap {theta}");
     // Cut the rope five joints (0.5 m) down each leg from the tangent points, so
     // that every segment touching the wheel lies between the cuts.
-    let [ja, jb] = rig.tangent_joints;
+    let [ja, jb] = rig.rig.tangent_joints;
     let (ja, jb) = (ja - 5, jb + 5);
     let [ta, tb, fx, fz] = run(
         &mut rig,
@@ -130,7 +130,7 @@ fn normal_force_balances_the_tension_resultant() {
     // Leg A hangs straight down; leg B leaves at the tangent angle φ_B = π − θ.
     let phi_b = std::f64::consts::PI - theta;
     let leg_b = [phi_b.sin(), -phi_b.cos()];
-    let weight = s.rope.mass_per_m * 9.81 * rig.segment_length_m * (jb - ja) as f64;
+    let weight = s.rope.mass_per_m * 9.81 * rig.rig.segment_length_m * (jb - ja) as f64;
     let ex = tb * leg_b[0];
     let ez = -ta + tb * leg_b[1] - weight;
     let exact = (ex * ex + ez * ez).sqrt();
@@ -156,7 +156,7 @@ fn free_sheave_turns_without_slip() {
     let rp = s0.geometry.pitch_radius_m;
     let mut s = s0;
     s.end_b.0 = [rp, -1.5];
-    let mut rig = SheaveRig::build(&s);
+    let mut rig = SheaveModel::build(&s);
     let v = 0.2;
     let [rim, slip] = run(
         &mut rig,
@@ -184,7 +184,7 @@ fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
     let mut s = s0;
     s.end_b.0 = [rp, -1.5];
     // Held still: the rope stays in the groove.
-    let mut rig = SheaveRig::build(&s);
+    let mut rig = SheaveModel::build(&s);
     let mut worst: f64 = 0.0;
     for _ in 0..1000 {
         rig.step();
@@ -192,13 +192,13 @@ fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
         worst = worst.max(rig.max_lateral_on_wheel_m());
     }
     assert!(
-        worst < 0.5 * rig.geometry.lip_offset_m(),
+        worst < 0.5 * rig.rig.geometry.lip_offset_m(),
         "drifted {worst} m"
     );
     // End B pulled sideways along the axle by 1 m over 2 s: the leg leans 34°,
     // far past what the throat holds, and the rope climbs out over the flange.
-    let mut rig = SheaveRig::build(&s);
-    let b0 = rig.world.bodies[rig.ends[1]].translation();
+    let mut rig = SheaveModel::build(&s);
+    let b0 = rig.end_position(1);
     let mut first = None;
     for k in 0..2000 {
         let t = (k + 1) as f64 * DT;
@@ -214,25 +214,34 @@ fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
         "escape: t {t:.3} s, segment {}, lateral {:.4} m (lip {:.4} m); still: max lateral {worst:.5} m",
         e.segment,
         e.lateral_m,
-        rig.geometry.lip_offset_m()
+        rig.rig.geometry.lip_offset_m()
     );
-    assert!(e.lateral_m > rig.geometry.lip_offset_m());
+    assert!(e.lateral_m > rig.rig.geometry.lip_offset_m());
     assert!(
         t > 0.05,
         "escaped at once (t = {t} s): the criterion fires on the initial state"
     );
 }
 
-/// The contact model in a flexible run, ship still: the rope lies over the arc
-/// that the A-frame and drum geometry give (the tangent from the drum barrel's top
-/// to the pitch circle, and the vertical line) and nothing escapes.
+/// The contact model in a flexible run, ship still: the line hangs from the rope
+/// over the sheave in the same world (one chain), the rope lies over the arc that
+/// the A-frame and drum geometry give (the tangent from the drum barrel's top to
+/// the pitch circle, and the vertical line), the statics hold through the whole
+/// chain, and nothing escapes.
 #[test]
 fn coupled_still_ship_wrap_force_and_no_escape() {
     let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
     s.ahc.mode = ahcsim::scene::AhcMode::Off;
     let motion = ahcsim::vessel::ShipMotion::calm();
     let mut sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
-    let (mut wrap, mut force, mut tension, mut n) = (0.0, 0.0, 0.0, 0.0);
+    {
+        let c = sim.contact.as_ref().unwrap();
+        assert_eq!(
+            sim.rig.joints[0].upper, c.rig.ends[1],
+            "the line does not hang from the rope over the sheave"
+        );
+    }
+    let (mut wrap, mut tension, mut drum_side, mut n) = (0.0, 0.0, 0.0, 0.0);
     for k in 0..1500 {
         sim.step().unwrap();
         assert!(
@@ -241,30 +250,64 @@ fn coupled_still_ship_wrap_force_and_no_escape() {
         );
         if k >= 1000 {
             let c = sim.contact.as_ref().unwrap();
-            let report = c.rig.contact();
-            wrap += report.wrap_rad;
-            force += report.force_n.length();
+            wrap += c.rig.contact(&sim.rig.world).wrap_rad;
             tension += sim.rig.axial(0).tension_n;
+            drum_side += c.rig.tension_n(&sim.rig.world, 0);
             n += 1.0;
         }
     }
     let c = sim.contact.as_ref().unwrap();
-    let (wrap, force, tension) = (wrap / n, force / n, tension / n);
+    let world = &sim.rig.world;
+    let (wrap, tension, drum_side) = (wrap / n, tension / n, drum_side / n);
     let theta = c.geometric_wrap_rad;
     // Resolution: one segment's angle on the pitch circle.
     let seg = s.contact.as_ref().unwrap().segment_length_m / c.rig.geometry.pitch_radius_m;
+    // Statics of a flexible rope over frictionless supports (the free wheel):
+    // T − w·z is the same all along it, w its weight per metre (in air here).
+    let w = s.rope.mass_per_length_kg_m * s.simulation.gravity_m_s2;
+    let z_a = world.bodies[c.rig.ends[0]].translation().z;
+    let z_j = world.bodies[c.rig.ends[1]].translation().z;
+    let expected_drum_side = tension + w * (z_a - z_j);
+    let static_top = ahcsim::rope::static_top_tension_n(&s);
     eprintln!(
-        "coupled still: wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}), |F| {force:.0} N, \
-         2T·sin(θ/2) {:.0} N (T {tension:.0} N)",
-        2.0 * tension * (theta / 2.0).sin()
+        "coupled still: wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}); line top {tension:.0} N \
+         (static {static_top:.0} N); drum side {drum_side:.0} N, expected {expected_drum_side:.0} N"
     );
     assert!(
         (wrap - theta).abs() <= seg,
         "wrap {wrap} rad, geometry {theta} rad"
     );
-    // The force balance itself is checked on the pinned-end model above: here the
-    // drum-side end is clamped (kinematic), and its clamp carries shear.
-    assert!(c.rig.max_lateral_on_wheel_m() < 0.1 * c.rig.geometry.lip_offset_m());
+    // The line's top carries the load and the line below it (its static tension
+    // is computed for the whole length below B; the 2 m leg in air is 0.1 % of it).
+    assert!(
+        (tension / static_top - 1.0).abs() < 0.005,
+        "line top {tension:.0} N against static {static_top:.0} N"
+    );
+    // The drum-side end carries the same, less the rope's weight between heights:
+    // to within the bending stiffness's shear at the clamped end (0.5 %).
+    assert!(
+        (drum_side / expected_drum_side - 1.0).abs() < 0.005,
+        "drum side {drum_side:.0} N, expected {expected_drum_side:.0} N"
+    );
+    assert!(c.rig.max_lateral_on_wheel_m(world) < 0.1 * c.rig.geometry.lip_offset_m());
+}
+
+/// A winch stroke beyond the rope the contact model holds stops the run with a
+/// model-limit error (exit code 3), not with a rope run off the wheel.
+#[test]
+fn payout_beyond_the_local_rope_stops_the_run() {
+    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    s.contact.as_mut().unwrap().drum_side_length_m = 0.3;
+    s.simulation.duration_s = 20.0;
+    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (_, err) = ahcsim::flexible::run(&s, &motion);
+    let err = err.expect("ran on with 0.3 m of drum-side rope");
+    assert_eq!(err.exit_code(), 3);
+    let msg = err.to_string();
+    assert!(
+        msg.contains("model limit") && msg.contains("contact.drum_side_length_m"),
+        "{msg}"
+    );
 }
 
 /// The paper baseline with ideal AHC in sea state 3 (ship heaving, pitching and
@@ -284,15 +327,15 @@ fn coupled_ahc_run_does_not_escape() {
     assert!(worst < 0.5 * lip);
 }
 
-/// Same sea state 4 (seas 20° off the beam, the ship rolling 7° by t = 4.6 s after
-/// a 5 s start-up ramp), same seed, no AHC, 6 s: the worn groove (0.3·d deep, lip
-/// 15.3 mm from the mid-plane) lets the rope out, the standard one (lip 31.2 mm)
-/// holds it.
+/// Same sea state 4 (seas 20° off the beam, the ship rolling 7.9° at t = 8.4 s
+/// after a 5 s start-up ramp), same seed, no AHC, 10 s: the worn groove (0.3·d
+/// deep, lip 15.3 mm from the mid-plane) lets the rope out, the standard one (lip
+/// 31.2 mm) holds it.
 #[test]
 fn shallow_groove_escapes_where_the_standard_groove_holds() {
     let run = |rel: &str| {
         let mut s = crate::common::scene(rel);
-        s.simulation.duration_s = 6.0;
+        s.simulation.duration_s = 10.0;
         let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
         let (series, err) = ahcsim::flexible::run(&s, &motion);
         assert!(err.is_none(), "{rel}: {err:?}");
