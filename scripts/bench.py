@@ -79,23 +79,38 @@ def main():
     except ImportError as e:
         print(f"\nMoorDyn not available ({e}): pip install moordyn==2.7.2 for the comparison")
         return
-    # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes.
+    # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes, each
+    # at its default step and at the cheapest step that keeps its own accuracy
+    # (docs/convergence.md): ahcsim 5 ms × 2 substeps × 5 PGS iterations, MoorDyn dtM 2 ms.
     mc.DURATION = 120.0
     amp, period = 0.5, 5.0
+    rows = []
     with tempfile.TemporaryDirectory() as work:
-        a = mc.figures(*mc.ahcsim_case(binary, work, amp, period))
-        m = mc.figures(*mc.moordyn_case(work, amp, period))
-    ta, tm = mc.TIMES["ahcsim"], mc.TIMES["moordyn"]
-    print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave, dt {mc.DT} s:\n")
-    print("| Code | Wall time | Per simulated s | Top tension max / min (kN) |")
-    print("|---|---|---|---|")
-    print(f"| ahcsim (whole process) | {ta:.2f} s | {1000 * ta / mc.DURATION:.1f} ms | {a[0] / 1e3:.2f} / {a[1] / 1e3:.2f} |")
-    print(f"| MoorDyn {mc.importlib.metadata.version('moordyn')} (its stepping loop) | {tm:.2f} s | {1000 * tm / mc.DURATION:.1f} ms | {m[0] / 1e3:.2f} / {m[1] / 1e3:.2f} |")
+        for label, rapier in [("ahcsim, dt 2 ms × 8 substeps", None),
+                              ("ahcsim, dt 5 ms × 2 substeps × 5 PGS", (0.005, 2, 5))]:
+            mc.TIMES["ahcsim"] = 0.0
+            f = mc.figures(*mc.ahcsim_case(binary, work, amp, period, rapier))
+            rows.append((label + " (whole process)", mc.TIMES["ahcsim"], f))
+        base = mc.MD_INPUT
+        for dtm in ["0.0005", "0.002"]:
+            mc.MD_INPUT = base.replace("0.0005   dtM", f"{dtm}   dtM")
+            mc.TIMES["moordyn"] = 0.0
+            f = mc.figures(*mc.moordyn_case(work, amp, period))
+            label = f"MoorDyn {mc.importlib.metadata.version('moordyn')}, dtM {1000 * float(dtm):g} ms (its stepping loop)"
+            rows.append((label, mc.TIMES["moordyn"], f))
+        mc.MD_INPUT = base
+    print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave:\n")
+    print("| Code | Wall time | Per simulated s | Top tension max / min (kN) | vs MoorDyn dtM 0.5 ms |")
+    print("|---|---|---|---|---|")
+    ref = rows[2][2]
+    for label, wall, f in rows:
+        dev = max(abs(f[0] - ref[0]) / ref[0], abs(f[1] - ref[1]) / ref[1])
+        print(f"| {label} | {wall:.2f} s | {1000 * wall / mc.DURATION:.1f} ms | {f[0] / 1e3:.2f} / {f[1] / 1e3:.2f} | {100 * dev:.2f} % |")
+    fast, md_fast = rows[1][1], rows[3][1]
     print(
-        f"\nahcsim / MoorDyn wall time: {ta / tm:.2f} (target ≤ 0.5); tension extremes differ by "
-        f"{100 * abs(a[0] - m[0]) / m[0]:.2f} % (max) and {100 * abs(a[1] - m[1]) / m[1]:.2f} % (min)"
+        f"\nahcsim / MoorDyn wall time, each at its cheapest accurate step: {fast / md_fast:.2f} "
+        f"(target ≤ 0.5); against MoorDyn at dtM 0.5 ms: {fast / rows[2][1]:.2f}"
     )
-
 
 if __name__ == "__main__":
     main()

@@ -197,16 +197,18 @@ def moordyn_case(workdir, amp, period):
     return t_out, top, load_z
 
 
-def ahcsim_case(binary, workdir, amp, period):
+def ahcsim_case(binary, workdir, amp, period, rapier=None):
+    """`rapier`: optional (dt, substeps, PGS iterations) instead of DT, 8, 1."""
+    dt, ss, pgs = rapier or (DT, 8, 1)
     scene = os.path.join(workdir, "scene.toml")
+    text = SCENE.format(
+        duration=DURATION, dt=dt, ramp=RAMP, g=G, rho=RHO, amp=amp, period=period, d=D,
+        area=AREA, mu=MU, length=LENGTH, seg=LENGTH / SEGMENTS, c=C_JOINT,
+        mass=MASS, volume=VOLUME,
+    )
+    text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
     with open(scene, "w") as f:
-        f.write(
-            SCENE.format(
-                duration=DURATION, dt=DT, ramp=RAMP, g=G, rho=RHO, amp=amp, period=period, d=D,
-                area=AREA, mu=MU, length=LENGTH, seg=LENGTH / SEGMENTS, c=C_JOINT,
-                mass=MASS, volume=VOLUME,
-            )
-        )
+        f.write(text)
     out = os.path.join(workdir, "run")
     start = time.perf_counter()
     subprocess.run([binary, "run", scene, "--out", out], check=True, capture_output=True)

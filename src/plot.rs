@@ -243,13 +243,21 @@ pub fn escape_probability(dir: &Path, out: &Path) -> Result<()> {
         ["probability", "wilson95_low", "wilson95_high", "runs"],
         "an escape study table",
     )?;
-    // The axis columns come first, before `runs`.
+    // The axis columns come first, before `runs`. Label each condition by the axes
+    // that vary, with the field's last name (`groove_depth_ratio = 0.3`).
+    let varies: Vec<usize> = (0..runs)
+        .filter(|&i| t.rows.iter().any(|r| r[i] != t.rows[0][i]))
+        .collect();
     let labels: Vec<String> = t
         .rows
         .iter()
         .map(|rec| {
-            (0..runs)
-                .map(|i| format!("{} = {}", t.headers[i], &rec[i]))
+            varies
+                .iter()
+                .map(|&i| {
+                    let name = t.headers[i].rsplit('.').next().unwrap_or(&t.headers[i]);
+                    format!("{name} = {}", &rec[i])
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         })

@@ -80,6 +80,47 @@ fn natural_period_1000_and_3000_m() {
     }
 }
 
+/// The taut-line setting of docs/convergence.md (dt 5 ms, 2 substeps, 5 PGS
+/// iterations instead of 2 ms × 8 × 1): statics within 0.5 % and the natural period
+/// within 3 % of T0, the same references and tolerances as above, on 1000 m.
+#[test]
+fn taut_line_setting_holds_statics_and_natural_period() {
+    let s = bare(1000.0, |s| {
+        s.simulation.dt_s = 0.005;
+        s.simulation.output_interval_s = 0.05;
+        s.simulation.substeps = 2;
+        s.simulation.pgs_iterations = 5;
+        s.simulation.duration_s = 30.0;
+    });
+    let motion = ShipMotion::calm();
+    let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+    let load = sim.rig.load;
+    let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * 1000.0;
+    let mut top = vec![];
+    for _ in 0..2000 {
+        sim.step().unwrap();
+        top.push(sim.rig.axial(0).tension_n);
+    }
+    let mean = top[1000..].iter().sum::<f64>() / 1000.0;
+    assert!(rel(mean, expect) < 0.005, "top {mean} vs {expect}");
+    sim.rig.world.bodies[load].set_linvel(Vector::new(0.0, 0.0, -0.05), true);
+    let (mut t, mut z) = (vec![], vec![]);
+    for _ in 0..4000 {
+        sim.step().unwrap();
+        t.push(sim.time());
+        z.push(sim.rig.world.bodies[load].translation().z - sim.rig.load_static_z);
+    }
+    let ups = up_crossings(&t, &z);
+    let period = (ups.last().unwrap() - ups[0]) / (ups.len() - 1) as f64;
+    let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
+    let m = s.load.mass_kg + s.load_added_mass_kg() + s.rope.mass_per_length_kg_m * 1000.0 / 3.0;
+    let t0 = 2.0 * PI * (m / (ea / 1000.0)).sqrt();
+    eprintln!(
+        "taut-line setting: top {mean:.0} N (static {expect:.0} N), period {period:.4} s (T0 {t0:.4} s)"
+    );
+    assert!(rel(period, t0) < 0.03, "{period} s vs T0 {t0} s");
+}
+
 /// Heaving the top faster than the load can follow (A·ω² > g) slacks the wire:
 /// tension reaches zero, the load falls, and the re-tension snaps well above static.
 #[test]
