@@ -9,6 +9,7 @@ use rapier3d_f64::math::Vector as V3;
 
 use crate::contact::SheaveContact;
 use crate::control::Controller;
+use crate::drum::WinchDrum;
 use crate::error::Error;
 use crate::output::TimeSeries;
 use crate::record::Recorder;
@@ -170,6 +171,8 @@ pub struct FlexibleSim<'a> {
     top_speed: f64,
     /// The rope–sheave contact model, when the scene has `[contact]`.
     pub contact: Option<SheaveContact>,
+    /// The winch drum as a rapier body, when the scene has `drum.body`.
+    pub drum: Option<WinchDrum>,
     /// An escape that began on the last step.
     pub new_escape: Option<crate::contact::EscapeEvent>,
     /// Last time a joint of the line was slack.
@@ -260,6 +263,26 @@ impl<'a> FlexibleSim<'a> {
             }
         };
         let top_tension = rig.static_tension_n[0];
+        let mut rig = rig;
+        let drum = match (&drive, scene.drum.body) {
+            (Drive::Ship { .. }, true) => {
+                let p = scene.drum.position_m;
+                Some(WinchDrum::build(
+                    &mut rig.world,
+                    V3::new(p[0], p[1], p[2]),
+                    scene.drum.inertia_kg_m2,
+                    scene.drum.barrel_diameter_m / 2.0,
+                    if scene.ahc.mode == crate::scene::AhcMode::Realistic {
+                        scene.ahc.max_torque_n_m
+                    } else {
+                        f64::MAX
+                    },
+                    ws.payout_m,
+                    ws.speed_m_s,
+                ))
+            }
+            _ => None,
+        };
         Ok(FlexibleSim {
             rig,
             drive,
@@ -278,6 +301,7 @@ impl<'a> FlexibleSim<'a> {
                 .sqrt(),
             top_speed: 0.0,
             contact,
+            drum,
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
             now: d0,
@@ -300,13 +324,31 @@ impl<'a> FlexibleSim<'a> {
         self.new_escape = None;
         let t_next = (self.steps + 1) as f64 * self.dt;
         let d = self.drive.at(t_next, self.top_z);
-        self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt();
+        self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt()
+            + self
+                .drum
+                .as_ref()
+                .map_or(0.0, |dr| dr.speed_m_s(&self.rig.world).abs());
         let ws = self
             .controller
             .update(self.dt, d.p[2] - self.rest[2], d.v[2], self.top_tension);
+        // With a drum body the controller's payout is a command to its motor, and
+        // the rope moves with the drum.
+        let payout = match &self.drum {
+            Some(dr) => {
+                dr.command(
+                    &mut self.rig.world,
+                    ws.payout_m,
+                    ws.speed_m_s,
+                    self.top_tension,
+                );
+                dr.payout_next_m(&self.rig.world, self.dt)
+            }
+            None => ws.payout_m,
+        };
         match &mut self.contact {
             Some(c) => c
-                .prepare(&mut self.rig.world, &d.ship, ws.payout_m)
+                .prepare(&mut self.rig.world, &d.ship, payout)
                 .map_err(|what| Error::ModelLimit {
                     time_s: t_next,
                     what,
@@ -316,11 +358,14 @@ impl<'a> FlexibleSim<'a> {
                 })?,
             None => self
                 .rig
-                .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - ws.payout_m)),
+                .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - payout)),
         }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
         self.rig.step();
+        if let Some(dr) = &mut self.drum {
+            dr.after_step(&self.rig.world, self.dt);
+        }
         self.steps += 1;
         let vz = self.rig.world.bodies[self.rig.load].linvel().z;
         self.load_az = (vz - self.last_load_vz) / self.dt;
@@ -424,7 +469,14 @@ impl<'a> FlexibleSim<'a> {
         let load = &self.rig.world.bodies[self.rig.load];
         let lp = load.translation();
         let n = self.rig.joints.len();
-        let ws = self.controller.state;
+        let mut ws = self.controller.state;
+        if let Some(dr) = &self.drum {
+            let w = &self.rig.world;
+            ws.payout_m = dr.payout_m();
+            ws.speed_m_s = dr.speed_m_s(w);
+            ws.accel_m_s2 = dr.accel_m_s2;
+            ws.torque_n_m = dr.motor_torque_n_m(w);
+        }
         let mut row = vec![
             t,
             self.drive.wave(t),
@@ -596,7 +648,9 @@ impl FlexibleSim<'_> {
             r.ship(&motion.state(t));
             r.winch(
                 scene,
-                self.controller.state.payout_m,
+                self.drum
+                    .as_ref()
+                    .map_or(self.controller.state.payout_m, |d| d.payout_m()),
                 self.contact
                     .as_ref()
                     .map(|c| c.wheel_angle_rad(&self.rig.world)),

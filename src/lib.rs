@@ -15,6 +15,7 @@ pub mod analytic;
 pub mod app;
 pub mod contact;
 pub mod control;
+pub mod drum;
 pub mod error;
 pub mod flexible;
 pub mod hydro;

@@ -491,6 +491,12 @@ pub struct Drum {
     /// Rotational inertia of drum and drive about its axis.
     #[serde(default = "default_drum_inertia")]
     pub inertia_kg_m2: f64,
+    /// Model the drum as a rapier body (flexible model): a revolute joint with
+    /// this inertia, turned by a speed-controlled motor limited to
+    /// `ahc.max_torque_n_m` (realistic AHC) and pulled by the line's tension; the
+    /// payout is its rotation. Without it the payout is the controller's.
+    #[serde(default)]
+    pub body: bool,
 }
 
 fn default_drum_width() -> f64 {
@@ -510,6 +516,7 @@ impl Default for Drum {
             width_m: default_drum_width(),
             position_m: default_drum_pos(),
             inertia_kg_m2: default_drum_inertia(),
+            body: false,
         }
     }
 }

@@ -211,6 +211,90 @@ fn realistic_ahc_respects_winch_limits() {
     );
 }
 
+/// The winch drum as a rapier body (`drum.body`), AHC off, ship still: the motor
+/// holds the line's pull, torque = T·r (statics, 1 %), and the drum creeps less
+/// than 1 mm in 10 s.
+#[test]
+fn drum_body_holds_the_line_with_torque_t_r() {
+    let mut s = paper_55kn("off", 10.0);
+    s.drum.body = true;
+    let (series, err) = flexible::run(&s, &ShipMotion::calm());
+    assert!(err.is_none(), "{err:?}");
+    let c = |n| series.column(n).unwrap();
+    let half = series.len() / 2;
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let torque = mean(&c("drum_torque_n_m")[half..]);
+    let tension = mean(&c("rope_tension_n")[half..]);
+    let r = s.drum.barrel_diameter_m / 2.0;
+    let creep = c("payout_m").iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    eprintln!(
+        "drum body: motor torque {torque:.0} N·m, T·r {:.0} N·m, creep {creep:.2e} m",
+        tension * r
+    );
+    assert!(
+        rel(-torque, tension * r) < 0.01,
+        "torque {torque} N·m, T·r {}",
+        tension * r
+    );
+    assert!(creep < 1e-3, "creep {creep} m");
+}
+
+/// With the drum body, ideal AHC still cuts the load heave range by 90 % (the
+/// drum's motor follows the command), and the drum's payout tracks B's heave.
+#[test]
+fn drum_body_follows_ideal_ahc() {
+    let mut on = paper_55kn("on", 60.0);
+    on.drum.body = true;
+    let off = paper_55kn("off", 60.0);
+    let motion = ShipMotion::from_scene(&on).unwrap();
+    let (s_on, e1) = flexible::run(&on, &motion);
+    let (s_off, e2) = flexible::run(&off, &motion);
+    assert!(e1.is_none() && e2.is_none(), "{e1:?} {e2:?}");
+    let (r_on, r_off) = (
+        range(&s_on, "load_displacement_z_m"),
+        range(&s_off, "load_displacement_z_m"),
+    );
+    let (b, p) = (
+        s_on.column("b_heave_m").unwrap(),
+        s_on.column("payout_m").unwrap(),
+    );
+    let err = b
+        .iter()
+        .zip(p.iter())
+        .fold(0.0f64, |m, (b, p)| m.max((b - p).abs()));
+    eprintln!(
+        "drum body, ideal AHC: load heave range {r_on:.4} m (off {r_off:.4} m), payout error max {err:.4} m"
+    );
+    assert!(r_on < 0.1 * r_off, "on {r_on} m, off {r_off} m");
+    assert!(err < 0.02, "payout off B's heave by {err} m");
+}
+
+/// A drum motor weaker than the line's pull renders: with the torque limit at
+/// half of T·r the drum pays out under the load, its motor at the limit.
+#[test]
+fn drum_body_renders_beyond_its_torque_limit() {
+    let mut s = paper_55kn("on", 3.0);
+    s.drum.body = true;
+    s.ahc.mode = ahcsim::scene::AhcMode::Realistic;
+    let r = s.drum.barrel_diameter_m / 2.0;
+    s.ahc.max_torque_n_m = 0.5 * ahcsim::rope::static_top_tension_n(&s) * r;
+    let (series, err) = flexible::run(&s, &ShipMotion::calm());
+    let c = |n| series.column(n).unwrap();
+    let paid = *c("payout_m").last().unwrap();
+    let worst = c("drum_torque_n_m")
+        .iter()
+        .fold(0.0f64, |m, t| m.max(t.abs()));
+    eprintln!(
+        "drum body, weak motor: paid out {paid:.3} m in 3 s, |torque| max {worst:.0} N·m (limit {:.0}); {err:?}",
+        s.ahc.max_torque_n_m
+    );
+    assert!(paid > 0.5, "paid out only {paid} m");
+    assert!(
+        worst <= s.ahc.max_torque_n_m * 1.001,
+        "torque {worst} over the limit"
+    );
+}
+
 #[test]
 fn bundled_bare_scene_exists() {
     assert!(root().join("scenes/bare/line-1000m-still.toml").is_file());
