@@ -60,23 +60,30 @@ fn flexible_model(c: &mut Criterion) {
 }
 
 /// Cost against segment count: the bare 1000 m line held still, 0.1 s simulated
-/// (50 steps) at dt 2 ms, with the substeps each count needs to hold the static
-/// tension within 2 % (measured: 8 for 50 and 200 segments; 1000 segments need 64,
-/// where 8 stops on the convergence check). 2000 segments get 128 by the same rule.
+/// (50 steps) at dt 2 ms, with the cheapest substeps × PGS iterations found to hold
+/// the static tension within 2 % over 0.5 s (measured, README): 8 × 1 for 50 and 200
+/// segments, 16 × 4 for 1000, 16 × 16 for 2000 (at 8 × 1, 1000 segments stop on the
+/// convergence check).
 fn segment_count(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut group = c.benchmark_group("segments");
     group.sample_size(10);
-    for (n, substeps) in [(50usize, 8u32), (200, 8), (1000, 64), (2000, 128)] {
+    for (n, substeps, pgs) in [
+        (50usize, 8u32, 1u32),
+        (200, 8, 1),
+        (1000, 16, 4),
+        (2000, 16, 16),
+    ] {
         let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
         scene.simulation.duration_s = 0.1;
         scene.simulation.substeps = substeps;
+        scene.simulation.pgs_iterations = pgs;
         let seg = scene.rope.length_m / n as f64;
         scene.rope.segments.fine_length_m = seg;
         scene.rope.segments.coarse_length_m = seg;
         let motion = ShipMotion::calm();
         group.bench_function(
-            format!("{n} segments, {substeps} substeps, 0.1 s simulated"),
+            format!("{n} segments, {substeps} substeps × {pgs} PGS, 0.1 s simulated"),
             |b| {
                 b.iter(|| {
                     let (_, err) = ahcsim::flexible::run(black_box(&scene), &motion);

@@ -134,11 +134,16 @@ fn sigint_stops_a_run_and_keeps_its_files() {
 /// and 200 segments holds its static top tension within 2 % at the default 8
 /// substeps; cut into 1000 the solver cannot hold it, and the run stops within its
 /// first steps saying so instead of reporting the unconverged tension (it used to
-/// finish 2000 segments "complete" at 13× the static tension).
+/// finish 2000 segments "complete" at 13× the static tension). With 16 substeps
+/// × 4 PGS iterations (the bench's setting) 1000 segments hold it within 2 %.
 #[test]
 fn converged_tension_or_a_stop_as_the_chain_gets_long() {
-    for n in [50usize, 200, 1000] {
+    for (n, pgs) in [(50usize, 1u32), (200, 1), (1000, 1), (1000, 4)] {
         let mut s = scene("scenes/bare/line-1000m-still.toml");
+        if pgs > 1 {
+            s.simulation.substeps = 16;
+            s.simulation.pgs_iterations = pgs;
+        }
         let seg = s.rope.length_m / n as f64;
         s.rope.segments.fine_length_m = seg;
         s.rope.segments.coarse_length_m = seg;
@@ -157,7 +162,7 @@ fn converged_tension_or_a_stop_as_the_chain_gets_long() {
                 mean += sim.rig.axial(0).tension_n / 100.0;
             }
         }
-        if n <= 200 {
+        if n <= 200 || pgs > 1 {
             assert!(result.is_ok(), "{n} segments: {result:?}");
             assert!(
                 (mean / statics - 1.0).abs() < 0.02,
