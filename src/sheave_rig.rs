@@ -166,6 +166,12 @@ impl SheaveRig {
         // ratio from 1.85 to 2.03.)
         ip.contact_recycling = false;
         ip.contact_clustering = false;
+        // Stiff, critically damped contact correction (Table 4: 0.1 mm). rapier's
+        // default (30 Hz, ζ = 10) lets a mass-scaled segment sink millimetres under
+        // the wrap's load, onto the groove's flanks, where it wedges: measured, that
+        // put 5.5 % of spurious friction into the capstan ratio.
+        ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
+        ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
 
         world
     }

@@ -68,7 +68,10 @@ fn run<const N: usize>(
 fn capstan_ratio_at_the_slip_limit() {
     // Fixed sheave, μ = 0.2, half a turn of wrap; end B rises slowly so the 200 kg
     // on end A drags the rope over the sheave: sliding friction at the limit, so
-    // T_A / T_B = e^(μθ) (Euler–Eytelwein).
+    // T_A / T_B = e^(μθ) (Euler–Eytelwein). The tensions are read on the straight
+    // legs, five joints (0.5 m) beyond the geometric tangent points: the segments
+    // next to those points still press on the wheel (about 8 % of the normal load
+    // lies outside them), so reading at the tangent joints misses that friction.
     let mu = 0.2;
     let s = spec(mu, false, [0.0, -1.5]);
     let mut s = s;
@@ -77,6 +80,7 @@ fn capstan_ratio_at_the_slip_limit() {
     let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
     let [ja, jb] = rig.rig.tangent_joints;
+    let (ja, jb) = (ja - 5, jb + 5);
     let [ta, tb] = run(
         &mut rig,
         3000,
@@ -327,15 +331,15 @@ fn coupled_ahc_run_does_not_escape() {
     assert!(worst < 0.5 * lip);
 }
 
-/// Same sea state 4 (seas 20° off the beam, the ship rolling 7.9° at t = 8.4 s
-/// after a 5 s start-up ramp), same seed, no AHC, 10 s: the worn groove (0.3·d
+/// Same sea state 4 (seas 20° off the beam, the ship rolling 7.3° at t = 11.6 s
+/// after a 5 s start-up ramp), same seed, no AHC, 13 s: the worn groove (0.3·d
 /// deep, lip 15.3 mm from the mid-plane) lets the rope out, the standard one (lip
 /// 31.2 mm) holds it.
 #[test]
 fn shallow_groove_escapes_where_the_standard_groove_holds() {
     let run = |rel: &str| {
         let mut s = crate::common::scene(rel);
-        s.simulation.duration_s = 10.0;
+        s.simulation.duration_s = 13.0;
         let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
         let (series, err) = ahcsim::flexible::run(&s, &motion);
         assert!(err.is_none(), "{rel}: {err:?}");
