@@ -349,10 +349,10 @@ impl SheaveRig {
         let mut upper = end_a;
         let mut upper_anchor = Vector::ZERO;
         let half = (ds / 2.0 - radius).max(ds / 4.0);
-        for k in 0..n {
+        for (k, &(a, b)) in seg_ends.iter().enumerate() {
             // Centred on its chord, one gap shorter: each joint starts stretched by
             // the gap (the end joints by half of it).
-            let centre = o.transform_point((seg_ends[k].0 + seg_ends[k].1) * 0.5);
+            let centre = o.transform_point((a + b) * 0.5);
             let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .pose(Pose::from_parts(centre, rot_of(k)))
