@@ -91,14 +91,11 @@ def main():
             mc.TIMES["ahcsim"] = 0.0
             f = mc.figures(*mc.ahcsim_case(binary, work, amp, period, rapier))
             rows.append((label + " (whole process)", mc.TIMES["ahcsim"], f))
-        base = mc.MD_INPUT
         for dtm in ["0.0005", "0.002"]:
-            mc.MD_INPUT = base.replace("0.0005   dtM", f"{dtm}   dtM")
             mc.TIMES["moordyn"] = 0.0
-            f = mc.figures(*mc.moordyn_case(work, amp, period))
+            f = mc.figures(*mc.moordyn_case(work, amp, period, dtm))
             label = f"MoorDyn {mc.importlib.metadata.version('moordyn')}, dtM {1000 * float(dtm):g} ms (its stepping loop)"
             rows.append((label, mc.TIMES["moordyn"], f))
-        mc.MD_INPUT = base
     print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave:\n")
     print("| Code | Wall time | Per simulated s | Top tension max / min (kN) | vs MoorDyn dtM 0.5 ms |")
     print("|---|---|---|---|---|")

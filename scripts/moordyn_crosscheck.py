@@ -162,10 +162,11 @@ class Quiet:
         os.close(self.saved)
 
 
-def moordyn_case(workdir, amp, period):
+def moordyn_case(workdir, amp, period, dtm="0.0005"):
+    """The line in MoorDyn, with internal time step `dtm` (s, as written in its input)."""
     path = os.path.join(workdir, "line.txt")
     with open(path, "w") as f:
-        f.write(MD_INPUT)
+        f.write(MD_INPUT.replace("0.0005   dtM", f"{dtm}   dtM"))
     import math
 
     w = 2 * math.pi / period
@@ -198,7 +199,9 @@ def moordyn_case(workdir, amp, period):
 
 
 def ahcsim_case(binary, workdir, amp, period, rapier=None):
-    """`rapier`: optional (dt, substeps, PGS iterations) instead of DT, 8, 1."""
+    """The line in ahcsim. `rapier`: optional (dt, substeps, PGS iterations) instead
+    of DT, 8, 1; then rows are written every 10 ms where dt divides it. A run that
+    stops raises subprocess.CalledProcessError (its stderr is the reason)."""
     dt, ss, pgs = rapier or (DT, 8, 1)
     scene = os.path.join(workdir, "scene.toml")
     text = SCENE.format(
@@ -207,11 +210,14 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None):
         mass=MASS, volume=VOLUME,
     )
     text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
+    if rapier and abs(round(0.01 / dt) - 0.01 / dt) < 1e-9:
+        text = text.replace(f"output_interval_s = {dt}", "output_interval_s = 0.01")
     with open(scene, "w") as f:
         f.write(text)
     out = os.path.join(workdir, "run")
     start = time.perf_counter()
-    subprocess.run([binary, "run", scene, "--out", out], check=True, capture_output=True)
+    subprocess.run([binary, "run", scene, "--out", out], check=True, capture_output=True,
+                   text=True)
     TIMES["ahcsim"] += time.perf_counter() - start
     t, top, z = [], [], []
     with open(os.path.join(out, "timeseries.csv")) as f:

@@ -229,12 +229,9 @@ impl SheaveContact {
         }
     }
 
-    /// The wheel's angle about its axle relative to its mount (rad, in (−π, π]).
+    /// The wheel's angle about its axle relative to its mount (rad, in (−2π, 2π]).
     pub fn wheel_angle_rad(&self, world: &PhysicsWorld) -> f64 {
-        let w = &world.bodies[self.rig.wheel];
-        let m = &world.bodies[self.rig.mount];
-        let q = m.rotation().inverse() * *w.rotation();
-        2.0 * q.y.atan2(q.w)
+        crate::rig::axle_angle_rad(world, self.rig.mount, self.rig.wheel)
     }
 
     /// Rope centreline of the local model (world frame), drum side first, and

@@ -7,6 +7,9 @@
 
 use rapier3d_f64::prelude::*;
 
+use crate::control::WinchState;
+use crate::rig::{axle_angle_rad, axle_speed_rad_s, substep_s};
+
 /// Torque per unit speed error of the motor's speed loop (N·m·s/rad).
 const SPEED_GAIN: f64 = 2.0e7;
 /// Payout-error gain of the outer loop (1/s).
@@ -22,8 +25,6 @@ pub struct WinchDrum {
     mount: RigidBodyHandle,
     /// Barrel radius (m).
     pub radius_m: f64,
-    /// Motor torque limit (N·m).
-    pub max_torque_n_m: f64,
     /// Drum angle from t = 0, unwrapped (rad), and the last wrapped reading.
     angle: [f64; 2],
     /// Payout at t = 0 (m).
@@ -80,7 +81,6 @@ impl WinchDrum {
             joint,
             mount,
             radius_m,
-            max_torque_n_m,
             angle: [0.0; 2],
             payout0_m,
             last_speed_m_s: speed0_m_s,
@@ -105,8 +105,7 @@ impl WinchDrum {
 
     /// After a step: tracks the drum's angle.
     pub fn after_step(&mut self, world: &PhysicsWorld, dt: f64) {
-        let q = world.bodies[self.mount].rotation().inverse() * *world.bodies[self.body].rotation();
-        let a = 2.0 * q.y.atan2(q.w);
+        let a = axle_angle_rad(world, self.mount, self.body);
         let pi = std::f64::consts::PI;
         let step = (a - self.angle[1] + pi).rem_euclid(2.0 * pi) - pi;
         self.angle = [self.angle[0] + step, a];
@@ -122,8 +121,7 @@ impl WinchDrum {
 
     /// Line speed, positive paying out (m/s).
     pub fn speed_m_s(&self, world: &PhysicsWorld) -> f64 {
-        let b = &world.bodies[self.body];
-        b.angvel().dot(b.rotation() * Vector::Y) * self.radius_m
+        axle_speed_rad_s(world, self.mount, self.body) * self.radius_m
     }
 
     /// The payout expected at the end of the next step of length `dt`.
@@ -134,13 +132,22 @@ impl WinchDrum {
     /// Torque the motor applied over the last substep, in the controller's sign
     /// (`WinchState::torque_n_m`): negative while it holds against the line.
     pub fn motor_torque_n_m(&self, world: &PhysicsWorld) -> f64 {
-        let ip = &world.integration_parameters;
-        let h = ip.dt / ip.num_solver_iterations.max(1) as f64;
         world
             .impulse_joints
             .get(self.joint)
             .and_then(|j| j.data.as_revolute())
-            .and_then(|r| r.motor().map(|m| -m.impulse / h))
+            .and_then(|r| r.motor().map(|m| -m.impulse / substep_s(world)))
             .unwrap_or(0.0)
+    }
+
+    /// The winch's state as the drum has it (the output row's payout, speed,
+    /// acceleration and torque).
+    pub fn state(&self, world: &PhysicsWorld) -> WinchState {
+        WinchState {
+            payout_m: self.payout_m(),
+            speed_m_s: self.speed_m_s(world),
+            accel_m_s2: self.accel_m_s2,
+            torque_n_m: self.motor_torque_n_m(world),
+        }
     }
 }

@@ -243,7 +243,7 @@ impl<'a> FlexibleSim<'a> {
             d0.v[2],
             static_top,
         );
-        let (rig, contact) = match (&scene.contact, &drive) {
+        let (mut rig, contact) = match (&scene.contact, &drive) {
             // One world: the rope over the sheave, and the line hanging from it.
             (Some(c), Drive::Ship { .. }) => {
                 let (contact, world) =
@@ -263,7 +263,6 @@ impl<'a> FlexibleSim<'a> {
             }
         };
         let top_tension = rig.static_tension_n[0];
-        let mut rig = rig;
         let drum = match (&drive, scene.drum.body) {
             (Drive::Ship { .. }, true) => {
                 let p = scene.drum.position_m;
@@ -469,14 +468,10 @@ impl<'a> FlexibleSim<'a> {
         let load = &self.rig.world.bodies[self.rig.load];
         let lp = load.translation();
         let n = self.rig.joints.len();
-        let mut ws = self.controller.state;
-        if let Some(dr) = &self.drum {
-            let w = &self.rig.world;
-            ws.payout_m = dr.payout_m();
-            ws.speed_m_s = dr.speed_m_s(w);
-            ws.accel_m_s2 = dr.accel_m_s2;
-            ws.torque_n_m = dr.motor_torque_n_m(w);
-        }
+        let ws = self
+            .drum
+            .as_ref()
+            .map_or(self.controller.state, |dr| dr.state(&self.rig.world));
         let mut row = vec![
             t,
             self.drive.wave(t),

@@ -117,7 +117,7 @@ impl Rig {
                 .pose(Pose::from_parts(top, q0()))
                 .build(),
         );
-        Self::assemble(scene, world, top_body, top, scene.rope.length_m)
+        Self::build_hanging(scene, world, top_body, top, scene.rope.length_m)
     }
 
     /// Builds the line into `world` (whose integration parameters it keeps),
@@ -125,16 +125,6 @@ impl Rig {
     /// `top_body`, whose centre is at `top`: one chain with what holds that body
     /// (the rope over the sheave, [`crate::sheave_rig`]).
     pub fn build_hanging(
-        scene: &Scene,
-        world: PhysicsWorld,
-        top_body: RigidBodyHandle,
-        top: Vector,
-        length_m: f64,
-    ) -> Rig {
-        Self::assemble(scene, world, top_body, top, length_m)
-    }
-
-    fn assemble(
         scene: &Scene,
         mut world: PhysicsWorld,
         top_body: RigidBodyHandle,
@@ -356,15 +346,36 @@ pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
     }
 }
 
+/// Length of one rapier substep (a motor's impulse is per substep).
+pub fn substep_s(world: &PhysicsWorld) -> f64 {
+    let ip = &world.integration_parameters;
+    ip.dt / ip.num_solver_iterations.max(1) as f64
+}
+
+/// Angle of `body` about its local Y axis (an axle) relative to `mount`, in
+/// (−2π, 2π] (the half-angle of the relative quaternion, doubled).
+pub fn axle_angle_rad(world: &PhysicsWorld, mount: RigidBodyHandle, body: RigidBodyHandle) -> f64 {
+    let q = world.bodies[mount].rotation().inverse() * *world.bodies[body].rotation();
+    2.0 * q.y.atan2(q.w)
+}
+
+/// Angular speed of `body` about its local Y axis relative to `mount` (rad/s).
+pub fn axle_speed_rad_s(
+    world: &PhysicsWorld,
+    mount: RigidBodyHandle,
+    body: RigidBodyHandle,
+) -> f64 {
+    let b = &world.bodies[body];
+    (b.angvel() - world.bodies[mount].angvel()).dot(b.rotation() * Vector::Y)
+}
+
 /// Axial force the solver applied in a joint's spring-damper over the last substep
 /// (its motor impulse ÷ the substep length; positive in tension). On short stiff
 /// joints this is the reliable tension: their stretch is below the solver's
 /// convergence error, so K·stretch is not.
 pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
-    let ip = &world.integration_parameters;
-    let h = ip.dt / ip.num_solver_iterations.max(1) as f64;
     match world.impulse_joints.get(jt.handle) {
-        Some(j) if jt.taut => j.data.motors[0].impulse / h,
+        Some(j) if jt.taut => j.data.motors[0].impulse / substep_s(world),
         _ => 0.0,
     }
 }

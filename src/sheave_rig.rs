@@ -14,7 +14,9 @@
 
 use rapier3d_f64::prelude::*;
 
-use crate::rig::{JointAxial, RopeJoint, joint_axial, joint_solver_tension, make_joint};
+use crate::rig::{
+    JointAxial, RopeJoint, axle_speed_rad_s, joint_axial, joint_solver_tension, make_joint,
+};
 use crate::rope::RopeProps;
 use crate::sheave::{
     ContactReport, ROPE_COLLIDER, SheaveGeometry, contact_report, escaped, groove_coordinates,
@@ -460,9 +462,7 @@ impl SheaveRig {
 
     /// Angular speed of the wheel about its axle, relative to its mount (rad/s).
     pub fn wheel_speed_rad_s(&self, world: &PhysicsWorld) -> f64 {
-        let b = &world.bodies[self.wheel];
-        let m = &world.bodies[self.mount];
-        (b.angvel() - m.angvel()).dot(b.rotation() * Vector::Y)
+        axle_speed_rad_s(world, self.mount, self.wheel)
     }
 
     /// The segment farthest out of the groove, if any has left it.

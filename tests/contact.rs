@@ -12,7 +12,8 @@ use crate::common::root;
 const DT: f64 = 0.002;
 
 /// 0.1 m segments (the paper's length) of the 32 mm wire over the default
-/// D/d = 40 sheave; 200 kg hangs on end A, end B is held kinematically.
+/// D/d = 40 sheave; 200 kg hangs on end A, end B is held kinematically at
+/// `end_b` = [x beyond the rim, z] from the wheel's centre.
 fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
     let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
     let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
@@ -26,7 +27,7 @@ fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
         mass_scale: 1.0,
         segment_length_m: 0.1,
         end_a: ([-rp, -1.5], End::Mass { mass_kg: 200.0 }),
-        end_b: (end_b, End::Kinematic),
+        end_b: ([rp + end_b[0], end_b[1]], End::Kinematic),
         free_wheel,
         friction,
         dt_s: DT,
@@ -74,8 +75,6 @@ fn capstan_ratio_at_the_slip_limit() {
     // lies outside them), so reading at the tangent joints misses that friction.
     let mu = 0.2;
     let s = spec(mu, false, [0.0, -1.5]);
-    let mut s = s;
-    s.end_b.0 = [s.geometry.pitch_radius_m, -1.5];
     let mut rig = SheaveModel::build(&s);
     let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
@@ -104,10 +103,7 @@ fn normal_force_balances_the_tension_resultant() {
     // wheel sum to the resultant of the two leg pulls, 2·T·sin(θ/2) along the
     // bisector, plus the weight of the rope between the cuts (3 % of the
     // resultant here, so it is added rather than ignored).
-    let s0 = spec(0.0, false, [0.0, 0.0]);
-    let rp = s0.geometry.pitch_radius_m;
-    let mut s = s0;
-    s.end_b.0 = [rp + 1.2, -1.0];
+    let mut s = spec(0.0, false, [1.2, -1.0]);
     // Near-zero bending stiffness: a bent rope's shear force at the tangent points
     // (dM/ds with M = EI/r) would otherwise add to the leg pulls.
     s.bending_scale = 1e-5;
@@ -156,10 +152,8 @@ fn normal_force_balances_the_tension_resultant() {
 fn free_sheave_turns_without_slip() {
     // Free sheave (its inertia on a revolute joint), μ = 0.3: end B is pulled down at
     // 0.2 m/s, lifting the 200 kg; at steady state the rim moves with the rope.
-    let s0 = spec(0.3, true, [0.0, 0.0]);
-    let rp = s0.geometry.pitch_radius_m;
-    let mut s = s0;
-    s.end_b.0 = [rp, -1.5];
+    let s = spec(0.3, true, [0.0, -1.5]);
+    let rp = s.geometry.pitch_radius_m;
     let mut rig = SheaveModel::build(&s);
     let v = 0.2;
     let [rim, slip] = run(
@@ -183,10 +177,7 @@ fn free_sheave_turns_without_slip() {
 
 #[test]
 fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
-    let s0 = spec(0.2, true, [0.0, 0.0]);
-    let rp = s0.geometry.pitch_radius_m;
-    let mut s = s0;
-    s.end_b.0 = [rp, -1.5];
+    let s = spec(0.2, true, [0.0, -1.5]);
     // Held still: the rope stays in the groove.
     let mut rig = SheaveModel::build(&s);
     let mut worst: f64 = 0.0;

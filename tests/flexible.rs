@@ -23,6 +23,29 @@ fn wet_rope_per_m(s: &Scene) -> f64 {
         * s.simulation.gravity_m_s2
 }
 
+/// Kicks the load down at 5 cm/s and returns the period of its free axial
+/// oscillation over the next `steps` steps (mean of the up-crossing intervals).
+fn free_period(sim: &mut FlexibleSim, steps: usize) -> f64 {
+    let load = sim.rig.load;
+    sim.rig.world.bodies[load].set_linvel(Vector::new(0.0, 0.0, -0.05), true);
+    let (mut t, mut z) = (vec![], vec![]);
+    for _ in 0..steps {
+        sim.step().unwrap();
+        t.push(sim.time());
+        z.push(sim.rig.world.bodies[load].translation().z - sim.rig.load_static_z);
+    }
+    let ups = up_crossings(&t, &z);
+    (ups.last().unwrap() - ups[0]) / (ups.len() - 1) as f64
+}
+
+/// DNV-RP-H103's axial natural period of the load on `length` of wire:
+/// T0 = 2π√((M + A33 + m·L/3)/(EA/L)).
+fn t0(s: &Scene, length: f64) -> f64 {
+    let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
+    let m = s.load.mass_kg + s.load_added_mass_kg() + s.rope.mass_per_length_kg_m * length / 3.0;
+    2.0 * PI * (m / (ea / length)).sqrt()
+}
+
 /// Top tension = submerged load + submerged rope weight (0.5 %), held over 20 s of
 /// rapier dynamics with gravity, buoyancy and the bushing springs.
 #[test]
@@ -59,20 +82,8 @@ fn natural_period_1000_and_3000_m() {
         });
         let motion = ShipMotion::calm();
         let mut sim = FlexibleSim::new(&s, &motion).unwrap();
-        let load = sim.rig.load;
-        sim.rig.world.bodies[load].set_linvel(Vector::new(0.0, 0.0, -0.05), true);
-        let (mut t, mut z) = (vec![], vec![]);
-        for _ in 0..6000 {
-            sim.step().unwrap();
-            t.push(sim.time());
-            z.push(sim.rig.world.bodies[load].translation().z - sim.rig.load_static_z);
-        }
-        let ups = up_crossings(&t, &z);
-        let period = (ups.last().unwrap() - ups[0]) / (ups.len() - 1) as f64;
-        let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
-        let m =
-            s.load.mass_kg + s.load_added_mass_kg() + s.rope.mass_per_length_kg_m * length / 3.0;
-        let t0 = 2.0 * PI * (m / (ea / length)).sqrt();
+        let period = free_period(&mut sim, 6000);
+        let t0 = t0(&s, length);
         assert!(
             rel(period, t0) < 0.03,
             "{length} m: {period} s vs T0 {t0} s"
@@ -94,7 +105,6 @@ fn taut_line_setting_holds_statics_and_natural_period() {
     });
     let motion = ShipMotion::calm();
     let mut sim = FlexibleSim::new(&s, &motion).unwrap();
-    let load = sim.rig.load;
     let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * 1000.0;
     let mut top = vec![];
     for _ in 0..2000 {
@@ -103,18 +113,8 @@ fn taut_line_setting_holds_statics_and_natural_period() {
     }
     let mean = top[1000..].iter().sum::<f64>() / 1000.0;
     assert!(rel(mean, expect) < 0.005, "top {mean} vs {expect}");
-    sim.rig.world.bodies[load].set_linvel(Vector::new(0.0, 0.0, -0.05), true);
-    let (mut t, mut z) = (vec![], vec![]);
-    for _ in 0..4000 {
-        sim.step().unwrap();
-        t.push(sim.time());
-        z.push(sim.rig.world.bodies[load].translation().z - sim.rig.load_static_z);
-    }
-    let ups = up_crossings(&t, &z);
-    let period = (ups.last().unwrap() - ups[0]) / (ups.len() - 1) as f64;
-    let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
-    let m = s.load.mass_kg + s.load_added_mass_kg() + s.rope.mass_per_length_kg_m * 1000.0 / 3.0;
-    let t0 = 2.0 * PI * (m / (ea / 1000.0)).sqrt();
+    let period = free_period(&mut sim, 4000);
+    let t0 = t0(&s, 1000.0);
     eprintln!(
         "taut-line setting: top {mean:.0} N (static {expect:.0} N), period {period:.4} s (T0 {t0:.4} s)"
     );
