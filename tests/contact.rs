@@ -78,21 +78,69 @@ fn capstan_ratio_at_the_slip_limit() {
     let mut rig = SheaveModel::build(&s);
     let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
-    let [ja, jb] = rig.rig.tangent_joints;
-    let (ja, jb) = (ja - 5, jb + 5);
-    let [ta, tb] = run(
+    let [ka, kb] = rig.rig.tangent_joints;
+    let (ja, jb) = (ka - 5, kb + 5);
+    let [ta, tb, at_a, at_b] = run(
         &mut rig,
         3000,
         1000,
         |t| [0.0, 0.0, 0.05 * (t - 1.0).max(0.0)],
-        |r| [r.tension_n(ja), r.tension_n(jb)],
+        |r| {
+            [
+                r.tension_n(ja),
+                r.tension_n(jb),
+                r.tension_n(ka),
+                r.tension_n(kb),
+            ]
+        },
     );
     let ratio = ta / tb;
     let exact = (mu * theta).exp();
-    eprintln!("capstan: T_A {ta:.1} N, T_B {tb:.1} N, ratio {ratio:.4}, e^(μθ) {exact:.4}");
+    // Coulomb at the slip limit, point by point, from the solver's manifolds; and
+    // the share of the normal load on segments outside the tangent joints.
+    let (mut saturated, mut total, mut outside, mut worst) = (0.0, 0.0, 0.0, 1.0f64);
+    let w = &rig.world;
+    for pair in w.narrow_phase.contact_pairs_with(rig.rig.wheel_collider) {
+        let rapier3d_f64::prelude::PairContacts::Rigid(rc) = &pair.contacts else {
+            continue;
+        };
+        let other = if pair.collider1 == rig.rig.wheel_collider {
+            pair.collider2
+        } else {
+            pair.collider1
+        };
+        let body = w.colliders[other].parent().unwrap();
+        let k = rig.rig.segments.iter().position(|&b| b == body).unwrap();
+        for p in rc.solver_manifolds().iter().flat_map(|m| m.points.iter()) {
+            let n = p.data.impulse;
+            if n <= 0.0 {
+                continue;
+            }
+            let f = p.data.tangent_impulse.norm() / (mu * n);
+            worst = worst.min(f);
+            total += n;
+            if (f - 1.0).abs() < 1e-6 {
+                saturated += n;
+            }
+            if k < ka || k >= kb {
+                outside += n;
+            }
+        }
+    }
+    eprintln!(
+        "capstan: on the legs T_A {ta:.1} N, T_B {tb:.1} N, ratio {ratio:.4}, e^(μθ) {exact:.4}; \
+         at the tangent joints {:.4}; normal load outside them {:.1} %; friction/(μN) at least {worst:.6}",
+        at_a / at_b,
+        100.0 * outside / total
+    );
     assert!(
         (ratio / exact - 1.0).abs() < 0.05,
         "T_A/T_B = {ratio:.4}, e^(μθ) = {exact:.4} (T_A {ta:.0} N, T_B {tb:.0} N)"
+    );
+    assert!(
+        saturated > 0.99 * total,
+        "only {:.1} % of the normal load slides at μ",
+        100.0 * saturated / total
     );
 }
 
