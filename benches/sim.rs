@@ -5,6 +5,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use ahcsim::Scene;
+use ahcsim::scene::LineSolver;
 use ahcsim::sea::{IrregularSea, Spectrum};
 use ahcsim::vessel::ShipMotion;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -56,6 +57,18 @@ fn flexible_model(c: &mut Criterion) {
             b.iter(|| ahcsim::flexible::run(black_box(&scene), &motion))
         });
     }
+    // The same line with the direct solve at its taut-line step (docs/convergence.md).
+    let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
+    scene.simulation.duration_s = 1.0;
+    scene.simulation.line_solver = LineSolver::Direct;
+    scene.simulation.dt_s = 0.02;
+    scene.simulation.output_interval_s = 0.02;
+    scene.simulation.substeps = 1;
+    let motion = ShipMotion::calm();
+    group.bench_function(
+        "bare 1000 m line, 50 segments, direct solver, dt 20 ms, 1 s simulated",
+        |b| b.iter(|| ahcsim::flexible::run(black_box(&scene), &motion)),
+    );
     group.finish();
 }
 
@@ -91,6 +104,27 @@ fn segment_count(c: &mut Criterion) {
                 })
             },
         );
+    }
+    group.finish();
+    // The direct solve: one block-tridiagonal solve per step, exact for any count,
+    // at the same dt 2 ms and no substeps.
+    let mut group = c.benchmark_group("segments-direct");
+    group.sample_size(10);
+    for n in [50usize, 200, 1000, 2000] {
+        let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
+        scene.simulation.duration_s = 0.1;
+        scene.simulation.line_solver = LineSolver::Direct;
+        scene.simulation.substeps = 1;
+        let seg = scene.rope.length_m / n as f64;
+        scene.rope.segments.fine_length_m = seg;
+        scene.rope.segments.coarse_length_m = seg;
+        let motion = ShipMotion::calm();
+        group.bench_function(format!("{n} segments, direct, 0.1 s simulated"), |b| {
+            b.iter(|| {
+                let (_, err) = ahcsim::flexible::run(black_box(&scene), &motion);
+                assert!(err.is_none(), "{n} segments: {err:?}");
+            })
+        });
     }
     group.finish();
 }

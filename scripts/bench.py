@@ -81,13 +81,15 @@ def main():
         return
     # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes, each
     # at its default step and at the cheapest step that keeps its own accuracy
-    # (docs/convergence.md): ahcsim 5 ms × 2 substeps × 5 PGS iterations, MoorDyn dtM 2 ms.
+    # (docs/convergence.md): ahcsim's rapier joints at 5 ms × 2 substeps × 5 PGS
+    # iterations, its direct solver at 20 ms, MoorDyn at dtM 2 ms.
     mc.DURATION = 120.0
     amp, period = 0.5, 5.0
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for label, rapier in [("ahcsim, dt 2 ms × 8 substeps", None),
-                              ("ahcsim, dt 5 ms × 2 substeps × 5 PGS", (0.005, 2, 5))]:
+                              ("ahcsim, dt 5 ms × 2 substeps × 5 PGS", (0.005, 2, 5)),
+                              ("ahcsim, direct solver, dt 20 ms", (0.02, 1, 1, "direct"))]:
             mc.TIMES["ahcsim"] = 0.0
             f = mc.figures(*mc.ahcsim_case(binary, work, amp, period, rapier))
             rows.append((label + " (whole process)", mc.TIMES["ahcsim"], f))
@@ -99,15 +101,18 @@ def main():
     print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave:\n")
     print("| Code | Wall time | Per simulated s | Top tension max / min (kN) | vs MoorDyn dtM 0.5 ms |")
     print("|---|---|---|---|---|")
-    ref = rows[2][2]
+    ref = rows[3][2]
     for label, wall, f in rows:
-        dev = max(abs(f[0] - ref[0]) / ref[0], abs(f[1] - ref[1]) / ref[1])
+        # Both extremes relative to MoorDyn's maximum, as in the cross-check.
+        dev = max(abs(f[0] - ref[0]), abs(f[1] - ref[1])) / ref[0]
         print(f"| {label} | {wall:.2f} s | {1000 * wall / mc.DURATION:.1f} ms | {f[0] / 1e3:.2f} / {f[1] / 1e3:.2f} | {100 * dev:.2f} % |")
-    fast, md_fast = rows[1][1], rows[3][1]
-    print(
-        f"\nahcsim / MoorDyn wall time, each at its cheapest accurate step: {fast / md_fast:.2f} "
-        f"(target ≤ 0.5); against MoorDyn at dtM 0.5 ms: {fast / rows[2][1]:.2f}"
-    )
+    md_fast = rows[4][1]
+    for k, name in [(1, "rapier joints"), (2, "direct solver")]:
+        print(
+            f"\nahcsim ({name}) / MoorDyn wall time, each at its cheapest accurate step: "
+            f"{rows[k][1] / md_fast:.2f} (target ≤ 0.5); against MoorDyn at dtM 0.5 ms: "
+            f"{rows[k][1] / rows[3][1]:.2f}"
+        )
 
 if __name__ == "__main__":
     main()

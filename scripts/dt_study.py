@@ -15,7 +15,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import moordyn_crosscheck as mc  # noqa: E402
 
-# (dt, substeps, PGS iterations); stabilization iterations stay at 1.
+# (dt, substeps, PGS iterations[, line solver]); stabilization iterations stay at 1.
 SETTINGS = [
     (0.002, 8, 1),
     (0.005, 2, 1),
@@ -26,6 +26,11 @@ SETTINGS = [
     (0.0025, 1, 8),
     (0.002, 4, 2),
     (0.01, 2, 6),
+    # The direct line solver (backward Euler; substeps and PGS do not apply to it).
+    (0.002, 1, 1, "direct"),
+    (0.005, 1, 1, "direct"),
+    (0.01, 1, 1, "direct"),
+    (0.02, 1, 1, "direct"),
 ]
 MOORDYN_DTM = ["0.0005", "0.002"]
 
@@ -33,15 +38,19 @@ MOORDYN_DTM = ["0.0005", "0.002"]
 def main():
     binary = sys.argv[1]
     mc.DURATION = 120.0
-    print("| Heave | dt (ms) | substeps | PGS | ms per simulated s | top tension max / min (kN) | load heave range (m) |")
-    print("|---|---|---|---|---|---|---|")
+    print("| Heave | solver | dt (ms) | substeps | PGS | ms per simulated s | top tension max / min (kN) | load heave range (m) |")
+    print("|---|---|---|---|---|---|---|---|")
     for amp, period in [(0.5, 5.0), (1.5, 3.0)]:
-        for dt, ss, pgs in SETTINGS:
-            label = f"| {amp} m / {period:g} s | {1000 * dt:g} | {ss} | {pgs} |"
+        for setting in SETTINGS:
+            dt, ss, pgs, *solver = setting
+            if solver:
+                label = f"| {amp} m / {period:g} s | {solver[0]} | {1000 * dt:g} | — | — |"
+            else:
+                label = f"| {amp} m / {period:g} s | rapier | {1000 * dt:g} | {ss} | {pgs} |"
             with tempfile.TemporaryDirectory() as w:
                 mc.TIMES["ahcsim"] = 0.0
                 try:
-                    hi, lo, rng = mc.figures(*mc.ahcsim_case(binary, w, amp, period, (dt, ss, pgs)))
+                    hi, lo, rng = mc.figures(*mc.ahcsim_case(binary, w, amp, period, setting))
                 except subprocess.CalledProcessError as e:
                     print(f"{label} — | stopped: {e.stderr.strip().split('. Likely')[0]} | — |")
                     continue
@@ -52,7 +61,7 @@ def main():
                 mc.TIMES["moordyn"] = 0.0
                 hi, lo, rng = mc.figures(*mc.moordyn_case(w, amp, period, dtm))
             ms = 1000 * mc.TIMES["moordyn"] / mc.DURATION
-            print(f"| {amp} m / {period:g} s | MoorDyn, dtM {1000 * float(dtm):g} ms | | | {ms:.1f} | {hi / 1e3:.2f} / {lo / 1e3:.2f} | {rng:.3f} |")
+            print(f"| {amp} m / {period:g} s | MoorDyn | {1000 * float(dtm):g} (dtM) | | | {ms:.1f} | {hi / 1e3:.2f} / {lo / 1e3:.2f} | {rng:.3f} |")
 
 
 if __name__ == "__main__":

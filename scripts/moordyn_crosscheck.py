@@ -199,10 +199,11 @@ def moordyn_case(workdir, amp, period, dtm="0.0005"):
 
 
 def ahcsim_case(binary, workdir, amp, period, rapier=None):
-    """The line in ahcsim. `rapier`: optional (dt, substeps, PGS iterations) instead
-    of DT, 8, 1; then rows are written every 10 ms where dt divides it. A run that
-    stops raises subprocess.CalledProcessError (its stderr is the reason)."""
-    dt, ss, pgs = rapier or (DT, 8, 1)
+    """The line in ahcsim. `rapier`: optional (dt, substeps, PGS iterations[,
+    line solver]) instead of DT, 8, 1 (and the default "rapier" solver); then rows
+    are written every 10 ms where dt divides it. A run that stops raises
+    subprocess.CalledProcessError (its stderr is the reason)."""
+    dt, ss, pgs, *solver = rapier or (DT, 8, 1)
     scene = os.path.join(workdir, "scene.toml")
     text = SCENE.format(
         duration=DURATION, dt=dt, ramp=RAMP, g=G, rho=RHO, amp=amp, period=period, d=D,
@@ -210,6 +211,8 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None):
         mass=MASS, volume=VOLUME,
     )
     text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
+    if solver:
+        text = text.replace("substeps = ", f'line_solver = "{solver[0]}"\nsubsteps = ', 1)
     if rapier and abs(round(0.01 / dt) - 0.01 / dt) < 1e-9:
         text = text.replace(f"output_interval_s = {dt}", "output_interval_s = 0.01")
     with open(scene, "w") as f:
@@ -229,6 +232,10 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None):
 
 
 TIMES = {"moordyn": 0.0, "ahcsim": 0.0}
+# The direct line solver's settings (dt, substeps, PGS, solver) in the second table.
+DIRECT = [(0.002, 1, 1, "direct"), (0.02, 1, 1, "direct")]
+DIRECT_TOL = 0.03
+DIRECT_TIME = {d: 0.0 for d in DIRECT}
 
 
 def figures(t, top, z):
@@ -244,7 +251,7 @@ def rel(a, b, scale):
 
 def main():
     binary, out_md = sys.argv[1], sys.argv[2]
-    rows, failures = [], 0
+    rows, direct_rows, failures = [], [], 0
     for amp, period, tol in CASES:
         with tempfile.TemporaryDirectory() as wd:
             a = figures(*ahcsim_case(binary, wd, amp, period))
@@ -268,6 +275,30 @@ def main():
             f"{100*worst:.1f} % | {tol_text} | {verdict} |"
         )
         print(rows[-1], flush=True)
+        # The direct line solver (docs/convergence.md) on the same case: gated at 3 %
+        # where the wire stays taut (the accuracy of the speed comparison with
+        # MoorDyn), reported where it goes slack.
+        cells = []
+        for setting in DIRECT:
+            with tempfile.TemporaryDirectory() as wd:
+                start = TIMES["ahcsim"]
+                try:
+                    d = figures(*ahcsim_case(binary, wd, amp, period, setting))
+                except subprocess.CalledProcessError as e:
+                    cells.append("stopped: " + e.stderr.strip().split(". Likely")[0].split(": ", 1)[-1])
+                    continue
+                finally:
+                    DIRECT_TIME[setting] += TIMES["ahcsim"] - start
+                    TIMES["ahcsim"] = start
+            err = max(rel(d[0], m[0], m[0]), rel(d[1], m[1], m[0]), rel(d[2], m[2], m[2]))
+            verdict = "reported"
+            if slack == "no":
+                ok = err <= DIRECT_TOL
+                failures += 0 if ok else 1
+                verdict = "pass" if ok else "FAIL"
+            cells.append(f"{d[0]/1e3:.1f} / {d[1]/1e3:.1f} kN, {d[2]:.3f} m: {100*err:.1f} % ({verdict})")
+        direct_rows.append(f"| {amp} | {period} | {slack} | " + " | ".join(cells) + " |")
+        print(direct_rows[-1], flush=True)
     with open(out_md, "w") as f:
         f.write(
             "# Cross-check against MoorDyn\n\n"
@@ -286,6 +317,18 @@ def main():
         )
         f.write("\n".join(rows) + "\n")
         f.write(NOTES)
+        f.write(
+            "\n## The direct line solver\n\n"
+            "`simulation.line_solver = \"direct\"`: the bushings solved by backward Euler in "
+            "one block-tridiagonal solve per step (`src/bushing.rs`). MoorDyn's figures as "
+            "above; each cell is max / min tension, load heave range, and the worst error. "
+            f"Gated at {100 * DIRECT_TOL:.0f} % where the wire stays taut; reported where it "
+            "goes slack: backward Euler damps the snap wave, so its peaks are low at these "
+            "steps (docs/convergence.md).\n\n"
+            "| A (m) | T (s) | slack | " + " | ".join(f"direct, dt {1000 * d[0]:g} ms" for d in DIRECT) + " |\n"
+            "|---|---|---|" + "---|" * len(DIRECT) + "\n"
+        )
+        f.write("\n".join(direct_rows) + "\n")
         simulated = DURATION * len(CASES)
         f.write(
             "\nWall time per simulated second over these runs, one core: MoorDyn "
@@ -293,6 +336,11 @@ def main():
             f"from Python every {DT * 1e3:.0f} ms, internal dtM 0.5 ms); ahcsim "
             f"{1e3 * TIMES['ahcsim'] / simulated:.0f} ms (whole process, writing every "
             "sample to CSV; dt 2 ms, 8 substeps). `cargo bench --bench sim` times the rig alone.\n"
+        )
+        f.write(
+            "The direct solver, same measure: "
+            + ", ".join(f"dt {1000 * d[0]:g} ms {1e3 * DIRECT_TIME[d] / simulated:.1f} ms" for d in DIRECT)
+            + " (runs that stopped included up to their stop).\n"
         )
     sys.exit(1 if failures else 0)
 

@@ -361,7 +361,13 @@ impl<'a> FlexibleSim<'a> {
         }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
-        self.rig.step();
+        self.rig.step().map_err(|body| Error::Numerical {
+            time_s: t_next,
+            body,
+            quantity: "the line's implicit bushing matrix is not positive definite".into(),
+            hint: "a body has lost its mass or a state is not a number: reduce simulation.dt_s"
+                .into(),
+        })?;
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

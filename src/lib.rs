@@ -13,6 +13,7 @@
 
 pub mod analytic;
 pub mod app;
+pub mod bushing;
 pub mod contact;
 pub mod control;
 pub mod drum;

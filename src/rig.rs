@@ -8,10 +8,11 @@
 
 use rapier3d_f64::prelude::*;
 
+use crate::bushing::DirectChain;
 use crate::hydro::{LoadHydro, RopeDrag, Water, load_force, segment_force};
 use crate::rope::RopeProps;
 use crate::rope_plan::segment_lengths;
-use crate::scene::Scene;
+use crate::scene::{LineSolver, Scene};
 
 const AXES: [JointAxis; 6] = [
     JointAxis::LinX,
@@ -39,8 +40,9 @@ pub struct Segment {
 /// One bushing joint between two consecutive bodies of the chain.
 #[derive(Debug, Clone, Copy)]
 pub struct RopeJoint {
-    /// rapier joint.
-    pub handle: ImpulseJointHandle,
+    /// rapier joint (none when the bushing is a force element of a
+    /// [`DirectChain`]).
+    pub handle: Option<ImpulseJointHandle>,
     /// Upper body.
     pub upper: RigidBodyHandle,
     /// Lower body.
@@ -96,6 +98,8 @@ pub struct Rig {
     pub water: Water,
     /// Rope drag coefficients.
     pub rope_drag: RopeDrag,
+    /// The implicit solve of the line's bushings (`line_solver = "direct"`).
+    pub chain: Option<DirectChain>,
 }
 
 impl Rig {
@@ -194,6 +198,11 @@ impl Rig {
         let mut upper_anchor = Vector::ZERO;
         let mut z = top.z;
         let radius = rope.diameter_m / 2.0;
+        let direct = sim.line_solver == LineSolver::Direct;
+        // With the direct solve, the bushing to a dynamic top (the rope over the
+        // sheave) stays a rapier joint: that body is in rapier's contact solve.
+        let top_dynamic = world.bodies[top_body].is_dynamic();
+        let rapier_joint = |j: usize| !direct || (j == 0 && top_dynamic);
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;
@@ -205,6 +214,8 @@ impl Rig {
                 RigidBodyBuilder::dynamic()
                     .pose(Pose::from_parts(Vector::new(top.x, top.y, centre), q))
                     .can_sleep(false)
+                    // The direct solve leaves out the (negligible) gyroscopic terms.
+                    .gyroscopic_forces_enabled(!direct)
                     .additional_mass_properties(
                         ColliderBuilder::capsule_y(half, radius)
                             .mass(rope.mass_per_m * l)
@@ -215,7 +226,7 @@ impl Rig {
             );
             let anchor = Vector::new(0.0, l / 2.0, 0.0);
             joints.push(make_joint(
-                &mut world,
+                rapier_joint(i).then_some(&mut world),
                 upper,
                 body,
                 upper_anchor,
@@ -246,11 +257,12 @@ impl Rig {
                     q,
                 ))
                 .can_sleep(false)
+                .gyroscopic_forces_enabled(!direct)
                 .additional_mass_properties(load_mass)
                 .build(),
         );
         joints.push(make_joint(
-            &mut world,
+            rapier_joint(n).then_some(&mut world),
             upper,
             load_body,
             upper_anchor,
@@ -259,6 +271,12 @@ impl Rig {
             stiff[n],
             damping,
         ));
+        // rapier fills in mass properties at the first step; the direct solve
+        // needs them before it.
+        for h in segments.iter().map(|s| s.body).chain([load_body]) {
+            world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
+        }
+        let chain = direct.then(|| DirectChain::new(&world, &joints, usize::from(top_dynamic)));
         Rig {
             world,
             top: top_body,
@@ -275,6 +293,7 @@ impl Rig {
                 cn: scene.rope.normal_drag_coefficient,
                 ct: scene.rope.tangential_drag_coefficient,
             },
+            chain,
         }
     }
 
@@ -317,9 +336,23 @@ impl Rig {
         self.world.bodies[self.top].set_next_kinematic_position(Pose::from_parts(p, q0()));
     }
 
-    /// Steps the world by one dt.
-    pub fn step(&mut self) {
+    /// Steps the world by one dt: the direct solve of the line's bushings, if
+    /// any, then rapier. An error names the body at which the solve broke down.
+    pub fn step(&mut self) -> Result<(), String> {
+        if let Some(chain) = &mut self.chain {
+            chain
+                .apply(&mut self.world, &mut self.joints)
+                .map_err(|k| {
+                    let i = chain.first_joint() + k;
+                    match i.checked_sub(1) {
+                        Some(s) if s < self.segments.len() => format!("rope segment {s}"),
+                        Some(_) => "load".to_string(),
+                        None => "top of the line".to_string(),
+                    }
+                })?;
+        }
         self.world.step();
+        Ok(())
     }
 }
 
@@ -374,7 +407,7 @@ pub fn axle_speed_rad_s(
 /// joints this is the reliable tension: their stretch is below the solver's
 /// convergence error, so K·stretch is not.
 pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
-    match world.impulse_joints.get(jt.handle) {
+    match jt.handle.and_then(|h| world.impulse_joints.get(h)) {
         Some(j) if jt.taut => j.data.motors[0].impulse / substep_s(world),
         _ => 0.0,
     }
@@ -397,7 +430,10 @@ fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
         }
         if taut != jt.taut {
             jt.taut = taut;
-            if let Some(joint) = world.impulse_joints.get_mut(jt.handle, false) {
+            if let Some(joint) = jt
+                .handle
+                .and_then(|h| world.impulse_joints.get_mut(h, false))
+            {
                 if taut {
                     joint.data.set_motor_position(
                         JointAxis::LinX,
@@ -418,11 +454,12 @@ fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
     slack
 }
 
-/// Inserts a 6-DOF bushing joint (Eq 11) between two bodies; the joint's x axis
-/// is local −Y of both, so its axial coordinate is the stretch.
+/// A 6-DOF bushing (Eq 11) between two bodies, inserted in `world` as a rapier
+/// joint if given (else a force element for [`DirectChain`]); the joint's x
+/// axis is local −Y of both, so its axial coordinate is the stretch.
 #[allow(clippy::too_many_arguments)]
 pub fn make_joint(
-    world: &mut PhysicsWorld,
+    world: Option<&mut PhysicsWorld>,
     upper: RigidBodyHandle,
     lower: RigidBodyHandle,
     anchor_upper: Vector,
@@ -447,7 +484,7 @@ pub fn make_joint(
             damping[i],
         );
     }
-    let handle = world.impulse_joints.insert(upper, lower, b.build(), true);
+    let handle = world.map(|w| w.impulse_joints.insert(upper, lower, b.build(), true));
     RopeJoint {
         handle,
         upper,

@@ -100,6 +100,23 @@ pub struct Simulation {
     /// rapier stabilization (bias-free) iterations per substep (flexible model).
     #[serde(default = "default_stabilization")]
     pub stabilization_iterations: u32,
+    /// How the line's bushings are solved (flexible model).
+    #[serde(default)]
+    pub line_solver: LineSolver,
+}
+
+/// How the bushings of the line (the rope below the sheave) are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineSolver {
+    /// Each bushing is a rapier joint with six force-based motors, solved by
+    /// rapier's PGS with the other constraints.
+    #[default]
+    Rapier,
+    /// The bushings are force elements, linearised and integrated by backward
+    /// Euler in one block-tridiagonal solve per step (exact and O(N);
+    /// `crate::bushing`); rapier integrates the bodies.
+    Direct,
 }
 
 fn default_output_interval() -> f64 {
@@ -1113,6 +1130,32 @@ impl Scene {
                 ),
             );
         }
+        // The direct solve linearises about the current geometry and leaves out
+        // the tension's geometric stiffness, so a transverse wave must not cross a
+        // segment within a step: dt ≤ L/c with c = √(T/m′) at the static top
+        // tension (snap loads raise c; the implicit terms give the margin).
+        if self.model == Model::Flexible
+            && self.simulation.line_solver == LineSolver::Direct
+            && crate::rope_plan::segment_count(r).is_some_and(|n| n <= 20_000)
+        {
+            let shortest = crate::rope_plan::segment_lengths(r)
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            let c = (crate::rope::static_top_tension_n(self) / r.mass_per_length_kg_m).sqrt();
+            let limit = shortest / c;
+            if limit.is_finite() && limit > 0.0 {
+                v.check(
+                    self.simulation.dt_s <= limit,
+                    "simulation.dt_s",
+                    format!(
+                        "{} s is too long for the direct solve: a transverse wave \
+                         (c = {c:.0} m/s at the static tension) crosses the {shortest} m \
+                         segments in {limit:.4} s; shorten dt_s or lengthen the segments",
+                        self.simulation.dt_s
+                    ),
+                );
+            }
+        }
         let dmp = &r.damping;
         v.range(
             "rope.damping.axial_n_s_m",
@@ -1257,6 +1300,12 @@ impl Scene {
                 Some("shorter than the groove arc it resolves, longer than 2 cm"),
             );
             v.range("contact.friction", c.friction, 0.0, 1.0, "");
+            v.check(
+                self.simulation.line_solver == LineSolver::Rapier,
+                "simulation.line_solver",
+                "\"direct\" is not available with [contact] (the line hangs from the \
+                 contact model's rope, in rapier's contact solve): use \"rapier\"",
+            );
             v.range(
                 "contact.drum_side_length_m",
                 c.drum_side_length_m,

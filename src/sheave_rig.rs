@@ -375,7 +375,7 @@ impl SheaveRig {
             );
             let anchor = Vector::new(0.0, ds / 2.0, 0.0);
             joints.push(make_joint(
-                world,
+                Some(&mut *world),
                 upper,
                 body,
                 upper_anchor,
@@ -395,7 +395,7 @@ impl SheaveRig {
             spec.end_b.1,
         );
         joints.push(make_joint(
-            world,
+            Some(&mut *world),
             upper,
             end_b,
             upper_anchor,

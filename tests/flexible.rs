@@ -121,6 +121,59 @@ fn taut_line_setting_holds_statics_and_natural_period() {
     assert!(rel(period, t0) < 0.03, "{period} s vs T0 {t0} s");
 }
 
+/// The direct solve of the bushings (`line_solver = "direct"`, backward Euler, one
+/// block-tridiagonal solve per step) at its speed setting, dt 20 ms: statics within
+/// 0.5 % and the natural period within 3 % of T0 on 1000 m and 3000 m (50 and 150
+/// segments); and on 2000 segments of 0.5 m at dt 2 ms (the longest step the scene
+/// check allows them is 3.4 ms), which rapier's PGS only holds at 16 substeps × 16
+/// iterations (tests/reliability.rs). The references and tolerances are those of
+/// the tests above.
+#[test]
+fn direct_solver_holds_statics_and_natural_period() {
+    // (length, segments, dt, seconds held, seconds of free oscillation)
+    for (length, segments, dt, held, free) in [
+        (1000.0, 50usize, 0.02, 10.0, 40.0),
+        (3000.0, 150, 0.02, 10.0, 40.0),
+        (1000.0, 2000, 0.002, 4.0, 12.0),
+    ] {
+        let s = bare(length, |s| {
+            s.simulation.line_solver = ahcsim::scene::LineSolver::Direct;
+            s.simulation.dt_s = dt;
+            s.simulation.output_interval_s = dt;
+            s.simulation.substeps = 1;
+            s.simulation.duration_s = 60.0;
+            let seg = length / segments as f64;
+            s.rope.segments.fine_length_m = seg;
+            s.rope.segments.coarse_length_m = seg;
+        });
+        let motion = ShipMotion::calm();
+        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        assert_eq!(sim.rig.segments.len(), segments);
+        let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * length;
+        let mut top = vec![];
+        let steps = (held / dt).round() as usize;
+        for _ in 0..steps {
+            sim.step().unwrap();
+            top.push(sim.rig.axial(0).tension_n);
+        }
+        let mean = top[steps / 2..].iter().sum::<f64>() / (steps - steps / 2) as f64;
+        let period = free_period(&mut sim, (free / dt).round() as usize);
+        let t0 = t0(&s, length);
+        eprintln!(
+            "direct, dt {dt} s, {length} m in {segments} segments: top {mean:.0} N (static \
+             {expect:.0} N), period {period:.4} s (T0 {t0:.4} s)"
+        );
+        assert!(
+            rel(mean, expect) < 0.005,
+            "{segments}: top {mean} vs {expect}"
+        );
+        assert!(
+            rel(period, t0) < 0.03,
+            "{segments}: {period} s vs T0 {t0} s"
+        );
+    }
+}
+
 /// Heaving the top faster than the load can follow (A·ω² > g) slacks the wire:
 /// tension reaches zero, the load falls, and the re-tension snaps well above static.
 #[test]
