@@ -486,10 +486,10 @@ fn default_mass_scale() -> f64 {
     100.0
 }
 fn default_contact_substeps() -> u32 {
-    16
+    8
 }
 fn default_contact_pgs() -> u32 {
-    2
+    4
 }
 
 /// Winch drum on deck.
