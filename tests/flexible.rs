@@ -176,23 +176,37 @@ fn direct_solver_holds_statics_and_natural_period() {
 
 /// Heaving the top faster than the load can follow (A·ω² > g) slacks the wire:
 /// tension reaches zero, the load falls, and the re-tension snaps well above static.
+/// Both line solvers (the direct one at dt 2 ms, no substeps).
 #[test]
 fn slack_and_snap_under_violent_heave() {
-    let s = bare(1000.0, |s| {
-        s.bare_line.as_mut().unwrap().top_motion = ahcsim::scene::TopMotion::Sinusoid;
-        s.bare_line.as_mut().unwrap().amplitude_m = 1.5;
-        s.bare_line.as_mut().unwrap().period_s = 2.0;
-        s.simulation.duration_s = 30.0;
-    });
-    let (series, err) = flexible::run(&s, &ShipMotion::calm());
-    assert!(err.is_none(), "{err:?}");
-    let top = series.column("rope_tension_n").unwrap();
-    let slack = series.column("slack_joints").unwrap();
-    assert!(slack.iter().any(|&n| n > 0.0), "never slack");
-    assert!(top.iter().all(|&t| t >= 0.0));
-    let statics = s.load_submerged_weight_n() + wet_rope_per_m(&s) * 1000.0;
-    let max = top.iter().cloned().fold(0.0, f64::max);
-    assert!(max > 2.0 * statics, "peak {max} vs static {statics}");
+    for direct in [false, true] {
+        let s = bare(1000.0, |s| {
+            s.bare_line.as_mut().unwrap().top_motion = ahcsim::scene::TopMotion::Sinusoid;
+            s.bare_line.as_mut().unwrap().amplitude_m = 1.5;
+            s.bare_line.as_mut().unwrap().period_s = 2.0;
+            s.simulation.duration_s = 30.0;
+            if direct {
+                s.simulation.line_solver = ahcsim::scene::LineSolver::Direct;
+                s.simulation.substeps = 1;
+            }
+        });
+        let (series, err) = flexible::run(&s, &ShipMotion::calm());
+        assert!(err.is_none(), "direct {direct}: {err:?}");
+        let top = series.column("rope_tension_n").unwrap();
+        let slack = series.column("slack_joints").unwrap();
+        assert!(
+            slack.iter().any(|&n| n > 0.0),
+            "direct {direct}: never slack"
+        );
+        assert!(top.iter().all(|&t| t >= 0.0));
+        let statics = s.load_submerged_weight_n() + wet_rope_per_m(&s) * 1000.0;
+        let max = top.iter().cloned().fold(0.0, f64::max);
+        eprintln!("violent heave, direct {direct}: peak {max:.0} N, static {statics:.0} N");
+        assert!(
+            max > 2.0 * statics,
+            "direct {direct}: peak {max} vs static {statics}"
+        );
+    }
 }
 
 fn paper_55kn(ahc: &str, secs: f64) -> Scene {
