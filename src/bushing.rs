@@ -214,7 +214,7 @@ impl DirectChain {
             *st = JointState {
                 ra: skew(&v3(pa - ba.center_of_mass())),
                 rb: skew(&v3(pb - bb.center_of_mass())),
-                x: v3(ba.rotation() * Vector::new(0.0, -1.0, 0.0)),
+                x: v3(ba.rotation() * jt.axis_upper),
                 delta: v3(pb - pa),
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };

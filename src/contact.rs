@@ -13,9 +13,10 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use crate::rope::RopeProps;
+use crate::scene::AhcMode;
 use crate::scene::{Contact, OnEscape, Scene};
 use crate::sheave::SheaveGeometry;
-use crate::sheave_rig::{End, SheaveRig, SheaveRigSpec, tangent_angles};
+use crate::sheave_rig::{DrumSpec, End, SheaveRig, SheaveRigSpec, tangent_angles};
 use crate::vessel::{ShipState, a_frame_points};
 
 /// Output columns the contact model adds to a flexible run.
@@ -28,6 +29,20 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ("rope_lateral_offset_m", "m"),
     ("escape_events", "1"),
 ];
+
+/// Output columns a modelled drum (`contact.drum`) adds.
+pub const DRUM_COLUMNS: &[(&str, &str)] = &[
+    ("drum_wrap_rad", "rad"),
+    ("drum_payout_m", "m"),
+    ("drum_motor_torque_n_m", "N*m"),
+    ("drum_speed_rad_s", "rad/s"),
+];
+
+/// Speed-loop gain of the winch motor (N·m per rad/s of speed error): stiff
+/// enough that the line's 40–90 kN·m hold the drum within a few rad/s·1e-2.
+const DRUM_SPEED_GAIN: f64 = 2.0e6;
+/// Payout-error gain of the winch's outer loop (1/s).
+const DRUM_POSITION_GAIN: f64 = 50.0;
 
 /// A rope escape from the groove.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,6 +75,9 @@ pub struct SheaveContact {
     payout0_m: f64,
     /// Payout run from `payout0_m` (haul-in, pay-out) the local rope can take.
     stroke_m: [f64; 2],
+    /// Drum angle about its axle from t = 0, unwrapped (rad), and the last
+    /// wrapped reading.
+    drum_angle: [f64; 2],
     /// What to do on an escape.
     pub on_escape: OnEscape,
     /// Wrap angle of the rope path for the A-frame and drum geometry.
@@ -104,6 +122,20 @@ impl SheaveContact {
         let leg = c.drum_side_length_m.min(span);
         let end_a = [ta[0] - u[0] * leg, ta[1] - u[1] * leg];
         let rope = RopeProps::from_scene(scene);
+        let drum_spec = c.drum.then(|| DrumSpec {
+            centre: [d[0] - b.x, d[2] - b.z],
+            barrel_radius_m: scene.drum.barrel_diameter_m / 2.0,
+            width_m: scene.drum.width_m,
+            inertia_kg_m2: scene.drum.inertia_kg_m2,
+            wound_m: c.drum_wound_m,
+            span_segment_m: c.span_segment_length_m,
+            max_torque_n_m: if scene.ahc.mode == AhcMode::Realistic {
+                scene.ahc.max_torque_n_m
+            } else {
+                f64::MAX
+            },
+            speed_gain_n_m_s: DRUM_SPEED_GAIN,
+        });
         let spec = SheaveRigSpec {
             geometry: g,
             rope,
@@ -129,21 +161,30 @@ impl SheaveContact {
             initial_tension_n: tension_n,
             origin: Pose::from_parts(Self::world_point(st0, b_local), ship_rotation(st0)),
             mount_kinematic: true,
+            drum: drum_spec,
         };
         let mut world = SheaveRig::world(&spec);
         let rig = SheaveRig::build(&mut world, &spec);
         // Two segments short of either end reaching the wheel.
         let margin = 2.0 * c.segment_length_m;
+        let pay_out = match &rig.drum {
+            // What is wound on the barrel; hauling in, at most one turn in all.
+            Some(_) => c.drum_wound_m - margin,
+            None => leg - margin,
+        };
+        let haul_in = match &rig.drum {
+            Some(dr) => (c.load_side_length_m - margin)
+                .min(std::f64::consts::TAU * dr.pitch_radius_m - c.drum_wound_m - margin),
+            None => c.load_side_length_m - margin,
+        };
         let contact = SheaveContact {
             rig,
             b_local,
             span_dir: Vector::new(u[0], 0.0, u[1]),
             geometric_wrap_rad: phi_a.rem_euclid(std::f64::consts::TAU),
             payout0_m,
-            stroke_m: [
-                -(c.load_side_length_m - margin).max(0.0),
-                (leg - margin).max(0.0),
-            ],
+            stroke_m: [-haul_in.max(0.0), pay_out.max(0.0)],
+            drum_angle: [0.0; 2],
             on_escape: c.on_escape,
             escapes: vec![],
             out_of_groove: false,
@@ -178,6 +219,7 @@ impl SheaveContact {
         world: &mut PhysicsWorld,
         st: &ShipState,
         payout_m: f64,
+        speed_m_s: f64,
     ) -> Result<(), String> {
         let run = payout_m - self.payout0_m;
         if run < self.stroke_m[0] || run > self.stroke_m[1] {
@@ -190,10 +232,42 @@ impl SheaveContact {
         let rot = ship_rotation(st);
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
         self.rig.set_mount_target(world, pose);
-        // Paying out moves the drum-side end towards the sheave.
-        let a = self.rig.ends_local[0] + self.span_dir * run;
-        self.rig.set_end_target(world, 0, pose.transform_point(a));
+        match &self.rig.drum {
+            // The winch: a speed loop on the commanded line speed, corrected by
+            // the payout error, turns the drum (the motor's torque limit holds).
+            Some(dr) => {
+                let error = run - self.drum_payout_m();
+                let omega = (speed_m_s + DRUM_POSITION_GAIN * error) / dr.pitch_radius_m;
+                if let Some(j) = world.impulse_joints.get_mut(dr.joint, true)
+                    && let Some(r) = j.data.as_revolute_mut()
+                {
+                    r.set_motor_velocity(omega, DRUM_SPEED_GAIN);
+                }
+            }
+            // Paying out moves the drum-side end towards the sheave.
+            None => {
+                let a = self.rig.ends_local[0] + self.span_dir * run;
+                self.rig.set_end_target(world, 0, pose.transform_point(a));
+            }
+        }
         Ok(())
+    }
+
+    /// Rope paid out by the modelled drum since t = 0 (its angle × the rope's
+    /// radius on it); 0 without a drum.
+    pub fn drum_payout_m(&self) -> f64 {
+        self.rig
+            .drum
+            .as_ref()
+            .map_or(0.0, |d| self.drum_angle[0] * d.pitch_radius_m)
+    }
+
+    /// The drum's angle about its axle relative to the mount, in (−2π, 2π].
+    fn drum_reading(&self, world: &PhysicsWorld) -> Option<f64> {
+        let d = self.rig.drum.as_ref()?;
+        let m = world.bodies[self.rig.mount].rotation();
+        let q = m.inverse() * *world.bodies[d.body].rotation();
+        Some(2.0 * q.y.atan2(q.w))
     }
 
     /// After the step: records a new escape from the groove, if one began.
@@ -207,6 +281,12 @@ impl SheaveContact {
         tension_n: f64,
         line_slack: bool,
     ) -> Option<EscapeEvent> {
+        if let Some(a) = self.drum_reading(world) {
+            let tau = std::f64::consts::TAU;
+            let step = (a - self.drum_angle[1] + std::f64::consts::PI).rem_euclid(tau)
+                - std::f64::consts::PI;
+            self.drum_angle = [self.drum_angle[0] + step, a];
+        }
         match self.rig.escape(world) {
             Some(e) if !self.out_of_groove => {
                 self.out_of_groove = true;
@@ -239,8 +319,10 @@ impl SheaveContact {
     pub fn rope_points(&self, world: &PhysicsWorld) -> (Vec<[f64; 3]>, bool) {
         let b = &world.bodies;
         let mut pts = vec![];
-        let p = b[self.rig.ends[0]].translation();
-        pts.push([p.x, p.y, p.z]);
+        if self.rig.drum.is_none() {
+            let p = b[self.rig.ends[0]].translation();
+            pts.push([p.x, p.y, p.z]);
+        }
         for &s in &self.rig.segments {
             let p = b[s].translation();
             pts.push([p.x, p.y, p.z]);
@@ -262,6 +344,29 @@ impl SheaveContact {
             self.rig.max_lateral_on_wheel_m(world),
             self.escapes.len() as f64,
         ]
+    }
+
+    /// The values of [`DRUM_COLUMNS`] now, when the drum is modelled.
+    pub fn drum_row(&self, world: &PhysicsWorld) -> Option<[f64; 4]> {
+        let d = self.rig.drum.as_ref()?;
+        let report = crate::sheave::contact_report(
+            world,
+            d.collider,
+            world.integration_parameters.dt,
+            self.rig.segment_length_m,
+        );
+        let ip = &world.integration_parameters;
+        let h = ip.dt / ip.num_solver_iterations.max(1) as f64;
+        let torque = world
+            .impulse_joints
+            .get(d.joint)
+            .and_then(|j| j.data.as_revolute())
+            .and_then(|r| r.motor().map(|m| m.impulse / h))
+            .unwrap_or(0.0);
+        let b = &world.bodies[d.body];
+        let m = &world.bodies[self.rig.mount];
+        let speed = (b.angvel() - m.angvel()).dot(b.rotation() * Vector::Y);
+        Some([report.wrap_rad, self.drum_payout_m(), torque, speed])
     }
 
     /// Whether the run should end here.

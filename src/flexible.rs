@@ -183,12 +183,19 @@ pub struct FlexibleSim<'a> {
     columns: Vec<(&'static str, &'static str)>,
 }
 
+/// Steps of dynamic relaxation of the contact model before t = 0 (0.2 s at the
+/// default 2 ms).
+const RELAX_STEPS: usize = 100;
+
 /// The output columns of a flexible run of `scene`: [`COLUMNS`], and the contact
 /// model's when it has a ship and `[contact]`.
 pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
     let mut c = COLUMNS.to_vec();
-    if scene.contact.is_some() && scene.bare_line.is_none() {
+    if let (Some(k), None) = (&scene.contact, &scene.bare_line) {
         c.extend_from_slice(crate::contact::COLUMNS);
+        if k.drum {
+            c.extend_from_slice(crate::contact::DRUM_COLUMNS);
+        }
     }
     c
 }
@@ -253,6 +260,30 @@ impl<'a> FlexibleSim<'a> {
                 let mut rig =
                     Rig::build_hanging(scene, world, junction, p, scene.rope.length_m - leg);
                 rig.load_static_z -= p.z - (rest[2] - leg);
+                // With the drum: dynamic relaxation before t = 0 (as line codes do
+                // for their initial conditions). The solver starts cold, and on the
+                // long drum-side chain its first steps would run rope over the free
+                // wheel. Wheel braked, drum held, ship at its t = 0 state.
+                let mut contact = contact;
+                let relax = if c.drum { RELAX_STEPS } else { 0 };
+                contact.rig.brake_wheel(&mut rig.world, relax > 0);
+                for _ in 0..relax {
+                    contact
+                        .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
+                        .expect("no payout while relaxing");
+                    rig.update_slack();
+                    rig.apply_hydro();
+                    rig.step().map_err(|body| Error::Numerical {
+                        time_s: 0.0,
+                        body,
+                        quantity: "relaxation before t = 0".into(),
+                        hint: "the line's solve broke down while relaxing".into(),
+                    })?;
+                    contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
+                }
+                if relax > 0 {
+                    contact.rig.brake_wheel(&mut rig.world, false);
+                }
                 (rig, Some(contact))
             }
             _ => {
@@ -346,15 +377,21 @@ impl<'a> FlexibleSim<'a> {
             None => ws.payout_m,
         };
         match &mut self.contact {
-            Some(c) => c
-                .prepare(&mut self.rig.world, &d.ship, payout)
-                .map_err(|what| Error::ModelLimit {
-                    time_s: t_next,
-                    what,
-                    hint: "lengthen contact.drum_side_length_m (paying out) or \
-                           contact.load_side_length_m (hauling in)"
-                        .into(),
-                })?,
+            Some(c) => {
+                let hint = if c.rig.drum.is_some() {
+                    "the drum holds one layer: raise contact.drum_wound_m (paying out) or \
+                     lower it (hauling in), or a larger drum diameter"
+                } else {
+                    "lengthen contact.drum_side_length_m (paying out) or \
+                     contact.load_side_length_m (hauling in)"
+                };
+                c.prepare(&mut self.rig.world, &d.ship, payout, ws.speed_m_s)
+                    .map_err(|what| Error::ModelLimit {
+                        time_s: t_next,
+                        what,
+                        hint: hint.into(),
+                    })?
+            }
             None => self
                 .rig
                 .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - payout)),
@@ -501,6 +538,9 @@ impl<'a> FlexibleSim<'a> {
         ];
         if let Some(c) = &self.contact {
             row.extend(c.row(&self.rig.world));
+            if let Some(d) = c.drum_row(&self.rig.world) {
+                row.extend(d);
+            }
         }
         row
     }

@@ -51,6 +51,9 @@ pub struct RopeJoint {
     pub anchor_upper: Vector,
     /// Anchor on the lower body (local).
     pub anchor_lower: Vector,
+    /// The rope's direction at rest in the upper body's frame (local −Y, except
+    /// where the rope leaves a drum).
+    pub axis_upper: Vector,
     /// Rope length whose elasticity this joint carries.
     pub elastic_length_m: f64,
     /// Eq 12 stiffness, rapier axis order.
@@ -365,7 +368,7 @@ pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
     let b2 = &world.bodies[jt.lower];
     let p1 = b1.position().transform_point(jt.anchor_upper);
     let p2 = b2.position().transform_point(jt.anchor_lower);
-    let axis = b1.rotation() * Vector::new(0.0, -1.0, 0.0);
+    let axis = b1.rotation() * jt.axis_upper;
     let v1 = b1.velocity_at_point(p1);
     let v2 = b2.velocity_at_point(p2);
     let stretch = (p2 - p1).dot(axis);
@@ -471,13 +474,91 @@ pub fn make_joint(
     stiffness: [f64; 6],
     damping: [f64; 6],
 ) -> RopeJoint {
+    let ends = (upper, lower, anchor_upper, anchor_lower);
+    bushing(world, ends, None, elastic_length_m, stiffness, damping)
+}
+
+/// As [`make_joint`], for an upper body whose local −Y is not along the rope (a
+/// drum): `lower_in_upper` is the lower body's rotation in the upper body's frame
+/// at rest. The two joint frames coincide at rest, so nothing is preloaded.
+#[allow(clippy::too_many_arguments)]
+pub fn make_joint_from(
+    world: &mut PhysicsWorld,
+    upper: RigidBodyHandle,
+    lower: RigidBodyHandle,
+    anchor_upper: Vector,
+    anchor_lower: Vector,
+    lower_in_upper: Rotation,
+    elastic_length_m: f64,
+    stiffness: [f64; 6],
+    damping: [f64; 6],
+) -> RopeJoint {
+    let ends = (upper, lower, anchor_upper, anchor_lower);
+    let turn = Some(lower_in_upper);
+    bushing(
+        Some(world),
+        ends,
+        turn,
+        elastic_length_m,
+        stiffness,
+        damping,
+    )
+}
+
+/// The two above: `ends` are the bodies and their anchors; `lower_in_upper`, if
+/// any, the lower body's rotation in the upper's frame at rest.
+fn bushing(
+    world: Option<&mut PhysicsWorld>,
+    (upper, lower, anchor_upper, anchor_lower): (RigidBodyHandle, RigidBodyHandle, Vector, Vector),
+    lower_in_upper: Option<Rotation>,
+    elastic_length_m: f64,
+    stiffness: [f64; 6],
+    damping: [f64; 6],
+) -> RopeJoint {
     let down = Vector::new(0.0, -1.0, 0.0);
-    let mut b = GenericJointBuilder::new(JointAxesMask::empty())
-        .local_anchor1(anchor_upper)
-        .local_anchor2(anchor_lower)
-        .local_axis1(down)
-        .local_axis2(down)
-        .contacts_enabled(false);
+    let (b, axis_upper) = match lower_in_upper {
+        None => (
+            GenericJointBuilder::new(JointAxesMask::empty())
+                .local_anchor1(anchor_upper)
+                .local_anchor2(anchor_lower)
+                .local_axis1(down)
+                .local_axis2(down),
+            down,
+        ),
+        Some(turn) => {
+            // Joint x along the lower body's −Y.
+            let frame = Rotation::from_rotation_arc(Vector::X, down);
+            (
+                GenericJointBuilder::new(JointAxesMask::empty())
+                    .local_frame1(Pose::from_parts(anchor_upper, turn * frame))
+                    .local_frame2(Pose::from_parts(anchor_lower, frame)),
+                turn * down,
+            )
+        }
+    };
+    RopeJoint {
+        handle: insert_bushing(world, upper, lower, b, stiffness, damping),
+        upper,
+        lower,
+        anchor_upper,
+        anchor_lower,
+        axis_upper,
+        elastic_length_m,
+        stiffness,
+        damping,
+        taut: true,
+    }
+}
+
+fn insert_bushing(
+    world: Option<&mut PhysicsWorld>,
+    upper: RigidBodyHandle,
+    lower: RigidBodyHandle,
+    mut b: GenericJointBuilder,
+    stiffness: [f64; 6],
+    damping: [f64; 6],
+) -> Option<ImpulseJointHandle> {
+    b = b.contacts_enabled(false);
     // Eq 11: a force-based (physical N/m, N·s/m) spring-damper on each DOF.
     for (i, axis) in AXES.iter().enumerate() {
         b = b.motor_model(*axis, MotorModel::ForceBased).motor_position(
@@ -487,16 +568,5 @@ pub fn make_joint(
             damping[i],
         );
     }
-    let handle = world.map(|w| w.impulse_joints.insert(upper, lower, b.build(), true));
-    RopeJoint {
-        handle,
-        upper,
-        lower,
-        anchor_upper,
-        anchor_lower,
-        elastic_length_m,
-        stiffness,
-        damping,
-        taut: true,
-    }
+    world.map(|w| w.impulse_joints.insert(upper, lower, b.build(), true))
 }

@@ -468,6 +468,25 @@ pub struct Contact {
     /// Whether an escape ends the run.
     #[serde(default)]
     pub on_escape: OnEscape,
+    /// Model the winch drum: the rope wound on a barrel with flanges, turned by a
+    /// speed-controlled motor (torque-limited by `ahc.max_torque_n_m` under the
+    /// realistic controller), and the free span to the sheave. Without it the
+    /// drum-side end is moved along the span by the payout.
+    #[serde(default)]
+    pub drum: bool,
+    /// Rope wound on the drum at t = 0 (the most it can pay out).
+    #[serde(default = "default_drum_wound")]
+    pub drum_wound_m: f64,
+    /// Longest segment of the free span between drum and sheave.
+    #[serde(default = "default_span_segment")]
+    pub span_segment_length_m: f64,
+}
+
+fn default_drum_wound() -> f64 {
+    1.5
+}
+fn default_span_segment() -> f64 {
+    1.0
 }
 
 fn default_contact_segment() -> f64 {
@@ -1322,6 +1341,14 @@ impl Scene {
             );
             v.range("contact.bending_scale", c.bending_scale, 0.0, 1.0, "");
             v.range("contact.mass_scale", c.mass_scale, 1.0, 1e4, "");
+            v.range("contact.drum_wound_m", c.drum_wound_m, 0.5, 50.0, "m");
+            v.range(
+                "contact.span_segment_length_m",
+                c.span_segment_length_m,
+                c.segment_length_m,
+                5.0,
+                "m",
+            );
             v.range("contact.substeps", c.substeps as f64, 1.0, 256.0, "");
             v.range(
                 "contact.pgs_iterations",

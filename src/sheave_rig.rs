@@ -16,6 +16,7 @@ use rapier3d_f64::prelude::*;
 
 use crate::rig::{
     JointAxial, RopeJoint, axle_speed_rad_s, joint_axial, joint_solver_tension, make_joint,
+    make_joint_from,
 };
 use crate::rope::RopeProps;
 use crate::sheave::{
@@ -38,6 +39,31 @@ pub enum End {
         /// Mass of the end body.
         mass_kg: f64,
     },
+}
+
+/// The winch drum at the drum-side end: a barrel with flanges on a revolute
+/// joint to the sheave's mount (both are fixed to the ship), turned by a motor,
+/// with rope wound on it. Paying out turns it so that its top moves towards the
+/// sheave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrumSpec {
+    /// Axle position in the wheel's x–z plane (wheel centre at the origin).
+    pub centre: [f64; 2],
+    /// Barrel radius (the rope's centre runs one rope radius outside it).
+    pub barrel_radius_m: f64,
+    /// Width between flanges.
+    pub width_m: f64,
+    /// Rotational inertia of drum and drive about the axle.
+    pub inertia_kg_m2: f64,
+    /// Rope wound on the barrel at t = 0 (m); the anchor is at its end.
+    pub wound_m: f64,
+    /// Longest segment of the free span between drum and sheave: the span is
+    /// graded from the fine segment length at both ends up to this.
+    pub span_segment_m: f64,
+    /// The motor's torque limit (N·m).
+    pub max_torque_n_m: f64,
+    /// Speed-loop gain of the motor: torque per unit speed error (N·m·s/rad).
+    pub speed_gain_n_m_s: f64,
 }
 
 /// What to build.
@@ -79,6 +105,25 @@ pub struct SheaveRigSpec {
     /// Whether the wheel's mount is kinematic (moved with the ship by
     /// [`SheaveRig::set_mount_target`]) or fixed.
     pub mount_kinematic: bool,
+    /// A winch drum in place of end A (whose point is then ignored), if any.
+    pub drum: Option<DrumSpec>,
+}
+
+/// The modelled drum's parts.
+#[derive(Debug, Clone, Copy)]
+pub struct DrumParts {
+    /// The drum body.
+    pub body: RigidBodyHandle,
+    /// Its collider (barrel and flanges).
+    pub collider: ColliderHandle,
+    /// The revolute joint (with the motor) to the mount.
+    pub joint: ImpulseJointHandle,
+    /// Radius of the rope's centre on the barrel.
+    pub pitch_radius_m: f64,
+    /// Rope wrap on the barrel at t = 0 (rad).
+    pub initial_wrap_rad: f64,
+    /// Index of the first joint of the free span (where the rope leaves the barrel).
+    pub span_start_joint: usize,
 }
 
 /// The bodies and joints of the local model, in a world owned elsewhere.
@@ -104,8 +149,14 @@ pub struct SheaveRig {
     pub initial_wrap_rad: f64,
     /// The wheel's mount (fixed or kinematic).
     pub mount: RigidBodyHandle,
+    /// The wheel's revolute joint, if it turns.
+    pub wheel_joint: Option<ImpulseJointHandle>,
+    /// Rope–wheel friction coefficient.
+    pub friction: f64,
     /// Positions of the two ends at t = 0 in the wheel's frame.
     pub ends_local: [Vector; 2],
+    /// The drum, when modelled (then `ends[0]` is its body).
+    pub drum: Option<DrumParts>,
 }
 
 /// A rope point leaving the groove.
@@ -115,6 +166,159 @@ pub struct EscapeState {
     pub segment: usize,
     /// Lateral offset from the groove mid-plane.
     pub lateral_m: f64,
+}
+
+/// The rope path from a drum's anchor to the sheave: the vertices of the rope
+/// wound on the barrel and of the graded free span, and where the span meets the
+/// sheave's pitch circle.
+#[derive(Debug, Clone)]
+struct DrumPath {
+    /// Vertices from the anchor on the barrel to the last one of the span before
+    /// the sheave.
+    verts: Vec<[f64; 2]>,
+    /// Angle on the sheave where the span meets it.
+    phi_sheave: f64,
+    /// Rope wrap on the barrel (rad).
+    wrap_rad: f64,
+    /// Radius of the rope's centre on the barrel.
+    pitch_radius_m: f64,
+    /// Index of the vertex where the span leaves the barrel.
+    span_start: usize,
+}
+
+/// Lays the rope from a drum's anchor round the barrel (clockwise, its top
+/// moving towards the sheave) and along the upper common tangent of the two
+/// pitch circles towards the sheave (centre at the origin, pitch radius `rp`),
+/// with `pitch` segments on the barrel and at both ends of the span.
+fn drum_path(d: &DrumSpec, rp: f64, pitch: f64, rope_radius_m: f64) -> DrumPath {
+    let c = d.centre;
+    let rd = d.barrel_radius_m + rope_radius_m;
+    // Vertices on the circle whose chords' midpoints lie on the pitch circle.
+    let dphi = 2.0 * (pitch / (2.0 * rd)).atan();
+    let rv = rd / (dphi / 2.0).cos();
+    let rvs = rp / ((2.0 * (pitch / (2.0 * rp)).atan()) / 2.0).cos();
+    // Upper common tangent of circle (c, rv) and circle (0, rvs): unit normal n
+    // with n·(0 − c) = rv − rvs, on the upper side.
+    let (dx, dz) = (-c[0], -c[1]);
+    let l = (dx * dx + dz * dz).sqrt();
+    let nu = dz.atan2(dx) + ((rv - rvs) / l).clamp(-1.0, 1.0).acos();
+    let (nx, nz) = (nu.cos(), nu.sin());
+    let t1 = [c[0] + rv * nx, c[1] + rv * nz];
+    let t2 = [rvs * nx, rvs * nz];
+    let wrap = d.wound_m / rd;
+    let mut verts = vec![];
+    let mut phi = nu + wrap;
+    while phi >= nu {
+        verts.push([c[0] + rv * phi.cos(), c[1] + rv * phi.sin()]);
+        phi -= dphi;
+    }
+    let span_start = verts.len() - 1;
+    // The span: from the tangent point t1 towards t2, the first vertex one pitch
+    // from the last one on the barrel, then graded pitches.
+    let span = ((t2[0] - t1[0]).powi(2) + (t2[1] - t1[1]).powi(2)).sqrt();
+    let dir = [(t2[0] - t1[0]) / span, (t2[1] - t1[1]) / span];
+    let v = verts[span_start];
+    let w = [t1[0] - v[0], t1[1] - v[1]];
+    let pq = dir[0] * w[0] + dir[1] * w[1];
+    let q = w[0] * w[0] + w[1] * w[1] - pitch * pitch;
+    let mut u = -pq + (pq * pq - q).max(0.0).sqrt();
+    // Fine within 1 m of either end, growing by 30 % of the distance beyond.
+    let grade = |u: f64| {
+        let e = u.min(span - u);
+        (pitch + 0.3 * (e - 1.0)).clamp(pitch, d.span_segment_m.max(pitch))
+    };
+    while u <= span {
+        verts.push([t1[0] + dir[0] * u, t1[1] + dir[1] * u]);
+        u += grade(u);
+    }
+    DrumPath {
+        verts,
+        phi_sheave: nu,
+        wrap_rad: wrap,
+        pitch_radius_m: rd,
+        span_start,
+    }
+}
+
+/// The drum body (barrel and two flanges, rope colliding with them), on a
+/// revolute joint to `mount` with a speed-controlled motor.
+fn build_drum(
+    world: &mut PhysicsWorld,
+    d: &DrumSpec,
+    dp: &DrumPath,
+    mount: RigidBodyHandle,
+    origin: Pose,
+    groups: InteractionGroups,
+) -> DrumParts {
+    let local = Vector::new(d.centre[0], 0.0, d.centre[1]);
+    let body = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(
+                origin.transform_point(local),
+                origin.rotation,
+            ))
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                1000.0,
+                Vector::new(
+                    0.5 * d.inertia_kg_m2,
+                    d.inertia_kg_m2,
+                    0.5 * d.inertia_kg_m2,
+                ),
+            ))
+            .build(),
+    );
+    // Local Y is the axle: parry's cylinders are along Y.
+    let rb = d.barrel_radius_m;
+    let half = d.width_m / 2.0;
+    let flange = 0.03;
+    let shape = SharedShape::compound(vec![
+        (Pose::IDENTITY, SharedShape::cylinder(half, rb)),
+        (
+            Pose::from_translation(Vector::new(0.0, half + flange / 2.0, 0.0)),
+            SharedShape::cylinder(flange / 2.0, rb + 0.3),
+        ),
+        (
+            Pose::from_translation(Vector::new(0.0, -half - flange / 2.0, 0.0)),
+            SharedShape::cylinder(flange / 2.0, rb + 0.3),
+        ),
+    ]);
+    let collider = world.colliders.insert_with_parent(
+        // Frictionless: the rope is laid on the barrel at the line's tension and
+        // the anchor holds all of it. (Friction over the wraps would let the
+        // iterative solver creep the rope round the barrel; a real drum keeps
+        // dead wraps, which this single-layer model has no room for.)
+        ColliderBuilder::new(shape)
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .collision_groups(groups)
+            .build(),
+        body,
+        &mut world.bodies,
+    );
+    let joint = world.impulse_joints.insert(
+        mount,
+        body,
+        RevoluteJointBuilder::new(Vector::Y)
+            .local_anchor1(local)
+            .local_anchor2(Vector::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_velocity(0.0, d.speed_gain_n_m_s)
+            .motor_max_force(d.max_torque_n_m)
+            .contacts_enabled(false)
+            .build(),
+        true,
+    );
+    DrumParts {
+        body,
+        collider,
+        joint,
+        pitch_radius_m: dp.pitch_radius_m,
+        initial_wrap_rad: dp.wrap_rad,
+        span_start_joint: dp.span_start,
+    }
 }
 
 /// Tangent points of the rope path over the top of a circle of radius `r` at the
@@ -170,8 +374,9 @@ impl SheaveRig {
         ip.contact_clustering = false;
         // Stiff, critically damped contact correction (Table 4: 0.1 mm). rapier's
         // default (30 Hz, ζ = 10) lets a mass-scaled segment sink millimetres under
-        // the wrap's load, onto the groove's flanks, where it wedges: measured, that
-        // put 5.5 % of spurious friction into the capstan ratio.
+        // the wrap's load: onto the groove's flanks, where it wedges (measured,
+        // 5.5 % of spurious friction in the capstan ratio), and into a drum's
+        // barrel, where the wound rope lost two thirds of its tension.
         ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
         ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
 
@@ -183,29 +388,42 @@ impl SheaveRig {
     pub fn build(world: &mut PhysicsWorld, spec: &SheaveRigSpec) -> SheaveRig {
         let g = spec.geometry;
         let rp = g.pitch_radius_m;
-        let (phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
+        let pitch = spec.segment_length_m;
+        // With a drum, leg 1 is the rope wound on it and the free span, which
+        // leaves the drum and meets the sheave on their common upper tangent.
+        let drum_path = spec.drum.map(|d| drum_path(&d, rp, pitch, g.rope_radius_m));
+        let (mut phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
+        if let Some(dp) = &drum_path {
+            phi_a = dp.phi_sheave;
+        }
         let tau = std::f64::consts::TAU;
         let wrap = (phi_a - phi_b).rem_euclid(tau);
         let ta = [rp * phi_a.cos(), rp * phi_a.sin()];
         let tb = [rp * phi_b.cos(), rp * phi_b.sin()];
-        let (a, b) = (spec.end_a.0, spec.end_b.0);
+        let a = drum_path.as_ref().map_or(spec.end_a.0, |dp| dp.verts[0]);
+        let b = spec.end_b.0;
         let dist =
             |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
         let (l1, l3) = (dist(a, ta), dist(tb, b));
-        let k_axial = spec.axial_scale * spec.rope.ea() / spec.segment_length_m;
-        let gap = spec.initial_tension_n.max(0.0) / k_axial;
-        let pitch = spec.segment_length_m;
-        let ds = pitch - gap;
-        // Lay the joints (vertices) exactly one pitch apart: up leg 1, round the
-        // wheel on the circle whose chords' midpoints lie on the pitch circle, down
-        // leg 2. End B lands on the last vertex, within a pitch of where asked.
-        let mut verts: Vec<[f64; 2]> = vec![a];
-        let d1 = [(ta[0] - a[0]) / l1, (ta[1] - a[1]) / l1];
-        let mut u = pitch;
-        while u <= l1 {
-            verts.push([a[0] + d1[0] * u, a[1] + d1[1] * u]);
-            u += pitch;
-        }
+        // Axial strain of the initial tension: every segment is laid that much
+        // shorter than its chord, so each joint starts stretched by T/K.
+        let strain = spec.initial_tension_n.max(0.0) / (spec.axial_scale * spec.rope.ea());
+        // Lay the joints (vertices) one pitch apart: up leg 1, round the wheel on
+        // the circle whose chords' midpoints lie on the pitch circle, down leg 2.
+        // End B lands on the last vertex, within a pitch of where asked.
+        let mut verts: Vec<[f64; 2]> = match &drum_path {
+            Some(dp) => dp.verts.clone(),
+            None => {
+                let mut v = vec![a];
+                let d1 = [(ta[0] - a[0]) / l1, (ta[1] - a[1]) / l1];
+                let mut u = pitch;
+                while u <= l1 {
+                    v.push([a[0] + d1[0] * u, a[1] + d1[1] * u]);
+                    u += pitch;
+                }
+                v
+            }
+        };
         let arc_start = verts.len() - 1;
         let dphi = 2.0 * (pitch / (2.0 * rp)).atan();
         let rv = rp / (dphi / 2.0).cos();
@@ -285,24 +503,36 @@ impl SheaveRig {
             wheel,
             &mut world.bodies,
         );
-        if spec.free_wheel {
+        let wheel_joint = spec.free_wheel.then(|| {
             world.impulse_joints.insert(
                 mount,
                 wheel,
                 RevoluteJointBuilder::new(Vector::Y)
+                    .motor_model(MotorModel::ForceBased)
                     .contacts_enabled(false)
                     .build(),
                 true,
-            );
-        }
+            )
+        });
 
         let radius = g.rope_radius_m;
-        let mut stiff = spec.rope.bushing_stiffness(ds);
-        for k in &mut stiff[..3] {
-            *k *= spec.axial_scale;
-        }
-        stiff[4] *= spec.bending_scale;
-        stiff[5] *= spec.bending_scale;
+        let chord: Vec<f64> = seg_ends.iter().map(|(a, b)| (*b - *a).length()).collect();
+        // Eq 12 for the rope a joint carries: half of each neighbour (an end joint,
+        // half of its one neighbour), so every joint starts at the tension T.
+        let elastic = |j: usize| match j {
+            0 => 0.5 * chord[0],
+            j if j == n => 0.5 * chord[n - 1],
+            j => 0.5 * (chord[j - 1] + chord[j]),
+        };
+        let stiff = |j: usize| {
+            let mut k = spec.rope.bushing_stiffness(elastic(j));
+            for k in &mut k[..3] {
+                *k *= spec.axial_scale;
+            }
+            k[4] *= spec.bending_scale;
+            k[5] *= spec.bending_scale;
+            k
+        };
         let damping = spec.rope.bushing_damping();
         // Local +Y of every body points back along the path (towards A) and local
         // +Z along the axle (world +y), so neighbours differ by bending only: no
@@ -340,32 +570,45 @@ impl SheaveRig {
                 b
             }
         };
-        let end_a = make_end(
-            world,
-            o.transform_point(end_pts[0]),
-            rot_of(0),
-            spec.end_a.1,
-        );
+        let (end_a, drum) = match (&spec.drum, &drum_path) {
+            (Some(d), Some(dp)) => {
+                let parts = build_drum(world, d, dp, mount, o, wheel_groups);
+                (parts.body, Some(parts))
+            }
+            _ => (
+                make_end(
+                    world,
+                    o.transform_point(end_pts[0]),
+                    rot_of(0),
+                    spec.end_a.1,
+                ),
+                None,
+            ),
+        };
         let mut segments = Vec::with_capacity(n);
         let mut joints = Vec::with_capacity(n + 1);
         let mut upper = end_a;
         let mut upper_anchor = Vector::ZERO;
-        let half = (ds / 2.0 - radius).max(ds / 4.0);
-        for (k, &(a, b)) in seg_ends.iter().enumerate() {
-            // Centred on its chord, one gap shorter: each joint starts stretched by
-            // the gap (the end joints by half of it).
-            let centre = o.transform_point((a + b) * 0.5);
+        for k in 0..n {
+            // Centred on its chord, shorter by the strain: each joint starts
+            // stretched by T/K.
+            let ds = chord[k] * (1.0 - strain);
+            let half = (ds / 2.0 - radius).max(ds / 4.0);
+            // Every segment gets the inertia of a mass-scaled fine segment: equal
+            // masses along the chain are what the iterative solver handles best.
+            // The weight stays physical.
+            let scale = (spec.mass_scale * pitch / chord[k]).max(1.0);
+            let centre = o.transform_point((seg_ends[k].0 + seg_ends[k].1) * 0.5);
             let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .pose(Pose::from_parts(centre, rot_of(k)))
-                    // Scaled inertia, physical weight.
-                    .gravity_scale(1.0 / spec.mass_scale)
+                    .gravity_scale(1.0 / scale)
                     .can_sleep(false)
                     .build(),
             );
             world.colliders.insert_with_parent(
                 ColliderBuilder::capsule_y(half, radius)
-                    .mass(spec.rope.mass_per_m * ds * spec.mass_scale)
+                    .mass(spec.rope.mass_per_m * ds * scale)
                     .friction(spec.friction)
                     .collision_groups(rope_groups)
                     .user_data(ROPE_COLLIDER)
@@ -374,16 +617,35 @@ impl SheaveRig {
                 &mut world.bodies,
             );
             let anchor = Vector::new(0.0, ds / 2.0, 0.0);
-            joints.push(make_joint(
-                Some(&mut *world),
-                upper,
-                body,
-                upper_anchor,
-                anchor,
-                ds,
-                stiff,
-                damping,
-            ));
+            let joint = match (k, &drum) {
+                // The rope's end is fixed to the barrel: joint frames set so that
+                // they coincide at rest.
+                (0, Some(parts)) => {
+                    let drum_pose = *world.bodies[parts.body].position();
+                    make_joint_from(
+                        world,
+                        upper,
+                        body,
+                        drum_pose.inverse_transform_point(o.transform_point(end_pts[0])),
+                        anchor,
+                        drum_pose.rotation.inverse() * rot_of(0),
+                        elastic(0),
+                        stiff(0),
+                        damping,
+                    )
+                }
+                _ => make_joint(
+                    Some(&mut *world),
+                    upper,
+                    body,
+                    upper_anchor,
+                    anchor,
+                    elastic(k),
+                    stiff(k),
+                    damping,
+                ),
+            };
+            joints.push(joint);
             segments.push(body);
             upper = body;
             upper_anchor = -anchor;
@@ -400,8 +662,8 @@ impl SheaveRig {
             end_b,
             upper_anchor,
             Vector::ZERO,
-            ds,
-            stiff,
+            elastic(n),
+            stiff(n),
             damping,
         ));
         let tangent_joints = [arc_start, arc_end];
@@ -411,12 +673,15 @@ impl SheaveRig {
             wheel_collider,
             ends: [end_a, end_b],
             segments,
-            segment_length_m: ds,
+            segment_length_m: pitch,
             joints,
             tangent_joints,
             initial_wrap_rad: wrap,
             mount,
+            wheel_joint,
+            friction: spec.friction,
             ends_local: end_pts,
+            drum,
         }
     }
 
@@ -438,6 +703,26 @@ impl SheaveRig {
         let b = &mut world.bodies[self.ends[end]];
         b.reset_forces(false);
         b.add_force(f, false);
+    }
+
+    /// Holds the wheel and the rope on it (a braking motor on the wheel's joint,
+    /// friction raised to 5 on the wheel), or frees both again.
+    pub fn brake_wheel(&self, world: &mut PhysicsWorld, on: bool) {
+        if let Some(h) = self.wheel_joint
+            && let Some(j) = world.impulse_joints.get_mut(h, true)
+            && let Some(r) = j.data.as_revolute_mut()
+        {
+            if on {
+                r.set_motor_velocity(0.0, 1.0e7);
+            } else {
+                // Off the motor mask: a motor with a zero factor is a rigid velocity
+                // constraint in rapier, which would keep the wheel braked.
+                j.data.motor_axes.remove(JointAxesMask::ANG_X);
+            }
+        }
+        if let Some(c) = world.colliders.get_mut(self.wheel_collider) {
+            c.set_friction(if on { 5.0 } else { self.friction });
+        }
     }
 
     /// Axial state of joint `j`.

@@ -37,6 +37,7 @@ fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
         initial_tension_n: 200.0 * 9.81,
         origin: rapier3d_f64::math::Pose::IDENTITY,
         mount_kinematic: false,
+        drum: None,
     }
 }
 
@@ -457,4 +458,60 @@ fn escape_study_stops_on_the_interval_width() {
         );
     }
     assert!(out.join("escape_study.md").is_file() && out.join("escape_study.csv").is_file());
+}
+
+/// The rope wound on the winch drum (`contact.drum`) over the compensation stroke:
+/// 12 s of the sea state 4 contact scene (roll to 9.2°) with ideal AHC, in which
+/// the drum pays out and hauls in about 2.4 m, close to the single layer it holds.
+/// References: the drum's payout is its rotation × pitch radius, so the rope's wrap
+/// on the barrel must change by −Δpayout / r (within one 0.1 m segment, the wrap's
+/// resolution); the AHC through the drum still holds the load (heave range under
+/// 2 % of B's); no escape.
+#[test]
+fn drum_winds_and_unwinds_over_the_ahc_stroke() {
+    let mut s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-contact.toml");
+    s.simulation.duration_s = 12.0;
+    s.ahc.mode = ahcsim::scene::AhcMode::Ideal;
+    s.contact.as_mut().unwrap().drum = true;
+    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    assert!(err.is_none(), "{err:?}");
+    let col = |n: &str| series.column(n).unwrap();
+    let (pay, wrap, cmd) = (col("drum_payout_m"), col("drum_wrap_rad"), col("payout_m"));
+    let r = {
+        let sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
+        sim.contact
+            .as_ref()
+            .unwrap()
+            .rig
+            .drum
+            .unwrap()
+            .pitch_radius_m
+    };
+    let range = |x: &[f64]| {
+        x.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - x.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    let stroke = range(pay);
+    let wrap_err = pay
+        .iter()
+        .zip(wrap.iter())
+        .map(|(p, w)| ((w - wrap[0]) + (p - pay[0]) / r).abs())
+        .fold(0.0, f64::max);
+    let track = pay
+        .iter()
+        .zip(cmd.iter())
+        .map(|(p, c)| (p - c).abs())
+        .fold(0.0, f64::max);
+    let (load, b) = (range(col("load_displacement_z_m")), range(col("b_heave_m")));
+    let segment = s.contact.as_ref().unwrap().segment_length_m / r;
+    eprintln!(
+        "drum: stroke {stroke:.3} m, wrap error {wrap_err:.3} rad (segment {segment:.3} rad), \
+         payout tracking {track:.4} m, load heave range {load:.4} m against B's {b:.3} m"
+    );
+    assert!(stroke > 2.0, "stroke {stroke} m");
+    assert!(wrap_err < 1.25 * segment, "wrap error {wrap_err} rad");
+    assert!(track < 0.005, "payout tracking {track}");
+    assert!(load < 0.02 * b, "load {load} vs B {b}");
+    assert_eq!(series.events.get("escape_events"), Some(&0.0));
 }
