@@ -15,6 +15,7 @@ expected to agree within its tolerance does not.
 usage: moordyn_crosscheck.py AHCSIM_BINARY OUTPUT.md
 """
 
+import collections
 import csv
 import importlib.metadata
 import os
@@ -198,10 +199,11 @@ def moordyn_case(workdir, amp, period, dtm="0.0005"):
     return t_out, top, load_z
 
 
-def ahcsim_case(binary, workdir, amp, period, rapier=None):
+def ahcsim_case(binary, workdir, amp, period, rapier=None, timer="ahcsim"):
     """The line in ahcsim. `rapier`: optional (dt, substeps, PGS iterations[,
     line solver]) instead of DT, 8, 1 (and the default "rapier" solver); then rows
-    are written every 10 ms where dt divides it. A run that stops raises
+    are written every 10 ms where dt divides it. The process's wall time, up to its
+    stop if it stops, adds to TIMES[timer]. A run that stops raises
     subprocess.CalledProcessError (its stderr is the reason)."""
     dt, ss, pgs, *solver = rapier or (DT, 8, 1)
     scene = os.path.join(workdir, "scene.toml")
@@ -219,9 +221,11 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None):
         f.write(text)
     out = os.path.join(workdir, "run")
     start = time.perf_counter()
-    subprocess.run([binary, "run", scene, "--out", out], check=True, capture_output=True,
-                   text=True)
-    TIMES["ahcsim"] += time.perf_counter() - start
+    try:
+        subprocess.run([binary, "run", scene, "--out", out], check=True,
+                       capture_output=True, text=True)
+    finally:
+        TIMES[timer] += time.perf_counter() - start
     t, top, z = [], [], []
     with open(os.path.join(out, "timeseries.csv")) as f:
         for row in csv.DictReader(f):
@@ -231,11 +235,10 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None):
     return t, top, z
 
 
-TIMES = {"moordyn": 0.0, "ahcsim": 0.0}
+TIMES = collections.defaultdict(float)
 # The direct line solver's settings (dt, substeps, PGS, solver) in the second table.
 DIRECT = [(0.002, 1, 1, "direct"), (0.02, 1, 1, "direct")]
 DIRECT_TOL = 0.03
-DIRECT_TIME = {d: 0.0 for d in DIRECT}
 
 
 def figures(t, top, z):
@@ -281,15 +284,11 @@ def main():
         cells = []
         for setting in DIRECT:
             with tempfile.TemporaryDirectory() as wd:
-                start = TIMES["ahcsim"]
                 try:
-                    d = figures(*ahcsim_case(binary, wd, amp, period, setting))
+                    d = figures(*ahcsim_case(binary, wd, amp, period, setting, timer=setting))
                 except subprocess.CalledProcessError as e:
                     cells.append("stopped: " + e.stderr.strip().split(". Likely")[0].split(": ", 1)[-1])
                     continue
-                finally:
-                    DIRECT_TIME[setting] += TIMES["ahcsim"] - start
-                    TIMES["ahcsim"] = start
             err = max(rel(d[0], m[0], m[0]), rel(d[1], m[1], m[0]), rel(d[2], m[2], m[2]))
             verdict = "reported"
             if slack == "no":
@@ -339,7 +338,7 @@ def main():
         )
         f.write(
             "The direct solver, same measure: "
-            + ", ".join(f"dt {1000 * d[0]:g} ms {1e3 * DIRECT_TIME[d] / simulated:.1f} ms" for d in DIRECT)
+            + ", ".join(f"dt {1000 * d[0]:g} ms {1e3 * TIMES[d] / simulated:.1f} ms" for d in DIRECT)
             + " (runs that stopped included up to their stop).\n"
         )
     sys.exit(1 if failures else 0)

@@ -47,10 +47,8 @@ const MAX_PASSES: usize = 4;
 /// The implicit solve of a chain of bushings.
 #[derive(Debug, Clone)]
 pub struct DirectChain {
-    /// Bodies, top to bottom: joint `k` of the chain joins body k and k + 1.
+    /// Bodies, top to bottom: joint `k` joins body k and k + 1.
     bodies: Vec<ChainBody>,
-    /// Index in the rig's joint list of the chain's first joint.
-    first_joint: usize,
     // Per step, sized once.
     mass: Vec<Matrix6<f64>>,
     base: Vec<Vector6<f64>>,
@@ -121,16 +119,15 @@ fn velocity(b: &RigidBody) -> Vector6<f64> {
 }
 
 impl DirectChain {
-    /// The chain of `joints[first_joint..]` (consecutive, top to bottom: each
-    /// joint's lower body is the next one's upper body).
-    pub fn new(world: &PhysicsWorld, joints: &[RopeJoint], first_joint: usize) -> DirectChain {
-        let chain = &joints[first_joint..];
+    /// The chain of `joints` (consecutive, top to bottom: each joint's lower body
+    /// is the next one's upper body).
+    pub fn new(world: &PhysicsWorld, joints: &[RopeJoint]) -> DirectChain {
         let body = |h: RigidBodyHandle| ChainBody {
             handle: h,
             free: world.bodies[h].is_dynamic(),
         };
-        let bodies: Vec<ChainBody> = std::iter::once(body(chain[0].upper))
-            .chain(chain.iter().map(|jt| body(jt.lower)))
+        let bodies: Vec<ChainBody> = std::iter::once(body(joints[0].upper))
+            .chain(joints.iter().map(|jt| body(jt.lower)))
             .collect();
         let n = bodies.len();
         let zero_state = JointState {
@@ -142,7 +139,6 @@ impl DirectChain {
         };
         DirectChain {
             bodies,
-            first_joint,
             mass: vec![Matrix6::zeros(); n],
             base: vec![Vector6::zeros(); n],
             state: vec![zero_state; n - 1],
@@ -152,11 +148,6 @@ impl DirectChain {
             vel: vec![Vector6::zeros(); n],
             gain: vec![Matrix6::zeros(); n],
         }
-    }
-
-    /// Index of the chain's first joint in the rig's list.
-    pub fn first_joint(&self) -> usize {
-        self.first_joint
     }
 
     /// Solves the chain's implicit step, with gravity and the user forces already
@@ -205,7 +196,7 @@ impl DirectChain {
             }
         }
         for (k, st) in self.state.iter_mut().enumerate() {
-            let jt = &joints[self.first_joint + k];
+            let jt = &joints[k];
             let ba = &world.bodies[jt.upper];
             let bb = &world.bodies[jt.lower];
             let pa = ba.position().transform_point(jt.anchor_upper);
@@ -219,12 +210,11 @@ impl DirectChain {
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };
         }
-        let chain = &mut joints[self.first_joint..];
         for _ in 0..MAX_PASSES {
-            self.solve(h, chain)?;
+            self.solve(h, joints)?;
             // Axial stretch at the end of the step, from the solved velocities.
             let mut changed = false;
-            for (k, jt) in chain.iter_mut().enumerate() {
+            for (k, jt) in joints.iter_mut().enumerate() {
                 let st = &self.state[k];
                 let ua = anchor_velocity(&self.vel[k], &st.ra);
                 let ub = anchor_velocity(&self.vel[k + 1], &st.rb);

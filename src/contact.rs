@@ -12,8 +12,8 @@
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
+use crate::drum::WinchDrum;
 use crate::rope::RopeProps;
-use crate::scene::AhcMode;
 use crate::scene::{Contact, OnEscape, Scene};
 use crate::sheave::SheaveGeometry;
 use crate::sheave_rig::{DrumSpec, End, SheaveRig, SheaveRigSpec, tangent_angles};
@@ -41,8 +41,6 @@ pub const DRUM_COLUMNS: &[(&str, &str)] = &[
 /// Speed-loop gain of the winch motor (N·m per rad/s of speed error): stiff
 /// enough that the line's 40–90 kN·m hold the drum within a few rad/s·1e-2.
 const DRUM_SPEED_GAIN: f64 = 2.0e6;
-/// Payout-error gain of the winch's outer loop (1/s).
-const DRUM_POSITION_GAIN: f64 = 50.0;
 
 /// A rope escape from the groove.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,9 +73,9 @@ pub struct SheaveContact {
     payout0_m: f64,
     /// Payout run from `payout0_m` (haul-in, pay-out) the local rope can take.
     stroke_m: [f64; 2],
-    /// Drum angle about its axle from t = 0, unwrapped (rad), and the last
-    /// wrapped reading.
-    drum_angle: [f64; 2],
+    /// The modelled drum's drive (its motor and angle), with the payout counted
+    /// from t = 0.
+    drum: Option<WinchDrum>,
     /// What to do on an escape.
     pub on_escape: OnEscape,
     /// Wrap angle of the rope path for the A-frame and drum geometry.
@@ -129,11 +127,7 @@ impl SheaveContact {
             inertia_kg_m2: scene.drum.inertia_kg_m2,
             wound_m: c.drum_wound_m,
             span_segment_m: c.span_segment_length_m,
-            max_torque_n_m: if scene.ahc.mode == AhcMode::Realistic {
-                scene.ahc.max_torque_n_m
-            } else {
-                f64::MAX
-            },
+            max_torque_n_m: scene.drum_torque_limit_n_m(),
             speed_gain_n_m_s: DRUM_SPEED_GAIN,
         });
         let spec = SheaveRigSpec {
@@ -177,6 +171,17 @@ impl SheaveContact {
                 .min(std::f64::consts::TAU * dr.pitch_radius_m - c.drum_wound_m - margin),
             None => c.load_side_length_m - margin,
         };
+        let drum = rig.drum.as_ref().map(|d| {
+            WinchDrum::attach(
+                d.body,
+                d.joint,
+                rig.mount,
+                d.pitch_radius_m,
+                DRUM_SPEED_GAIN,
+                0.0,
+                0.0,
+            )
+        });
         let contact = SheaveContact {
             rig,
             b_local,
@@ -184,7 +189,7 @@ impl SheaveContact {
             geometric_wrap_rad: phi_a.rem_euclid(std::f64::consts::TAU),
             payout0_m,
             stroke_m: [-haul_in.max(0.0), pay_out.max(0.0)],
-            drum_angle: [0.0; 2],
+            drum,
             on_escape: c.on_escape,
             escapes: vec![],
             out_of_groove: false,
@@ -232,18 +237,10 @@ impl SheaveContact {
         let rot = ship_rotation(st);
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
         self.rig.set_mount_target(world, pose);
-        match &self.rig.drum {
+        match &self.drum {
             // The winch: a speed loop on the commanded line speed, corrected by
             // the payout error, turns the drum (the motor's torque limit holds).
-            Some(dr) => {
-                let error = run - self.drum_payout_m();
-                let omega = (speed_m_s + DRUM_POSITION_GAIN * error) / dr.pitch_radius_m;
-                if let Some(j) = world.impulse_joints.get_mut(dr.joint, true)
-                    && let Some(r) = j.data.as_revolute_mut()
-                {
-                    r.set_motor_velocity(omega, DRUM_SPEED_GAIN);
-                }
-            }
+            Some(dr) => dr.command(world, run, speed_m_s),
             // Paying out moves the drum-side end towards the sheave.
             None => {
                 let a = self.rig.ends_local[0] + self.span_dir * run;
@@ -256,18 +253,7 @@ impl SheaveContact {
     /// Rope paid out by the modelled drum since t = 0 (its angle × the rope's
     /// radius on it); 0 without a drum.
     pub fn drum_payout_m(&self) -> f64 {
-        self.rig
-            .drum
-            .as_ref()
-            .map_or(0.0, |d| self.drum_angle[0] * d.pitch_radius_m)
-    }
-
-    /// The drum's angle about its axle relative to the mount, in (−2π, 2π].
-    fn drum_reading(&self, world: &PhysicsWorld) -> Option<f64> {
-        let d = self.rig.drum.as_ref()?;
-        let m = world.bodies[self.rig.mount].rotation();
-        let q = m.inverse() * *world.bodies[d.body].rotation();
-        Some(2.0 * q.y.atan2(q.w))
+        self.drum.as_ref().map_or(0.0, WinchDrum::payout_m)
     }
 
     /// After the step: records a new escape from the groove, if one began.
@@ -281,11 +267,8 @@ impl SheaveContact {
         tension_n: f64,
         line_slack: bool,
     ) -> Option<EscapeEvent> {
-        if let Some(a) = self.drum_reading(world) {
-            let tau = std::f64::consts::TAU;
-            let step = (a - self.drum_angle[1] + std::f64::consts::PI).rem_euclid(tau)
-                - std::f64::consts::PI;
-            self.drum_angle = [self.drum_angle[0] + step, a];
+        if let Some(d) = &mut self.drum {
+            d.after_step(world, world.integration_parameters.dt);
         }
         match self.rig.escape(world) {
             Some(e) if !self.out_of_groove => {
@@ -347,26 +330,21 @@ impl SheaveContact {
     }
 
     /// The values of [`DRUM_COLUMNS`] now, when the drum is modelled.
+    /// The motor torque is the motor's, positive turning the drum to pay out.
     pub fn drum_row(&self, world: &PhysicsWorld) -> Option<[f64; 4]> {
-        let d = self.rig.drum.as_ref()?;
+        let (d, drive) = (self.rig.drum.as_ref()?, self.drum.as_ref()?);
         let report = crate::sheave::contact_report(
             world,
             d.collider,
             world.integration_parameters.dt,
             self.rig.segment_length_m,
         );
-        let ip = &world.integration_parameters;
-        let h = ip.dt / ip.num_solver_iterations.max(1) as f64;
-        let torque = world
-            .impulse_joints
-            .get(d.joint)
-            .and_then(|j| j.data.as_revolute())
-            .and_then(|r| r.motor().map(|m| m.impulse / h))
-            .unwrap_or(0.0);
-        let b = &world.bodies[d.body];
-        let m = &world.bodies[self.rig.mount];
-        let speed = (b.angvel() - m.angvel()).dot(b.rotation() * Vector::Y);
-        Some([report.wrap_rad, self.drum_payout_m(), torque, speed])
+        Some([
+            report.wrap_rad,
+            drive.payout_m(),
+            -drive.motor_torque_n_m(world),
+            drive.speed_m_s(world) / drive.radius_m,
+        ])
     }
 
     /// Whether the run should end here.

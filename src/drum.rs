@@ -23,8 +23,10 @@ pub struct WinchDrum {
     /// Its revolute joint (with the motor).
     pub joint: ImpulseJointHandle,
     mount: RigidBodyHandle,
-    /// Barrel radius (m).
+    /// Radius the rope runs at (m).
     pub radius_m: f64,
+    /// Torque per unit speed error of the motor's speed loop (N·m·s/rad).
+    speed_gain: f64,
     /// Drum angle from t = 0, unwrapped (rad), and the last wrapped reading.
     angle: [f64; 2],
     /// Payout at t = 0 (m).
@@ -53,16 +55,9 @@ impl WinchDrum {
             .bodies
             .insert(RigidBodyBuilder::fixed().translation(position).build());
         let body = world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(position)
+            body_builder(Pose::from_translation(position), inertia_kg_m2)
                 .gravity_scale(0.0)
                 .angvel(Vector::Y * (speed0_m_s / radius_m))
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(
-                    Vector::ZERO,
-                    1000.0,
-                    Vector::new(0.5 * inertia_kg_m2, inertia_kg_m2, 0.5 * inertia_kg_m2),
-                ))
                 .build(),
         );
         let joint = world.impulse_joints.insert(
@@ -76,11 +71,29 @@ impl WinchDrum {
                 .build(),
             true,
         );
+        Self::attach(
+            body, joint, mount, radius_m, SPEED_GAIN, payout0_m, speed0_m_s,
+        )
+    }
+
+    /// Drives a drum built elsewhere (the contact model's, with the rope wound on
+    /// it): `body` turns on the revolute `joint` (with a speed motor) relative to
+    /// `mount`; the rope runs at `radius_m`; `speed_gain` is the motor's.
+    pub fn attach(
+        body: RigidBodyHandle,
+        joint: ImpulseJointHandle,
+        mount: RigidBodyHandle,
+        radius_m: f64,
+        speed_gain: f64,
+        payout0_m: f64,
+        speed0_m_s: f64,
+    ) -> WinchDrum {
         WinchDrum {
             body,
             joint,
             mount,
             radius_m,
+            speed_gain,
             angle: [0.0; 2],
             payout0_m,
             last_speed_m_s: speed0_m_s,
@@ -89,15 +102,19 @@ impl WinchDrum {
     }
 
     /// Before a step: asks the motor for the commanded line speed `speed_m_s`,
-    /// corrected towards the commanded payout `payout_m`, and applies the line's
-    /// pull `tension_n` (positive paying out).
-    pub fn command(&self, world: &mut PhysicsWorld, payout_m: f64, speed_m_s: f64, tension_n: f64) {
+    /// corrected towards the commanded payout `payout_m`.
+    pub fn command(&self, world: &mut PhysicsWorld, payout_m: f64, speed_m_s: f64) {
         let omega = (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m;
         if let Some(j) = world.impulse_joints.get_mut(self.joint, true)
             && let Some(r) = j.data.as_revolute_mut()
         {
-            r.set_motor_velocity(omega, SPEED_GAIN);
+            r.set_motor_velocity(omega, self.speed_gain);
         }
+    }
+
+    /// Before a step, for a drum the rope does not touch: the line's pull
+    /// `tension_n` on it, T·r (positive paying out).
+    pub fn pull(&self, world: &mut PhysicsWorld, tension_n: f64) {
         let b = &mut world.bodies[self.body];
         b.reset_torques(false);
         b.add_torque(Vector::Y * (tension_n.max(0.0) * self.radius_m), true);
@@ -150,4 +167,17 @@ impl WinchDrum {
             torque_n_m: self.motor_torque_n_m(world),
         }
     }
+}
+
+/// A drum body at `pose` (its axle along local Y) with rotational inertia
+/// `inertia_kg_m2` about the axle (half of it about the other axes).
+pub fn body_builder(pose: Pose, inertia_kg_m2: f64) -> RigidBodyBuilder {
+    RigidBodyBuilder::dynamic()
+        .pose(pose)
+        .can_sleep(false)
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            1000.0,
+            Vector::new(0.5 * inertia_kg_m2, inertia_kg_m2, 0.5 * inertia_kg_m2),
+        ))
 }

@@ -183,6 +183,16 @@ pub struct FlexibleSim<'a> {
     columns: Vec<(&'static str, &'static str)>,
 }
 
+/// The line's direct solve broke down at `body` ([`Rig::step`]).
+fn solve_failed(time_s: f64, body: String) -> Error {
+    Error::Numerical {
+        time_s,
+        body,
+        quantity: "the line's implicit bushing matrix is not positive definite".into(),
+        hint: "a body has lost its mass or a state is not a number: reduce simulation.dt_s".into(),
+    }
+}
+
 /// Steps of dynamic relaxation of the contact model before t = 0 (0.2 s at the
 /// default 2 ms).
 const RELAX_STEPS: usize = 100;
@@ -265,23 +275,17 @@ impl<'a> FlexibleSim<'a> {
                 // long drum-side chain its first steps would run rope over the free
                 // wheel. Wheel braked, drum held, ship at its t = 0 state.
                 let mut contact = contact;
-                let relax = if c.drum { RELAX_STEPS } else { 0 };
-                contact.rig.brake_wheel(&mut rig.world, relax > 0);
-                for _ in 0..relax {
-                    contact
-                        .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
-                        .expect("no payout while relaxing");
-                    rig.update_slack();
-                    rig.apply_hydro();
-                    rig.step().map_err(|body| Error::Numerical {
-                        time_s: 0.0,
-                        body,
-                        quantity: "relaxation before t = 0".into(),
-                        hint: "the line's solve broke down while relaxing".into(),
-                    })?;
-                    contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
-                }
-                if relax > 0 {
+                if c.drum {
+                    contact.rig.brake_wheel(&mut rig.world, true);
+                    for _ in 0..RELAX_STEPS {
+                        contact
+                            .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
+                            .expect("no payout while relaxing");
+                        rig.update_slack();
+                        rig.apply_hydro();
+                        rig.step().map_err(|body| solve_failed(0.0, body))?;
+                        contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
+                    }
                     contact.rig.brake_wheel(&mut rig.world, false);
                 }
                 (rig, Some(contact))
@@ -302,11 +306,7 @@ impl<'a> FlexibleSim<'a> {
                     V3::new(p[0], p[1], p[2]),
                     scene.drum.inertia_kg_m2,
                     scene.drum.barrel_diameter_m / 2.0,
-                    if scene.ahc.mode == crate::scene::AhcMode::Realistic {
-                        scene.ahc.max_torque_n_m
-                    } else {
-                        f64::MAX
-                    },
+                    scene.drum_torque_limit_n_m(),
                     ws.payout_m,
                     ws.speed_m_s,
                 ))
@@ -366,12 +366,8 @@ impl<'a> FlexibleSim<'a> {
         // the rope moves with the drum.
         let payout = match &self.drum {
             Some(dr) => {
-                dr.command(
-                    &mut self.rig.world,
-                    ws.payout_m,
-                    ws.speed_m_s,
-                    self.top_tension,
-                );
+                dr.command(&mut self.rig.world, ws.payout_m, ws.speed_m_s);
+                dr.pull(&mut self.rig.world, self.top_tension);
                 dr.payout_next_m(&self.rig.world, self.dt)
             }
             None => ws.payout_m,
@@ -398,13 +394,7 @@ impl<'a> FlexibleSim<'a> {
         }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
-        self.rig.step().map_err(|body| Error::Numerical {
-            time_s: t_next,
-            body,
-            quantity: "the line's implicit bushing matrix is not positive definite".into(),
-            hint: "a body has lost its mass or a state is not a number: reduce simulation.dt_s"
-                .into(),
-        })?;
+        self.rig.step().map_err(|body| solve_failed(t_next, body))?;
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

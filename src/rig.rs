@@ -204,11 +204,10 @@ impl Rig {
         let mut upper_anchor = Vector::ZERO;
         let mut z = top.z;
         let radius = rope.diameter_m / 2.0;
-        let direct = sim.line_solver == LineSolver::Direct;
-        // With the direct solve, the bushing to a dynamic top (the rope over the
-        // sheave) stays a rapier joint: that body is in rapier's contact solve.
-        let top_dynamic = world.bodies[top_body].is_dynamic();
-        let rapier_joint = |j: usize| !direct || (j == 0 && top_dynamic);
+        // The direct solve needs a top whose motion is given (kinematic). A line
+        // hung from a dynamic body (the contact model's rope, in rapier's contact
+        // solve) keeps rapier's joints; scenes refuse that combination.
+        let direct = sim.line_solver == LineSolver::Direct && !world.bodies[top_body].is_dynamic();
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;
@@ -232,7 +231,7 @@ impl Rig {
             );
             let anchor = Vector::new(0.0, l / 2.0, 0.0);
             joints.push(make_joint(
-                rapier_joint(i).then_some(&mut world),
+                (!direct).then_some(&mut world),
                 upper,
                 body,
                 upper_anchor,
@@ -268,7 +267,7 @@ impl Rig {
                 .build(),
         );
         joints.push(make_joint(
-            rapier_joint(n).then_some(&mut world),
+            (!direct).then_some(&mut world),
             upper,
             load_body,
             upper_anchor,
@@ -282,7 +281,7 @@ impl Rig {
         for h in segments.iter().map(|s| s.body).chain([load_body]) {
             world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
         }
-        let chain = direct.then(|| DirectChain::new(&world, &joints, usize::from(top_dynamic)));
+        let chain = direct.then(|| DirectChain::new(&world, &joints));
         Rig {
             world,
             top: top_body,
@@ -346,15 +345,13 @@ impl Rig {
     /// any, then rapier. An error names the body at which the solve broke down.
     pub fn step(&mut self) -> Result<(), String> {
         if let Some(chain) = &mut self.chain {
+            // Chain body k is the top (0), segment k − 1, or the load.
             chain
                 .apply(&mut self.world, &mut self.joints)
-                .map_err(|k| {
-                    let i = chain.first_joint() + k;
-                    match i.checked_sub(1) {
-                        Some(s) if s < self.segments.len() => format!("rope segment {s}"),
-                        Some(_) => "load".to_string(),
-                        None => "top of the line".to_string(),
-                    }
+                .map_err(|k| match k.checked_sub(1) {
+                    Some(s) if s < self.segments.len() => format!("rope segment {s}"),
+                    Some(_) => "load".to_string(),
+                    None => "top of the line".to_string(),
                 })?;
         }
         self.world.step();

@@ -1536,6 +1536,16 @@ impl Scene {
     pub fn load_added_mass_kg(&self) -> f64 {
         self.load.added_mass_coefficient * self.simulation.water_density_kg_m3 * self.load.volume_m3
     }
+
+    /// The drum motor's torque limit (N·m): the winch's under the realistic
+    /// controller, none under ideal AHC or AHC off.
+    pub fn drum_torque_limit_n_m(&self) -> f64 {
+        if self.ahc.mode == AhcMode::Realistic {
+            self.ahc.max_torque_n_m
+        } else {
+            f64::MAX
+        }
+    }
 }
 
 /// Collects validation problems.

@@ -186,6 +186,16 @@ struct DrumPath {
     span_start: usize,
 }
 
+/// Where a straight run from `start` along the unit `dir` must begin so that its
+/// first vertex lies one `pitch` from the last vertex `v` of an arc: the distance u
+/// along the run with |start + u·dir − v| = pitch (the larger root).
+fn pitch_along(v: [f64; 2], start: [f64; 2], dir: [f64; 2], pitch: f64) -> f64 {
+    let w = [start[0] - v[0], start[1] - v[1]];
+    let pq = dir[0] * w[0] + dir[1] * w[1];
+    let q = w[0] * w[0] + w[1] * w[1] - pitch * pitch;
+    -pq + (pq * pq - q).max(0.0).sqrt()
+}
+
 /// Lays the rope from a drum's anchor round the barrel (clockwise, its top
 /// moving towards the sheave) and along the upper common tangent of the two
 /// pitch circles towards the sheave (centre at the origin, pitch radius `rp`),
@@ -217,11 +227,7 @@ fn drum_path(d: &DrumSpec, rp: f64, pitch: f64, rope_radius_m: f64) -> DrumPath 
     // from the last one on the barrel, then graded pitches.
     let span = ((t2[0] - t1[0]).powi(2) + (t2[1] - t1[1]).powi(2)).sqrt();
     let dir = [(t2[0] - t1[0]) / span, (t2[1] - t1[1]) / span];
-    let v = verts[span_start];
-    let w = [t1[0] - v[0], t1[1] - v[1]];
-    let pq = dir[0] * w[0] + dir[1] * w[1];
-    let q = w[0] * w[0] + w[1] * w[1] - pitch * pitch;
-    let mut u = -pq + (pq * pq - q).max(0.0).sqrt();
+    let mut u = pitch_along(verts[span_start], t1, dir, pitch);
     // Fine within 1 m of either end, growing by 30 % of the distance beyond.
     let grade = |u: f64| {
         let e = u.min(span - u);
@@ -251,24 +257,10 @@ fn build_drum(
     groups: InteractionGroups,
 ) -> DrumParts {
     let local = Vector::new(d.centre[0], 0.0, d.centre[1]);
-    let body = world.bodies.insert(
-        RigidBodyBuilder::dynamic()
-            .pose(Pose::from_parts(
-                origin.transform_point(local),
-                origin.rotation,
-            ))
-            .can_sleep(false)
-            .additional_mass_properties(MassProperties::new(
-                Vector::ZERO,
-                1000.0,
-                Vector::new(
-                    0.5 * d.inertia_kg_m2,
-                    d.inertia_kg_m2,
-                    0.5 * d.inertia_kg_m2,
-                ),
-            ))
-            .build(),
-    );
+    let pose = Pose::from_parts(origin.transform_point(local), origin.rotation);
+    let body = world
+        .bodies
+        .insert(crate::drum::body_builder(pose, d.inertia_kg_m2).build());
     // Local Y is the axle: parry's cylinders are along Y.
     let rb = d.barrel_radius_m;
     let half = d.width_m / 2.0;
@@ -446,11 +438,7 @@ impl SheaveRig {
         }
         let arc_end = verts.len() - 1;
         let d2 = [(b[0] - tb[0]) / l3, (b[1] - tb[1]) / l3];
-        let v = verts[arc_end];
-        let w = [tb[0] - v[0], tb[1] - v[1]];
-        let pq = d2[0] * w[0] + d2[1] * w[1];
-        let q = w[0] * w[0] + w[1] * w[1] - pitch * pitch;
-        let mut u = -pq + (pq * pq - q).max(0.0).sqrt();
+        let mut u = pitch_along(verts[arc_end], tb, d2, pitch);
         while u <= l3 + 0.5 * pitch {
             verts.push([tb[0] + d2[0] * u, tb[1] + d2[1] * u]);
             u += pitch;

@@ -84,3 +84,9 @@ pub fn assert_ok(out: &std::process::Output) {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Range (max − min) of a run's column.
+pub fn range(series: &ahcsim::output::TimeSeries, name: &str) -> f64 {
+    let st = &series.stats()[name];
+    st.max - st.min
+}

@@ -7,7 +7,7 @@ use ahcsim::sheave::SheaveGeometry;
 use ahcsim::sheave_rig::{End, SheaveModel, SheaveRigSpec};
 use rapier3d_f64::math::Vector;
 
-use crate::common::root;
+use crate::common::{range, root};
 
 const DT: f64 = 0.002;
 
@@ -478,21 +478,9 @@ fn drum_winds_and_unwinds_over_the_ahc_stroke() {
     assert!(err.is_none(), "{err:?}");
     let col = |n: &str| series.column(n).unwrap();
     let (pay, wrap, cmd) = (col("drum_payout_m"), col("drum_wrap_rad"), col("payout_m"));
-    let r = {
-        let sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
-        sim.contact
-            .as_ref()
-            .unwrap()
-            .rig
-            .drum
-            .unwrap()
-            .pitch_radius_m
-    };
-    let range = |x: &[f64]| {
-        x.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-            - x.iter().cloned().fold(f64::INFINITY, f64::min)
-    };
-    let stroke = range(pay);
+    // The rope's centre on the barrel (the scene fills in the default diameter).
+    let r = (s.drum.barrel_diameter_m + s.rope.diameter_m) / 2.0;
+    let stroke = range(&series, "drum_payout_m");
     let wrap_err = pay
         .iter()
         .zip(wrap.iter())
@@ -503,7 +491,10 @@ fn drum_winds_and_unwinds_over_the_ahc_stroke() {
         .zip(cmd.iter())
         .map(|(p, c)| (p - c).abs())
         .fold(0.0, f64::max);
-    let (load, b) = (range(col("load_displacement_z_m")), range(col("b_heave_m")));
+    let (load, b) = (
+        range(&series, "load_displacement_z_m"),
+        range(&series, "b_heave_m"),
+    );
     let segment = s.contact.as_ref().unwrap().segment_length_m / r;
     eprintln!(
         "drum: stroke {stroke:.3} m, wrap error {wrap_err:.3} rad (segment {segment:.3} rad), \

@@ -8,7 +8,7 @@ use ahcsim::flexible::{self, FlexibleSim};
 use ahcsim::vessel::ShipMotion;
 use rapier3d_f64::math::Vector;
 
-use crate::common::{rel, root, scene, up_crossings};
+use crate::common::{range, rel, root, scene, up_crossings};
 
 fn bare(length_m: f64, edit: impl FnOnce(&mut Scene)) -> Scene {
     let mut s = scene("scenes/bare/line-1000m-still.toml");
@@ -215,12 +215,6 @@ fn paper_55kn(ahc: &str, secs: f64) -> Scene {
     ));
     s.simulation.duration_s = secs;
     s
-}
-
-fn range(series: &ahcsim::output::TimeSeries, name: &str) -> f64 {
-    let x = series.column(name).unwrap();
-    x.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-        - x.iter().cloned().fold(f64::INFINITY, f64::min)
 }
 
 /// Ideal AHC on the 55 kN / 1000 m / level 3 scene cuts the load heave range by

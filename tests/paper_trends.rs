@@ -8,7 +8,7 @@ use ahcsim::flexible;
 use ahcsim::scene::AhcMode;
 use ahcsim::vessel::ShipMotion;
 
-use crate::common::scene;
+use crate::common::{range, scene};
 
 fn run(level: u8, mass_kg: f64, ahc: AhcMode) -> ahcsim::output::TimeSeries {
     let mut s: Scene = scene(&format!(
@@ -21,11 +21,6 @@ fn run(level: u8, mass_kg: f64, ahc: AhcMode) -> ahcsim::output::TimeSeries {
     let (series, err) = flexible::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     series
-}
-
-fn range(s: &ahcsim::output::TimeSeries, name: &str) -> f64 {
-    let st = &s.stats()[name];
-    st.max - st.min
 }
 
 #[test]
