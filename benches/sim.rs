@@ -129,8 +129,48 @@ fn segment_count(c: &mut Criterion) {
     group.finish();
 }
 
+/// The floor under any line solver: one rapier step of the bare line's 51 bodies
+/// (50 capsule segments of 20 m and the load's mass) with no joints and no
+/// colliders, at dt 2 ms, with rapier's CCD pass and without it (the line world
+/// runs without it).
+fn rapier_floor(c: &mut Criterion) {
+    use rapier3d_f64::prelude::*;
+    let mut group = c.benchmark_group("rapier floor");
+    for ccd in [true, false] {
+        let mut w = PhysicsWorld::new();
+        w.gravity = Vector::new(0.0, 0.0, -9.81);
+        w.integration_parameters.dt = 0.002;
+        w.integration_parameters.num_solver_iterations = 1;
+        if !ccd {
+            w.integration_parameters.max_ccd_substeps = 0;
+        }
+        for i in 0..51 {
+            let mass = if i < 50 { 82.0 } else { 9071.62 };
+            w.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(0.0, 0.0, -20.0 * i as f64))
+                    .can_sleep(false)
+                    .additional_mass_properties(
+                        ColliderBuilder::capsule_y(9.98, 0.016)
+                            .mass(mass)
+                            .build()
+                            .mass_properties(),
+                    )
+                    .build(),
+            );
+        }
+        let name = format!(
+            "51 free bodies, one step, CCD {}",
+            if ccd { "on" } else { "off" }
+        );
+        group.bench_function(name, |b| b.iter(|| w.step()));
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    rapier_floor,
     sea_synthesis,
     rigid_model,
     flexible_model,

@@ -120,7 +120,8 @@ impl Rig {
             .integration_parameters
             .num_internal_stabilization_iterations = sim.stabilization_iterations as usize;
         // The line has no colliders, so rapier's CCD has nothing to do; its per-body
-        // checks cost 4 µs a step on 51 bodies (a third of an empty step).
+        // checks cost 3 µs a step on 51 bodies, a third of an empty step
+        // (`cargo bench --bench sim -- "rapier floor"`).
         world.integration_parameters.max_ccd_substeps = 0;
         let top_body = world.bodies.insert(
             RigidBodyBuilder::kinematic_position_based()
