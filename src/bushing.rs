@@ -17,7 +17,33 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
+use crate::impact::WheelContact;
 use crate::rig::RopeJoint;
+
+/// The chain's joints, top to bottom: those of a rope above (over a sheave),
+/// then the line's.
+struct Joints<'a> {
+    above: &'a mut [RopeJoint],
+    line: &'a mut [RopeJoint],
+}
+
+impl Joints<'_> {
+    fn len(&self) -> usize {
+        self.above.len() + self.line.len()
+    }
+    fn get(&self, k: usize) -> &RopeJoint {
+        match k.checked_sub(self.above.len()) {
+            Some(i) => &self.line[i],
+            None => &self.above[k],
+        }
+    }
+    fn get_mut(&mut self, k: usize) -> &mut RopeJoint {
+        match k.checked_sub(self.above.len()) {
+            Some(i) => &mut self.line[i],
+            None => &mut self.above[k],
+        }
+    }
+}
 
 /// One body of the chain, as the solve sees it.
 #[derive(Debug, Clone, Copy)]
@@ -33,6 +59,9 @@ struct JointState {
     /// Cross-product matrices of the anchor levers from each body's centre of mass.
     ra: Matrix3<f64>,
     rb: Matrix3<f64>,
+    /// The levers themselves.
+    ra_v: Vector3<f64>,
+    rb_v: Vector3<f64>,
     /// Rope axis (the upper body's, downwards).
     x: Vector3<f64>,
     /// Anchor separation and relative rotation vector (b relative to a).
@@ -59,6 +88,13 @@ pub struct DirectChain {
     rhs: Vec<Vector6<f64>>,
     vel: Vec<Vector6<f64>>,
     gain: Vec<Matrix6<f64>>,
+    /// The rope's contact with a sheave, if any: its wheel's spin is one more
+    /// unknown, coupled to the touching bodies through `border`.
+    pub wheel: Option<WheelContact>,
+    border: Vec<Vector6<f64>>,
+    col: Vec<Vector6<f64>>,
+    z: Vec<Vector6<f64>>,
+    spin: f64,
 }
 
 fn v3(v: Vector) -> Vector3<f64> {
@@ -107,6 +143,95 @@ fn lever(f: &Vector3<f64>, t: &Vector3<f64>, p: &Matrix3<f64>) -> Vector6<f64> {
     Vector6::new(f.x, f.y, f.z, ang.x, ang.y, ang.z)
 }
 
+/// A symmetric positive definite 6×6 block factored as L·Lᵀ, in fixed arrays
+/// (nalgebra's generic Cholesky took a third of the contact model's step).
+struct Chol6 {
+    /// L, row-major, lower triangle.
+    l: [[f64; 6]; 6],
+    /// 1 / Lᵢᵢ.
+    inv: [f64; 6],
+}
+
+// Index loops read as the triangular formulas they are.
+#[allow(clippy::needless_range_loop)]
+impl Chol6 {
+    fn new(m: &Matrix6<f64>) -> Option<Chol6> {
+        let a = m.as_slice(); // column-major; symmetric, so also row-major
+        let mut l = [[0.0; 6]; 6];
+        let mut inv = [0.0; 6];
+        for j in 0..6 {
+            let mut d = a[j * 6 + j];
+            for k in 0..j {
+                d -= l[j][k] * l[j][k];
+            }
+            if d.is_nan() || d <= 0.0 {
+                return None;
+            }
+            let d = d.sqrt();
+            l[j][j] = d;
+            inv[j] = 1.0 / d;
+            for i in j + 1..6 {
+                let mut s = a[j * 6 + i];
+                for k in 0..j {
+                    s -= l[i][k] * l[j][k];
+                }
+                l[i][j] = s * inv[j];
+            }
+        }
+        Some(Chol6 { l, inv })
+    }
+
+    fn solve_in_place(&self, x: &mut [f64]) {
+        for i in 0..6 {
+            let mut s = x[i];
+            for k in 0..i {
+                s -= self.l[i][k] * x[k];
+            }
+            x[i] = s * self.inv[i];
+        }
+        for i in (0..6).rev() {
+            let mut s = x[i];
+            for k in i + 1..6 {
+                s -= self.l[k][i] * x[k];
+            }
+            x[i] = s * self.inv[i];
+        }
+    }
+
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let mut x = *b;
+        self.solve_in_place(x.as_mut_slice());
+        x
+    }
+
+    fn solve_matrix(&self, b: &Matrix6<f64>) -> Matrix6<f64> {
+        let mut x = *b;
+        for col in x.as_mut_slice().chunks_exact_mut(6) {
+            self.solve_in_place(col);
+        }
+        x
+    }
+}
+
+/// The geometric stiffness of a force `f` pulling on a body at lever `r`:
+/// turning the body by δθ turns the lever, and the moment r × f changes by
+/// (r·fᵀ − (r·f)·I)·δθ. Its part along the lever, (r·f)·(I − r̂r̂ᵀ), restores
+/// when the force pulls outwards (tension); added as h²·that to the body's
+/// rotational block, it makes the tension's restoring moment implicit. Without
+/// it a short, light segment's rotation under the line's tension is integrated
+/// explicitly (ω·h about 1 for the 0.1 m rope over the sheave) and runs away.
+/// A pushing lever (r·f < 0) adds nothing.
+fn add_geometric(diag: &mut Matrix6<f64>, r: &Vector3<f64>, f: &Vector3<f64>, h: f64) {
+    let rf = r.dot(f);
+    let r2 = r.norm_squared();
+    if rf <= 0.0 || r2 == 0.0 {
+        return;
+    }
+    let g = (Matrix3::identity() - r * r.transpose() / r2) * (rf * h * h);
+    let mut block = diag.fixed_view_mut::<3, 3>(3, 3);
+    block += g;
+}
+
 /// Velocity of the anchor with lever cross-matrix `r` of a body moving with `v`
 /// (linear, angular).
 fn anchor_velocity(v: &Vector6<f64>, r: &Matrix3<f64>) -> Vector3<f64> {
@@ -119,20 +244,23 @@ fn velocity(b: &RigidBody) -> Vector6<f64> {
 }
 
 impl DirectChain {
-    /// The chain of `joints` (consecutive, top to bottom: each joint's lower body
-    /// is the next one's upper body).
-    pub fn new(world: &PhysicsWorld, joints: &[RopeJoint]) -> DirectChain {
+    /// The chain of `above` then `joints` (consecutive, top to bottom: each
+    /// joint's lower body is the next one's upper body).
+    pub fn new(world: &PhysicsWorld, above: &[RopeJoint], joints: &[RopeJoint]) -> DirectChain {
         let body = |h: RigidBodyHandle| ChainBody {
             handle: h,
             free: world.bodies[h].is_dynamic(),
         };
-        let bodies: Vec<ChainBody> = std::iter::once(body(joints[0].upper))
-            .chain(joints.iter().map(|jt| body(jt.lower)))
+        let first = above.first().unwrap_or(&joints[0]).upper;
+        let bodies: Vec<ChainBody> = std::iter::once(body(first))
+            .chain(above.iter().chain(joints).map(|jt| body(jt.lower)))
             .collect();
         let n = bodies.len();
         let zero_state = JointState {
             ra: Matrix3::zeros(),
             rb: Matrix3::zeros(),
+            ra_v: Vector3::zeros(),
+            rb_v: Vector3::zeros(),
             x: Vector3::zeros(),
             delta: Vector3::zeros(),
             theta: Vector3::zeros(),
@@ -147,7 +275,27 @@ impl DirectChain {
             rhs: vec![Vector6::zeros(); n],
             vel: vec![Vector6::zeros(); n],
             gain: vec![Matrix6::zeros(); n],
+            wheel: None,
+            border: vec![Vector6::zeros(); n],
+            col: vec![Vector6::zeros(); n],
+            z: vec![Vector6::zeros(); n],
+            spin: 0.0,
         }
+    }
+
+    /// The chain index of the body `h`, if it is in the chain.
+    pub fn index_of(&self, h: RigidBodyHandle) -> Option<usize> {
+        self.bodies.iter().position(|b| b.handle == h)
+    }
+
+    /// Number of bodies.
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Whether the chain has no bodies (never: it has a top).
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
     }
 
     /// Solves the chain's implicit step, with gravity and the user forces already
@@ -165,8 +313,10 @@ impl DirectChain {
     pub fn apply(
         &mut self,
         world: &mut PhysicsWorld,
-        joints: &mut [RopeJoint],
+        above: &mut [RopeJoint],
+        line: &mut [RopeJoint],
     ) -> Result<(), usize> {
+        let mut joints = Joints { above, line };
         let h = world.integration_parameters.dt;
         let g = v3(world.gravity);
         // Mass blocks and momentum plus external impulse.
@@ -196,25 +346,34 @@ impl DirectChain {
             }
         }
         for (k, st) in self.state.iter_mut().enumerate() {
-            let jt = &joints[k];
+            let jt = joints.get(k);
             let ba = &world.bodies[jt.upper];
             let bb = &world.bodies[jt.lower];
             let pa = ba.position().transform_point(jt.anchor_upper);
             let pb = bb.position().transform_point(jt.anchor_lower);
             let rel = ba.rotation().inverse() * *bb.rotation();
+            // The shorter way round: q and −q are the same rotation.
+            let rel = if rel.w < 0.0 { -rel } else { rel };
+            let (ra_v, rb_v) = (v3(pa - ba.center_of_mass()), v3(pb - bb.center_of_mass()));
             *st = JointState {
-                ra: skew(&v3(pa - ba.center_of_mass())),
-                rb: skew(&v3(pb - bb.center_of_mass())),
+                ra: skew(&ra_v),
+                rb: skew(&rb_v),
+                ra_v,
+                rb_v,
                 x: v3(ba.rotation() * jt.axis_upper),
                 delta: v3(pb - pa),
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };
         }
+        if let Some(w) = &mut self.wheel {
+            w.gather(world, h);
+        }
         for _ in 0..MAX_PASSES {
-            self.solve(h, joints)?;
+            self.solve(h, &joints)?;
             // Axial stretch at the end of the step, from the solved velocities.
             let mut changed = false;
-            for (k, jt) in joints.iter_mut().enumerate() {
+            for k in 0..joints.len() {
+                let jt = joints.get_mut(k);
                 let st = &self.state[k];
                 let ua = anchor_velocity(&self.vel[k], &st.ra);
                 let ub = anchor_velocity(&self.vel[k + 1], &st.rb);
@@ -225,9 +384,16 @@ impl DirectChain {
                     changed = true;
                 }
             }
+            if let Some(w) = &mut self.wheel {
+                changed |= w.update(h, &self.vel, self.spin);
+            }
             if !changed {
                 break;
             }
+        }
+        if let Some(w) = &mut self.wheel {
+            w.finish(&self.vel, self.spin, world);
+            w.set_wheel_velocity(world);
         }
         // Each dynamic body takes its implicit velocity now, and rapier's own
         // force increment is cancelled: the solve already holds gravity and the
@@ -251,12 +417,13 @@ impl DirectChain {
     /// One solve with the joints' current `taut` flags: assembles the block
     /// tridiagonal system into `diag`/`upper`/`rhs` and leaves the velocities in
     /// `vel`.
-    fn solve(&mut self, h: f64, joints: &[RopeJoint]) -> Result<(), usize> {
+    fn solve(&mut self, h: f64, joints: &Joints) -> Result<(), usize> {
         let n = self.bodies.len();
         self.diag.copy_from_slice(&self.mass);
         self.rhs.copy_from_slice(&self.base);
         self.upper.fill(Matrix6::zeros());
-        for (k, (jt, st)) in joints.iter().zip(&self.state).enumerate() {
+        for (k, st) in self.state.iter().enumerate() {
+            let jt = joints.get(k);
             let [kx, ks, _, kt, kb, _] = jt.stiffness;
             let [cx, cs, _, ct, cb, _] = jt.damping;
             let (kx, cx) = if jt.taut { (kx, cx) } else { (0.0, 0.0) };
@@ -270,13 +437,17 @@ impl DirectChain {
             let (a, b) = (k, k + 1);
             let (free_a, free_b) = (self.bodies[a].free, self.bodies[b].free);
             let off = -coupled(&sl, &sr, &st.ra, &st.rb);
+            // The spring force on b (−f on a), for the geometric stiffness.
+            let force = f / h;
             if free_a {
                 self.rhs[a] -= lever(&f, &t, &st.ra);
                 self.diag[a] += coupled(&sl, &sr, &st.ra, &st.ra);
+                add_geometric(&mut self.diag[a], &st.ra_v, &(-force), h);
             }
             if free_b {
                 self.rhs[b] += lever(&f, &t, &st.rb);
                 self.diag[b] += coupled(&sl, &sr, &st.rb, &st.rb);
+                add_geometric(&mut self.diag[b], &st.rb_v, &force, h);
             }
             match (free_a, free_b) {
                 (true, true) => self.upper[a] = off,
@@ -286,23 +457,60 @@ impl DirectChain {
                 (false, false) => {}
             }
         }
+        // The wheel's spin: a border row and column (an arrowhead matrix).
+        let free_wheel = self.wheel.as_ref().is_some_and(|w| w.free());
+        let (mut d_w, mut s_w) = (0.0, 0.0);
+        if let Some(w) = &self.wheel {
+            self.border.fill(Vector6::zeros());
+            (d_w, s_w) = w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+            self.col.copy_from_slice(&self.border);
+        }
         // Block Thomas: forward elimination (D′ₖ = Dₖ − Uₖ₋₁ᵀ·D′ₖ₋₁⁻¹·Uₖ₋₁), then
         // back substitution. `gain` holds D′⁻¹·U, and `vel` D′⁻¹ times the
-        // eliminated right-hand side until the back pass.
+        // eliminated right-hand side until the back pass; `z` the same for the
+        // border column.
         for k in 0..n {
             if k > 0 {
                 let ut = self.upper[k - 1].transpose();
                 self.diag[k] -= ut * self.gain[k - 1];
                 let r = ut * self.vel[k - 1];
                 self.rhs[k] -= r;
+                if free_wheel {
+                    let c = ut * self.z[k - 1];
+                    self.col[k] -= c;
+                }
             }
-            let chol = self.diag[k].cholesky().ok_or(k)?;
+            let chol = Chol6::new(&self.diag[k]).ok_or(k)?;
             self.vel[k] = chol.solve(&self.rhs[k]);
-            self.gain[k] = chol.solve(&self.upper[k]);
+            self.gain[k] = chol.solve_matrix(&self.upper[k]);
+            if free_wheel {
+                self.z[k] = chol.solve(&self.col[k]);
+            }
         }
         for k in (0..n - 1).rev() {
             let next = self.vel[k + 1];
             self.vel[k] -= self.gain[k] * next;
+            if free_wheel {
+                let next = self.z[k + 1];
+                self.z[k] -= self.gain[k] * next;
+            }
+        }
+        // Schur complement: [[A, c], [cᵀ, d]]·[u; s] = [r; s_w] gives
+        // s = (s_w − cᵀ·A⁻¹r) / (d − cᵀ·A⁻¹c), u = A⁻¹r − A⁻¹c·s.
+        if free_wheel {
+            let (mut num, mut den) = (s_w, d_w);
+            for k in 0..n {
+                num -= self.border[k].dot(&self.vel[k]);
+                den -= self.border[k].dot(&self.z[k]);
+            }
+            if den <= 0.0 {
+                return Err(0);
+            }
+            self.spin = num / den;
+            for k in 0..n {
+                let zk = self.z[k];
+                self.vel[k] -= zk * self.spin;
+            }
         }
         Ok(())
     }

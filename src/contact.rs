@@ -13,8 +13,9 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use crate::drum::WinchDrum;
+use crate::impact::ImpactLaw;
 use crate::rope::RopeProps;
-use crate::scene::{Contact, OnEscape, Scene};
+use crate::scene::{Contact, LineSolver, OnEscape, Scene};
 use crate::sheave::SheaveGeometry;
 use crate::sheave_rig::{DrumSpec, End, SheaveRig, SheaveRigSpec, tangent_angles};
 use crate::vessel::{ShipState, a_frame_points};
@@ -156,6 +157,14 @@ impl SheaveContact {
             origin: Pose::from_parts(Self::world_point(st0, b_local), ship_rotation(st0)),
             mount_kinematic: true,
             drum: drum_spec,
+            direct: (scene.simulation.line_solver == LineSolver::Direct).then(|| {
+                ImpactLaw::standard(
+                    scene.rope.diameter_m,
+                    scene.rope.youngs_modulus_pa,
+                    rope.mass_per_m * c.segment_length_m * c.mass_scale,
+                    c.friction,
+                )
+            }),
         };
         let mut world = SheaveRig::world(&spec);
         let rig = SheaveRig::build(&mut world, &spec);
@@ -237,6 +246,10 @@ impl SheaveContact {
         let rot = ship_rotation(st);
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
         self.rig.set_mount_target(world, pose);
+        if self.rig.direct.is_some() {
+            self.rig.clear_forces(world);
+            crate::rig::update_slack(world, &mut self.rig.joints);
+        }
         match &self.drum {
             // The winch: a speed loop on the commanded line speed, corrected by
             // the payout error, turns the drum (the motor's torque limit holds).

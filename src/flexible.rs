@@ -267,9 +267,15 @@ impl<'a> FlexibleSim<'a> {
                     SheaveContact::new(scene, c, &d0.ship, ws.payout_m, static_top);
                 let (junction, p) = contact.junction(&world);
                 let leg = contact.leg_below_b_m(&world);
+                let above = contact.rig.direct.map(|_| &contact.rig.joints[..]);
                 let mut rig =
-                    Rig::build_hanging(scene, world, junction, p, scene.rope.length_m - leg);
+                    Rig::build_hanging(scene, world, junction, p, scene.rope.length_m - leg, above);
                 rig.load_static_z -= p.z - (rest[2] - leg);
+                // The direct solve spans the rope over the sheave and the line, and
+                // computes their contact with the wheel.
+                if let Some(chain) = &mut rig.chain {
+                    chain.wheel = contact.rig.direct_wheel(&rig.world, chain);
+                }
                 // With the drum: dynamic relaxation before t = 0 (as line codes do
                 // for their initial conditions). The solver starts cold, and on the
                 // long drum-side chain its first steps would run rope over the free
@@ -283,7 +289,7 @@ impl<'a> FlexibleSim<'a> {
                             .expect("no payout while relaxing");
                         rig.update_slack();
                         rig.apply_hydro();
-                        rig.step().map_err(|body| solve_failed(0.0, body))?;
+                        rig.step(&mut []).map_err(|body| solve_failed(0.0, body))?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
                     }
                     contact.rig.brake_wheel(&mut rig.world, false);
@@ -394,7 +400,18 @@ impl<'a> FlexibleSim<'a> {
         }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
-        self.rig.step().map_err(|body| solve_failed(t_next, body))?;
+        // The rope over the sheave is in the direct solve when it has no rapier
+        // joints.
+        let above: &mut [crate::rig::RopeJoint] = match &mut self.contact {
+            Some(c) if c.rig.direct.is_some() => &mut c.rig.joints,
+            _ => &mut [],
+        };
+        self.rig
+            .step(above)
+            .map_err(|body| solve_failed(t_next, body))?;
+        if let (Some(c), Some(chain)) = (&mut self.contact, &self.rig.chain) {
+            c.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
+        }
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

@@ -20,6 +20,7 @@ pub mod drum;
 pub mod error;
 pub mod flexible;
 pub mod hydro;
+pub mod impact;
 pub mod output;
 pub mod plot;
 pub mod record;

@@ -128,19 +128,22 @@ impl Rig {
                 .pose(Pose::from_parts(top, q0()))
                 .build(),
         );
-        Self::build_hanging(scene, world, top_body, top, scene.rope.length_m)
+        Self::build_hanging(scene, world, top_body, top, scene.rope.length_m, None)
     }
 
     /// Builds the line into `world` (whose integration parameters it keeps),
     /// hanging `length_m` of the scene's rope straight down from the dynamic body
     /// `top_body`, whose centre is at `top`: one chain with what holds that body
-    /// (the rope over the sheave, [`crate::sheave_rig`]).
+    /// (the rope over the sheave, [`crate::sheave_rig`]). With the direct solver,
+    /// `above` are that rope's joints (force elements, not in rapier): the direct
+    /// solve then spans them and the line.
     pub fn build_hanging(
         scene: &Scene,
         mut world: PhysicsWorld,
         top_body: RigidBodyHandle,
         top: Vector,
         length_m: f64,
+        above: Option<&[RopeJoint]>,
     ) -> Rig {
         let sim = &scene.simulation;
         let rope = RopeProps::from_scene(scene);
@@ -205,10 +208,12 @@ impl Rig {
         let mut upper_anchor = Vector::ZERO;
         let mut z = top.z;
         let radius = rope.diameter_m / 2.0;
-        // The direct solve needs a top whose motion is given (kinematic). A line
-        // hung from a dynamic body (the contact model's rope, in rapier's contact
-        // solve) keeps rapier's joints; scenes refuse that combination.
-        let direct = sim.line_solver == LineSolver::Direct && !world.bodies[top_body].is_dynamic();
+        // The direct solve needs a top whose motion is given (kinematic), or the
+        // rope above it in the same solve. A line hung from a dynamic body in
+        // rapier's solve (the contact model's rope with rapier's joints) keeps
+        // rapier's joints.
+        let direct = sim.line_solver == LineSolver::Direct
+            && (above.is_some() || !world.bodies[top_body].is_dynamic());
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;
@@ -282,7 +287,7 @@ impl Rig {
         for h in segments.iter().map(|s| s.body).chain([load_body]) {
             world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
         }
-        let chain = direct.then(|| DirectChain::new(&world, &joints));
+        let chain = direct.then(|| DirectChain::new(&world, above.unwrap_or(&[]), &joints));
         Rig {
             world,
             top: top_body,
@@ -342,17 +347,22 @@ impl Rig {
         self.world.bodies[self.top].set_next_kinematic_position(Pose::from_parts(p, q0()));
     }
 
-    /// Steps the world by one dt: the direct solve of the line's bushings, if
-    /// any, then rapier. An error names the body at which the solve broke down.
-    pub fn step(&mut self) -> Result<(), String> {
+    /// Steps the world by one dt: the direct solve of the bushings, if any
+    /// (`above`: the joints of the rope over the sheave when the solve spans it,
+    /// else empty), then rapier. An error names the body at which the solve
+    /// broke down.
+    pub fn step(&mut self, above: &mut [RopeJoint]) -> Result<(), String> {
         if let Some(chain) = &mut self.chain {
-            // Chain body k is the top (0), segment k − 1, or the load.
+            // Chain body k is the top (0), a body of the rope above, a line
+            // segment, or the load.
+            let n_above = above.len();
             chain
-                .apply(&mut self.world, &mut self.joints)
-                .map_err(|k| match k.checked_sub(1) {
+                .apply(&mut self.world, above, &mut self.joints)
+                .map_err(|k| match k.checked_sub(1 + n_above) {
+                    _ if k == 0 => "top of the line".to_string(),
+                    None => format!("rope over the sheave, body {k}"),
                     Some(s) if s < self.segments.len() => format!("rope segment {s}"),
                     Some(_) => "load".to_string(),
-                    None => "top of the line".to_string(),
                 })?;
         }
         self.world.step();
@@ -410,16 +420,20 @@ pub fn axle_speed_rad_s(
 /// (its motor impulse ÷ the substep length; positive in tension). On short stiff
 /// joints this is the reliable tension: their stretch is below the solver's
 /// convergence error, so K·stretch is not.
+/// A force element of a [`DirectChain`] (no rapier joint) gives K·s + C·ṡ: the
+/// direct solve is exact, so its stretch is.
 pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
     match jt.handle.and_then(|h| world.impulse_joints.get(h)) {
         Some(j) if jt.taut => j.data.motors[0].impulse / substep_s(world),
-        _ => 0.0,
+        Some(_) => 0.0,
+        None if jt.taut => joint_axial(world, jt).tension_n,
+        None => 0.0,
     }
 }
 
 /// The wire cannot push: disengages the axial spring of every joint in compression
 /// and re-engages it when stretched again. Returns the number of slack joints.
-fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
+pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
     let dt = world.integration_parameters.dt;
     let mut slack = 0;
     for jt in joints.iter_mut() {

@@ -1320,11 +1320,32 @@ impl Scene {
             );
             v.range("contact.friction", c.friction, 0.0, 1.0, "");
             v.check(
-                self.simulation.line_solver == LineSolver::Rapier,
+                self.simulation.line_solver == LineSolver::Rapier || !c.drum,
                 "simulation.line_solver",
-                "\"direct\" is not available with [contact] (the line hangs from the \
-                 contact model's rope, in rapier's contact solve): use \"rapier\"",
+                "\"direct\" does not model the drum (contact.drum = true): use \"rapier\" \
+                 or drop contact.drum",
             );
+            // The direct solve's step limit on the rope over the sheave: its
+            // segments carry the line's tension with mass-scaled inertia.
+            if self.simulation.line_solver == LineSolver::Direct
+                && c.mass_scale > 0.0
+                && r.mass_per_length_kg_m > 0.0
+            {
+                let c_wave = (crate::rope::static_top_tension_n(self)
+                    / (r.mass_per_length_kg_m * c.mass_scale))
+                    .sqrt();
+                let limit = c.segment_length_m / c_wave;
+                v.check(
+                    limit.is_nan() || limit <= 0.0 || self.simulation.dt_s <= limit,
+                    "simulation.dt_s",
+                    format!(
+                        "{} s is too long for the direct solve of the rope over the sheave: \
+                         a transverse wave (c = {c_wave:.1} m/s) crosses its {} m segments in \
+                         {limit:.4} s; shorten dt_s or raise contact.mass_scale",
+                        self.simulation.dt_s, c.segment_length_m
+                    ),
+                );
+            }
             v.range(
                 "contact.drum_side_length_m",
                 c.drum_side_length_m,

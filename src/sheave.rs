@@ -204,7 +204,7 @@ pub fn contact_report(
 /// Angular span of a set of (angle, angular length) contacts on a circle: the
 /// complement of the largest gap between sorted contact angles, plus the mean
 /// angular length of one contact.
-fn arc_span(angles: &[(f64, f64)]) -> f64 {
+pub fn arc_span(angles: &[(f64, f64)]) -> f64 {
     let tau = std::f64::consts::TAU;
     let mut a: Vec<f64> = angles.iter().map(|x| x.0.rem_euclid(tau)).collect();
     a.sort_by(f64::total_cmp);

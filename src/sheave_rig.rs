@@ -14,6 +14,8 @@
 
 use rapier3d_f64::prelude::*;
 
+use crate::bushing::DirectChain;
+use crate::impact::{ImpactLaw, WheelContact};
 use crate::rig::{
     JointAxial, RopeJoint, axle_speed_rad_s, joint_axial, joint_solver_tension, make_joint,
     make_joint_from,
@@ -107,6 +109,11 @@ pub struct SheaveRigSpec {
     pub mount_kinematic: bool,
     /// A winch drum in place of end A (whose point is then ignored), if any.
     pub drum: Option<DrumSpec>,
+    /// The direct solve with this contact law (`line_solver = "direct"`): the
+    /// joints are force elements of a [`DirectChain`] and the rope–wheel force is
+    /// Eq 13's ([`crate::impact`]), instead of rapier's joints and contacts. Not
+    /// with a drum.
+    pub direct: Option<ImpactLaw>,
 }
 
 /// The modelled drum's parts.
@@ -157,6 +164,10 @@ pub struct SheaveRig {
     pub ends_local: [Vector; 2],
     /// The drum, when modelled (then `ends[0]` is its body).
     pub drum: Option<DrumParts>,
+    /// The contact law of the direct solve, if it is used.
+    pub direct: Option<ImpactLaw>,
+    /// The direct solve's contact state after the last step.
+    pub direct_report: Option<ContactReport>,
 }
 
 /// A rope point leaving the groove.
@@ -371,6 +382,12 @@ impl SheaveRig {
         // barrel, where the wound rope lost two thirds of its tension.
         ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
         ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
+        if spec.direct.is_some() {
+            // rapier only moves the bodies and holds the wheel on its axle.
+            ip.num_solver_iterations = 1;
+            ip.num_internal_pgs_iterations = 1;
+            ip.max_ccd_substeps = 0;
+        }
 
         world
     }
@@ -450,8 +467,18 @@ impl SheaveRig {
             .collect();
         let end_pts = [vec3(verts[0]), vec3(verts[n])];
 
-        let rope_groups =
-            InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
+        let direct = spec.direct.is_some();
+        assert!(
+            !(direct && spec.drum.is_some()),
+            "the direct solve does not model the drum"
+        );
+        // With the direct solve the rope's colliders touch nothing in rapier: the
+        // capsules give the mass properties and the drawing.
+        let rope_groups = if direct {
+            InteractionGroups::none()
+        } else {
+            InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And)
+        };
         let wheel_groups =
             InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
 
@@ -592,6 +619,8 @@ impl SheaveRig {
                     .pose(Pose::from_parts(centre, rot_of(k)))
                     .gravity_scale(1.0 / scale)
                     .can_sleep(false)
+                    // The direct solve leaves out the (negligible) gyroscopic terms.
+                    .gyroscopic_forces_enabled(!direct)
                     .build(),
             );
             world.colliders.insert_with_parent(
@@ -623,7 +652,7 @@ impl SheaveRig {
                     )
                 }
                 _ => make_joint(
-                    Some(&mut *world),
+                    (!direct).then_some(&mut *world),
                     upper,
                     body,
                     upper_anchor,
@@ -645,7 +674,7 @@ impl SheaveRig {
             spec.end_b.1,
         );
         joints.push(make_joint(
-            Some(&mut *world),
+            (!direct).then_some(&mut *world),
             upper,
             end_b,
             upper_anchor,
@@ -654,6 +683,13 @@ impl SheaveRig {
             stiff(n),
             damping,
         ));
+        if direct {
+            // rapier fills in mass properties at the first step; the direct solve
+            // needs them before it.
+            for &h in segments.iter().chain([&end_a, &end_b]) {
+                world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
+            }
+        }
         let tangent_joints = [arc_start, arc_end];
         SheaveRig {
             geometry: g,
@@ -670,6 +706,47 @@ impl SheaveRig {
             friction: spec.friction,
             ends_local: end_pts,
             drum,
+            direct: spec.direct,
+            direct_report: None,
+        }
+    }
+
+    /// The rope-on-wheel contact of the direct solve `chain` (which holds this
+    /// rope), when the rig was built for it.
+    pub fn direct_wheel(&self, world: &PhysicsWorld, chain: &DirectChain) -> Option<WheelContact> {
+        let law = self.direct?;
+        let candidates = self
+            .segments
+            .iter()
+            .map(|&h| {
+                let k = chain.index_of(h).expect("the chain holds the rope");
+                let c = world.bodies[h].colliders()[0];
+                let half = world.colliders[c]
+                    .shape()
+                    .as_capsule()
+                    .map_or(0.0, |c| c.half_height());
+                (k, h, half)
+            })
+            .collect();
+        Some(WheelContact::new(
+            self.wheel,
+            self.mount,
+            self.wheel_joint.is_some(),
+            self.geometry.inertia_kg_m2(),
+            self.geometry,
+            law,
+            candidates,
+            self.segment_length_m,
+        ))
+    }
+
+    /// Clears the forces on the rope's bodies before a step of the direct solve
+    /// (which adds its own each step).
+    pub fn clear_forces(&self, world: &mut PhysicsWorld) {
+        for &h in self.segments.iter().chain(&self.ends) {
+            if let Some(b) = world.bodies.get_mut(h) {
+                b.reset_forces(false);
+            }
         }
     }
 
@@ -725,6 +802,9 @@ impl SheaveRig {
 
     /// Contact of the rope on the wheel over the last step.
     pub fn contact(&self, world: &PhysicsWorld) -> ContactReport {
+        if let Some(r) = self.direct_report {
+            return r;
+        }
         contact_report(
             world,
             self.wheel_collider,
@@ -774,6 +854,8 @@ pub struct SheaveModel {
     pub world: PhysicsWorld,
     /// The model's bodies and joints.
     pub rig: SheaveRig,
+    /// The direct solve, when the spec asks for it.
+    pub chain: Option<DirectChain>,
 }
 
 impl SheaveModel {
@@ -781,11 +863,25 @@ impl SheaveModel {
     pub fn build(spec: &SheaveRigSpec) -> SheaveModel {
         let mut world = SheaveRig::world(spec);
         let rig = SheaveRig::build(&mut world, spec);
-        SheaveModel { world, rig }
+        let chain = spec.direct.map(|_| {
+            let mut chain = DirectChain::new(&world, &[], &rig.joints);
+            chain.wheel = rig.direct_wheel(&world, &chain);
+            chain
+        });
+        SheaveModel { world, rig, chain }
     }
 
-    /// One rapier step.
+    /// One step: the direct solve, if used, then rapier. Panics if the direct
+    /// solve breaks down.
     pub fn step(&mut self) {
+        if let Some(chain) = &mut self.chain {
+            self.rig.clear_forces(&mut self.world);
+            crate::rig::update_slack(&mut self.world, &mut self.rig.joints);
+            chain
+                .apply(&mut self.world, &mut [], &mut self.rig.joints)
+                .expect("the direct solve of the sheave model");
+            self.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
+        }
         self.world.step();
     }
 

@@ -339,21 +339,30 @@ impl RaoTable {
     }
 }
 
-/// One harmonic of a motion channel: amp·cos(ω t + phase).
+/// One wave component's share of the three motion channels (heave, pitch,
+/// roll): Re(A·e^{i(ωt + phase)}) each, with A the component's amplitude times
+/// the channel's RAO.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Harmonic {
     omega: f64,
-    amp: f64,
     phase: f64,
+    amp: [Complex<f64>; 3],
 }
 
-fn sum_harmonics(h: &[Harmonic], t: f64) -> [f64; 3] {
-    let mut out = [0.0; 3];
+/// Displacement, velocity and acceleration of the three channels at `t`: one
+/// sin_cos per component for all three.
+fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
     for c in h {
         let (s, co) = (c.omega * t + c.phase).sin_cos();
-        out[0] += c.amp * co;
-        out[1] -= c.amp * c.omega * s;
-        out[2] -= c.amp * c.omega * c.omega * co;
+        for (o, a) in out.iter_mut().zip(&c.amp) {
+            // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in
+            // this order, a real A gives exactly the elevation's sums).
+            let (w, w2) = (a * c.omega, a * c.omega * c.omega);
+            o[0] += a.re * co - a.im * s;
+            o[1] -= w.re * s + w.im * co;
+            o[2] -= w2.re * co - w2.im * s;
+        }
     }
     out
 }
@@ -363,9 +372,7 @@ enum Source {
     Calm,
     Spectral {
         sea: IrregularSea,
-        heave: Vec<Harmonic>,
-        pitch: Vec<Harmonic>,
-        roll: Vec<Harmonic>,
+        harmonics: Vec<Harmonic>,
     },
     Record(MotionRecord),
 }
@@ -391,9 +398,7 @@ impl ShipMotion {
     /// From an irregular sea through an RAO table (None: follow the wave — heave
     /// equals the elevation at O, no pitch or roll).
     pub fn from_sea(sea: IrregularSea, rao: Option<&RaoTable>) -> Result<Self, String> {
-        let mut heave = vec![];
-        let mut pitch = vec![];
-        let mut roll = vec![];
+        let mut harmonics = vec![];
         for c in &sea.components {
             let h = match rao {
                 None => [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0)],
@@ -406,23 +411,14 @@ impl ShipMotion {
                     )
                 })?,
             };
-            for (dst, r) in [(&mut heave, h[0]), (&mut pitch, h[1]), (&mut roll, h[2])] {
-                if r.norm() > 0.0 {
-                    dst.push(Harmonic {
-                        omega: c.omega,
-                        amp: c.amplitude * r.norm(),
-                        phase: c.phase + r.arg(),
-                    });
-                }
-            }
+            harmonics.push(Harmonic {
+                omega: c.omega,
+                phase: c.phase,
+                amp: h.map(|r| r * c.amplitude),
+            });
         }
         Ok(ShipMotion {
-            source: Source::Spectral {
-                sea,
-                heave,
-                pitch,
-                roll,
-            },
+            source: Source::Spectral { sea, harmonics },
             ramp_s: 0.0,
         })
     }
@@ -525,13 +521,10 @@ impl ShipMotion {
     fn full_state(&self, t: f64) -> ShipState {
         match &self.source {
             Source::Calm => ShipState::default(),
-            Source::Spectral {
-                heave, pitch, roll, ..
-            } => ShipState {
-                heave: sum_harmonics(heave, t),
-                pitch: sum_harmonics(pitch, t),
-                roll: sum_harmonics(roll, t),
-            },
+            Source::Spectral { harmonics, .. } => {
+                let [heave, pitch, roll] = sum_harmonics(harmonics, t);
+                ShipState { heave, pitch, roll }
+            }
             Source::Record(r) => ShipState {
                 heave: r.heave.eval(t),
                 pitch: r.pitch.as_ref().map_or([0.0; 3], |s| s.eval(t)),

@@ -2,7 +2,9 @@
 //! the capstan equation, the force balance of the wrap, rolling without slip, and
 //! the escape criterion.
 
+use ahcsim::impact::{GrooveProfile, ImpactLaw, hertz_stiffness};
 use ahcsim::rope::RopeProps;
+use ahcsim::scene::LineSolver;
 use ahcsim::sheave::SheaveGeometry;
 use ahcsim::sheave_rig::{End, SheaveModel, SheaveRigSpec};
 use rapier3d_f64::math::Vector;
@@ -11,13 +13,30 @@ use crate::common::{range, root};
 
 const DT: f64 = 0.002;
 
+/// Which solve a test runs: rapier's joints and contacts, or the direct solve with
+/// Eq 13's contact force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Solver {
+    Rapier,
+    Direct,
+}
+
 /// 0.1 m segments (the paper's length) of the 32 mm wire over the default
 /// D/d = 40 sheave; 200 kg hangs on end A, end B is held kinematically at
 /// `end_b` = [x beyond the rim, z] from the wheel's centre.
-fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
+fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
     let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
     let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
     let rp = g.pitch_radius_m;
+    let rope = RopeProps::from_scene(&scene);
+    let direct = (solver == Solver::Direct).then(|| {
+        ImpactLaw::standard(
+            scene.rope.diameter_m,
+            scene.rope.youngs_modulus_pa,
+            rope.mass_per_m * 0.1,
+            friction,
+        )
+    });
     SheaveRigSpec {
         geometry: g,
         rope: RopeProps::from_scene(&scene),
@@ -38,6 +57,7 @@ fn spec(friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
         origin: rapier3d_f64::math::Pose::IDENTITY,
         mount_kinematic: false,
         drum: None,
+        direct,
     }
 }
 
@@ -68,14 +88,23 @@ fn run<const N: usize>(
 
 #[test]
 fn capstan_ratio_at_the_slip_limit() {
-    // Fixed sheave, μ = 0.2, half a turn of wrap; end B rises slowly so the 200 kg
-    // on end A drags the rope over the sheave: sliding friction at the limit, so
-    // T_A / T_B = e^(μθ) (Euler–Eytelwein). The tensions are read on the straight
-    // legs, five joints (0.5 m) beyond the geometric tangent points: the segments
-    // next to those points still press on the wheel (about 8 % of the normal load
-    // lies outside them), so reading at the tangent joints misses that friction.
+    capstan(Solver::Rapier);
+}
+
+#[test]
+fn direct_capstan_ratio_at_the_slip_limit() {
+    capstan(Solver::Direct);
+}
+
+/// Fixed sheave, μ = 0.2, half a turn of wrap; end B rises slowly so the 200 kg
+/// on end A drags the rope over the sheave: sliding friction at the limit, so
+/// T_A / T_B = e^(μθ) (Euler–Eytelwein). The tensions are read on the straight
+/// legs, five joints (0.5 m) beyond the geometric tangent points: the segments
+/// next to those points still press on the wheel (about 8 % of the normal load
+/// lies outside them), so reading at the tangent joints misses that friction.
+fn capstan(solver: Solver) {
     let mu = 0.2;
-    let s = spec(mu, false, [0.0, -1.5]);
+    let s = spec_for(solver, mu, false, [0.0, -1.5]);
     let mut rig = SheaveModel::build(&s);
     let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
@@ -97,39 +126,65 @@ fn capstan_ratio_at_the_slip_limit() {
     );
     let ratio = ta / tb;
     let exact = (mu * theta).exp();
-    // Coulomb at the slip limit, point by point, from the solver's manifolds; and
-    // the share of the normal load on segments outside the tangent joints.
-    let (mut saturated, mut total, mut outside, mut worst) = (0.0, 0.0, 0.0, 1.0f64);
+    // Coulomb at the slip limit, point by point (from the solver's manifolds, or
+    // the direct solve's contacts); and the share of the normal load on segments
+    // outside the tangent joints.
+    let mut points: Vec<(usize, f64, f64)> = vec![];
     let w = &rig.world;
-    for pair in w.narrow_phase.contact_pairs_with(rig.rig.wheel_collider) {
-        let rapier3d_f64::prelude::PairContacts::Rigid(rc) = &pair.contacts else {
-            continue;
-        };
-        let other = if pair.collider1 == rig.rig.wheel_collider {
-            pair.collider2
-        } else {
-            pair.collider1
-        };
-        let body = w.colliders[other].parent().unwrap();
-        let k = rig.rig.segments.iter().position(|&b| b == body).unwrap();
-        for p in rc.solver_manifolds().iter().flat_map(|m| m.points.iter()) {
-            let n = p.data.impulse;
-            if n <= 0.0 {
-                continue;
+    match &rig.chain {
+        Some(chain) => {
+            let wheel = chain.wheel.as_ref().unwrap();
+            for (body, n, f) in wheel.forces() {
+                let k = rig
+                    .rig
+                    .segments
+                    .iter()
+                    .position(|&b| chain.index_of(b) == Some(body))
+                    .unwrap();
+                points.push((k, n, f));
             }
-            let f = p.data.tangent_impulse.norm() / (mu * n);
-            worst = worst.min(f);
-            total += n;
-            if (f - 1.0).abs() < 1e-6 {
-                saturated += n;
-            }
-            if k < ka || k >= kb {
-                outside += n;
+        }
+        None => {
+            for pair in w.narrow_phase.contact_pairs_with(rig.rig.wheel_collider) {
+                let rapier3d_f64::prelude::PairContacts::Rigid(rc) = &pair.contacts else {
+                    continue;
+                };
+                let other = if pair.collider1 == rig.rig.wheel_collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let body = w.colliders[other].parent().unwrap();
+                let k = rig.rig.segments.iter().position(|&b| b == body).unwrap();
+                for p in rc.solver_manifolds().iter().flat_map(|m| m.points.iter()) {
+                    points.push((k, p.data.impulse, p.data.tangent_impulse.norm()));
+                }
             }
         }
     }
+    // rapier's friction cone is exact; the direct solve's friction is
+    // regularised below 1 mm/s and lagged by one solve, at 50 mm/s of sliding.
+    let tol = match solver {
+        Solver::Rapier => 1e-6,
+        Solver::Direct => 0.02,
+    };
+    let (mut saturated, mut total, mut outside, mut worst) = (0.0, 0.0, 0.0, 1.0f64);
+    for (k, n, t) in points {
+        if n <= 0.0 {
+            continue;
+        }
+        let f = t / (mu * n);
+        worst = worst.min(f);
+        total += n;
+        if (f - 1.0).abs() < tol {
+            saturated += n;
+        }
+        if k < ka || k >= kb {
+            outside += n;
+        }
+    }
     eprintln!(
-        "capstan: on the legs T_A {ta:.1} N, T_B {tb:.1} N, ratio {ratio:.4}, e^(μθ) {exact:.4}; \
+        "capstan ({solver:?}): on the legs T_A {ta:.1} N, T_B {tb:.1} N, ratio {ratio:.4}, e^(μθ) {exact:.4}; \
          at the tangent joints {:.4}; normal load outside them {:.1} %; friction/(μN) at least {worst:.6}",
         at_a / at_b,
         100.0 * outside / total
@@ -147,12 +202,21 @@ fn capstan_ratio_at_the_slip_limit() {
 
 #[test]
 fn normal_force_balances_the_tension_resultant() {
-    // Frictionless fixed sheave, end B held off to the side: the rope is in
-    // equilibrium with equal tension T on both legs, and the contact forces on the
-    // wheel sum to the resultant of the two leg pulls, 2·T·sin(θ/2) along the
-    // bisector, plus the weight of the rope between the cuts (3 % of the
-    // resultant here, so it is added rather than ignored).
-    let mut s = spec(0.0, false, [1.2, -1.0]);
+    wrap_balance(Solver::Rapier);
+}
+
+#[test]
+fn direct_normal_force_balances_the_tension_resultant() {
+    wrap_balance(Solver::Direct);
+}
+
+/// Frictionless fixed sheave, end B held off to the side: the rope is in
+/// equilibrium with equal tension T on both legs, and the contact forces on the
+/// wheel sum to the resultant of the two leg pulls, 2·T·sin(θ/2) along the
+/// bisector, plus the weight of the rope between the cuts (3 % of the
+/// resultant here, so it is added rather than ignored).
+fn wrap_balance(solver: Solver) {
+    let mut s = spec_for(solver, 0.0, false, [1.2, -1.0]);
     // Near-zero bending stiffness: a bent rope's shear force at the tangent points
     // (dM/ds with M = EI/r) would otherwise add to the leg pulls.
     s.bending_scale = 1e-5;
@@ -186,7 +250,7 @@ fn normal_force_balances_the_tension_resultant() {
     let f = (fx * fx + fz * fz).sqrt();
     let resultant = 2.0 * t * (theta / 2.0).sin();
     eprintln!(
-        "wrap balance: F ({fx:.1}, {fz:.1}) expected ({ex:.1}, {ez:.1}); |F| {f:.1} N, expected {exact:.1} N, 2T·sin(θ/2) {resultant:.1} N, θ {theta:.4}"
+        "wrap balance ({solver:?}): F ({fx:.1}, {fz:.1}) expected ({ex:.1}, {ez:.1}); |F| {f:.1} N, expected {exact:.1} N, 2T·sin(θ/2) {resultant:.1} N, θ {theta:.4}"
     );
     assert!(
         (f / exact - 1.0).abs() < 0.03,
@@ -199,9 +263,18 @@ fn normal_force_balances_the_tension_resultant() {
 
 #[test]
 fn free_sheave_turns_without_slip() {
-    // Free sheave (its inertia on a revolute joint), μ = 0.3: end B is pulled down at
-    // 0.2 m/s, lifting the 200 kg; at steady state the rim moves with the rope.
-    let s = spec(0.3, true, [0.0, -1.5]);
+    free_sheave(Solver::Rapier);
+}
+
+#[test]
+fn direct_free_sheave_turns_without_slip() {
+    free_sheave(Solver::Direct);
+}
+
+/// Free sheave (its inertia on a revolute joint), μ = 0.3: end B is pulled down at
+/// 0.2 m/s, lifting the 200 kg; at steady state the rim moves with the rope.
+fn free_sheave(solver: Solver) {
+    let s = spec_for(solver, 0.3, true, [0.0, -1.5]);
     let rp = s.geometry.pitch_radius_m;
     let mut rig = SheaveModel::build(&s);
     let v = 0.2;
@@ -217,7 +290,7 @@ fn free_sheave_turns_without_slip() {
         },
         |r| [-r.wheel_speed_rad_s() * rp, r.contact().slip_m_s],
     );
-    eprintln!("free sheave: rim {rim:.5} m/s, rope {v} m/s, slip {slip:.6} m/s");
+    eprintln!("free sheave ({solver:?}): rim {rim:.5} m/s, rope {v} m/s, slip {slip:.6} m/s");
     assert!(
         (rim.abs() / v - 1.0).abs() < 0.02,
         "rim speed {rim:.4} m/s for rope speed {v} m/s (mean slip {slip:.5} m/s)"
@@ -226,7 +299,16 @@ fn free_sheave_turns_without_slip() {
 
 #[test]
 fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
-    let s = spec(0.2, true, [0.0, -1.5]);
+    forced_escape(Solver::Rapier);
+}
+
+#[test]
+fn direct_lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
+    forced_escape(Solver::Direct);
+}
+
+fn forced_escape(solver: Solver) {
+    let s = spec_for(solver, 0.2, true, [0.0, -1.5]);
     // Held still: the rope stays in the groove.
     let mut rig = SheaveModel::build(&s);
     let mut worst: f64 = 0.0;
@@ -255,7 +337,7 @@ fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
     }
     let (t, e) = first.expect("no escape under a 1 m sideways pull");
     eprintln!(
-        "escape: t {t:.3} s, segment {}, lateral {:.4} m (lip {:.4} m); still: max lateral {worst:.5} m",
+        "escape ({solver:?}): t {t:.3} s, segment {}, lateral {:.4} m (lip {:.4} m); still: max lateral {worst:.5} m",
         e.segment,
         e.lateral_m,
         rig.rig.geometry.lip_offset_m()
@@ -274,7 +356,26 @@ fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
 /// chain, and nothing escapes.
 #[test]
 fn coupled_still_ship_wrap_force_and_no_escape() {
-    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    coupled_still(Solver::Rapier);
+}
+
+#[test]
+fn direct_coupled_still_ship_wrap_force_and_no_escape() {
+    coupled_still(Solver::Direct);
+}
+
+/// A contact scene with the given solve.
+fn contact_scene(rel: &str, solver: Solver) -> ahcsim::Scene {
+    let mut s = crate::common::scene(rel);
+    s.simulation.line_solver = match solver {
+        Solver::Rapier => LineSolver::Rapier,
+        Solver::Direct => LineSolver::Direct,
+    };
+    s
+}
+
+fn coupled_still(solver: Solver) {
+    let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.ahc.mode = ahcsim::scene::AhcMode::Off;
     let motion = ahcsim::vessel::ShipMotion::calm();
     let mut sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
@@ -314,7 +415,7 @@ fn coupled_still_ship_wrap_force_and_no_escape() {
     let expected_drum_side = tension + w * (z_a - z_j);
     let static_top = ahcsim::rope::static_top_tension_n(&s);
     eprintln!(
-        "coupled still: wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}); line top {tension:.0} N \
+        "coupled still ({solver:?}): wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}); line top {tension:.0} N \
          (static {static_top:.0} N); drum side {drum_side:.0} N, expected {expected_drum_side:.0} N"
     );
     assert!(
@@ -358,7 +459,16 @@ fn payout_beyond_the_local_rope_stops_the_run() {
 /// rolling): the rope stays in the groove and turns the sheave with the payout.
 #[test]
 fn coupled_ahc_run_does_not_escape() {
-    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    coupled_ahc(Solver::Rapier);
+}
+
+#[test]
+fn direct_coupled_ahc_run_does_not_escape() {
+    coupled_ahc(Solver::Direct);
+}
+
+fn coupled_ahc(solver: Solver) {
+    let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.simulation.duration_s = 20.0;
     let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
     let (series, err) = ahcsim::flexible::run(&s, &motion);
@@ -367,7 +477,7 @@ fn coupled_ahc_run_does_not_escape() {
     let lat = series.column("rope_lateral_offset_m").unwrap();
     let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
     let worst = lat.iter().cloned().fold(0.0, f64::max);
-    eprintln!("coupled AHC: max lateral offset {worst:.5} m (lip {lip:.4} m)");
+    eprintln!("coupled AHC ({solver:?}): max lateral offset {worst:.5} m (lip {lip:.4} m)");
     assert!(worst < 0.5 * lip);
 }
 
@@ -377,8 +487,17 @@ fn coupled_ahc_run_does_not_escape() {
 /// 31.2 mm) holds it.
 #[test]
 fn shallow_groove_escapes_where_the_standard_groove_holds() {
+    groove_escapes(Solver::Rapier);
+}
+
+#[test]
+fn direct_shallow_groove_escapes_where_the_standard_groove_holds() {
+    groove_escapes(Solver::Direct);
+}
+
+fn groove_escapes(solver: Solver) {
     let run = |rel: &str| {
-        let mut s = crate::common::scene(rel);
+        let mut s = contact_scene(rel, solver);
         s.simulation.duration_s = 13.0;
         let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
         let (series, err) = ahcsim::flexible::run(&s, &motion);
@@ -390,7 +509,7 @@ fn shallow_groove_escapes_where_the_standard_groove_holds() {
     let (shallow, lat_s) = run("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
     let (standard, lat_n) = run("scenes/contact/ss4-55kN-no-ahc-contact.toml");
     eprintln!(
-        "escape: shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)"
+        "escape ({solver:?}): shallow {shallow:?} (max lateral {lat_s:.4} m); standard {standard:?} (max lateral {lat_n:.4} m)"
     );
     assert!(shallow["escape_events"] >= 1.0);
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
@@ -469,7 +588,11 @@ fn escape_study_stops_on_the_interval_width() {
 /// 2 % of B's); no escape.
 #[test]
 fn drum_winds_and_unwinds_over_the_ahc_stroke() {
-    let mut s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-contact.toml");
+    // The drum is modelled with rapier's joints and contacts only.
+    let mut s = contact_scene(
+        "scenes/contact/ss4-55kN-no-ahc-contact.toml",
+        Solver::Rapier,
+    );
     s.simulation.duration_s = 12.0;
     s.ahc.mode = ahcsim::scene::AhcMode::Ideal;
     s.contact.as_mut().unwrap().drum = true;
@@ -505,4 +628,132 @@ fn drum_winds_and_unwinds_over_the_ahc_stroke() {
     assert!(track < 0.005, "payout tracking {track}");
     assert!(load < 0.02 * b, "load {load} vs B {b}");
     assert_eq!(series.events.get("escape_events"), Some(&0.0));
+}
+
+/// Eq 14 against a hand calculation: a 10 mm steel ball on a flat steel face
+/// (E = 210 GPa, ν = 0.3): E* = E / (2·(1 − ν²)) = 115.38 GPa, K_c = 4/3·√R·E*
+/// = 1.5385·10¹⁰ N/m^1.5. And the defaults for the 32 mm wire sink a 0.1 m
+/// segment under the 87 kN line's wrap load (T·Δθ, Δθ = 0.1 m / 0.64 m) by about
+/// Table 4's 0.1 mm.
+#[test]
+fn hertz_stiffness_and_the_default_penetration() {
+    let k = hertz_stiffness(0.010, f64::INFINITY, 2.1e11, 0.3, 2.1e11, 0.3);
+    assert!((k / 1.5385e10 - 1.0).abs() < 1e-4, "K_c {k:e}");
+    let s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    let law = ImpactLaw::standard(s.rope.diameter_m, s.rope.youngs_modulus_pa, 41.0, 0.15);
+    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let load = ahcsim::rope::static_top_tension_n(&s) * 0.1 / g.pitch_radius_m;
+    let x = law.depth_for(load);
+    eprintln!(
+        "Eq 14: K_c {:.4e} N/m^1.5; {load:.0} N sinks a segment {:.4} mm",
+        law.stiffness,
+        x * 1e3
+    );
+    assert!(x > 0.05e-3 && x < 0.2e-3, "{x} m");
+}
+
+/// The direct solve's narrow phase (the groove's profile in the meridional
+/// plane) against parry's contact query on the wheel's compound shape, for balls
+/// of the rope's radius at 400 pseudo-random points over the groove and flanges
+/// (centres outside the wheel).
+/// parry's flanks are 96-gon hulls inscribed in the true cones: the depths agree
+/// to their chord sag (R·(1 − cos(π/96)) = 0.36 mm at the flange tips), the
+/// normals to one facet's half-angle (1.9°) away from the profile's corners (near
+/// one, the two surfaces' nearest points can lie on either side of it); over the
+/// groove bottom (an exact cylinder in parry) both to rounding.
+#[test]
+fn direct_narrow_phase_matches_parry() {
+    use rapier3d_f64::math::Pose;
+    use rapier3d_f64::parry::query;
+    use rapier3d_f64::parry::shape::Ball;
+    let s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let shape = g.shape();
+    let profile = GrooveProfile::new(&g);
+    let a = g.rope_radius_m;
+    let ball = Ball::new(a);
+    let sag = g.flange_radius_m() * (1.0 - (std::f64::consts::PI / 96.0).cos());
+    let mut seed = 12345u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut n_bottom, mut n_flank, mut worst_depth, mut worst_angle) = (0, 0, 0.0f64, 0.0f64);
+    // The wheel's surface radius at lateral offset y (groove bottom, flank,
+    // flange top): ball centres are drawn outside the wheel, up to a + 4 mm off it.
+    let (b, lip) = (g.bottom_half_width_m, g.lip_offset_m());
+    let surface = |y: f64| match y.abs() {
+        u if u <= b => g.root_radius_m,
+        u if u <= lip => g.root_radius_m + (u - b) / (lip - b) * g.depth_m,
+        _ => g.flange_radius_m(),
+    };
+    for _ in 0..400 {
+        let y = (rnd() - 0.5) * 2.0 * (lip + g.flange_thickness_m);
+        let rho = surface(y) + rnd() * (a + 0.004);
+        let phi = rnd() * std::f64::consts::TAU;
+        let local = Vector::new(rho * phi.cos(), y, rho * phi.sin());
+        let mut ours: Option<(f64, [f64; 2])> = None;
+        profile.touches(y, rho, a, a + 0.01, |t| {
+            if ours.is_none_or(|o| t.depth_m > o.0) {
+                ours = Some((t.depth_m, t.normal));
+            }
+        });
+        let theirs = query::contact(
+            &Pose::IDENTITY,
+            &*shape,
+            &Pose::from_translation(local),
+            &ball,
+            0.01,
+        )
+        .unwrap();
+        let (Some((depth, nrm)), Some(c)) = (ours, theirs) else {
+            continue;
+        };
+        if depth < -0.005 || -c.dist < -0.005 {
+            continue;
+        }
+        let bottom = y.abs() < g.bottom_half_width_m && nrm[0].abs() < 1e-9;
+        let err = (depth - (-c.dist)).abs();
+        let radial = Vector::new(phi.cos(), 0.0, phi.sin());
+        let n3 = radial * nrm[1] + Vector::Y * nrm[0];
+        let angle = n3.dot(c.normal1).clamp(-1.0, 1.0).acos();
+        // Round a corner of the profile the nearest points of the two surfaces
+        // (0.36 mm apart) can lie on different sides: normals compared off them.
+        let corners = [
+            [b, g.root_radius_m],
+            [lip, g.flange_radius_m()],
+            [lip + g.flange_thickness_m, g.flange_radius_m()],
+        ];
+        let near_corner = corners
+            .iter()
+            .any(|k| ((y.abs() - k[0]).powi(2) + (rho - k[1]).powi(2)).sqrt() < a + 0.003);
+        let angle = if near_corner { 0.0 } else { angle };
+        if bottom {
+            n_bottom += 1;
+            assert!(
+                err < 1e-9,
+                "groove bottom at ({y}, {rho}): {depth} vs {}",
+                -c.dist
+            );
+        } else {
+            n_flank += 1;
+            worst_depth = worst_depth.max(err);
+            worst_angle = worst_angle.max(angle);
+        }
+    }
+    eprintln!(
+        "narrow phase: {n_bottom} points over the groove bottom exact; {n_flank} elsewhere: \
+         depth within {:.3} mm (sag {:.3} mm), normal within {:.2}°",
+        worst_depth * 1e3,
+        sag * 1e3,
+        worst_angle.to_degrees()
+    );
+    assert!(n_bottom > 10 && n_flank > 100);
+    assert!(worst_depth <= sag * 1.01, "depth off by {worst_depth} m");
+    assert!(
+        worst_angle < (std::f64::consts::PI / 96.0) * 1.01,
+        "normal off by {worst_angle} rad"
+    );
 }
