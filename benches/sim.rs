@@ -49,6 +49,10 @@ fn flexible_model(c: &mut Criterion) {
             "55 kN / 1000 m / sea state 3, AHC ideal, sheave contact, 1 s simulated",
             "scenes/contact/ss3-55kN-ahc-contact.toml",
         ),
+        (
+            "55 kN / 1000 m / sea state 3, AHC ideal, sheave and drum contact, 1 s simulated",
+            "scenes/contact/ss3-55kN-ahc-drum-contact.toml",
+        ),
     ] {
         let mut scene = Scene::load(&root.join(rel)).unwrap();
         scene.simulation.duration_s = 1.0;
@@ -57,6 +61,15 @@ fn flexible_model(c: &mut Criterion) {
             b.iter(|| ahcsim::flexible::run(black_box(&scene), &motion))
         });
     }
+    // The contact scene with rapier's joints and contacts (the earlier model).
+    let mut scene = Scene::load(&root.join("scenes/contact/ss3-55kN-ahc-contact.toml")).unwrap();
+    scene.simulation.duration_s = 1.0;
+    scene.simulation.line_solver = LineSolver::Rapier;
+    let motion = ShipMotion::from_scene(&scene).unwrap();
+    group.bench_function(
+        "55 kN / 1000 m / sea state 3, AHC ideal, sheave contact, rapier joints and contacts, 1 s simulated",
+        |b| b.iter(|| ahcsim::flexible::run(black_box(&scene), &motion)),
+    );
     // The same line with the direct solve at its taut-line step (docs/convergence.md).
     let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
     scene.simulation.duration_s = 1.0;

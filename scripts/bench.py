@@ -22,6 +22,7 @@ SCENES = [
     ("bare 1000 m line, 50 segments, still", "scenes/bare/line-1000m-still.toml"),
     ("paper 55 kN / 1000 m / level 3, ideal AHC", "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml"),
     ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact", "scenes/contact/ss3-55kN-ahc-contact.toml"),
+    ("the same with the drum modelled (sheave and drum contact)", "scenes/contact/ss3-55kN-ahc-drum-contact.toml"),
 ]
 
 

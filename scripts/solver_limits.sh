@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Where rapier's iterative solver stops holding the rope (docs/contact.md,
 # "Numerical findings"): short segments under the line's tension, through the CLI.
-#   1. The contact model with and without its segment mass scaling (2 s of the
-#      sea state 3 contact scene).
+#   1. The contact model with rapier's joints and contacts, with and without its
+#      segment mass scaling (2 s of the sea state 3 contact scene).
 #   2. A still 1000 m line graded from 0.25 m segments (over the top 20 m) to 20 m,
 #      at several substep counts: the top tension after 1 s, or the stop.
 # usage: scripts/solver_limits.sh AHCSIM_BINARY
@@ -25,7 +25,8 @@ PY
 echo "| Case | Result |"
 echo "|---|---|"
 for ms in 1 100; do
-  sed -e 's/^duration_s = 120.0/duration_s = 2.0/' scenes/contact/ss3-55kN-ahc-contact.toml > "$tmp/c.toml"
+  sed -e 's/^duration_s = 120.0/duration_s = 2.0/' \
+      -e 's/^line_solver = "direct".*/line_solver = "rapier"/' scenes/contact/ss3-55kN-ahc-contact.toml > "$tmp/c.toml"
   printf 'mass_scale = %s\n' "$ms" >> "$tmp/c.toml"
   "$bin" run "$tmp/c.toml" --out "$tmp/c$ms" > /dev/null 2>&1 || true
   echo "| contact model, 0.1 m segments, mass_scale = $ms | $(summary "$tmp/c$ms") |"

@@ -17,6 +17,7 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
+use crate::drum::SpinDrive;
 use crate::impact::WheelContact;
 use crate::rig::RopeJoint;
 
@@ -89,12 +90,21 @@ pub struct DirectChain {
     vel: Vec<Vector6<f64>>,
     gain: Vec<Matrix6<f64>>,
     /// The rope's contact with a sheave, if any: its wheel's spin is one more
-    /// unknown, coupled to the touching bodies through `border`.
+    /// unknown, coupled to the touching bodies.
     pub wheel: Option<WheelContact>,
+    /// The rope's contact with a drum's barrel and flanges, if any (frictionless:
+    /// no coupling to the drum's spin).
+    pub barrel: Option<WheelContact>,
+    /// The drum, if the chain's first body is one: its spin is an unknown,
+    /// coupled to the first segment through the anchor.
+    pub drive: Option<SpinDrive>,
+    /// The wheel's border column (per body), its eliminated copy and A⁻¹
+    /// times it.
     border: Vec<Vector6<f64>>,
     col: Vec<Vector6<f64>>,
     z: Vec<Vector6<f64>>,
-    spin: f64,
+    /// The wheel's and the drum's solved spins.
+    spins: [f64; 2],
 }
 
 fn v3(v: Vector) -> Vector3<f64> {
@@ -115,40 +125,45 @@ fn axial_matrix(x: &Vector3<f64>, k_axis: f64, k_other: f64) -> Matrix3<f64> {
     Matrix3::identity() * k_other + x * x.transpose() * (k_axis - k_other)
 }
 
-/// Pᵀ·S·Q for P = [[I, −[p]×], [0, I]] (the map from a body's velocity to its
-/// anchor's), Q likewise with q, and S = diag(Sl, Sr).
-fn coupled(
+/// The three blocks of a bushing S = diag(Sl, Sr) between anchors with lever
+/// cross-matrices `ra`, `rb`: Pₐᵀ·S·Pₐ, P_bᵀ·S·P_b and Pₐᵀ·S·P_b, with
+/// P = [[I, X], [0, I]], X = −[r]× (the map from a body's velocity to its
+/// anchor's). They share the products Sl·Xₐ and Sl·X_b (Sl is symmetric, so
+/// Xᵀ·Sl = (Sl·X)ᵀ).
+fn bushing_blocks(
     sl: &Matrix3<f64>,
     sr: &Matrix3<f64>,
-    p: &Matrix3<f64>,
-    q: &Matrix3<f64>,
-) -> Matrix6<f64> {
-    // P = [[I, X], [0, I]] with X = −[p]×, so Pᵀ = [[I, 0], [Xᵀ, I]].
-    let xp = -p;
-    let xq = -q;
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(sl);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(sl * xq));
-    m.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(xp.transpose() * sl));
-    m.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(xp.transpose() * sl * xq + sr));
-    m
+    ra: &Matrix3<f64>,
+    rb: &Matrix3<f64>,
+) -> [Matrix6<f64>; 3] {
+    let (xa, xb) = (-ra, -rb);
+    let (a, b) = (sl * xa, sl * xb);
+    let block = |right: &Matrix3<f64>, left: &Matrix3<f64>, x: &Matrix3<f64>| {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(sl);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(right);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&left.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(x.transpose() * right + sr));
+        m
+    };
+    [block(&a, &a, &xa), block(&b, &b, &xb), block(&b, &a, &xa)]
 }
 
-/// Pᵀ·(f, t) for P as in [`coupled`]: the generalized force of a force f at the
+/// Pᵀ·(f, t) for P as in [`bushing_blocks`]: the generalized force of a force f at the
 /// anchor and a torque t on a body whose anchor lever is p: (f, p × f + t).
 fn lever(f: &Vector3<f64>, t: &Vector3<f64>, p: &Matrix3<f64>) -> Vector6<f64> {
     let ang = p * f + t;
     Vector6::new(f.x, f.y, f.z, ang.x, ang.y, ang.z)
 }
 
-/// A symmetric positive definite 6×6 block factored as L·Lᵀ, in fixed arrays
-/// (nalgebra's generic Cholesky took a third of the contact model's step).
+/// A symmetric positive definite 6×6 block factored as L·D·Lᵀ (L unit lower
+/// triangular), in fixed arrays: no square roots on the pivots' dependency
+/// chain (nalgebra's generic Cholesky took a third of the contact model's step).
 struct Chol6 {
-    /// L, row-major, lower triangle.
+    /// L, row-major, below the diagonal.
     l: [[f64; 6]; 6],
-    /// 1 / Lᵢᵢ.
+    /// 1 / Dᵢᵢ.
     inv: [f64; 6],
 }
 
@@ -158,23 +173,24 @@ impl Chol6 {
     fn new(m: &Matrix6<f64>) -> Option<Chol6> {
         let a = m.as_slice(); // column-major; symmetric, so also row-major
         let mut l = [[0.0; 6]; 6];
+        // w[i][k] = L[i][k]·D[k]
+        let mut w = [[0.0; 6]; 6];
         let mut inv = [0.0; 6];
         for j in 0..6 {
             let mut d = a[j * 6 + j];
             for k in 0..j {
-                d -= l[j][k] * l[j][k];
+                d -= l[j][k] * w[j][k];
             }
             if d.is_nan() || d <= 0.0 {
                 return None;
             }
-            let d = d.sqrt();
-            l[j][j] = d;
             inv[j] = 1.0 / d;
             for i in j + 1..6 {
                 let mut s = a[j * 6 + i];
                 for k in 0..j {
-                    s -= l[i][k] * l[j][k];
+                    s -= l[i][k] * w[j][k];
                 }
+                w[i][j] = s;
                 l[i][j] = s * inv[j];
             }
         }
@@ -182,19 +198,22 @@ impl Chol6 {
     }
 
     fn solve_in_place(&self, x: &mut [f64]) {
-        for i in 0..6 {
+        for i in 1..6 {
             let mut s = x[i];
             for k in 0..i {
                 s -= self.l[i][k] * x[k];
             }
-            x[i] = s * self.inv[i];
+            x[i] = s;
         }
-        for i in (0..6).rev() {
+        for i in 0..6 {
+            x[i] *= self.inv[i];
+        }
+        for i in (0..5).rev() {
             let mut s = x[i];
             for k in i + 1..6 {
                 s -= self.l[k][i] * x[k];
             }
-            x[i] = s * self.inv[i];
+            x[i] = s;
         }
     }
 
@@ -276,11 +295,24 @@ impl DirectChain {
             vel: vec![Vector6::zeros(); n],
             gain: vec![Matrix6::zeros(); n],
             wheel: None,
+            barrel: None,
+            drive: None,
             border: vec![Vector6::zeros(); n],
             col: vec![Vector6::zeros(); n],
             z: vec![Vector6::zeros(); n],
-            spin: 0.0,
+            spins: [0.0; 2],
         }
+    }
+
+    /// Makes the first body (a drum on its axle) turn by `drive`: its spin
+    /// becomes an unknown of the solve.
+    pub fn set_drive(&mut self, drive: SpinDrive) {
+        assert_eq!(
+            self.bodies[0].handle, drive.body,
+            "the drum is the first body"
+        );
+        self.bodies[0].free = false;
+        self.drive = Some(drive);
     }
 
     /// The chain index of the body `h`, if it is in the chain.
@@ -351,7 +383,9 @@ impl DirectChain {
             let bb = &world.bodies[jt.lower];
             let pa = ba.position().transform_point(jt.anchor_upper);
             let pb = bb.position().transform_point(jt.anchor_lower);
-            let rel = ba.rotation().inverse() * *bb.rotation();
+            // The rotation away from rest, in the upper body's frame:
+            // lower = upper · rel · rest.
+            let rel = ba.rotation().inverse() * *bb.rotation() * jt.rest_rotation.inverse();
             // The shorter way round: q and −q are the same rotation.
             let rel = if rel.w < 0.0 { -rel } else { rel };
             let (ra_v, rb_v) = (v3(pa - ba.center_of_mass()), v3(pb - bb.center_of_mass()));
@@ -365,8 +399,12 @@ impl DirectChain {
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };
         }
-        if let Some(w) = &mut self.wheel {
+        for w in self.wheel.iter_mut().chain(&mut self.barrel) {
             w.gather(world, h);
+        }
+        if let Some(d) = &mut self.drive {
+            d.gather(world, h);
+            self.base[0] = d.known();
         }
         for _ in 0..MAX_PASSES {
             self.solve(h, &joints)?;
@@ -385,15 +423,27 @@ impl DirectChain {
                 }
             }
             if let Some(w) = &mut self.wheel {
-                changed |= w.update(h, &self.vel, self.spin);
+                changed |= w.update(h, &self.vel, self.spins[0]);
+            }
+            if let Some(w) = &mut self.barrel {
+                changed |= w.update(h, &self.vel, 0.0);
+            }
+            if let Some(d) = &mut self.drive {
+                changed |= d.update(self.spins[1]);
             }
             if !changed {
                 break;
             }
         }
         if let Some(w) = &mut self.wheel {
-            w.finish(&self.vel, self.spin, world);
+            w.finish(&self.vel, self.spins[0], world);
             w.set_wheel_velocity(world);
+        }
+        if let Some(w) = &mut self.barrel {
+            w.finish(&self.vel, 0.0, world);
+        }
+        if let Some(d) = &mut self.drive {
+            d.finish(self.spins[1], world);
         }
         // Each dynamic body takes its implicit velocity now, and rapier's own
         // force increment is cancelled: the solve already holds gravity and the
@@ -422,6 +472,10 @@ impl DirectChain {
         self.diag.copy_from_slice(&self.mass);
         self.rhs.copy_from_slice(&self.base);
         self.upper.fill(Matrix6::zeros());
+        self.border.fill(Vector6::zeros());
+        // The drum's spin equation: coefficient, right-hand side, coupling to
+        // the first segment.
+        let (mut d_d, mut s_d, mut drum_c) = (0.0, 0.0, Vector6::zeros());
         for (k, st) in self.state.iter().enumerate() {
             let jt = joints.get(k);
             let [kx, ks, _, kt, kb, _] = jt.stiffness;
@@ -436,17 +490,18 @@ impl DirectChain {
             let t = -(kr * st.theta) * h;
             let (a, b) = (k, k + 1);
             let (free_a, free_b) = (self.bodies[a].free, self.bodies[b].free);
-            let off = -coupled(&sl, &sr, &st.ra, &st.rb);
+            let [caa, cbb, cab] = bushing_blocks(&sl, &sr, &st.ra, &st.rb);
+            let off = -cab;
             // The spring force on b (−f on a), for the geometric stiffness.
             let force = f / h;
             if free_a {
                 self.rhs[a] -= lever(&f, &t, &st.ra);
-                self.diag[a] += coupled(&sl, &sr, &st.ra, &st.ra);
+                self.diag[a] += caa;
                 add_geometric(&mut self.diag[a], &st.ra_v, &(-force), h);
             }
             if free_b {
                 self.rhs[b] += lever(&f, &t, &st.rb);
-                self.diag[b] += coupled(&sl, &sr, &st.rb, &st.rb);
+                self.diag[b] += cbb;
                 add_geometric(&mut self.diag[b], &st.rb_v, &force, h);
             }
             match (free_a, free_b) {
@@ -456,26 +511,57 @@ impl DirectChain {
                 (true, false) => self.rhs[a] -= off * self.base[b],
                 (false, false) => {}
             }
+            // The drum's velocity is known but for its spin s along e: u = k + e·s.
+            // Its row, projected on e, is the spin's equation; b's row gains
+            // (Uᵀ·e)·s.
+            if a == 0
+                && free_b
+                && let Some(d) = &self.drive
+            {
+                let e = d.axis();
+                drum_c += off.transpose() * e;
+                d_d += e.dot(&(caa * e));
+                s_d -= e.dot(&(lever(&f, &t, &st.ra) + caa * self.base[0]));
+            }
+        }
+        // The drum's spin couples only to the first segment: eliminated at once
+        // (D₁ −= c·cᵀ/d, r₁ −= c·s/d), it costs nothing more in the sweep.
+        if let Some(d) = &self.drive {
+            let (dd, sd) = d.own(h);
+            d_d += dd;
+            s_d += sd;
+            if d_d <= 0.0 {
+                return Err(0);
+            }
+            self.diag[1] -= drum_c * drum_c.transpose() / d_d;
+            self.rhs[1] -= drum_c * (s_d / d_d);
         }
         // The wheel's spin: a border row and column (an arrowhead matrix).
         let free_wheel = self.wheel.as_ref().is_some_and(|w| w.free());
         let (mut d_w, mut s_w) = (0.0, 0.0);
         if let Some(w) = &self.wheel {
-            self.border.fill(Vector6::zeros());
             (d_w, s_w) = w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+        }
+        if let Some(w) = &self.barrel {
+            w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+        }
+        if free_wheel {
             self.col.copy_from_slice(&self.border);
         }
         // Block Thomas: forward elimination (D′ₖ = Dₖ − Uₖ₋₁ᵀ·D′ₖ₋₁⁻¹·Uₖ₋₁), then
         // back substitution. `gain` holds D′⁻¹·U, and `vel` D′⁻¹ times the
         // eliminated right-hand side until the back pass; `z` the same for the
         // border column.
+        // The border column is zero down to the first touching body, and so is
+        // its forward elimination.
+        let mut border_started = false;
         for k in 0..n {
             if k > 0 {
                 let ut = self.upper[k - 1].transpose();
                 self.diag[k] -= ut * self.gain[k - 1];
                 let r = ut * self.vel[k - 1];
                 self.rhs[k] -= r;
-                if free_wheel {
+                if border_started {
                     let c = ut * self.z[k - 1];
                     self.col[k] -= c;
                 }
@@ -484,7 +570,12 @@ impl DirectChain {
             self.vel[k] = chol.solve(&self.rhs[k]);
             self.gain[k] = chol.solve_matrix(&self.upper[k]);
             if free_wheel {
-                self.z[k] = chol.solve(&self.col[k]);
+                border_started |= self.col[k] != Vector6::zeros();
+                self.z[k] = if border_started {
+                    chol.solve(&self.col[k])
+                } else {
+                    Vector6::zeros()
+                };
             }
         }
         for k in (0..n - 1).rev() {
@@ -506,11 +597,16 @@ impl DirectChain {
             if den <= 0.0 {
                 return Err(0);
             }
-            self.spin = num / den;
+            self.spins[0] = num / den;
             for k in 0..n {
                 let zk = self.z[k];
-                self.vel[k] -= zk * self.spin;
+                self.vel[k] -= zk * self.spins[0];
             }
+        }
+        // The drum's spin back from the first segment's velocity.
+        if let Some(d) = &self.drive {
+            self.spins[1] = (s_d - drum_c.dot(&self.vel[1])) / d_d;
+            self.vel[0] = self.base[0] + d.axis() * self.spins[1];
         }
         Ok(())
     }

@@ -12,6 +12,7 @@
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
+use crate::bushing::DirectChain;
 use crate::drum::WinchDrum;
 use crate::impact::ImpactLaw;
 use crate::rope::RopeProps;
@@ -84,6 +85,9 @@ pub struct SheaveContact {
     /// Escapes so far (one per spell out of the groove).
     pub escapes: Vec<EscapeEvent>,
     out_of_groove: bool,
+    /// The drum motor's speed command for the next step, when the direct solve
+    /// drives the drum.
+    drum_command_rad_s: f64,
 }
 
 /// Rotation of the ship frame, R = R_y(θ)·R_x(φ) (as [`ShipState::rotation`]).
@@ -202,6 +206,7 @@ impl SheaveContact {
             on_escape: c.on_escape,
             escapes: vec![],
             out_of_groove: false,
+            drum_command_rad_s: 0.0,
         };
         (contact, world)
     }
@@ -253,6 +258,9 @@ impl SheaveContact {
         match &self.drum {
             // The winch: a speed loop on the commanded line speed, corrected by
             // the payout error, turns the drum (the motor's torque limit holds).
+            Some(dr) if self.rig.direct.is_some() => {
+                self.drum_command_rad_s = dr.speed_command_rad_s(run, speed_m_s);
+            }
             Some(dr) => dr.command(world, run, speed_m_s),
             // Paying out moves the drum-side end towards the sheave.
             None => {
@@ -261,6 +269,33 @@ impl SheaveContact {
             }
         }
         Ok(())
+    }
+
+    /// Before a step of the direct solve `chain` (which holds this rope): the drum
+    /// motor's command.
+    pub fn to_chain(&self, chain: &mut DirectChain) {
+        if let Some(d) = &mut chain.drive {
+            d.target_rad_s = self.drum_command_rad_s;
+        }
+    }
+
+    /// After a step of the direct solve `chain`: its contact reports and the drum
+    /// motor's torque.
+    pub fn from_chain(&mut self, chain: &DirectChain) {
+        self.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
+        self.rig.direct_drum_report = chain.barrel.as_ref().map(|w| w.report);
+        if let (Some(dr), Some(d)) = (&mut self.drum, &chain.drive) {
+            dr.direct_torque_n_m = Some(d.torque_n_m);
+        }
+    }
+
+    /// Brakes the wheel (`on`) or frees it: in rapier, and in the direct solve
+    /// `chain` if used.
+    pub fn brake_wheel(&self, world: &mut PhysicsWorld, chain: Option<&mut DirectChain>, on: bool) {
+        self.rig.brake_wheel(world, on);
+        if let Some(w) = chain.and_then(|c| c.wheel.as_mut()) {
+            w.brake(on, self.rig.wheel_joint.is_some());
+        }
     }
 
     /// Rope paid out by the modelled drum since t = 0 (its angle × the rope's
@@ -346,12 +381,14 @@ impl SheaveContact {
     /// The motor torque is the motor's, positive turning the drum to pay out.
     pub fn drum_row(&self, world: &PhysicsWorld) -> Option<[f64; 4]> {
         let (d, drive) = (self.rig.drum.as_ref()?, self.drum.as_ref()?);
-        let report = crate::sheave::contact_report(
-            world,
-            d.collider,
-            world.integration_parameters.dt,
-            self.rig.segment_length_m,
-        );
+        let report = self.rig.direct_drum_report.unwrap_or_else(|| {
+            crate::sheave::contact_report(
+                world,
+                d.collider,
+                world.integration_parameters.dt,
+                self.rig.segment_length_m,
+            )
+        });
         Some([
             report.wrap_rad,
             drive.payout_m(),

@@ -35,6 +35,9 @@ pub struct WinchDrum {
     last_speed_m_s: f64,
     /// Line acceleration over the last step (m/s²).
     pub accel_m_s2: f64,
+    /// The motor's torque over the last step when the direct solve drives the
+    /// drum ([`SpinDrive`]), along the axle; rapier's motor is not used then.
+    pub direct_torque_n_m: Option<f64>,
 }
 
 impl WinchDrum {
@@ -98,13 +101,20 @@ impl WinchDrum {
             payout0_m,
             last_speed_m_s: speed0_m_s,
             accel_m_s2: 0.0,
+            direct_torque_n_m: None,
         }
+    }
+
+    /// The motor's speed command (rad/s relative to the mount): the commanded
+    /// line speed `speed_m_s`, corrected towards the commanded payout `payout_m`.
+    pub fn speed_command_rad_s(&self, payout_m: f64, speed_m_s: f64) -> f64 {
+        (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m
     }
 
     /// Before a step: asks the motor for the commanded line speed `speed_m_s`,
     /// corrected towards the commanded payout `payout_m`.
     pub fn command(&self, world: &mut PhysicsWorld, payout_m: f64, speed_m_s: f64) {
-        let omega = (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m;
+        let omega = self.speed_command_rad_s(payout_m, speed_m_s);
         if let Some(j) = world.impulse_joints.get_mut(self.joint, true)
             && let Some(r) = j.data.as_revolute_mut()
         {
@@ -149,6 +159,9 @@ impl WinchDrum {
     /// Torque the motor applied over the last substep, in the controller's sign
     /// (`WinchState::torque_n_m`): negative while it holds against the line.
     pub fn motor_torque_n_m(&self, world: &PhysicsWorld) -> f64 {
+        if let Some(t) = self.direct_torque_n_m {
+            return -t;
+        }
         world
             .impulse_joints
             .get(self.joint)
@@ -180,4 +193,132 @@ pub fn body_builder(pose: Pose, inertia_kg_m2: f64) -> RigidBodyBuilder {
             1000.0,
             Vector::new(0.5 * inertia_kg_m2, inertia_kg_m2, 0.5 * inertia_kg_m2),
         ))
+}
+
+/// A drum's spin as an unknown of the direct solve
+/// ([`crate::bushing::DirectChain::set_drive`]): the body turns on its axle
+/// (local Y) relative to its mount, driven by the winch motor, a speed loop of
+/// gain `gain` towards `target_rad_s` whose torque is limited to
+/// `max_torque_n_m`. The loop is implicit in the solve (as rapier's motor is in
+/// its); at the limit the torque is the limit.
+#[derive(Debug, Clone)]
+pub struct SpinDrive {
+    /// The drum body (the chain's first).
+    pub body: RigidBodyHandle,
+    mount: RigidBodyHandle,
+    inertia_kg_m2: f64,
+    gain: f64,
+    max_torque_n_m: f64,
+    /// Commanded speed relative to the mount (rad/s), set before each step.
+    pub target_rad_s: f64,
+    /// Motor torque over the last step, along the axle (N·m).
+    pub torque_n_m: f64,
+    /// Per step: the axle, the spin now, the mount's spin about the axle, the
+    /// body's velocity with its spin taken out, and the torque if at the limit.
+    axle: nalgebra::Vector3<f64>,
+    spin: f64,
+    mount_spin: f64,
+    known: nalgebra::Vector6<f64>,
+    saturated: Option<f64>,
+}
+
+impl SpinDrive {
+    /// The drive of `body` on its axle relative to `mount`.
+    pub fn new(
+        body: RigidBodyHandle,
+        mount: RigidBodyHandle,
+        inertia_kg_m2: f64,
+        gain: f64,
+        max_torque_n_m: f64,
+    ) -> SpinDrive {
+        SpinDrive {
+            body,
+            mount,
+            inertia_kg_m2,
+            gain,
+            max_torque_n_m,
+            target_rad_s: 0.0,
+            torque_n_m: 0.0,
+            axle: nalgebra::Vector3::zeros(),
+            spin: 0.0,
+            mount_spin: 0.0,
+            known: nalgebra::Vector6::zeros(),
+            saturated: None,
+        }
+    }
+
+    /// At the start of a step of length `h`: the mount's motion (kinematic: from
+    /// its target pose) and the drum's spin.
+    pub fn gather(&mut self, world: &PhysicsWorld, h: f64) {
+        let v3 = |v: Vector| nalgebra::Vector3::new(v.x, v.y, v.z);
+        let mount = &world.bodies[self.mount];
+        let body = &world.bodies[self.body];
+        let (v, w) = if mount.is_kinematic() {
+            let (p0, p1) = (mount.position(), mount.next_position());
+            (
+                v3(p1.translation - p0.translation) / h,
+                v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+            )
+        } else {
+            (v3(mount.linvel()), v3(mount.angvel()))
+        };
+        let axle = v3(body.rotation() * Vector::Y);
+        let lin = v + w.cross(&v3(body.translation() - mount.translation()));
+        let ang = w - axle * w.dot(&axle);
+        self.axle = axle;
+        self.spin = v3(body.angvel()).dot(&axle);
+        self.mount_spin = w.dot(&axle);
+        self.known = nalgebra::Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
+        self.saturated = None;
+    }
+
+    /// The drum's velocity with zero spin about its axle.
+    pub fn known(&self) -> nalgebra::Vector6<f64> {
+        self.known
+    }
+
+    /// The velocity per unit spin: (0, axle).
+    pub fn axis(&self) -> nalgebra::Vector6<f64> {
+        let a = self.axle;
+        nalgebra::Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z)
+    }
+
+    /// The spin equation's own terms, (coefficient, right-hand side) of
+    /// I·(s′ − s) = h·τ_motor: the speed loop τ = G·(target + mount spin − s′),
+    /// or the limit's torque.
+    pub fn own(&self, h: f64) -> (f64, f64) {
+        let i = self.inertia_kg_m2;
+        match self.saturated {
+            None => (
+                i + h * self.gain,
+                i * self.spin + h * self.gain * (self.target_rad_s + self.mount_spin),
+            ),
+            Some(tau) => (i, i * self.spin + h * tau),
+        }
+    }
+
+    /// After a solve with spin `spin`: holds the motor at its torque limit if the
+    /// loop asked for more. Returns whether that changed.
+    pub fn update(&mut self, spin: f64) -> bool {
+        if self.saturated.is_some() {
+            return false;
+        }
+        let tau = self.gain * (self.target_rad_s + self.mount_spin - spin);
+        if tau.abs() > self.max_torque_n_m {
+            self.saturated = Some(self.max_torque_n_m.copysign(tau));
+            return true;
+        }
+        false
+    }
+
+    /// Gives the drum its solved spin and records the motor's torque.
+    pub fn finish(&mut self, spin: f64, world: &mut PhysicsWorld) {
+        self.torque_n_m = self
+            .saturated
+            .unwrap_or(self.gain * (self.target_rad_s + self.mount_spin - spin));
+        let v = self.known + self.axis() * spin;
+        let b = &mut world.bodies[self.body];
+        b.set_linvel(Vector::new(v[0], v[1], v[2]), false);
+        b.set_angvel(Vector::new(v[3], v[4], v[5]), false);
+    }
 }

@@ -16,7 +16,7 @@ use crate::record::Recorder;
 use crate::rig::Rig;
 use crate::scene::{Scene, TopMotion};
 use crate::sea::MotionRecord;
-use crate::vessel::{ShipMotion, ShipState, a_frame_points};
+use crate::vessel::{MotionStepper, ShipMotion, ShipState, a_frame_points};
 
 /// A speed no part of the rig reaches unless the integration is unstable.
 const MAX_SPEED_M_S: f64 = 100.0;
@@ -59,6 +59,7 @@ enum Drive<'a> {
     Ship {
         motion: &'a ShipMotion,
         b_local: nalgebra::Vector3<f64>,
+        stepper: MotionStepper,
     },
     Sinusoid {
         amplitude: f64,
@@ -86,17 +87,23 @@ fn heaving(z: f64, zd: f64) -> ShipState {
 }
 
 impl Drive<'_> {
-    fn at(&self, t: f64, top_z: f64) -> DriveState {
-        match self {
-            Drive::Ship { motion, b_local } => {
-                let st = motion.state(t);
-                let k = st.point(b_local);
-                DriveState {
-                    p: [k.p.x, k.p.y, k.p.z],
-                    v: [k.v.x, k.v.y, k.v.z],
-                    ship: st,
-                }
-            }
+    fn at(&mut self, t: f64, top_z: f64) -> DriveState {
+        if let Drive::Ship {
+            motion,
+            b_local,
+            stepper,
+        } = self
+        {
+            let st = motion.state_stepped(stepper, t);
+            let k = st.point(b_local);
+            return DriveState {
+                p: [k.p.x, k.p.y, k.p.z],
+                v: [k.v.x, k.v.y, k.v.z],
+                ship: st,
+            };
+        }
+        match &*self {
+            Drive::Ship { .. } => unreachable!("handled above"),
             Drive::Sinusoid {
                 amplitude,
                 omega,
@@ -183,6 +190,23 @@ pub struct FlexibleSim<'a> {
     columns: Vec<(&'static str, &'static str)>,
 }
 
+/// Steps the rig; the rope over the sheave is in the direct solve when it has no
+/// rapier joints (then the contact model's drum command goes in and its contact
+/// readings come out).
+fn step_rig(rig: &mut Rig, contact: Option<&mut SheaveContact>) -> Result<(), String> {
+    match (contact, &mut rig.chain) {
+        (Some(c), Some(chain)) if c.rig.direct.is_some() => {
+            c.to_chain(chain);
+            rig.step(&mut c.rig.joints)?;
+            if let Some(chain) = &rig.chain {
+                c.from_chain(chain);
+            }
+            Ok(())
+        }
+        _ => rig.step(&mut []),
+    }
+}
+
 /// The line's direct solve broke down at `body` ([`Rig::step`]).
 fn solve_failed(time_s: f64, body: String) -> Error {
     Error::Numerical {
@@ -214,7 +238,7 @@ impl<'a> FlexibleSim<'a> {
     /// Builds the rig for a validated scene. `motion` drives the ship (ignored for a
     /// bare line).
     pub fn new(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
-        let (drive, top_z) = match &scene.bare_line {
+        let (mut drive, top_z) = match &scene.bare_line {
             Some(b) => (
                 match b.top_motion {
                     TopMotion::Still => Drive::Still,
@@ -233,6 +257,7 @@ impl<'a> FlexibleSim<'a> {
                 Drive::Ship {
                     motion,
                     b_local: a_frame_points(&scene.a_frame).1,
+                    stepper: MotionStepper::new(scene.simulation.dt_s),
                 },
                 0.0,
             ),
@@ -272,9 +297,9 @@ impl<'a> FlexibleSim<'a> {
                     Rig::build_hanging(scene, world, junction, p, scene.rope.length_m - leg, above);
                 rig.load_static_z -= p.z - (rest[2] - leg);
                 // The direct solve spans the rope over the sheave and the line, and
-                // computes their contact with the wheel.
+                // computes their contacts with the wheel and the drum.
                 if let Some(chain) = &mut rig.chain {
-                    chain.wheel = contact.rig.direct_wheel(&rig.world, chain);
+                    contact.rig.attach_direct(chain);
                 }
                 // With the drum: dynamic relaxation before t = 0 (as line codes do
                 // for their initial conditions). The solver starts cold, and on the
@@ -282,17 +307,18 @@ impl<'a> FlexibleSim<'a> {
                 // wheel. Wheel braked, drum held, ship at its t = 0 state.
                 let mut contact = contact;
                 if c.drum {
-                    contact.rig.brake_wheel(&mut rig.world, true);
+                    contact.brake_wheel(&mut rig.world, rig.chain.as_mut(), true);
                     for _ in 0..RELAX_STEPS {
                         contact
                             .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
                             .expect("no payout while relaxing");
                         rig.update_slack();
                         rig.apply_hydro();
-                        rig.step(&mut []).map_err(|body| solve_failed(0.0, body))?;
+                        step_rig(&mut rig, Some(&mut contact))
+                            .map_err(|body| solve_failed(0.0, body))?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
                     }
-                    contact.rig.brake_wheel(&mut rig.world, false);
+                    contact.brake_wheel(&mut rig.world, rig.chain.as_mut(), false);
                 }
                 (rig, Some(contact))
             }
@@ -400,18 +426,8 @@ impl<'a> FlexibleSim<'a> {
         }
         self.slack = self.rig.update_slack();
         self.rig.apply_hydro();
-        // The rope over the sheave is in the direct solve when it has no rapier
-        // joints.
-        let above: &mut [crate::rig::RopeJoint] = match &mut self.contact {
-            Some(c) if c.rig.direct.is_some() => &mut c.rig.joints,
-            _ => &mut [],
-        };
-        self.rig
-            .step(above)
+        step_rig(&mut self.rig, self.contact.as_mut())
             .map_err(|body| solve_failed(t_next, body))?;
-        if let (Some(c), Some(chain)) = (&mut self.contact, &self.rig.chain) {
-            c.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
-        }
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

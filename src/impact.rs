@@ -94,6 +94,16 @@ impl ImpactLaw {
         }
     }
 
+    /// (x^e, x^(e−1)), with a square root for Table 4's e = 1.5.
+    pub fn powers(&self, x: f64) -> (f64, f64) {
+        if self.exponent == 1.5 {
+            let r = x.sqrt();
+            (x * r, r)
+        } else {
+            (x.powf(self.exponent), x.powf(self.exponent - 1.0))
+        }
+    }
+
     /// STEP(x, 0, 0, x_max, c_max): Adams' cubic ramp of the damping.
     pub fn damping_at(&self, x: f64) -> f64 {
         let s = (x / self.depth_m).clamp(0.0, 1.0);
@@ -106,7 +116,7 @@ impl ImpactLaw {
         if x <= 0.0 {
             return 0.0;
         }
-        (self.stiffness * x.powf(self.exponent) + self.damping_at(x) * x_rate).max(0.0)
+        (self.stiffness * self.powers(x).0 + self.damping_at(x) * x_rate).max(0.0)
     }
 
     /// Penetration under the normal force `f` (the inverse of the spring part).
@@ -136,12 +146,24 @@ impl GrooveProfile {
     /// The profile of `g`: outer flange face, flange top, flank, groove bottom,
     /// and the same mirrored.
     pub fn new(g: &SheaveGeometry) -> Self {
-        let (b, lip, t) = (
+        Self::with(
             g.bottom_half_width_m,
+            g.root_radius_m,
             g.lip_offset_m(),
+            g.flange_radius_m(),
             g.flange_thickness_m,
-        );
-        let (r0, rf) = (g.root_radius_m, g.flange_radius_m());
+        )
+    }
+
+    /// A drum: barrel of radius `barrel_m` between flanges `half_width_m` from
+    /// the mid-plane, of radius `flange_m` and thickness `thickness_m`.
+    pub fn drum(barrel_m: f64, half_width_m: f64, flange_m: f64, thickness_m: f64) -> Self {
+        Self::with(half_width_m, barrel_m, half_width_m, flange_m, thickness_m)
+    }
+
+    /// Bottom of half width `b` at radius `r0`, straight sides out to the lips at
+    /// `lip` and radius `rf`, flange tops `t` wide.
+    fn with(b: f64, r0: f64, lip: f64, rf: f64, t: f64) -> Self {
         let o = lip + t;
         GrooveProfile {
             pts: [
@@ -155,6 +177,11 @@ impl GrooveProfile {
                 [o, 0.0],
             ],
         }
+    }
+
+    /// The largest radius of the profile (the flange tips).
+    pub fn outer_radius_m(&self) -> f64 {
+        self.pts.iter().map(|p| p[1]).fold(0.0, f64::max)
     }
 
     /// Every edge within `reach` of the point (y, ρ) (a sphere of that radius
@@ -228,8 +255,8 @@ pub struct WheelContact {
     free: bool,
     /// Polar moment of inertia about the axle.
     inertia_kg_m2: f64,
-    geometry: SheaveGeometry,
     profile: GrooveProfile,
+    rope_radius_m: f64,
     /// The contact law.
     pub law: ImpactLaw,
     /// Chain index, body and half core length of each rope capsule.
@@ -239,9 +266,10 @@ pub struct WheelContact {
     spin: f64,
     /// Solved spin.
     pub spin_new: f64,
-    /// Mount velocity over the step: linear at the centre, angular.
+    /// Mount velocity over the step: linear at its origin, angular.
     mount_v: Vector3<f64>,
     mount_w: Vector3<f64>,
+    mount_origin: Vector3<f64>,
     centre: Vector3<f64>,
     axle: Vector3<f64>,
     /// Contact state after the last step.
@@ -270,15 +298,18 @@ const STIFFNESS_FLOOR: f64 = 0.1;
 
 impl WheelContact {
     /// The contact of the rope capsules `candidates` (chain index, body, half
-    /// length of the capsule's core) with the wheel `wheel` (free to turn about
-    /// its local Y relative to `mount`, or fixed to it).
+    /// length of the capsule's core) of radius `rope_radius_m` with the wheel
+    /// `wheel` of `profile` (free to turn about its local Y relative to `mount`,
+    /// or turning with it or at a speed the solve is given: a frictionless drum
+    /// barrel's spin does not enter its normal forces).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         wheel: RigidBodyHandle,
         mount: RigidBodyHandle,
         free: bool,
         inertia_kg_m2: f64,
-        geometry: SheaveGeometry,
+        profile: GrooveProfile,
+        rope_radius_m: f64,
         law: ImpactLaw,
         candidates: Vec<(usize, RigidBodyHandle, f64)>,
         segment_length_m: f64,
@@ -289,8 +320,8 @@ impl WheelContact {
             mount,
             free,
             inertia_kg_m2,
-            geometry,
-            profile: GrooveProfile::new(&geometry),
+            profile,
+            rope_radius_m,
             law,
             candidates,
             contacts: Vec::with_capacity(3 * n),
@@ -298,6 +329,7 @@ impl WheelContact {
             spin_new: 0.0,
             mount_v: Vector3::zeros(),
             mount_w: Vector3::zeros(),
+            mount_origin: Vector3::zeros(),
             centre: Vector3::zeros(),
             axle: Vector3::zeros(),
             report: ContactReport::default(),
@@ -310,6 +342,11 @@ impl WheelContact {
         self.free
     }
 
+    /// Brakes the wheel to its mount (`on`), or frees it again (if it turns).
+    pub fn brake(&mut self, on: bool, turns: bool) {
+        self.free = turns && !on;
+    }
+
     /// Finds the contacts at the start of a step of length `h` and linearises
     /// them.
     pub fn gather(&mut self, world: &PhysicsWorld, h: f64) {
@@ -319,6 +356,7 @@ impl WheelContact {
         self.centre = v3(pose.translation);
         self.axle = v3(pose.rotation * Vector::Y);
         // The mount's motion over the step (kinematic: from its target pose).
+        self.mount_origin = v3(mount.translation());
         if mount.is_kinematic() {
             let (p0, p1) = (mount.position(), mount.next_position());
             self.mount_v = v3(p1.translation - p0.translation) / h;
@@ -333,9 +371,9 @@ impl WheelContact {
             self.mount_w.dot(&self.axle)
         };
         let mount_spin = self.mount_w.dot(&self.axle);
-        let radius = self.geometry.rope_radius_m;
+        let radius = self.rope_radius_m;
         self.contacts.clear();
-        let reach = self.geometry.flange_radius_m() + radius + REACH_M;
+        let reach = self.profile.outer_radius_m() + radius + REACH_M;
         for &(k, h_body, half) in &self.candidates {
             let b = &world.bodies[h_body];
             let bp = b.position();
@@ -370,6 +408,7 @@ impl WheelContact {
                 b.angvel().z,
             );
             let (law, contacts) = (&self.law, &mut self.contacts);
+            let origin = self.mount_origin;
             let (centre, axle, mount_v, mount_w, spin) = (
                 self.centre,
                 self.axle,
@@ -386,7 +425,7 @@ impl WheelContact {
                     let r = p - com;
                     let lever = skew(&r);
                     let w = axle.cross(&(p - centre));
-                    let v_known = mount_v + mount_w.cross(&(p - centre)) - w * mount_spin;
+                    let v_known = mount_v + mount_w.cross(&(p - origin)) - w * mount_spin;
                     let v_rope = Vector3::new(v_body[0], v_body[1], v_body[2])
                         - lever * Vector3::new(v_body[3], v_body[4], v_body[5]);
                     let v_rel = v_rope - v_known - w * spin;
@@ -555,10 +594,10 @@ impl Contact {
     /// first touch), c the STEP damping; friction μ·F(x_lin)/max(|v_t|, v_s).
     fn linearise(&mut self, law: ImpactLaw, h: f64, slip: f64) {
         let x = self.x_lin;
-        let k_floor =
-            law.exponent * law.stiffness * (STIFFNESS_FLOOR * law.depth_m).powf(law.exponent - 1.0);
-        let k = (law.exponent * law.stiffness * x.powf(law.exponent - 1.0)).max(k_floor);
-        let f = law.stiffness * x.powf(law.exponent);
+        let k_floor = law.exponent * law.stiffness * law.powers(STIFFNESS_FLOOR * law.depth_m).1;
+        let (xe, xe1) = law.powers(x);
+        let k = (law.exponent * law.stiffness * xe1).max(k_floor);
+        let f = law.stiffness * xe;
         self.f0 = f + k * (self.x0 - x);
         self.kc = h * k + law.damping_at(x);
         self.cf = law.friction * f / slip.max(law.transition_speed_m_s);

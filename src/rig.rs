@@ -54,6 +54,9 @@ pub struct RopeJoint {
     /// The rope's direction at rest in the upper body's frame (local −Y, except
     /// where the rope leaves a drum).
     pub axis_upper: Vector,
+    /// The lower body's rotation in the upper body's frame at rest (identity,
+    /// except where the rope leaves a drum).
+    pub rest_rotation: Rotation,
     /// Rope length whose elasticity this joint carries.
     pub elastic_length_m: f64,
     /// Eq 12 stiffness, rapier axis order.
@@ -495,7 +498,7 @@ pub fn make_joint(
 /// at rest. The two joint frames coincide at rest, so nothing is preloaded.
 #[allow(clippy::too_many_arguments)]
 pub fn make_joint_from(
-    world: &mut PhysicsWorld,
+    world: Option<&mut PhysicsWorld>,
     upper: RigidBodyHandle,
     lower: RigidBodyHandle,
     anchor_upper: Vector,
@@ -507,14 +510,7 @@ pub fn make_joint_from(
 ) -> RopeJoint {
     let ends = (upper, lower, anchor_upper, anchor_lower);
     let turn = Some(lower_in_upper);
-    bushing(
-        Some(world),
-        ends,
-        turn,
-        elastic_length_m,
-        stiffness,
-        damping,
-    )
+    bushing(world, ends, turn, elastic_length_m, stiffness, damping)
 }
 
 /// The two above: `ends` are the bodies and their anchors; `lower_in_upper`, if
@@ -528,6 +524,7 @@ fn bushing(
     damping: [f64; 6],
 ) -> RopeJoint {
     let down = Vector::new(0.0, -1.0, 0.0);
+    let rest_rotation = lower_in_upper.unwrap_or(Rotation::IDENTITY);
     let (b, axis_upper) = match lower_in_upper {
         None => (
             GenericJointBuilder::new(JointAxesMask::empty())
@@ -555,6 +552,7 @@ fn bushing(
         anchor_upper,
         anchor_lower,
         axis_upper,
+        rest_rotation,
         elastic_length_m,
         stiffness,
         damping,

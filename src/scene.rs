@@ -1319,12 +1319,6 @@ impl Scene {
                 Some("shorter than the groove arc it resolves, longer than 2 cm"),
             );
             v.range("contact.friction", c.friction, 0.0, 1.0, "");
-            v.check(
-                self.simulation.line_solver == LineSolver::Rapier || !c.drum,
-                "simulation.line_solver",
-                "\"direct\" does not model the drum (contact.drum = true): use \"rapier\" \
-                 or drop contact.drum",
-            );
             // The direct solve's step limit on the rope over the sheave: its
             // segments carry the line's tension with mass-scaled inertia.
             if self.simulation.line_solver == LineSolver::Direct

@@ -15,7 +15,8 @@
 use rapier3d_f64::prelude::*;
 
 use crate::bushing::DirectChain;
-use crate::impact::{ImpactLaw, WheelContact};
+use crate::drum::SpinDrive;
+use crate::impact::{GrooveProfile, ImpactLaw, WheelContact};
 use crate::rig::{
     JointAxial, RopeJoint, axle_speed_rad_s, joint_axial, joint_solver_tension, make_joint,
     make_joint_from,
@@ -131,6 +132,16 @@ pub struct DrumParts {
     pub initial_wrap_rad: f64,
     /// Index of the first joint of the free span (where the rope leaves the barrel).
     pub span_start_joint: usize,
+    /// Barrel radius, half the width between the flanges, and the flanges'
+    /// radius and thickness.
+    pub barrel_radius_m: f64,
+    pub half_width_m: f64,
+    pub flange_radius_m: f64,
+    pub flange_thickness_m: f64,
+    /// Rotational inertia about the axle, speed-loop gain and torque limit.
+    pub inertia_kg_m2: f64,
+    pub speed_gain_n_m_s: f64,
+    pub max_torque_n_m: f64,
 }
 
 /// The bodies and joints of the local model, in a world owned elsewhere.
@@ -166,8 +177,13 @@ pub struct SheaveRig {
     pub drum: Option<DrumParts>,
     /// The contact law of the direct solve, if it is used.
     pub direct: Option<ImpactLaw>,
-    /// The direct solve's contact state after the last step.
+    /// The direct solve's contact state after the last step, on the wheel and
+    /// on the drum.
     pub direct_report: Option<ContactReport>,
+    /// The direct solve's contact state on the drum after the last step.
+    pub direct_drum_report: Option<ContactReport>,
+    /// Half length of each segment's capsule core.
+    pub half_core_m: Vec<f64>,
 }
 
 /// A rope point leaving the groove.
@@ -258,7 +274,8 @@ fn drum_path(d: &DrumSpec, rp: f64, pitch: f64, rope_radius_m: f64) -> DrumPath 
 }
 
 /// The drum body (barrel and two flanges, rope colliding with them), on a
-/// revolute joint to `mount` with a speed-controlled motor.
+/// revolute joint to `mount` with a speed-controlled motor (none when the
+/// direct solve drives it).
 fn build_drum(
     world: &mut PhysicsWorld,
     d: &DrumSpec,
@@ -266,6 +283,7 @@ fn build_drum(
     mount: RigidBodyHandle,
     origin: Pose,
     groups: InteractionGroups,
+    direct: bool,
 ) -> DrumParts {
     let local = Vector::new(d.centre[0], 0.0, d.centre[1]);
     let pose = Pose::from_parts(origin.transform_point(local), origin.rotation);
@@ -301,19 +319,19 @@ fn build_drum(
         body,
         &mut world.bodies,
     );
-    let joint = world.impulse_joints.insert(
-        mount,
-        body,
-        RevoluteJointBuilder::new(Vector::Y)
-            .local_anchor1(local)
-            .local_anchor2(Vector::ZERO)
+    let mut revolute = RevoluteJointBuilder::new(Vector::Y)
+        .local_anchor1(local)
+        .local_anchor2(Vector::ZERO)
+        .contacts_enabled(false);
+    if !direct {
+        revolute = revolute
             .motor_model(MotorModel::ForceBased)
             .motor_velocity(0.0, d.speed_gain_n_m_s)
-            .motor_max_force(d.max_torque_n_m)
-            .contacts_enabled(false)
-            .build(),
-        true,
-    );
+            .motor_max_force(d.max_torque_n_m);
+    }
+    let joint = world
+        .impulse_joints
+        .insert(mount, body, revolute.build(), true);
     DrumParts {
         body,
         collider,
@@ -321,6 +339,13 @@ fn build_drum(
         pitch_radius_m: dp.pitch_radius_m,
         initial_wrap_rad: dp.wrap_rad,
         span_start_joint: dp.span_start,
+        barrel_radius_m: rb,
+        half_width_m: half,
+        flange_radius_m: rb + 0.3,
+        flange_thickness_m: flange,
+        inertia_kg_m2: d.inertia_kg_m2,
+        speed_gain_n_m_s: d.speed_gain_n_m_s,
+        max_torque_n_m: d.max_torque_n_m,
     }
 }
 
@@ -468,10 +493,6 @@ impl SheaveRig {
         let end_pts = [vec3(verts[0]), vec3(verts[n])];
 
         let direct = spec.direct.is_some();
-        assert!(
-            !(direct && spec.drum.is_some()),
-            "the direct solve does not model the drum"
-        );
         // With the direct solve the rope's colliders touch nothing in rapier: the
         // capsules give the mass properties and the drawing.
         let rope_groups = if direct {
@@ -587,7 +608,7 @@ impl SheaveRig {
         };
         let (end_a, drum) = match (&spec.drum, &drum_path) {
             (Some(d), Some(dp)) => {
-                let parts = build_drum(world, d, dp, mount, o, wheel_groups);
+                let parts = build_drum(world, d, dp, mount, o, wheel_groups, direct);
                 (parts.body, Some(parts))
             }
             _ => (
@@ -601,6 +622,7 @@ impl SheaveRig {
             ),
         };
         let mut segments = Vec::with_capacity(n);
+        let mut half_core = Vec::with_capacity(n);
         let mut joints = Vec::with_capacity(n + 1);
         let mut upper = end_a;
         let mut upper_anchor = Vector::ZERO;
@@ -623,16 +645,23 @@ impl SheaveRig {
                     .gyroscopic_forces_enabled(!direct)
                     .build(),
             );
-            world.colliders.insert_with_parent(
-                ColliderBuilder::capsule_y(half, radius)
-                    .mass(spec.rope.mass_per_m * ds * scale)
-                    .friction(spec.friction)
-                    .collision_groups(rope_groups)
-                    .user_data(ROPE_COLLIDER)
-                    .build(),
-                body,
-                &mut world.bodies,
-            );
+            let capsule = ColliderBuilder::capsule_y(half, radius)
+                .mass(spec.rope.mass_per_m * ds * scale)
+                .friction(spec.friction)
+                .collision_groups(rope_groups)
+                .user_data(ROPE_COLLIDER)
+                .build();
+            if direct {
+                // No collider: the direct solve finds the contacts itself, and
+                // colliderless bodies skip rapier's broad phase.
+                let mp = capsule.mass_properties();
+                world.bodies[body].set_additional_mass_properties(mp, false);
+            } else {
+                world
+                    .colliders
+                    .insert_with_parent(capsule, body, &mut world.bodies);
+            }
+            half_core.push(half);
             let anchor = Vector::new(0.0, ds / 2.0, 0.0);
             let joint = match (k, &drum) {
                 // The rope's end is fixed to the barrel: joint frames set so that
@@ -640,7 +669,7 @@ impl SheaveRig {
                 (0, Some(parts)) => {
                     let drum_pose = *world.bodies[parts.body].position();
                     make_joint_from(
-                        world,
+                        (!direct).then_some(&mut *world),
                         upper,
                         body,
                         drum_pose.inverse_transform_point(o.transform_point(end_pts[0])),
@@ -689,6 +718,8 @@ impl SheaveRig {
             for &h in segments.iter().chain([&end_a, &end_b]) {
                 world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
             }
+            // Direct: the drum has no rapier motor (the solve drives it), and the
+            // wound rope does not touch it in rapier.
         }
         let tangent_joints = [arc_start, arc_end];
         SheaveRig {
@@ -708,36 +739,91 @@ impl SheaveRig {
             drum,
             direct: spec.direct,
             direct_report: None,
+            direct_drum_report: None,
+            half_core_m: half_core,
         }
     }
 
     /// The rope-on-wheel contact of the direct solve `chain` (which holds this
     /// rope), when the rig was built for it.
-    pub fn direct_wheel(&self, world: &PhysicsWorld, chain: &DirectChain) -> Option<WheelContact> {
+    pub fn direct_wheel(&self, chain: &DirectChain) -> Option<WheelContact> {
         let law = self.direct?;
-        let candidates = self
-            .segments
-            .iter()
-            .map(|&h| {
-                let k = chain.index_of(h).expect("the chain holds the rope");
-                let c = world.bodies[h].colliders()[0];
-                let half = world.colliders[c]
-                    .shape()
-                    .as_capsule()
-                    .map_or(0.0, |c| c.half_height());
-                (k, h, half)
-            })
-            .collect();
+        let candidates = self.candidates(chain);
         Some(WheelContact::new(
             self.wheel,
             self.mount,
             self.wheel_joint.is_some(),
             self.geometry.inertia_kg_m2(),
-            self.geometry,
+            GrooveProfile::new(&self.geometry),
+            self.geometry.rope_radius_m,
             law,
             candidates,
             self.segment_length_m,
         ))
+    }
+
+    /// Puts the rope's contacts with the wheel and the drum, and the drum's drive,
+    /// into the direct solve `chain` that holds the rope.
+    pub fn attach_direct(&self, chain: &mut DirectChain) {
+        chain.wheel = self.direct_wheel(chain);
+        chain.barrel = self.direct_barrel(chain);
+        if let Some(d) = self.direct_drive() {
+            chain.set_drive(d);
+        }
+    }
+
+    /// The rope's contact with the drum's barrel and flanges in the direct solve
+    /// `chain` (frictionless, as with rapier's contacts), when both are modelled.
+    pub fn direct_barrel(&self, chain: &DirectChain) -> Option<WheelContact> {
+        let (law, d) = (self.direct?, self.drum.as_ref()?);
+        let mut law = law;
+        law.friction = 0.0;
+        let profile = GrooveProfile::drum(
+            d.barrel_radius_m,
+            d.half_width_m,
+            d.flange_radius_m,
+            d.flange_thickness_m,
+        );
+        Some(WheelContact::new(
+            d.body,
+            self.mount,
+            false,
+            d.inertia_kg_m2,
+            profile,
+            self.geometry.rope_radius_m,
+            law,
+            self.candidates(chain),
+            self.segment_length_m,
+        ))
+    }
+
+    /// The drum's drive in the direct solve, when both are modelled.
+    pub fn direct_drive(&self) -> Option<SpinDrive> {
+        self.direct?;
+        let d = self.drum.as_ref()?;
+        Some(SpinDrive::new(
+            d.body,
+            self.mount,
+            d.inertia_kg_m2,
+            d.speed_gain_n_m_s,
+            d.max_torque_n_m,
+        ))
+    }
+
+    /// Every rope capsule as a contact candidate of `chain`: chain index, body,
+    /// half length of its core.
+    fn candidates(&self, chain: &DirectChain) -> Vec<(usize, RigidBodyHandle, f64)> {
+        self.segments
+            .iter()
+            .zip(&self.half_core_m)
+            .map(|(&h, &half)| {
+                (
+                    chain.index_of(h).expect("the chain holds the rope"),
+                    h,
+                    half,
+                )
+            })
+            .collect()
     }
 
     /// Clears the forces on the rope's bodies before a step of the direct solve
@@ -865,7 +951,7 @@ impl SheaveModel {
         let rig = SheaveRig::build(&mut world, spec);
         let chain = spec.direct.map(|_| {
             let mut chain = DirectChain::new(&world, &[], &rig.joints);
-            chain.wheel = rig.direct_wheel(&world, &chain);
+            rig.attach_direct(&mut chain);
             chain
         });
         SheaveModel { world, rig, chain }
@@ -881,6 +967,7 @@ impl SheaveModel {
                 .apply(&mut self.world, &mut [], &mut self.rig.joints)
                 .expect("the direct solve of the sheave model");
             self.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
+            self.rig.direct_drum_report = chain.barrel.as_ref().map(|w| w.report);
         }
         self.world.step();
     }

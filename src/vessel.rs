@@ -354,7 +354,14 @@ struct Harmonic {
 fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
     let mut out = [[0.0; 3]; 3];
     for c in h {
-        let (s, co) = (c.omega * t + c.phase).sin_cos();
+        add_harmonic(&mut out, c, (c.omega * t + c.phase).sin_cos());
+    }
+    out
+}
+
+/// One component's share, with (sin, cos) of its phase ωt + φ.
+fn add_harmonic(out: &mut [[f64; 3]; 3], c: &Harmonic, (s, co): (f64, f64)) {
+    {
         for (o, a) in out.iter_mut().zip(&c.amp) {
             // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in
             // this order, a real A gives exactly the elevation's sums).
@@ -364,7 +371,35 @@ fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
             o[2] -= w2.re * co - w2.im * s;
         }
     }
-    out
+}
+
+/// Evaluates a ship motion at times one step apart without a sin_cos per wave
+/// component: each component's phasor e^{i(ωt + φ)} is turned by e^{iωh} per
+/// step, and recomputed exactly every [`RESYNC_STEPS`] steps (which bounds the
+/// rounding drift near 1e-13) or whenever the time is not the next step.
+#[derive(Debug, Clone)]
+pub struct MotionStepper {
+    h: f64,
+    t: f64,
+    count: usize,
+    phasors: Vec<(f64, f64)>,
+    turns: Vec<(f64, f64)>,
+}
+
+/// Steps between exact phasors in a [`MotionStepper`].
+const RESYNC_STEPS: usize = 1000;
+
+impl MotionStepper {
+    /// For steps of `h` seconds.
+    pub fn new(h: f64) -> Self {
+        MotionStepper {
+            h,
+            t: f64::NAN,
+            count: 0,
+            phasors: vec![],
+            turns: vec![],
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -500,7 +535,11 @@ impl ShipMotion {
 
     /// Ship state at time t.
     pub fn state(&self, t: f64) -> ShipState {
-        let full = self.full_state(t);
+        self.ramped(self.full_state(t), t)
+    }
+
+    /// `full` grown from rest over the ramp.
+    fn ramped(&self, full: ShipState, t: f64) -> ShipState {
         if self.ramp_s <= 0.0 || t >= self.ramp_s {
             return full;
         }
@@ -531,6 +570,38 @@ impl ShipMotion {
                 roll: r.roll.as_ref().map_or([0.0; 3], |s| s.eval(t)),
             },
         }
+    }
+
+    /// As [`ShipMotion::state`], through `stepper`: cheaper when `t` is one step
+    /// after the last call's.
+    pub fn state_stepped(&self, stepper: &mut MotionStepper, t: f64) -> ShipState {
+        let Source::Spectral { harmonics, .. } = &self.source else {
+            return self.state(t);
+        };
+        let st = stepper;
+        let next = (t - (st.t + st.h)).abs() <= 1e-9 * st.h;
+        if next && st.count < RESYNC_STEPS && st.phasors.len() == harmonics.len() {
+            for (p, r) in st.phasors.iter_mut().zip(&st.turns) {
+                // (s, c)·e^{iωh}: sin(x + y) = s·cy + c·sy, cos(x + y) = c·cy − s·sy.
+                *p = (p.0 * r.1 + p.1 * r.0, p.1 * r.1 - p.0 * r.0);
+            }
+            st.count += 1;
+        } else {
+            st.phasors.clear();
+            st.phasors
+                .extend(harmonics.iter().map(|c| (c.omega * t + c.phase).sin_cos()));
+            st.turns.clear();
+            st.turns
+                .extend(harmonics.iter().map(|c| (c.omega * st.h).sin_cos()));
+            st.count = 0;
+        }
+        st.t = t;
+        let mut out = [[0.0; 3]; 3];
+        for (c, &p) in harmonics.iter().zip(&st.phasors) {
+            add_harmonic(&mut out, c, p);
+        }
+        let [heave, pitch, roll] = out;
+        self.ramped(ShipState { heave, pitch, roll }, t)
     }
 
     /// Wave elevation at O (for a record: its heave column).

@@ -588,11 +588,16 @@ fn escape_study_stops_on_the_interval_width() {
 /// 2 % of B's); no escape.
 #[test]
 fn drum_winds_and_unwinds_over_the_ahc_stroke() {
-    // The drum is modelled with rapier's joints and contacts only.
-    let mut s = contact_scene(
-        "scenes/contact/ss4-55kN-no-ahc-contact.toml",
-        Solver::Rapier,
-    );
+    drum_winds(Solver::Rapier);
+}
+
+#[test]
+fn direct_drum_winds_and_unwinds_over_the_ahc_stroke() {
+    drum_winds(Solver::Direct);
+}
+
+fn drum_winds(solver: Solver) {
+    let mut s = contact_scene("scenes/contact/ss4-55kN-no-ahc-contact.toml", solver);
     s.simulation.duration_s = 12.0;
     s.ahc.mode = ahcsim::scene::AhcMode::Ideal;
     s.contact.as_mut().unwrap().drum = true;
@@ -620,7 +625,7 @@ fn drum_winds_and_unwinds_over_the_ahc_stroke() {
     );
     let segment = s.contact.as_ref().unwrap().segment_length_m / r;
     eprintln!(
-        "drum: stroke {stroke:.3} m, wrap error {wrap_err:.3} rad (segment {segment:.3} rad), \
+        "drum ({solver:?}): stroke {stroke:.3} m, wrap error {wrap_err:.3} rad (segment {segment:.3} rad), \
          payout tracking {track:.4} m, load heave range {load:.4} m against B's {b:.3} m"
     );
     assert!(stroke > 2.0, "stroke {stroke} m");
