@@ -105,6 +105,11 @@ pub struct DirectChain {
     z: Vec<Vector6<f64>>,
     /// The wheel's and the drum's solved spins.
     spins: [f64; 2],
+    /// Velocities at the start of the step.
+    v0: Vec<Vector6<f64>>,
+    /// Slack joints of the line (below the rope over the sheave) at the start of
+    /// the last step.
+    pub line_slack: usize,
 }
 
 fn v3(v: Vector) -> Vector3<f64> {
@@ -301,6 +306,8 @@ impl DirectChain {
             col: vec![Vector6::zeros(); n],
             z: vec![Vector6::zeros(); n],
             spins: [0.0; 2],
+            v0: vec![Vector6::zeros(); n],
+            line_slack: 0,
         }
     }
 
@@ -333,10 +340,11 @@ impl DirectChain {
     /// Solves the chain's implicit step, with gravity and the user forces already
     /// on its dynamic bodies (hydrodynamics), and gives each body its implicit
     /// velocity; rapier then moves them with it (and solves whatever else acts on
-    /// them). The wire cannot push: the joints' `taut` flags (set from the
-    /// predicted stretch, [`crate::rig::Rig::update_slack`]) say which axial
-    /// springs are in the solve, and a slack joint that ends the step stretched
-    /// is re-engaged and the chain solved again (at most [`MAX_PASSES`] solves).
+    /// them). The wire cannot push: the joints' `taut` flags (set here from the
+    /// stretch predicted at the start, as [`crate::rig::Rig::update_slack`] does
+    /// for rapier's joints) say which axial springs are in the solve, and a slack
+    /// joint that ends the step stretched is re-engaged and the chain solved
+    /// again (at most [`MAX_PASSES`] solves).
     /// Only slack → taut, so the passes end: without them a joint that stretches
     /// within a long step snaps back a step late (that ran away at dt 10 ms in
     /// snap loading). Call once per step, after the
@@ -368,13 +376,15 @@ impl DirectChain {
                 let f = v3(b.user_force()) + g * (m * b.gravity_scale());
                 let t = v3(b.user_torque());
                 self.mass[k] = mm;
-                self.base[k] = mm * velocity(b) + Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z) * h;
+                self.v0[k] = velocity(b);
+                self.base[k] = mm * self.v0[k] + Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z) * h;
             } else {
                 // A kinematic body's velocity over the step, from its target pose
                 // (a position-based kinematic top keeps its rotation).
                 let v = (b.next_position().translation - b.position().translation) / h;
                 self.mass[k] = Matrix6::identity();
                 self.base[k] = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
+                self.v0[k] = self.base[k];
             }
         }
         for (k, st) in self.state.iter_mut().enumerate() {
@@ -405,7 +415,23 @@ impl DirectChain {
         if let Some(d) = &mut self.drive {
             d.gather(world, h);
             self.base[0] = d.known();
+            self.v0[0] = d.known() + d.axis() * d.spin();
         }
+        // The wire cannot push: a joint's axial spring is in the solve when its
+        // stretch predicted at the end of the step (at the start's velocities) is
+        // positive; a joint laid exactly at its rest length counts as taut.
+        let mut slack = 0;
+        for k in 0..joints.len() {
+            let st = &self.state[k];
+            let ua = anchor_velocity(&self.v0[k], &st.ra);
+            let ub = anchor_velocity(&self.v0[k + 1], &st.rb);
+            let taut = (st.delta + (ub - ua) * h).dot(&st.x) > -1e-12;
+            joints.get_mut(k).taut = taut;
+            if !taut && k >= joints.above.len() {
+                slack += 1;
+            }
+        }
+        self.line_slack = slack;
         for _ in 0..MAX_PASSES {
             self.solve(h, &joints)?;
             // Axial stretch at the end of the step, from the solved velocities.

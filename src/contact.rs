@@ -253,7 +253,6 @@ impl SheaveContact {
         self.rig.set_mount_target(world, pose);
         if self.rig.direct.is_some() {
             self.rig.clear_forces(world);
-            crate::rig::update_slack(world, &mut self.rig.joints);
         }
         match &self.drum {
             // The winch: a speed loop on the commanded line speed, corrected by

@@ -272,6 +272,11 @@ impl SpinDrive {
         self.saturated = None;
     }
 
+    /// The drum's spin about its axle at the start of the step.
+    pub fn spin(&self) -> f64 {
+        self.spin
+    }
+
     /// The drum's velocity with zero spin about its axle.
     pub fn known(&self) -> nalgebra::Vector6<f64> {
         self.known

@@ -428,6 +428,10 @@ impl<'a> FlexibleSim<'a> {
         self.rig.apply_hydro();
         step_rig(&mut self.rig, self.contact.as_mut())
             .map_err(|body| solve_failed(t_next, body))?;
+        if let Some(chain) = &self.rig.chain {
+            // The direct solve sets its joints' slack flags in its step.
+            self.slack = chain.line_slack;
+        }
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

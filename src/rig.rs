@@ -319,7 +319,12 @@ impl Rig {
     /// The wire cannot push: disengages the axial spring of every joint that is in
     /// compression and re-engages it when stretched again. Returns the number of
     /// slack joints.
+    /// With the direct solve the flags are set in its step, and this returns the
+    /// count of the last one.
     pub fn update_slack(&mut self) -> usize {
+        if let Some(chain) = &self.chain {
+            return chain.line_slack;
+        }
         update_slack(&mut self.world, &mut self.joints)
     }
 

@@ -962,7 +962,6 @@ impl SheaveModel {
     pub fn step(&mut self) {
         if let Some(chain) = &mut self.chain {
             self.rig.clear_forces(&mut self.world);
-            crate::rig::update_slack(&mut self.world, &mut self.rig.joints);
             chain
                 .apply(&mut self.world, &mut [], &mut self.rig.joints)
                 .expect("the direct solve of the sheave model");
