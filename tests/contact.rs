@@ -762,3 +762,34 @@ fn direct_narrow_phase_matches_parry() {
         "normal off by {worst_angle} rad"
     );
 }
+
+/// At the top of sea state 4 (Hs 2.5 m, beam seas, seed 7), no AHC, 30 s: the ship
+/// rolls to 14° while the line unloads to about 40 kN as it heaves up, and the rope
+/// climbs out of the standard groove (lip 31.2 mm). The event is after the start-up
+/// ramp and not near slack: the roll and the unloading carry it out, as the paper
+/// saw the rope leave the sheave in its level 4 sea without AHC. (With the scene's
+/// Hs 1.875 m the standard groove holds: `groove_escapes` above.)
+#[test]
+fn direct_top_of_sea_state_4_on_the_beam_lifts_the_rope_out_of_the_standard_groove() {
+    let mut s = crate::common::scene("scenes/contact/ss4-hs2.5-beam-55kN-no-ahc-contact.toml");
+    s.simulation.duration_s = 30.0;
+    assert_eq!(s.simulation.line_solver, LineSolver::Direct);
+    assert_eq!(s.sheave.groove_depth_ratio, 1.5, "the standard groove");
+    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    assert!(err.is_none(), "{err:?}");
+    let e = &series.events;
+    let lip = SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    eprintln!("top of sea state 4, beam seas: {e:?} (lip {lip:.4} m)");
+    assert!(e["escape_events"] >= 1.0);
+    assert!(
+        e["first_escape_time_s"] > 5.0,
+        "an escape in the start-up ramp"
+    );
+    assert!(e["first_escape_lateral_offset_m"].abs() > lip);
+    assert_eq!(e["escape_events_near_slack"], 0.0);
+    assert!(
+        e["first_escape_ship_roll_rad"].abs() > 0.15,
+        "escaped without the roll"
+    );
+}
