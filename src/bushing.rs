@@ -89,6 +89,7 @@ pub struct DirectChain {
     rhs: Vec<Vector6<f64>>,
     vel: Vec<Vector6<f64>>,
     gain: Vec<Matrix6<f64>>,
+    schur: Vec<Matrix6<f64>>,
     /// The rope's contact with a sheave, if any: its wheel's spin is one more
     /// unknown, coupled to the touching bodies.
     pub wheel: Option<WheelContact>,
@@ -228,12 +229,46 @@ impl Chol6 {
         x
     }
 
-    fn solve_matrix(&self, b: &Matrix6<f64>) -> Matrix6<f64> {
-        let mut x = *b;
-        for col in x.as_mut_slice().chunks_exact_mut(6) {
-            self.solve_in_place(col);
+    /// For the block U below this one: D′⁻¹·U (the sweep's gain) and Uᵀ·D′⁻¹·U
+    /// (what the next block loses), the latter as Wᵀ·D⁻¹·W with W = L⁻¹·U, which
+    /// is symmetric and so costs half a product.
+    fn gain_and_schur(&self, u: &Matrix6<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+        let mut w = *u;
+        for col in w.as_mut_slice().chunks_exact_mut(6) {
+            for i in 1..6 {
+                let mut s = col[i];
+                for k in 0..i {
+                    s -= self.l[i][k] * col[k];
+                }
+                col[i] = s;
+            }
         }
-        x
+        // V = D⁻¹·W, then S = Wᵀ·V and the gain L⁻ᵀ·V.
+        let mut v = w;
+        for col in v.as_mut_slice().chunks_exact_mut(6) {
+            for i in 0..6 {
+                col[i] *= self.inv[i];
+            }
+        }
+        let mut schur = Matrix6::zeros();
+        for a in 0..6 {
+            for b in a..6 {
+                let x = w.column(a).dot(&v.column(b));
+                schur[(a, b)] = x;
+                schur[(b, a)] = x;
+            }
+        }
+        let mut gain = v;
+        for col in gain.as_mut_slice().chunks_exact_mut(6) {
+            for i in (0..5).rev() {
+                let mut s = col[i];
+                for k in i + 1..6 {
+                    s -= self.l[k][i] * col[k];
+                }
+                col[i] = s;
+            }
+        }
+        (gain, schur)
     }
 }
 
@@ -299,6 +334,7 @@ impl DirectChain {
             rhs: vec![Vector6::zeros(); n],
             vel: vec![Vector6::zeros(); n],
             gain: vec![Matrix6::zeros(); n],
+            schur: vec![Matrix6::zeros(); n],
             wheel: None,
             barrel: None,
             drive: None,
@@ -584,7 +620,7 @@ impl DirectChain {
         for k in 0..n {
             if k > 0 {
                 let ut = self.upper[k - 1].transpose();
-                self.diag[k] -= ut * self.gain[k - 1];
+                self.diag[k] -= self.schur[k - 1];
                 let r = ut * self.vel[k - 1];
                 self.rhs[k] -= r;
                 if border_started {
@@ -594,7 +630,7 @@ impl DirectChain {
             }
             let chol = Chol6::new(&self.diag[k]).ok_or(k)?;
             self.vel[k] = chol.solve(&self.rhs[k]);
-            self.gain[k] = chol.solve_matrix(&self.upper[k]);
+            (self.gain[k], self.schur[k]) = chol.gain_and_schur(&self.upper[k]);
             if free_wheel {
                 border_started |= self.col[k] != Vector6::zeros();
                 self.z[k] = if border_started {
