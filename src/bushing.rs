@@ -19,7 +19,7 @@ use rapier3d_f64::prelude::*;
 
 use crate::drum::SpinDrive;
 use crate::impact::WheelContact;
-use crate::rig::RopeJoint;
+use crate::rig::{RopeJoint, body_motion};
 
 /// The chain's joints, top to bottom: those of a rope above (over a sheave),
 /// then the line's.
@@ -109,11 +109,11 @@ pub struct DirectChain {
     /// Velocities at the start of the step.
     v0: Vec<Vector6<f64>>,
     /// Slack joints of the line (below the rope over the sheave) at the start of
-    /// the last step.
+    /// the last step ([`crate::rig::Rig::slack_joints`]).
     pub line_slack: usize,
 }
 
-fn v3(v: Vector) -> Vector3<f64> {
+pub(crate) fn v3(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
 
@@ -122,7 +122,7 @@ fn to_vector(v: &Vector3<f64>) -> Vector {
 }
 
 /// Cross-product matrix: [r]×·w = r × w.
-fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
 }
 
@@ -144,21 +144,45 @@ fn bushing_blocks(
 ) -> [Matrix6<f64>; 3] {
     let (xa, xb) = (-ra, -rb);
     let (a, b) = (sl * xa, sl * xb);
-    let block = |right: &Matrix3<f64>, left: &Matrix3<f64>, x: &Matrix3<f64>| {
-        let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(sl);
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(right);
-        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&left.transpose());
-        m.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(x.transpose() * right + sr));
-        m
-    };
-    [block(&a, &a, &xa), block(&b, &b, &xb), block(&b, &a, &xa)]
+    let mut blocks = [
+        block(sl, &a, &a, &xa),
+        block(sl, &b, &b, &xb),
+        block(sl, &b, &a, &xa),
+    ];
+    for m in &mut blocks {
+        let mut rr = m.fixed_view_mut::<3, 3>(3, 3);
+        rr += sr;
+    }
+    blocks
+}
+
+/// [[Sl, R], [Lᵀ, Xᵀ·R]]: Pₐᵀ·diag(Sl, 0)·P_b with R = Sl·X_b, L = Sl·Xₐ, X = Xₐ.
+fn block(
+    sl: &Matrix3<f64>,
+    right: &Matrix3<f64>,
+    left: &Matrix3<f64>,
+    x: &Matrix3<f64>,
+) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(sl);
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(right);
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&left.transpose());
+    m.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(x.transpose() * right));
+    m
+}
+
+/// Pᵀ·S·P for a point spring-damper S (3×3, symmetric) at the lever with
+/// cross-matrix `r`: a contact's block on its body.
+pub(crate) fn point_block(s: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix6<f64> {
+    let x = -r;
+    let a = s * x;
+    block(s, &a, &a, &x)
 }
 
 /// Pᵀ·(f, t) for P as in [`bushing_blocks`]: the generalized force of a force f at the
 /// anchor and a torque t on a body whose anchor lever is p: (f, p × f + t).
-fn lever(f: &Vector3<f64>, t: &Vector3<f64>, p: &Matrix3<f64>) -> Vector6<f64> {
+pub(crate) fn lever(f: &Vector3<f64>, t: &Vector3<f64>, p: &Matrix3<f64>) -> Vector6<f64> {
     let ang = p * f + t;
     Vector6::new(f.x, f.y, f.z, ang.x, ang.y, ang.z)
 }
@@ -293,11 +317,11 @@ fn add_geometric(diag: &mut Matrix6<f64>, r: &Vector3<f64>, f: &Vector3<f64>, h:
 
 /// Velocity of the anchor with lever cross-matrix `r` of a body moving with `v`
 /// (linear, angular).
-fn anchor_velocity(v: &Vector6<f64>, r: &Matrix3<f64>) -> Vector3<f64> {
+pub(crate) fn anchor_velocity(v: &Vector6<f64>, r: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2]) - r * Vector3::new(v[3], v[4], v[5])
 }
 
-fn velocity(b: &RigidBody) -> Vector6<f64> {
+pub(crate) fn velocity(b: &RigidBody) -> Vector6<f64> {
     let (v, w) = (b.linvel(), b.angvel());
     Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
 }
@@ -363,16 +387,6 @@ impl DirectChain {
         self.bodies.iter().position(|b| b.handle == h)
     }
 
-    /// Number of bodies.
-    pub fn len(&self) -> usize {
-        self.bodies.len()
-    }
-
-    /// Whether the chain has no bodies (never: it has a top).
-    pub fn is_empty(&self) -> bool {
-        self.bodies.is_empty()
-    }
-
     /// Solves the chain's implicit step, with gravity and the user forces already
     /// on its dynamic bodies (hydrodynamics), and gives each body its implicit
     /// velocity; rapier then moves them with it (and solves whatever else acts on
@@ -415,11 +429,10 @@ impl DirectChain {
                 self.v0[k] = velocity(b);
                 self.base[k] = mm * self.v0[k] + Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z) * h;
             } else {
-                // A kinematic body's velocity over the step, from its target pose
-                // (a position-based kinematic top keeps its rotation).
-                let v = (b.next_position().translation - b.position().translation) / h;
+                // A kinematic body's velocity over the step, from its target pose.
+                let m = body_motion(world, cb.handle, h);
                 self.mass[k] = Matrix6::identity();
-                self.base[k] = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
+                self.base[k] = Vector6::new(m.v.x, m.v.y, m.v.z, m.w.x, m.w.y, m.w.z);
                 self.v0[k] = self.base[k];
             }
         }

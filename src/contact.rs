@@ -281,8 +281,7 @@ impl SheaveContact {
     /// After a step of the direct solve `chain`: its contact reports and the drum
     /// motor's torque.
     pub fn from_chain(&mut self, chain: &DirectChain) {
-        self.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
-        self.rig.direct_drum_report = chain.barrel.as_ref().map(|w| w.report);
+        self.rig.read_direct(chain);
         if let (Some(dr), Some(d)) = (&mut self.drum, &chain.drive) {
             dr.direct_torque_n_m = Some(d.torque_n_m);
         }
@@ -293,7 +292,7 @@ impl SheaveContact {
     pub fn brake_wheel(&self, world: &mut PhysicsWorld, chain: Option<&mut DirectChain>, on: bool) {
         self.rig.brake_wheel(world, on);
         if let Some(w) = chain.and_then(|c| c.wheel.as_mut()) {
-            w.brake(on, self.rig.wheel_joint.is_some());
+            w.brake(on);
         }
     }
 

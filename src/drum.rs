@@ -250,21 +250,13 @@ impl SpinDrive {
     /// At the start of a step of length `h`: the mount's motion (kinematic: from
     /// its target pose) and the drum's spin.
     pub fn gather(&mut self, world: &PhysicsWorld, h: f64) {
-        let v3 = |v: Vector| nalgebra::Vector3::new(v.x, v.y, v.z);
-        let mount = &world.bodies[self.mount];
+        let v3 = crate::bushing::v3;
         let body = &world.bodies[self.body];
-        let (v, w) = if mount.is_kinematic() {
-            let (p0, p1) = (mount.position(), mount.next_position());
-            (
-                v3(p1.translation - p0.translation) / h,
-                v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
-            )
-        } else {
-            (v3(mount.linvel()), v3(mount.angvel()))
-        };
+        let m = crate::rig::body_motion(world, self.mount, h);
         let axle = v3(body.rotation() * Vector::Y);
-        let lin = v + w.cross(&v3(body.translation() - mount.translation()));
-        let ang = w - axle * w.dot(&axle);
+        let lin = m.at(&v3(body.translation()));
+        let ang = m.w - axle * m.w.dot(&axle);
+        let w = m.w;
         self.axle = axle;
         self.spin = v3(body.angvel()).dot(&axle);
         self.mount_spin = w.dot(&axle);

@@ -88,29 +88,27 @@ fn heaving(z: f64, zd: f64) -> ShipState {
 
 impl Drive<'_> {
     fn at(&mut self, t: f64, top_z: f64) -> DriveState {
-        if let Drive::Ship {
-            motion,
-            b_local,
-            stepper,
-        } = self
-        {
-            let st = motion.state_stepped(stepper, t);
-            let k = st.point(b_local);
-            return DriveState {
-                p: [k.p.x, k.p.y, k.p.z],
-                v: [k.v.x, k.v.y, k.v.z],
-                ship: st,
-            };
-        }
-        match &*self {
-            Drive::Ship { .. } => unreachable!("handled above"),
-            Drive::Sinusoid {
+        match self {
+            Drive::Ship {
+                motion,
+                b_local,
+                stepper,
+            } => {
+                let st = motion.state_stepped(stepper, t);
+                let k = st.point(b_local);
+                DriveState {
+                    p: [k.p.x, k.p.y, k.p.z],
+                    v: [k.v.x, k.v.y, k.v.z],
+                    ship: st,
+                }
+            }
+            &mut Drive::Sinusoid {
                 amplitude,
                 omega,
                 ramp,
             } => {
                 // Amplitude ramp g(t) = 3u² − 2u³, u = t/ramp: z = A·g·sin ωt.
-                let (g, gd) = if *ramp > 0.0 && t < *ramp {
+                let (g, gd) = if ramp > 0.0 && t < ramp {
                     let u = t / ramp;
                     (
                         3.0 * u * u - 2.0 * u * u * u,
@@ -424,14 +422,11 @@ impl<'a> FlexibleSim<'a> {
                 .rig
                 .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - payout)),
         }
-        self.slack = self.rig.update_slack();
+        self.rig.update_slack();
         self.rig.apply_hydro();
         step_rig(&mut self.rig, self.contact.as_mut())
             .map_err(|body| solve_failed(t_next, body))?;
-        if let Some(chain) = &self.rig.chain {
-            // The direct solve sets its joints' slack flags in its step.
-            self.slack = chain.line_slack;
-        }
+        self.slack = self.rig.slack_joints();
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.dt);
         }

@@ -22,6 +22,8 @@
 use nalgebra::{Matrix3, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
+use crate::bushing::{anchor_velocity, lever, point_block, skew, v3, velocity};
+use crate::rig::{BodyMotion, body_motion};
 use crate::sheave::{ContactReport, SheaveGeometry, arc_span};
 
 /// Eq 13–15's parameters, SI.
@@ -110,15 +112,6 @@ impl ImpactLaw {
         self.damping_n_s_m * s * s * (3.0 - 2.0 * s)
     }
 
-    /// Eq 13: the normal force at penetration `x` closing at `x_rate` (never
-    /// pulling).
-    pub fn force(&self, x: f64, x_rate: f64) -> f64 {
-        if x <= 0.0 {
-            return 0.0;
-        }
-        (self.stiffness * self.powers(x).0 + self.damping_at(x) * x_rate).max(0.0)
-    }
-
     /// Penetration under the normal force `f` (the inverse of the spring part).
     pub fn depth_for(&self, f: f64) -> f64 {
         (f.max(0.0) / self.stiffness).powf(1.0 / self.exponent)
@@ -138,8 +131,6 @@ pub struct Touch {
     pub depth_m: f64,
     /// Unit normal out of the wheel, (y, ρ).
     pub normal: [f64; 2],
-    /// The nearest point of the wheel's surface, (y, ρ).
-    pub point: [f64; 2],
 }
 
 impl GrooveProfile {
@@ -207,7 +198,6 @@ impl GrooveProfile {
             f(Touch {
                 depth_m: radius - dist,
                 normal: [d[0] / dist, d[1] / dist],
-                point: c,
             });
         }
     }
@@ -216,8 +206,9 @@ impl GrooveProfile {
 /// A contact of the step, linearised at its start.
 #[derive(Debug, Clone, Copy)]
 struct Contact {
-    /// Chain index of the segment.
+    /// Chain index of the segment, and its body.
     body: usize,
+    handle: RigidBodyHandle,
     /// Cross-product matrix of the lever from the segment's centre of mass to the
     /// contact point.
     lever: Matrix3<f64>,
@@ -250,8 +241,10 @@ struct Contact {
 pub struct WheelContact {
     /// The wheel body (local Y the axle) and its mount.
     pub wheel: RigidBodyHandle,
-    mount: RigidBodyHandle,
-    /// Whether the wheel turns (else it is fixed to the mount).
+    mount_body: RigidBodyHandle,
+    /// Whether the wheel turns (else it is fixed to the mount), and whether it
+    /// does now (not while braked).
+    turns: bool,
     free: bool,
     /// Polar moment of inertia about the axle.
     inertia_kg_m2: f64,
@@ -266,23 +259,16 @@ pub struct WheelContact {
     spin: f64,
     /// Solved spin.
     pub spin_new: f64,
-    /// Mount velocity over the step: linear at its origin, angular.
-    mount_v: Vector3<f64>,
-    mount_w: Vector3<f64>,
-    mount_origin: Vector3<f64>,
+    /// The mount's motion over the step.
+    mount: BodyMotion,
     centre: Vector3<f64>,
     axle: Vector3<f64>,
     /// Contact state after the last step.
     pub report: ContactReport,
     segment_length_m: f64,
-}
-
-fn v3(v: Vector) -> Vector3<f64> {
-    Vector3::new(v.x, v.y, v.z)
-}
-
-fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+    /// (angle about the axle, angular length) of each touching segment: the
+    /// report's working space, kept between steps.
+    angles: Vec<(f64, f64)>,
 }
 
 /// Contacts within this much beyond touching are linearised too (they may close
@@ -317,7 +303,8 @@ impl WheelContact {
         let n = candidates.len();
         WheelContact {
             wheel,
-            mount,
+            mount_body: mount,
+            turns: free,
             free,
             inertia_kg_m2,
             profile,
@@ -327,13 +314,16 @@ impl WheelContact {
             contacts: Vec::with_capacity(3 * n),
             spin: 0.0,
             spin_new: 0.0,
-            mount_v: Vector3::zeros(),
-            mount_w: Vector3::zeros(),
-            mount_origin: Vector3::zeros(),
+            mount: BodyMotion {
+                origin: Vector3::zeros(),
+                v: Vector3::zeros(),
+                w: Vector3::zeros(),
+            },
             centre: Vector3::zeros(),
             axle: Vector3::zeros(),
             report: ContactReport::default(),
             segment_length_m,
+            angles: Vec::with_capacity(n),
         }
     }
 
@@ -343,34 +333,23 @@ impl WheelContact {
     }
 
     /// Brakes the wheel to its mount (`on`), or frees it again (if it turns).
-    pub fn brake(&mut self, on: bool, turns: bool) {
-        self.free = turns && !on;
+    pub fn brake(&mut self, on: bool) {
+        self.free = self.turns && !on;
     }
 
     /// Finds the contacts at the start of a step of length `h` and linearises
     /// them.
     pub fn gather(&mut self, world: &PhysicsWorld, h: f64) {
-        let mount = &world.bodies[self.mount];
         let wheel = &world.bodies[self.wheel];
         let pose = *wheel.position();
         self.centre = v3(pose.translation);
         self.axle = v3(pose.rotation * Vector::Y);
-        // The mount's motion over the step (kinematic: from its target pose).
-        self.mount_origin = v3(mount.translation());
-        if mount.is_kinematic() {
-            let (p0, p1) = (mount.position(), mount.next_position());
-            self.mount_v = v3(p1.translation - p0.translation) / h;
-            self.mount_w = v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h;
-        } else {
-            self.mount_v = v3(mount.linvel());
-            self.mount_w = v3(mount.angvel());
-        }
+        self.mount = body_motion(world, self.mount_body, h);
         self.spin = if self.free {
             v3(wheel.angvel()).dot(&self.axle)
         } else {
-            self.mount_w.dot(&self.axle)
+            self.mount.w.dot(&self.axle)
         };
-        let mount_spin = self.mount_w.dot(&self.axle);
         let radius = self.rope_radius_m;
         self.contacts.clear();
         let reach = self.profile.outer_radius_m() + radius + REACH_M;
@@ -399,55 +378,39 @@ impl WheelContact {
             }
             let radial = Vector::new(q.x / rho, 0.0, q.z / rho);
             let com = v3(b.center_of_mass());
-            let v_body = Vector6::new(
-                b.linvel().x,
-                b.linvel().y,
-                b.linvel().z,
-                b.angvel().x,
-                b.angvel().y,
-                b.angvel().z,
-            );
+            let v_body = velocity(b);
             let (law, contacts) = (&self.law, &mut self.contacts);
-            let origin = self.mount_origin;
-            let (centre, axle, mount_v, mount_w, spin) = (
-                self.centre,
-                self.axle,
-                self.mount_v,
-                self.mount_w,
-                self.spin,
-            );
+            let (centre, axle, mount, spin) = (self.centre, self.axle, self.mount, self.spin);
             self.profile
                 .touches(q.y, rho, radius, radius + REACH_M, |tc| {
                     let n_local = radial * tc.normal[1] + Vector::Y * tc.normal[0];
                     let n = v3(pose.rotation * n_local).normalize();
                     // The contact point: on the rope's surface, along the normal.
                     let p = v3(pose.transform_point(q)) - n * radius;
-                    let r = p - com;
-                    let lever = skew(&r);
                     let w = axle.cross(&(p - centre));
-                    let v_known = mount_v + mount_w.cross(&(p - origin)) - w * mount_spin;
-                    let v_rope = Vector3::new(v_body[0], v_body[1], v_body[2])
-                        - lever * Vector3::new(v_body[3], v_body[4], v_body[5]);
-                    let v_rel = v_rope - v_known - w * spin;
-                    let vt = v_rel - n * v_rel.dot(&n);
-                    let x0 = tc.depth_m;
-                    // First guess of the penetration at the end of the step.
-                    let x_pred = x0 - h * v_rel.dot(&n);
                     let mut c = Contact {
                         body: k,
-                        lever,
+                        handle: h_body,
+                        lever: skew(&(p - com)),
                         n,
                         w,
-                        v_known,
-                        x0,
-                        x_lin: x_pred.max(0.0),
+                        v_known: mount.at(&p) - w * mount.w.dot(&axle),
+                        x0: tc.depth_m,
+                        x_lin: 0.0,
                         f0: 0.0,
                         kc: 0.0,
                         cf: 0.0,
-                        engaged: x_pred > 0.0,
+                        engaged: false,
                         fn_n: 0.0,
                         ft: Vector3::zeros(),
                     };
+                    // First guess of the penetration at the end of the step.
+                    let v_rel = rel_velocity(&c, &v_body, spin);
+                    let vn = v_rel.dot(&n);
+                    let x_pred = c.x0 - h * vn;
+                    c.x_lin = x_pred.max(0.0);
+                    c.engaged = x_pred > 0.0;
+                    let vt = v_rel - n * vn;
                     c.linearise(*law, h, vt.norm());
                     contacts.push(c);
                 });
@@ -471,11 +434,11 @@ impl WheelContact {
             let nn = c.n * c.n.transpose();
             let sm = nn * c.kc + (Matrix3::identity() - nn) * c.cf;
             let k = c.body;
-            diag[k] += coupled3(&sm, &c.lever) * h;
+            diag[k] += point_block(&sm, &c.lever) * h;
             let f = c.n * c.f0 + sm * (c.v_known + c.w * known_spin);
-            rhs[k] += lever(&f, &c.lever) * h;
+            rhs[k] += lever(&f, &Vector3::zeros(), &c.lever) * h;
             if self.free {
-                border[k] -= lever(&(sm * c.w), &c.lever) * h;
+                border[k] -= lever(&(sm * c.w), &Vector3::zeros(), &c.lever) * h;
                 d += h * c.w.dot(&(sm * c.w));
                 s -= h * c.w.dot(&(c.n * c.f0 + sm * c.v_known));
             }
@@ -524,7 +487,7 @@ impl WheelContact {
             (v3(e1), v3(a.cross(e1)))
         };
         let mut last = usize::MAX;
-        let mut angles: Vec<(f64, f64)> = Vec::new();
+        self.angles.clear();
         let mut slip = 0.0;
         for c in &self.contacts {
             if !c.engaged || c.fn_n <= 0.0 {
@@ -536,11 +499,10 @@ impl WheelContact {
             rep.normal_sum_n += c.fn_n;
             if c.body != last {
                 last = c.body;
-                let (_, hb, _) = self.candidates[self.candidate_of(c.body)];
-                let p = v3(world.bodies[hb].translation()) - self.centre;
+                let p = v3(world.bodies[c.handle].translation()) - self.centre;
                 let radial = p - self.axle * p.dot(&self.axle);
                 let rho = radial.norm().max(1e-9);
-                angles.push((
+                self.angles.push((
                     radial.dot(&e2).atan2(radial.dot(&e1)),
                     self.segment_length_m / rho,
                 ));
@@ -549,9 +511,9 @@ impl WheelContact {
                 rep.segments_in_contact += 1;
             }
         }
-        if !angles.is_empty() {
-            rep.slip_m_s = slip / angles.len() as f64;
-            rep.wrap_rad = arc_span(&angles);
+        if !self.angles.is_empty() {
+            rep.slip_m_s = slip / self.angles.len() as f64;
+            rep.wrap_rad = arc_span(&mut self.angles);
         }
         self.report = rep;
     }
@@ -565,25 +527,17 @@ impl WheelContact {
             .map(|c| (c.body, c.fn_n, c.ft.norm()))
     }
 
-    fn candidate_of(&self, body: usize) -> usize {
-        self.candidates
-            .iter()
-            .position(|c| c.0 == body)
-            .expect("contacts are made on candidates")
-    }
-
     /// Gives the wheel its solved spin (about the axle, with the mount's other
     /// rotation) and the mount's velocity.
     pub fn set_wheel_velocity(&self, world: &mut PhysicsWorld) {
         if !self.free {
             return;
         }
-        let w = self.mount_w - self.axle * self.mount_w.dot(&self.axle) + self.axle * self.spin_new;
+        let m = &self.mount;
+        let w = m.w - self.axle * m.w.dot(&self.axle) + self.axle * self.spin_new;
+        let v = m.at(&self.centre);
         let b = &mut world.bodies[self.wheel];
-        b.set_linvel(
-            Vector::new(self.mount_v.x, self.mount_v.y, self.mount_v.z),
-            false,
-        );
+        b.set_linvel(Vector::new(v.x, v.y, v.z), false);
         b.set_angvel(Vector::new(w.x, w.y, w.z), false);
     }
 }
@@ -606,25 +560,5 @@ impl Contact {
 
 /// Rope velocity relative to the wheel at the contact.
 fn rel_velocity(c: &Contact, v: &Vector6<f64>, spin: f64) -> Vector3<f64> {
-    let v_rope = Vector3::new(v[0], v[1], v[2]) - c.lever * Vector3::new(v[3], v[4], v[5]);
-    v_rope - c.v_known - c.w * spin
-}
-
-/// Pᵀ·S·P for P = [I, −[r]×]: a contact spring-damper S at lever r.
-fn coupled3(s: &Matrix3<f64>, r: &Matrix3<f64>) -> nalgebra::Matrix6<f64> {
-    let x = -r;
-    let mut m = nalgebra::Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(s);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(s * x));
-    m.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(x.transpose() * s));
-    m.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(x.transpose() * s * x));
-    m
-}
-
-/// Pᵀ·f: the generalized force of a force f at lever r, (f, r × f).
-fn lever(f: &Vector3<f64>, r: &Matrix3<f64>) -> Vector6<f64> {
-    let t = r * f;
-    Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+    anchor_velocity(v, &c.lever) - c.v_known - c.w * spin
 }

@@ -316,16 +316,21 @@ impl Rig {
         joint_axial(&self.world, &self.joints[j])
     }
 
-    /// The wire cannot push: disengages the axial spring of every joint that is in
-    /// compression and re-engages it when stretched again. Returns the number of
-    /// slack joints.
-    /// With the direct solve the flags are set in its step, and this returns the
-    /// count of the last one.
-    pub fn update_slack(&mut self) -> usize {
-        if let Some(chain) = &self.chain {
-            return chain.line_slack;
+    /// Before a step, for rapier's joints: the wire cannot push, so the axial
+    /// spring of every joint in compression is disengaged, and re-engaged when
+    /// stretched again. The direct solve sets its joints' flags in its step.
+    pub fn update_slack(&mut self) {
+        if self.chain.is_none() {
+            update_slack(&mut self.world, &mut self.joints);
         }
-        update_slack(&mut self.world, &mut self.joints)
+    }
+
+    /// Slack joints of the line in the last step.
+    pub fn slack_joints(&self) -> usize {
+        match &self.chain {
+            Some(chain) => chain.line_slack,
+            None => self.joints.iter().filter(|j| !j.taut).count(),
+        }
     }
 
     /// Resets and re-applies buoyancy and drag on every segment and the load.
@@ -407,6 +412,46 @@ pub fn substep_s(world: &PhysicsWorld) -> f64 {
     ip.dt / ip.num_solver_iterations.max(1) as f64
 }
 
+/// How a body moves over the next step: its origin now, that point's velocity,
+/// and the angular velocity.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyMotion {
+    /// The body's origin at the start of the step.
+    pub origin: nalgebra::Vector3<f64>,
+    /// Velocity of the origin.
+    pub v: nalgebra::Vector3<f64>,
+    /// Angular velocity.
+    pub w: nalgebra::Vector3<f64>,
+}
+
+impl BodyMotion {
+    /// Velocity of the body's point `p` (world).
+    pub fn at(&self, p: &nalgebra::Vector3<f64>) -> nalgebra::Vector3<f64> {
+        self.v + self.w.cross(&(p - self.origin))
+    }
+}
+
+/// The motion of `body` over the next step of length `h`: a kinematic body's
+/// from its target pose (as rapier will move it), another's its velocity now.
+pub fn body_motion(world: &PhysicsWorld, body: RigidBodyHandle, h: f64) -> BodyMotion {
+    let v3 = crate::bushing::v3;
+    let b = &world.bodies[body];
+    let (p0, p1) = (b.position(), b.next_position());
+    let (v, w) = if b.is_kinematic() {
+        (
+            v3(p1.translation - p0.translation) / h,
+            v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+        )
+    } else {
+        (v3(b.linvel()), v3(b.angvel()))
+    };
+    BodyMotion {
+        origin: v3(p0.translation),
+        v,
+        w,
+    }
+}
+
 /// Angle of `body` about its local Y axis (an axle) relative to `mount`, in
 /// (−2π, 2π] (the half-angle of the relative quaternion, doubled).
 pub fn axle_angle_rad(world: &PhysicsWorld, mount: RigidBodyHandle, body: RigidBodyHandle) -> f64 {
@@ -440,10 +485,9 @@ pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
 }
 
 /// The wire cannot push: disengages the axial spring of every joint in compression
-/// and re-engages it when stretched again. Returns the number of slack joints.
-pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize {
+/// and re-engages it when stretched again.
+fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) {
     let dt = world.integration_parameters.dt;
-    let mut slack = 0;
     for jt in joints.iter_mut() {
         // Engage on the stretch predicted at the end of the step: a joint that
         // re-tensions within the step must not overshoot unrestrained until the
@@ -451,9 +495,6 @@ pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize
         let a = joint_axial(world, jt);
         // A joint laid exactly at its rest length counts as taut (not slack).
         let taut = a.stretch_m + a.rate_m_s * dt > -1e-12;
-        if !taut {
-            slack += 1;
-        }
         if taut != jt.taut {
             jt.taut = taut;
             if let Some(joint) = jt
@@ -477,7 +518,6 @@ pub fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) -> usize
             }
         }
     }
-    slack
 }
 
 /// A 6-DOF bushing (Eq 11) between two bodies, inserted in `world` as a rapier

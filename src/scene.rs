@@ -1149,10 +1149,10 @@ impl Scene {
                 ),
             );
         }
-        // The direct solve linearises about the current geometry and leaves out
-        // the tension's geometric stiffness, so a transverse wave must not cross a
-        // segment within a step: dt ≤ L/c with c = √(T/m′) at the static top
-        // tension (snap loads raise c; the implicit terms give the margin).
+        // The direct solve linearises about the geometry at the start of the step,
+        // so a transverse wave must not cross a segment within a step: dt ≤ L/c
+        // with c = √(T/m′) at the static top tension (snap loads raise c; the
+        // implicit terms give the margin).
         if self.model == Model::Flexible
             && self.simulation.line_solver == LineSolver::Direct
             && crate::rope_plan::segment_count(r).is_some_and(|n| n <= 20_000)
@@ -1160,7 +1160,7 @@ impl Scene {
             let shortest = crate::rope_plan::segment_lengths(r)
                 .into_iter()
                 .fold(f64::INFINITY, f64::min);
-            let c = (crate::rope::static_top_tension_n(self) / r.mass_per_length_kg_m).sqrt();
+            let c = self.transverse_wave_speed_m_s(r.mass_per_length_kg_m);
             let limit = shortest / c;
             if limit.is_finite() && limit > 0.0 {
                 v.check(
@@ -1325,9 +1325,7 @@ impl Scene {
                 && c.mass_scale > 0.0
                 && r.mass_per_length_kg_m > 0.0
             {
-                let c_wave = (crate::rope::static_top_tension_n(self)
-                    / (r.mass_per_length_kg_m * c.mass_scale))
-                    .sqrt();
+                let c_wave = self.transverse_wave_speed_m_s(r.mass_per_length_kg_m * c.mass_scale);
                 let limit = c.segment_length_m / c_wave;
                 v.check(
                     limit.is_nan() || limit <= 0.0 || self.simulation.dt_s <= limit,
@@ -1550,6 +1548,12 @@ impl Scene {
     /// Load added mass (kg): C_A·ρ·V.
     pub fn load_added_mass_kg(&self) -> f64 {
         self.load.added_mass_coefficient * self.simulation.water_density_kg_m3 * self.load.volume_m3
+    }
+
+    /// Speed of a transverse wave, √(T/m′), at the static top tension on a rope
+    /// of `mass_per_m_kg` per metre (its inertia: scaled, over the sheave).
+    fn transverse_wave_speed_m_s(&self, mass_per_m_kg: f64) -> f64 {
+        (crate::rope::static_top_tension_n(self) / mass_per_m_kg).sqrt()
     }
 
     /// The drum motor's torque limit (N·m): the winch's under the realistic

@@ -196,21 +196,24 @@ pub fn contact_report(
     }
     if !angles.is_empty() {
         rep.slip_m_s = slip / angles.len() as f64;
-        rep.wrap_rad = arc_span(&angles);
+        rep.wrap_rad = arc_span(&mut angles);
     }
     rep
 }
 
 /// Angular span of a set of (angle, angular length) contacts on a circle: the
 /// complement of the largest gap between sorted contact angles, plus the mean
-/// angular length of one contact.
-pub fn arc_span(angles: &[(f64, f64)]) -> f64 {
+/// angular length of one contact. Sorts `angles` in place.
+pub fn arc_span(angles: &mut [(f64, f64)]) -> f64 {
     let tau = std::f64::consts::TAU;
-    let mut a: Vec<f64> = angles.iter().map(|x| x.0.rem_euclid(tau)).collect();
-    a.sort_by(f64::total_cmp);
-    let mut gap = tau - (a[a.len() - 1] - a[0]);
-    for w in a.windows(2) {
-        gap = gap.max(w[1] - w[0]);
+    for a in angles.iter_mut() {
+        a.0 = a.0.rem_euclid(tau);
+    }
+    angles.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (first, last) = (angles[0].0, angles[angles.len() - 1].0);
+    let mut gap = tau - (last - first);
+    for w in angles.windows(2) {
+        gap = gap.max(w[1].0 - w[0].0);
     }
     let seg = angles.iter().map(|x| x.1).sum::<f64>() / angles.len() as f64;
     (tau - gap + seg).min(tau)

@@ -132,17 +132,14 @@ pub struct DrumParts {
     pub initial_wrap_rad: f64,
     /// Index of the first joint of the free span (where the rope leaves the barrel).
     pub span_start_joint: usize,
-    /// Barrel radius, half the width between the flanges, and the flanges'
-    /// radius and thickness.
-    pub barrel_radius_m: f64,
-    pub half_width_m: f64,
-    pub flange_radius_m: f64,
-    pub flange_thickness_m: f64,
-    /// Rotational inertia about the axle, speed-loop gain and torque limit.
-    pub inertia_kg_m2: f64,
-    pub speed_gain_n_m_s: f64,
-    pub max_torque_n_m: f64,
+    /// What it was built from.
+    pub spec: DrumSpec,
 }
+
+/// How far the drum's flanges stand above the barrel.
+const DRUM_FLANGE_HEIGHT_M: f64 = 0.3;
+/// How thick the drum's flanges are.
+const DRUM_FLANGE_THICKNESS_M: f64 = 0.03;
 
 /// The bodies and joints of the local model, in a world owned elsewhere.
 #[derive(Debug, Clone)]
@@ -293,16 +290,16 @@ fn build_drum(
     // Local Y is the axle: parry's cylinders are along Y.
     let rb = d.barrel_radius_m;
     let half = d.width_m / 2.0;
-    let flange = 0.03;
+    let flange = DRUM_FLANGE_THICKNESS_M;
     let shape = SharedShape::compound(vec![
         (Pose::IDENTITY, SharedShape::cylinder(half, rb)),
         (
             Pose::from_translation(Vector::new(0.0, half + flange / 2.0, 0.0)),
-            SharedShape::cylinder(flange / 2.0, rb + 0.3),
+            SharedShape::cylinder(flange / 2.0, rb + DRUM_FLANGE_HEIGHT_M),
         ),
         (
             Pose::from_translation(Vector::new(0.0, -half - flange / 2.0, 0.0)),
-            SharedShape::cylinder(flange / 2.0, rb + 0.3),
+            SharedShape::cylinder(flange / 2.0, rb + DRUM_FLANGE_HEIGHT_M),
         ),
     ]);
     let collider = world.colliders.insert_with_parent(
@@ -339,13 +336,7 @@ fn build_drum(
         pitch_radius_m: dp.pitch_radius_m,
         initial_wrap_rad: dp.wrap_rad,
         span_start_joint: dp.span_start,
-        barrel_radius_m: rb,
-        half_width_m: half,
-        flange_radius_m: rb + 0.3,
-        flange_thickness_m: flange,
-        inertia_kg_m2: d.inertia_kg_m2,
-        speed_gain_n_m_s: d.speed_gain_n_m_s,
-        max_torque_n_m: d.max_torque_n_m,
+        spec: *d,
     }
 }
 
@@ -718,8 +709,6 @@ impl SheaveRig {
             for &h in segments.iter().chain([&end_a, &end_b]) {
                 world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
             }
-            // Direct: the drum has no rapier motor (the solve drives it), and the
-            // wound rope does not touch it in rapier.
         }
         let tangent_joints = [arc_start, arc_end];
         SheaveRig {
@@ -746,7 +735,7 @@ impl SheaveRig {
 
     /// The rope-on-wheel contact of the direct solve `chain` (which holds this
     /// rope), when the rig was built for it.
-    pub fn direct_wheel(&self, chain: &DirectChain) -> Option<WheelContact> {
+    fn direct_wheel(&self, chain: &DirectChain) -> Option<WheelContact> {
         let law = self.direct?;
         let candidates = self.candidates(chain);
         Some(WheelContact::new(
@@ -774,21 +763,22 @@ impl SheaveRig {
 
     /// The rope's contact with the drum's barrel and flanges in the direct solve
     /// `chain` (frictionless, as with rapier's contacts), when both are modelled.
-    pub fn direct_barrel(&self, chain: &DirectChain) -> Option<WheelContact> {
+    fn direct_barrel(&self, chain: &DirectChain) -> Option<WheelContact> {
         let (law, d) = (self.direct?, self.drum.as_ref()?);
         let mut law = law;
         law.friction = 0.0;
+        let rb = d.spec.barrel_radius_m;
         let profile = GrooveProfile::drum(
-            d.barrel_radius_m,
-            d.half_width_m,
-            d.flange_radius_m,
-            d.flange_thickness_m,
+            rb,
+            d.spec.width_m / 2.0,
+            rb + DRUM_FLANGE_HEIGHT_M,
+            DRUM_FLANGE_THICKNESS_M,
         );
         Some(WheelContact::new(
             d.body,
             self.mount,
             false,
-            d.inertia_kg_m2,
+            d.spec.inertia_kg_m2,
             profile,
             self.geometry.rope_radius_m,
             law,
@@ -798,15 +788,15 @@ impl SheaveRig {
     }
 
     /// The drum's drive in the direct solve, when both are modelled.
-    pub fn direct_drive(&self) -> Option<SpinDrive> {
+    fn direct_drive(&self) -> Option<SpinDrive> {
         self.direct?;
         let d = self.drum.as_ref()?;
         Some(SpinDrive::new(
             d.body,
             self.mount,
-            d.inertia_kg_m2,
-            d.speed_gain_n_m_s,
-            d.max_torque_n_m,
+            d.spec.inertia_kg_m2,
+            d.spec.speed_gain_n_m_s,
+            d.spec.max_torque_n_m,
         ))
     }
 
@@ -824,6 +814,12 @@ impl SheaveRig {
                 )
             })
             .collect()
+    }
+
+    /// After a step of the direct solve `chain`: its contact reports.
+    pub fn read_direct(&mut self, chain: &DirectChain) {
+        self.direct_report = chain.wheel.as_ref().map(|w| w.report);
+        self.direct_drum_report = chain.barrel.as_ref().map(|w| w.report);
     }
 
     /// Clears the forces on the rope's bodies before a step of the direct solve
@@ -965,8 +961,7 @@ impl SheaveModel {
             chain
                 .apply(&mut self.world, &mut [], &mut self.rig.joints)
                 .expect("the direct solve of the sheave model");
-            self.rig.direct_report = chain.wheel.as_ref().map(|w| w.report);
-            self.rig.direct_drum_report = chain.barrel.as_ref().map(|w| w.report);
+            self.rig.read_direct(chain);
         }
         self.world.step();
     }

@@ -361,22 +361,21 @@ fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
 
 /// One component's share, with (sin, cos) of its phase ωt + φ.
 fn add_harmonic(out: &mut [[f64; 3]; 3], c: &Harmonic, (s, co): (f64, f64)) {
-    {
-        for (o, a) in out.iter_mut().zip(&c.amp) {
-            // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in
-            // this order, a real A gives exactly the elevation's sums).
-            let (w, w2) = (a * c.omega, a * c.omega * c.omega);
-            o[0] += a.re * co - a.im * s;
-            o[1] -= w.re * s + w.im * co;
-            o[2] -= w2.re * co - w2.im * s;
-        }
+    for (o, a) in out.iter_mut().zip(&c.amp) {
+        // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in this
+        // order, a real A gives exactly the elevation's sums).
+        let (w, w2) = (a * c.omega, a * c.omega * c.omega);
+        o[0] += a.re * co - a.im * s;
+        o[1] -= w.re * s + w.im * co;
+        o[2] -= w2.re * co - w2.im * s;
     }
 }
 
 /// Evaluates a ship motion at times one step apart without a sin_cos per wave
 /// component: each component's phasor e^{i(ωt + φ)} is turned by e^{iωh} per
-/// step, and recomputed exactly every [`RESYNC_STEPS`] steps (which bounds the
-/// rounding drift near 1e-13) or whenever the time is not the next step.
+/// step, and recomputed exactly every [`RESYNC_STEPS`] steps or whenever the time
+/// is not the next step. Over 60 s at 2 ms it stays within 2e-14 of the exact
+/// sums (test `phasor_stepped_motion_equals_the_exact_sums`).
 #[derive(Debug, Clone)]
 pub struct MotionStepper {
     h: f64,

@@ -13,6 +13,22 @@ use crate::common::{range, root};
 
 const DT: f64 = 0.002;
 
+/// Two tests of one check: `$rapier` with rapier's solve, `$direct` with the
+/// direct solve.
+macro_rules! both_solvers {
+    ($rapier:ident, $direct:ident, $check:ident) => {
+        #[test]
+        fn $rapier() {
+            $check(Solver::Rapier);
+        }
+
+        #[test]
+        fn $direct() {
+            $check(Solver::Direct);
+        }
+    };
+}
+
 /// Which solve a test runs: rapier's joints and contacts, or the direct solve with
 /// Eq 13's contact force.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,15 +102,11 @@ fn run<const N: usize>(
     acc
 }
 
-#[test]
-fn capstan_ratio_at_the_slip_limit() {
-    capstan(Solver::Rapier);
-}
-
-#[test]
-fn direct_capstan_ratio_at_the_slip_limit() {
-    capstan(Solver::Direct);
-}
+both_solvers!(
+    capstan_ratio_at_the_slip_limit,
+    direct_capstan_ratio_at_the_slip_limit,
+    capstan
+);
 
 /// Fixed sheave, μ = 0.2, half a turn of wrap; end B rises slowly so the 200 kg
 /// on end A drags the rope over the sheave: sliding friction at the limit, so
@@ -200,15 +212,11 @@ fn capstan(solver: Solver) {
     );
 }
 
-#[test]
-fn normal_force_balances_the_tension_resultant() {
-    wrap_balance(Solver::Rapier);
-}
-
-#[test]
-fn direct_normal_force_balances_the_tension_resultant() {
-    wrap_balance(Solver::Direct);
-}
+both_solvers!(
+    normal_force_balances_the_tension_resultant,
+    direct_normal_force_balances_the_tension_resultant,
+    wrap_balance
+);
 
 /// Frictionless fixed sheave, end B held off to the side: the rope is in
 /// equilibrium with equal tension T on both legs, and the contact forces on the
@@ -261,15 +269,11 @@ fn wrap_balance(solver: Solver) {
     assert!(angle.abs() < 0.03, "direction off by {angle:.3} rad");
 }
 
-#[test]
-fn free_sheave_turns_without_slip() {
-    free_sheave(Solver::Rapier);
-}
-
-#[test]
-fn direct_free_sheave_turns_without_slip() {
-    free_sheave(Solver::Direct);
-}
+both_solvers!(
+    free_sheave_turns_without_slip,
+    direct_free_sheave_turns_without_slip,
+    free_sheave
+);
 
 /// Free sheave (its inertia on a revolute joint), μ = 0.3: end B is pulled down at
 /// 0.2 m/s, lifting the 200 kg; at steady state the rim moves with the rope.
@@ -297,15 +301,11 @@ fn free_sheave(solver: Solver) {
     );
 }
 
-#[test]
-fn lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
-    forced_escape(Solver::Rapier);
-}
-
-#[test]
-fn direct_lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it() {
-    forced_escape(Solver::Direct);
-}
+both_solvers!(
+    lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it,
+    direct_lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it,
+    forced_escape
+);
 
 fn forced_escape(solver: Solver) {
     let s = spec_for(solver, 0.2, true, [0.0, -1.5]);
@@ -349,21 +349,6 @@ fn forced_escape(solver: Solver) {
     );
 }
 
-/// The contact model in a flexible run, ship still: the line hangs from the rope
-/// over the sheave in the same world (one chain), the rope lies over the arc that
-/// the A-frame and drum geometry give (the tangent from the drum barrel's top to
-/// the pitch circle, and the vertical line), the statics hold through the whole
-/// chain, and nothing escapes.
-#[test]
-fn coupled_still_ship_wrap_force_and_no_escape() {
-    coupled_still(Solver::Rapier);
-}
-
-#[test]
-fn direct_coupled_still_ship_wrap_force_and_no_escape() {
-    coupled_still(Solver::Direct);
-}
-
 /// A contact scene with the given solve.
 fn contact_scene(rel: &str, solver: Solver) -> ahcsim::Scene {
     let mut s = crate::common::scene(rel);
@@ -374,6 +359,17 @@ fn contact_scene(rel: &str, solver: Solver) -> ahcsim::Scene {
     s
 }
 
+both_solvers!(
+    coupled_still_ship_wrap_force_and_no_escape,
+    direct_coupled_still_ship_wrap_force_and_no_escape,
+    coupled_still
+);
+
+/// The contact model in a flexible run, ship still: the line hangs from the rope
+/// over the sheave in the same world (one chain), the rope lies over the arc that
+/// the A-frame and drum geometry give (the tangent from the drum barrel's top to
+/// the pitch circle, and the vertical line), the statics hold through the whole
+/// chain, and nothing escapes.
 fn coupled_still(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.ahc.mode = ahcsim::scene::AhcMode::Off;
@@ -455,18 +451,14 @@ fn payout_beyond_the_local_rope_stops_the_run() {
     );
 }
 
+both_solvers!(
+    coupled_ahc_run_does_not_escape,
+    direct_coupled_ahc_run_does_not_escape,
+    coupled_ahc
+);
+
 /// The paper baseline with ideal AHC in sea state 3 (ship heaving, pitching and
 /// rolling): the rope stays in the groove and turns the sheave with the payout.
-#[test]
-fn coupled_ahc_run_does_not_escape() {
-    coupled_ahc(Solver::Rapier);
-}
-
-#[test]
-fn direct_coupled_ahc_run_does_not_escape() {
-    coupled_ahc(Solver::Direct);
-}
-
 fn coupled_ahc(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.simulation.duration_s = 20.0;
@@ -481,20 +473,16 @@ fn coupled_ahc(solver: Solver) {
     assert!(worst < 0.5 * lip);
 }
 
+both_solvers!(
+    shallow_groove_escapes_where_the_standard_groove_holds,
+    direct_shallow_groove_escapes_where_the_standard_groove_holds,
+    groove_escapes
+);
+
 /// Same sea state 4 (seas 20° off the beam, the ship rolling 7.3° at t = 11.6 s
 /// after a 5 s start-up ramp), same seed, no AHC, 13 s: the worn groove (0.3·d
 /// deep, lip 15.3 mm from the mid-plane) lets the rope out, the standard one (lip
 /// 31.2 mm) holds it.
-#[test]
-fn shallow_groove_escapes_where_the_standard_groove_holds() {
-    groove_escapes(Solver::Rapier);
-}
-
-#[test]
-fn direct_shallow_groove_escapes_where_the_standard_groove_holds() {
-    groove_escapes(Solver::Direct);
-}
-
 fn groove_escapes(solver: Solver) {
     let run = |rel: &str| {
         let mut s = contact_scene(rel, solver);
@@ -579,6 +567,12 @@ fn escape_study_stops_on_the_interval_width() {
     assert!(out.join("escape_study.md").is_file() && out.join("escape_study.csv").is_file());
 }
 
+both_solvers!(
+    drum_winds_and_unwinds_over_the_ahc_stroke,
+    direct_drum_winds_and_unwinds_over_the_ahc_stroke,
+    drum_winds
+);
+
 /// The rope wound on the winch drum (`contact.drum`) over the compensation stroke:
 /// 12 s of the sea state 4 contact scene (roll to 9.2°) with ideal AHC, in which
 /// the drum pays out and hauls in about 2.4 m, close to the single layer it holds.
@@ -586,16 +580,6 @@ fn escape_study_stops_on_the_interval_width() {
 /// on the barrel must change by −Δpayout / r (within one 0.1 m segment, the wrap's
 /// resolution); the AHC through the drum still holds the load (heave range under
 /// 2 % of B's); no escape.
-#[test]
-fn drum_winds_and_unwinds_over_the_ahc_stroke() {
-    drum_winds(Solver::Rapier);
-}
-
-#[test]
-fn direct_drum_winds_and_unwinds_over_the_ahc_stroke() {
-    drum_winds(Solver::Direct);
-}
-
 fn drum_winds(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss4-55kN-no-ahc-contact.toml", solver);
     s.simulation.duration_s = 12.0;

@@ -173,3 +173,33 @@ fn follow_wave_heaves_with_the_elevation() {
         assert_eq!(st.pitch, [0.0; 3]);
     }
 }
+
+/// The phasor-stepped ship motion (`state_stepped`, what a flexible run uses)
+/// against the exact sums (`state`), over 60 s at dt 2 ms of the sea state 4
+/// contact scene's RAO ship (512 components, roll included): the rotations'
+/// rounding stays far below anything physical (1e-9 of each channel's range).
+#[test]
+fn phasor_stepped_motion_equals_the_exact_sums() {
+    let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-contact.toml");
+    let m = ShipMotion::from_scene(&s).unwrap();
+    let dt = 0.002;
+    let mut stepper = MotionStepper::new(dt);
+    let (mut worst, mut range) = (0.0f64, [0.0f64; 3]);
+    for k in 0..30_000 {
+        let t = k as f64 * dt;
+        let (a, b) = (m.state_stepped(&mut stepper, t), m.state(t));
+        for (i, (x, y)) in [(a.heave, b.heave), (a.pitch, b.pitch), (a.roll, b.roll)]
+            .into_iter()
+            .enumerate()
+        {
+            range[i] = range[i].max(y[0].abs());
+            for j in 0..3 {
+                worst = worst.max((x[j] - y[j]).abs());
+            }
+        }
+    }
+    eprintln!("phasor-stepped motion: largest difference {worst:.2e}; amplitudes {range:?}");
+    let smallest = range.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(smallest > 0.01, "a channel does not move: {range:?}");
+    assert!(worst < 1e-9 * smallest, "drift {worst:e}");
+}
