@@ -15,10 +15,64 @@ use crate::vessel::{RaoTable, ShipMotion, hull_of};
 /// Validates a scene file and everything it refers to (records, RAO tables),
 /// without running it.
 pub fn check(path: &Path) -> Result<Scene> {
-    let scene = Scene::load(path)?;
-    // Build the motion too: it reads and checks record and RAO files.
-    ShipMotion::from_scene(&scene)?;
+    if let Ok(bytes) = std::fs::read(path)
+        && file_kind(&String::from_utf8_lossy(&bytes)) == FileKind::Sweep
+    {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "is a sweep or study file, not a scene: run it with `ahcsim sweep` or \
+             `ahcsim escape-study`",
+        )
+        .into());
+    }
+    let (scene, text) = Scene::load_with_text(path)?;
+    // Statics, geometry, capacities, and the records and RAO tables read whole.
+    crate::preflight::check(&scene, path, &text)?;
     Ok(scene)
+}
+
+/// What kind of input file a text is, by its top-level keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A scene (`model`, `[simulation]`).
+    Scene,
+    /// A sweep or escape-study file (`base`, `[[axis]]`).
+    Sweep,
+    /// Neither, or not TOML.
+    Unknown,
+}
+
+/// The kind of an input file's text.
+pub fn file_kind(text: &str) -> FileKind {
+    match toml::from_str::<toml::Table>(text) {
+        Ok(t) if t.contains_key("base") || t.contains_key("axis") => FileKind::Sweep,
+        Ok(t) if t.contains_key("model") || t.contains_key("simulation") => FileKind::Scene,
+        _ => FileKind::Unknown,
+    }
+}
+
+/// Checks a scene, sweep or study file as `run`, `sweep` or `escape-study`
+/// would before running anything (a sweep's every run), and says what it holds.
+pub fn check_file(path: &Path) -> Result<String> {
+    let kind = std::fs::read(path)
+        .map(|b| file_kind(&String::from_utf8_lossy(&b)))
+        .unwrap_or(FileKind::Unknown);
+    if kind == FileKind::Sweep {
+        let sw = crate::sweep::Sweep::load(path)?;
+        let what = if sw.spec.stop.is_some() {
+            "escape study with a stopping rule"
+        } else {
+            "sweep or escape study"
+        };
+        return Ok(format!(
+            "ok ({what} {}, {} runs checked)",
+            sw.spec.name,
+            sw.runs.len()
+        ));
+    }
+    let scene = check(path)?;
+    Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
 }
 
 /// SHA-256 over the canonical scene (file paths left out) and the bytes of the
@@ -52,8 +106,27 @@ pub struct RunReport {
 /// has, marked incomplete, and returns the error.
 pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<RunReport> {
     let scene = check(path)?;
-    let dir = scene.run_dir(out);
+    let (dir, field) = scene.run_dir_from(out);
+    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+        .map_err(|m| InputErrors::single(path, field, m))?;
+    if let Some(r) = record {
+        check_recording_path(r).map_err(|m| InputErrors::single(path, "--record", m))?;
+    }
     run_scene(&scene, &dir, record)
+}
+
+/// A recording may go to a new path or replace an earlier `.rrd`, nothing else.
+fn check_recording_path(p: &Path) -> std::result::Result<(), String> {
+    if p.extension().is_none_or(|e| e != "rrd") {
+        return Err(format!(
+            "`{}` does not end in .rrd; a rerun recording is written there",
+            p.display()
+        ));
+    }
+    match std::fs::symlink_metadata(p) {
+        Ok(m) if !m.is_file() => Err(format!("`{}` exists and is not a file", p.display())),
+        _ => Ok(()),
+    }
 }
 
 /// Runs an already validated scene into `dir`. A rerun recording goes to `record`

@@ -105,6 +105,18 @@ pub enum Error {
         /// Simulated time reached.
         time_s: f64,
     },
+    /// A sweep or study was interrupted (Ctrl-C): exit code 130. The runs that
+    /// finished are in `results`; the ones in flight are dropped, and `--resume`
+    /// runs them.
+    #[error(
+        "interrupted: the runs that finished are in {}; the runs in flight were dropped and \
+         `--resume` runs them (no summary tables were written)",
+        results.display()
+    )]
+    BatchInterrupted {
+        /// The sweep's `results.jsonl`.
+        results: PathBuf,
+    },
     /// A file could not be read or written: exit code 1.
     #[error("{path}: {source}")]
     Io {
@@ -124,7 +136,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Numerical { .. } | Error::ModelLimit { .. } => 3,
-            Error::Interrupted { .. } => 130,
+            Error::Interrupted { .. } | Error::BatchInterrupted { .. } => 130,
             Error::Io { .. } | Error::Other(_) => 1,
         }
     }

@@ -210,8 +210,12 @@ fn solve_failed(time_s: f64, body: String) -> Error {
     Error::Numerical {
         time_s,
         body,
-        quantity: "the line's implicit bushing matrix is not positive definite".into(),
-        hint: "a body has lost its mass or a state is not a number: reduce simulation.dt_s".into(),
+        quantity: "the implicit line solve's bushing matrix is not positive definite \
+                   (line_solver = \"direct\")"
+            .into(),
+        hint: "the linearised step lost its stiffness: a state is not a number or a segment \
+               turned through more than the step can follow; reduce simulation.dt_s"
+            .into(),
     }
 }
 
@@ -449,12 +453,38 @@ impl<'a> FlexibleSim<'a> {
                     time_s: t_next,
                     body: what,
                     quantity: "position or velocity".into(),
-                    hint: "increase contact.substeps or contact.segment_length_m".into(),
+                    hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
                 });
             }
         }
         self.now = d;
         self.check()
+    }
+
+    /// The solver that moves the rope in this run, as the diagnostics name it.
+    fn solver_name(&self) -> &'static str {
+        match (&self.rig.chain, &self.contact) {
+            (Some(_), _) => "the implicit line solve (line_solver = \"direct\")",
+            (None, Some(_)) => "rapier's iterative solver of the contact model",
+            (None, None) => "rapier's iterative joint solver (line_solver = \"rapier\")",
+        }
+    }
+
+    /// The settings to change for the solver in use.
+    fn remedy(&self) -> String {
+        match (&self.rig.chain, &self.contact) {
+            (Some(_), _) => "reduce simulation.dt_s; check the load, the wire and the segment \
+                 plan (rope.segments) for values far from a LARS"
+                .into(),
+            (None, Some(_)) => "increase contact.substeps or contact.pgs_iterations, or reduce \
+                 simulation.dt_s"
+                .into(),
+            (None, None) => format!(
+                "increase simulation.substeps (about in proportion to the {} segments) or \
+                 reduce simulation.dt_s, or use fewer, longer segments (rope.segments)",
+                self.rig.segments.len()
+            ),
+        }
     }
 
     /// Stops on NaN, on a speed no part of a LARS reaches (energy growth: 100 m/s),
@@ -476,10 +506,11 @@ impl<'a> FlexibleSim<'a> {
                     self.steps
                 ),
                 hint: format!(
-                    "rapier's solver is not converging on this chain of {} segments: increase \
-                     simulation.substeps (about in proportion to the segment count) or use fewer, \
-                     longer segments",
-                    self.rig.segments.len()
+                    "{} is not converging on this chain of {} segments started in static \
+                     equilibrium: {}",
+                    self.solver_name(),
+                    self.rig.segments.len(),
+                    self.remedy()
                 ),
             });
         }
@@ -492,7 +523,7 @@ impl<'a> FlexibleSim<'a> {
                     time_s: t,
                     body: format!("rope segment {i}"),
                     quantity: "position or velocity is not a number".into(),
-                    hint: "reduce simulation.dt_s or increase simulation.substeps".into(),
+                    hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
                 });
             }
             if v.length() > MAX_SPEED_M_S {
@@ -500,7 +531,11 @@ impl<'a> FlexibleSim<'a> {
                     time_s: t,
                     body: format!("rope segment {i}"),
                     quantity: format!("speed {:.1} m/s (energy growth)", v.length()),
-                    hint: "the integration is unstable: reduce simulation.dt_s or increase simulation.substeps".into(),
+                    hint: format!(
+                        "{} is unstable (energy grows): {}",
+                        self.solver_name(),
+                        self.remedy()
+                    ),
                 });
             }
         }
@@ -509,7 +544,7 @@ impl<'a> FlexibleSim<'a> {
                 time_s: t,
                 body: "load".into(),
                 quantity: "position is not a number".into(),
-                hint: "reduce simulation.dt_s or increase simulation.substeps".into(),
+                hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
             });
         }
         for (j, jt) in self.rig.joints.iter().enumerate() {
@@ -518,8 +553,16 @@ impl<'a> FlexibleSim<'a> {
                 return Err(Error::Numerical {
                     time_s: t,
                     body: format!("rope joint {j}"),
-                    quantity: format!("axial strain {:.2} % (steel wire fails near 1 %)", strain * 100.0),
-                    hint: "the solver is not converging on this chain: increase simulation.substeps, reduce simulation.dt_s, or use fewer, longer segments".into(),
+                    quantity: format!(
+                        "axial strain {:.2} % (steel wire fails near 1 %)",
+                        strain * 100.0
+                    ),
+                    hint: format!(
+                        "the wire is stretched past breaking: a snap load after slack, or {} \
+                         failing: {}",
+                        self.solver_name(),
+                        self.remedy()
+                    ),
                 });
             }
         }

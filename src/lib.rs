@@ -23,6 +23,7 @@ pub mod hydro;
 pub mod impact;
 pub mod output;
 pub mod plot;
+pub mod preflight;
 pub mod record;
 pub mod rig;
 pub mod rope;

@@ -168,16 +168,24 @@ fn main() -> ExitCode {
         ahcsim::error::STOP.store(true, std::sync::atomic::Ordering::Relaxed)
     });
     let result: ahcsim::Result<()> = match cli.command {
-        Command::Check { scenes } => scenes.iter().try_for_each(|s| {
-            let scene = app::check(s)?;
-            println!(
-                "{}: ok ({}, {:?} model)",
-                s.display(),
-                scene.name,
-                scene.model
-            );
-            Ok(())
-        }),
+        // Every file is checked and reported; the first error sets the exit code.
+        Command::Check { scenes } => {
+            let mut first: Option<ahcsim::Error> = None;
+            for s in &scenes {
+                match app::check_file(s) {
+                    Ok(line) => println!("{}: {line}", s.display()),
+                    Err(e) => {
+                        eprintln!("{e}");
+                        first.get_or_insert(e);
+                    }
+                }
+            }
+            // Each error is printed above, with its file.
+            return match first {
+                Some(e) => ExitCode::from(e.exit_code() as u8),
+                None => ExitCode::SUCCESS,
+            };
+        }
         Command::Run { scene, out, record } => app::run(&scene, out.as_deref(), record.as_deref())
             .map(|r| {
                 print!("{}", ahcsim::output::table2_markdown(&r.summary));
@@ -201,6 +209,17 @@ fn main() -> ExitCode {
         })(),
         Command::EscapeStudy { study, batch } => (|| {
             let (sw, dir) = batch.start(&study)?;
+            if let Some(first) = sw.runs.first()
+                && sw.scene(first)?.contact.is_none()
+            {
+                return Err(ahcsim::InputErrors::single(
+                    &study,
+                    "base",
+                    "the base scene has no [contact] section: without the rope-sheave contact \
+                     model no escape can happen; add [contact] or use `ahcsim sweep`",
+                )
+                .into());
+            }
             let table = ahcsim::study::run(&sw, &dir, batch.shard, batch.resume, true)?;
             for c in &table {
                 let label: Vec<String> =

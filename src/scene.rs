@@ -833,17 +833,18 @@ impl Scene {
         let bytes = std::fs::read(path).map_err(|e| {
             InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
         })?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            InputErrors::single(
-                path,
-                "(file)",
-                format!(
-                    "not a UTF-8 text file (invalid byte at offset {}); a scene is TOML text",
-                    e.utf8_error().valid_up_to()
-                ),
-            )
-        })?;
+        let text = utf8_text(bytes, path, "a scene is TOML text")?;
         Scene::from_toml_str(&text, path)
+    }
+
+    /// As [`Scene::load`], also returning the file's text (for locating fields
+    /// in later checks).
+    pub fn load_with_text(path: &Path) -> Result<(Scene, String), InputErrors> {
+        let bytes = std::fs::read(path).map_err(|e| {
+            InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
+        })?;
+        let text = utf8_text(bytes, path, "a scene is TOML text")?;
+        Scene::from_toml_str(&text, path).map(|s| (s, text))
     }
 
     /// Parses and validates scene text; `path` names the file in errors and is the
@@ -891,32 +892,7 @@ impl Scene {
             scene.fill_defaults();
             Ok(scene)
         } else {
-            let mut errs: Vec<(usize, InputError)> = problems
-                .into_iter()
-                .map(|(field, message)| {
-                    let span = map.span_of(&field);
-                    let (line, column) = match &span {
-                        Some(s) => {
-                            let (l, c) = map.line_col(s.start);
-                            (Some(l), Some(c))
-                        }
-                        None => (None, None),
-                    };
-                    let order = span.map_or(usize::MAX, |s| s.start);
-                    (
-                        order,
-                        InputError {
-                            file: path.to_path_buf(),
-                            line,
-                            column,
-                            field,
-                            message,
-                        },
-                    )
-                })
-                .collect();
-            errs.sort_by_key(|(o, _)| *o);
-            Err(InputErrors(errs.into_iter().map(|(_, e)| e).collect()))
+            Err(locate(&map, path, problems))
         }
     }
 
@@ -961,6 +937,22 @@ impl Scene {
             "name",
             "may hold only letters, digits, '-', '_' and '.' (it names the run folder)",
         );
+        v.check(
+            !matches!(self.name.as_str(), "." | ".."),
+            "name",
+            format!(
+                "`{}` cannot name a run folder; give the scene a name",
+                self.name
+            ),
+        );
+        v.check(
+            self.name.len() <= 100,
+            "name",
+            format!(
+                "is {} characters long; at most 100 (it names the run folder)",
+                self.name.len()
+            ),
+        );
 
         let s = &self.simulation;
         v.range("simulation.duration_s", s.duration_s, 1e-3, 86_400.0, "s");
@@ -984,6 +976,24 @@ impl Scene {
             );
         }
         if s.duration_s.is_finite() && s.dt_s.is_finite() && s.dt_s > 0.0 {
+            v.check(
+                s.duration_s >= s.dt_s,
+                "simulation.duration_s",
+                format!(
+                    "{} s is shorter than one step (simulation.dt_s = {} s): the run would \
+                     take no step",
+                    s.duration_s, s.dt_s
+                ),
+            );
+            v.check(
+                s.output_interval_s <= s.duration_s || s.output_interval_s.is_nan(),
+                "simulation.output_interval_s",
+                format!(
+                    "{} s is longer than the run (simulation.duration_s = {} s): the series \
+                     would hold only its first sample",
+                    s.output_interval_s, s.duration_s
+                ),
+            );
             v.check(
                 s.duration_s / s.dt_s <= 2.0e8,
                 "simulation.dt_s",
@@ -1169,7 +1179,8 @@ impl Scene {
                     format!(
                         "{} s is too long for the direct solve: a transverse wave \
                          (c = {c:.0} m/s at the static tension) crosses the {shortest} m \
-                         segments in {limit:.4} s; shorten dt_s or lengthen the segments",
+                         segments in {limit:.4} s; shorten dt_s or lengthen the segments \
+                         (rope.segments.fine_length_m)",
                         self.simulation.dt_s
                     ),
                 );
@@ -1534,9 +1545,16 @@ impl Scene {
 
     /// The run folder: `--out` if given, else `output.dir`, else `runs/<name>`.
     pub fn run_dir(&self, out: Option<&Path>) -> PathBuf {
-        out.map(Path::to_path_buf)
-            .or_else(|| self.output.dir.clone())
-            .unwrap_or_else(|| PathBuf::from("runs").join(&self.name))
+        self.run_dir_from(out).0
+    }
+
+    /// The run folder and what set it: `--out`, `output.dir` or `name`.
+    pub fn run_dir_from(&self, out: Option<&Path>) -> (PathBuf, &'static str) {
+        match (out, &self.output.dir) {
+            (Some(o), _) => (o.to_path_buf(), "--out"),
+            (None, Some(d)) => (d.clone(), "output.dir"),
+            (None, None) => (PathBuf::from("runs").join(&self.name), "name"),
+        }
     }
 
     /// Load submerged weight (N).
@@ -1565,6 +1583,69 @@ impl Scene {
             f64::MAX
         }
     }
+}
+
+/// (field, message) problems of the scene file `path` as input errors with the
+/// line and column of each field in `map`, in file order.
+pub(crate) fn locate(map: &SourceMap, path: &Path, problems: Vec<(String, String)>) -> InputErrors {
+    let mut errs: Vec<(usize, InputError)> = problems
+        .into_iter()
+        .map(|(field, message)| {
+            let span = map.span_of(&field);
+            let (line, column) = match &span {
+                Some(s) => {
+                    let (l, c) = map.line_col(s.start);
+                    (Some(l), Some(c))
+                }
+                None => (None, None),
+            };
+            let order = span.map_or(usize::MAX, |s| s.start);
+            (
+                order,
+                InputError {
+                    file: path.to_path_buf(),
+                    line,
+                    column,
+                    field,
+                    message,
+                },
+            )
+        })
+        .collect();
+    errs.sort_by_key(|(o, _)| *o);
+    InputErrors(errs.into_iter().map(|(_, e)| e).collect())
+}
+
+/// Bytes of a text input file as UTF-8, or an error that says what the file is
+/// (UTF-16 is named: an editor on Windows may save it so).
+pub(crate) fn utf8_text(bytes: Vec<u8>, path: &Path, what: &str) -> Result<String, InputErrors> {
+    let utf16 = bytes.starts_with(&[0xFF, 0xFE])
+        || bytes.starts_with(&[0xFE, 0xFF])
+        || (bytes.len() >= 4 && (bytes[1] == 0 && bytes[3] == 0 || bytes[0] == 0 && bytes[2] == 0));
+    if utf16 {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            format!("the file is UTF-16 text, not UTF-8; save it as UTF-8 ({what})"),
+        ));
+    }
+    if let Some(i) = bytes.iter().position(|&b| b == 0) {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            format!("not a UTF-8 text file (a zero byte at offset {i}); {what}"),
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        InputErrors::single(
+            path,
+            "(file)",
+            format!(
+                "not a UTF-8 text file (invalid byte at offset {}); {what}",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
 }
 
 /// Collects validation problems.

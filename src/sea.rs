@@ -257,6 +257,9 @@ impl CubicSpline {
     }
 }
 
+/// Largest pitch or roll a motion record may hold (45°).
+pub const MAX_RECORD_ANGLE_RAD: f64 = std::f64::consts::FRAC_PI_4;
+
 /// A motion record: time, heave and optionally pitch and roll, interpolated by
 /// cubic splines.
 #[derive(Debug, Clone, PartialEq)]
@@ -282,7 +285,8 @@ impl MotionRecord {
         let bytes = std::fs::read(path).map_err(|e| {
             InputErrors::single(path, "(file)", format!("cannot read the record: {e}"))
         })?;
-        Self::from_csv_bytes(&bytes, path)
+        let text = crate::scene::utf8_text(bytes, path, "a record is CSV text")?;
+        Self::from_csv_bytes(text.as_bytes(), path)
     }
 
     /// As [`MotionRecord::from_csv`], from bytes already read.
@@ -389,11 +393,35 @@ impl MotionRecord {
                 ));
             }
             z.push(zi);
+            // A ship's pitch or roll beyond 45° is no operation a LARS works in:
+            // such a value is an angle in the other unit, or another quantity.
+            let angle = |c: usize, k: f64| -> Result<f64, InputErrors> {
+                let name = headers.get(c).unwrap_or("angle");
+                let x = get(c, name)? * k;
+                if x.abs() > MAX_RECORD_ANGLE_RAD {
+                    let shown = if k == 1.0 {
+                        format!("{} rad ({:.0}°)", x, x.to_degrees())
+                    } else {
+                        format!("{}°", x.to_degrees())
+                    };
+                    let other = if k == 1.0 {
+                        " (degrees in a _rad column? name the column *_deg)"
+                    } else {
+                        ""
+                    };
+                    return Err(err(
+                        line,
+                        name,
+                        format!("{shown} is outside ±45°: not a ship's motion{other}"),
+                    ));
+                }
+                Ok(x)
+            };
             if let Some((c, k)) = pitch_col {
-                p.push(get(c, headers.get(c).unwrap_or("pitch"))? * k);
+                p.push(angle(c, k)?);
             }
             if let Some((c, k)) = roll_col {
-                r.push(get(c, headers.get(c).unwrap_or("roll"))? * k);
+                r.push(angle(c, k)?);
             }
         }
         if t.len() < 4 {

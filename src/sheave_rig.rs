@@ -137,7 +137,7 @@ pub struct DrumParts {
 }
 
 /// How far the drum's flanges stand above the barrel.
-const DRUM_FLANGE_HEIGHT_M: f64 = 0.3;
+pub(crate) const DRUM_FLANGE_HEIGHT_M: f64 = 0.3;
 /// How thick the drum's flanges are.
 const DRUM_FLANGE_THICKNESS_M: f64 = 0.03;
 

@@ -127,8 +127,17 @@ impl Sweep {
     /// Reads and checks a sweep file: every run's scene is built and validated now,
     /// so a bad value stops the sweep before anything runs.
     pub fn load(path: &Path) -> Result<Sweep> {
-        let text = std::fs::read_to_string(path)
+        let bytes = std::fs::read(path)
             .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
+        let text = crate::scene::utf8_text(bytes, path, "a sweep file is TOML text")?;
+        if crate::app::file_kind(&text) == crate::app::FileKind::Scene {
+            return Err(sweep_err(
+                path,
+                "(file)",
+                "is a scene file, not a sweep or study file: run it with `ahcsim run`",
+            )
+            .into());
+        }
         let map = SourceMap::new(&text);
         let spec: SweepSpec = toml::from_str(&text).map_err(|e| map.input_error(&e, path))?;
         if let Some(st) = &spec.stop {
@@ -235,22 +244,31 @@ impl Sweep {
             set("simulation.duration_s", toml::Value::Float(d))?;
         }
         let text = toml::to_string(&doc).map_err(|e| Error::Other(e.to_string()))?;
-        // Errors name the sweep file and the run, with the scene's field.
-        Scene::from_toml_str(&text, &self.base_path).map_err(|e| {
+        // Errors in the scene name the sweep file and the run, with the scene's
+        // field; errors in a record or table the scene reads name that file.
+        let relabel = |e: InputErrors| -> Error {
             let label = run_label(run);
             InputErrors(
                 e.0.into_iter()
                     .map(|mut x| {
-                        x.file = self.path.clone();
-                        x.line = None;
-                        x.column = None;
+                        if x.file == self.base_path {
+                            x.file = self.path.clone();
+                            x.line = None;
+                            x.column = None;
+                        }
                         x.message = format!("{} (run {}: {label})", x.message, run.index);
                         x
                     })
                     .collect(),
             )
             .into()
-        })
+        };
+        let scene = Scene::from_toml_str(&text, &self.base_path).map_err(relabel)?;
+        match crate::preflight::check(&scene, &self.base_path, &text) {
+            Ok(_) => Ok(scene),
+            Err(Error::Input(e)) => Err(relabel(e)),
+            Err(e) => Err(e),
+        }
     }
 
     /// The output folder.
@@ -327,6 +345,10 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
         Model::Rigid => crate::analytic::run(&scene, &motion),
         Model::Flexible => crate::flexible::run(&scene, &motion),
     };
+    // An interrupted run is no result: it is not written, and `--resume` runs it.
+    if let Some(e @ Error::Interrupted { .. }) = failure {
+        return Err(e);
+    }
     let summary = crate::app::summarize(&scene, &series, "", failure.as_ref());
     Ok(RunResult {
         run: plan.index,
@@ -356,8 +378,21 @@ fn read_results(path: &Path) -> Result<Vec<RunResult>> {
         if line.trim().is_empty() {
             continue;
         }
-        // A line cut short by a kill is dropped (and re-run on resume).
+        // A line cut short by a kill is dropped (and re-run on resume), and so is
+        // a run an earlier version wrote after an interrupt.
         match serde_json::from_str::<RunResult>(&line) {
+            Ok(r)
+                if r.error
+                    .as_deref()
+                    .is_some_and(|e| e.starts_with("interrupted")) =>
+            {
+                eprintln!(
+                    "{}:{}: run {} was interrupted; it runs again",
+                    path.display(),
+                    i + 1,
+                    r.run
+                )
+            }
             Ok(r) => out.push(r),
             Err(_) => eprintln!(
                 "{}:{}: ignoring an incomplete result line",
@@ -408,24 +443,82 @@ pub fn previous_results(
     dir: &Path,
     resume: bool,
 ) -> Result<BTreeMap<usize, RunResult>> {
+    check_batch_dir(sweep, dir)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    // The tables are written again at the end; until then none may stand beside
+    // results they do not summarise.
+    for f in TABLE_FILES {
+        let p = dir.join(f);
+        if p.exists() {
+            std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
     let results_path = dir.join("results.jsonl");
     let mut done = BTreeMap::new();
     if resume {
         for r in read_results(&results_path)? {
             if r.sweep_sha256 != sweep.sha256 {
-                return Err(Error::Other(format!(
-                    "{} holds results of another sweep (hash {}); use another folder",
-                    results_path.display(),
-                    r.sweep_sha256
-                )));
+                return Err(sweep_err(
+                    &sweep.path,
+                    "--resume",
+                    format!(
+                        "{} holds results of another sweep (hash {}), or of this file before \
+                         it changed; resume in that sweep's folder or start afresh without \
+                         --resume",
+                        results_path.display(),
+                        r.sweep_sha256
+                    ),
+                )
+                .into());
             }
             done.insert(r.run, r);
         }
     } else if results_path.exists() {
+        // Starting afresh replaces this sweep's earlier results, never another's.
+        if let Some(r) = read_results(&results_path)?
+            .into_iter()
+            .find(|r| r.sweep_sha256 != sweep.sha256)
+        {
+            return Err(sweep_err(
+                &sweep.path,
+                "--out",
+                format!(
+                    "{} holds results of another sweep (hash {}), or of this file before it \
+                     changed; they would be lost: give another --out, or remove the file",
+                    results_path.display(),
+                    r.sweep_sha256
+                ),
+            )
+            .into());
+        }
         std::fs::remove_file(&results_path).map_err(|e| Error::io(&results_path, e))?;
     }
     Ok(done)
+}
+
+/// The files a sweep or study folder holds; nothing else there is replaced.
+pub const BATCH_FILES: &[&str] = &[
+    "results.jsonl",
+    "summary.csv",
+    "summary.md",
+    "escape_study.csv",
+    "escape_study.md",
+    "*.png",
+];
+
+/// The tables written from `results.jsonl` at the end of a sweep or study.
+const TABLE_FILES: &[&str] = &[
+    "summary.csv",
+    "summary.md",
+    "escape_study.csv",
+    "escape_study.md",
+];
+
+/// Whether `dir` may take a sweep's outputs ([`crate::output::check_out_dir`]):
+/// an input error on the sweep file if not.
+pub fn check_batch_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
+    crate::output::check_out_dir(dir, BATCH_FILES)
+        .map_err(|m| sweep_err(&sweep.path, "--out", m).into())
 }
 
 /// Runs `todo` in parallel, appending each result to `results_path` (flushed and
@@ -472,7 +565,16 @@ pub fn run_plans(
         })
         .collect();
     bar.finish_and_clear();
-    fresh.into_iter().collect()
+    let fresh: Vec<RunResult> = match fresh.into_iter().collect() {
+        Ok(v) => v,
+        Err(Error::Interrupted { .. }) => {
+            return Err(Error::BatchInterrupted {
+                results: results_path.to_path_buf(),
+            });
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(fresh)
 }
 
 /// Merges shard folders into `dir`: the results must come from one sweep (same
@@ -510,13 +612,19 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
         .filter(|i| !all.contains_key(i))
         .collect();
     if !missing.is_empty() {
-        return Err(Error::Other(format!(
-            "the shards lack {} of {} runs (first missing: {})",
-            missing.len(),
-            sweep.runs.len(),
-            missing.iter().next().expect("non-empty")
-        )));
+        return Err(sweep_err(
+            &sweep.path,
+            "shards",
+            format!(
+                "the shards lack {} of {} runs (first missing: {}); merge every shard's folder",
+                missing.len(),
+                sweep.runs.len(),
+                missing.iter().next().expect("non-empty")
+            ),
+        )
+        .into());
     }
+    check_batch_dir(sweep, dir)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let results: Vec<RunResult> = all.into_values().collect();
     let mut text = String::new();

@@ -93,6 +93,37 @@ fn injected_nan_is_caught_within_one_step() {
     assert!(msg.contains("rope segment"), "{msg}");
 }
 
+/// The diagnostic names the solver the scene uses and that solver's settings:
+/// a NaN in a line solved by the implicit chain does not send the user to
+/// rapier's substeps (it used to), and one in rapier's joints does.
+#[test]
+fn a_stop_names_the_solver_in_use() {
+    for (rel, want, not) in [
+        (
+            "scenes/bare/line-1000m-heave-direct.toml",
+            "implicit line solve",
+            "substeps",
+        ),
+        (
+            "scenes/bare/line-1000m-still.toml",
+            "increase simulation.substeps",
+            "implicit",
+        ),
+    ] {
+        let s = scene(rel);
+        let motion = ShipMotion::calm();
+        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        let body = sim.rig.segments[3].body;
+        let p = sim.rig.world.bodies[body].translation();
+        sim.rig.world.bodies[body].set_translation(Vector::new(p.x, f64::NAN, p.z), true);
+        let msg = sim.step().unwrap_err().to_string();
+        assert!(msg.contains(want) && !msg.contains(not), "{rel}: {msg}");
+    }
+}
+
 /// SIGINT to a running `ahcsim run`: it finishes the step, writes the CSV, the
 /// summary (incomplete) and the recording, and exits 130.
 #[test]

@@ -26,10 +26,17 @@ fn every_bad_scene_fails_with_its_message_and_exit_code_2() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 30, "only {} bad scenes", files.len());
+    assert!(files.len() >= 60, "only {} bad scenes", files.len());
     let out_root = tempfile::tempdir().unwrap();
     for f in &files {
-        let bytes = std::fs::read(f).unwrap();
+        // A file that cannot hold its expectations as text (UTF-16) has them in
+        // `<stem>.expect` beside it.
+        let sidecar = f.with_extension("expect");
+        let bytes = if sidecar.is_file() {
+            std::fs::read(&sidecar).unwrap()
+        } else {
+            std::fs::read(f).unwrap()
+        };
         let field = expectation(&bytes, "expect-field");
         let frag = expectation(&bytes, "expect");
         let name = f.file_name().unwrap().to_string_lossy().to_string();
@@ -95,4 +102,133 @@ fn all_problems_are_reported_at_once_in_file_order() {
     let fields: Vec<&str> = e.0.iter().map(|e| e.field.as_str()).collect();
     assert!(fields.starts_with(&["simulation.dt_s"]), "{fields:?}");
     assert!(fields.contains(&"load.mass_kg"), "{fields:?}");
+}
+
+/// `check` takes sweep and study files too, validating every run of the cross
+/// product; it reports every file it is given, good and bad, and exits 2 if any
+/// is bad. A sweep file given to `run` and a scene given to `sweep` say which
+/// kind of file they are.
+#[test]
+fn check_takes_sweeps_and_reports_every_file() {
+    let sweeps: Vec<String> = std::fs::read_dir(root().join("scenes/sweeps"))
+        .unwrap()
+        .map(|e| e.unwrap().path().to_string_lossy().to_string())
+        .filter(|p| p.ends_with(".toml"))
+        .collect();
+    assert!(sweeps.len() >= 5);
+    let out = Command::new(bin())
+        .arg("check")
+        .args(&sweeps)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        text.lines().filter(|l| l.contains(": ok (")).count(),
+        sweeps.len(),
+        "{text}"
+    );
+    assert!(text.contains("160 runs checked"), "{text}");
+
+    // A sweep with a bad axis value among good files: each file reported, exit 2.
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad-sweep.toml");
+    std::fs::write(
+        &bad,
+        format!(
+            "name = \"bad\"\nbase = \"{}\"\n[[axis]]\nfield = \"contact.drum_wound_m\"\nvalues = [1.0, 40.0]\n",
+            root().join("scenes/contact/ss3-55kN-ahc-drum-contact.toml").display()
+        ),
+    )
+    .unwrap();
+    let good = root().join("scenes/paper/table2-level3-rigid.toml");
+    let bad_scene = root().join("tests/bad_scenes/negative-mass.toml");
+    let out = Command::new(bin())
+        .arg("check")
+        .arg(&good)
+        .arg(&bad)
+        .arg(&bad_scene)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("table2-level3-rigid.toml: ok"));
+    assert!(
+        err.contains("bad-sweep.toml")
+            && err.contains("contact.drum_wound_m")
+            && err.contains("run 1"),
+        "{err}"
+    );
+    assert!(err.contains("negative-mass.toml"), "{err}");
+
+    // The wrong verb for the file.
+    let out = Command::new(bin()).arg("run").arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a sweep or study file"));
+    let out = Command::new(bin())
+        .arg("sweep")
+        .arg(&good)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a scene file"));
+}
+
+/// An escape study on a base scene without the contact model cannot see an
+/// escape: refused (it used to report "0/2 escaped" and exit 0).
+#[test]
+fn an_escape_study_without_contact_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = tmp.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"nocontact\"\nbase = \"{}\"\nseeds = [1, 2]\nduration_s = 5.0\n",
+            root()
+                .join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml")
+                .display()
+        ),
+    )
+    .unwrap();
+    let out_dir = tmp.path().join("out");
+    let out = Command::new(bin())
+        .arg("escape-study")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no [contact] section"));
+    assert!(!out_dir.exists());
+}
+
+/// The preflight refuses nothing the project ships: every bundled scene passes
+/// `check` (the sweeps are checked above).
+#[test]
+fn every_bundled_scene_passes_check() {
+    let mut files = vec![];
+    for sub in ["paper", "contact", "bare", "examples"] {
+        for e in std::fs::read_dir(root().join("scenes").join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                files.push(p);
+            }
+        }
+    }
+    assert!(files.len() >= 30);
+    let out = Command::new(bin())
+        .arg("check")
+        .args(&files)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

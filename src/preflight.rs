@@ -1,0 +1,534 @@
+//! Preflight: what can be known about a validated scene before the dynamics —
+//! statics, geometry, capacities, the records it reads, and settings the chosen
+//! model would ignore. `ahcsim check` and every run call it, so a scene that
+//! passes `check` does not fail on input at `run` (exit 2), and a run that stops
+//! with exit 3 stopped for a reason only the dynamics could show.
+
+use std::path::Path;
+
+use crate::error::{InputErrors, Result};
+use crate::scene::{AhcMode, MotionModel, Scene, SeaSource, TopMotion, locate};
+use crate::sea::MotionRecord;
+use crate::sheave::SheaveGeometry;
+use crate::source::SourceMap;
+use crate::vessel::{ShipMotion, a_frame_points};
+
+/// Static strain above which a steel wire (E ≥ 50 GPa) cannot hold the load: a
+/// steel wire rope breaks near 1 % strain (its minimum breaking load over EA).
+pub const STEEL_STRAIN_LIMIT: f64 = 0.01;
+/// The same for a fibre rope (E < 50 GPa): HMPE and aramid break near 3–4 %.
+pub const FIBRE_STRAIN_LIMIT: f64 = 0.04;
+/// How much harder than the motion's own peak a start-up ramp may accelerate the
+/// driven point before it counts as a shock.
+pub const RAMP_SHOCK_FACTOR: f64 = 2.0;
+/// Floor on the motion's peak acceleration in that comparison (m/s²): a ramp
+/// that accelerates the driven point by no more than twice 0.1 g is no shock to
+/// a LARS whatever the motion.
+pub const MIN_SHOCK_M_S2: f64 = 0.981;
+/// Fewest contact-model segments on each leg beside the wheel: two are kept
+/// clear of either end, so a leg of fewer has no stroke.
+pub const MIN_LEG_SEGMENTS: f64 = 5.0;
+/// Largest contact segment as a fraction of the sheave's pitch radius (about
+/// 29° of arc per segment): coarser segments cannot follow the groove. Measured
+/// on the sea state 3 contact scene with 0.1 m segments: a 0.35 m sheave
+/// (0.57 r) ran, a 0.25 m one (0.8 r) diverged in its first steps.
+pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
+
+/// Problems of one scene: (dotted field, message).
+type Problems = Vec<(String, String)>;
+
+/// Runs every preflight check on a validated scene read from `path`, whose text
+/// is `text` (it tells which fields the file sets). Errors in a record file name
+/// that file; all others name the scene's field with its line and column.
+pub fn check(scene: &Scene, path: &Path, text: &str) -> Result<ShipMotion> {
+    let map = SourceMap::new(text);
+    let doc: toml::Table = toml::from_str(text).unwrap_or_default();
+    let mut p = Problems::new();
+    ignored_settings(scene, &doc, &mut p);
+    statics(scene, &mut p);
+    if scene.bare_line.is_none() && scene.contact.is_some() {
+        contact_geometry(scene, &mut p);
+    }
+    if !p.is_empty() {
+        return Err(locate(&map, path, p).into());
+    }
+    // Records: read whole, so what `run` would refuse `check` refuses.
+    let motion = ShipMotion::from_scene(scene)?;
+    if let Some(b) = &scene.bare_line
+        && b.top_motion == TopMotion::Record
+    {
+        let file = b.record.as_deref().expect("validated");
+        let rec = MotionRecord::from_csv(file)?;
+        if rec.duration_s + 1e-9 < scene.simulation.duration_s {
+            return Err(InputErrors::single(
+                file,
+                "time_s",
+                format!(
+                    "the record lasts {} s but simulation.duration_s is {} s (the top would be \
+                     held still for the rest)",
+                    rec.duration_s, scene.simulation.duration_s
+                ),
+            )
+            .into());
+        }
+    }
+    ramp_shock(scene, &motion, &mut p);
+    if scene.bare_line.is_none() && scene.contact.is_some() {
+        stroke(scene, &motion, &mut p);
+    }
+    if !p.is_empty() {
+        return Err(locate(&map, path, p).into());
+    }
+    Ok(motion)
+}
+
+/// Whether the file sets the dotted `field` (a key or a table).
+fn written(doc: &toml::Table, field: &str) -> bool {
+    let mut t = doc;
+    let parts: Vec<&str> = field.split('.').collect();
+    for (i, k) in parts.iter().enumerate() {
+        match t.get(*k) {
+            None => return false,
+            Some(_) if i + 1 == parts.len() => return true,
+            Some(toml::Value::Table(sub)) => t = sub,
+            Some(_) => return false,
+        }
+    }
+    true
+}
+
+/// Settings the file gives that the chosen model would not use: refused, so no
+/// one believes a result depends on them.
+fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
+    // `drum.body = false` is the default written out, not a setting.
+    let mut refuse = |field: &str, why: &str| {
+        if written(doc, field) && (field != "drum.body" || s.drum.body) {
+            p.push((field.to_string(), format!("is not used: {why}; remove it")));
+        }
+    };
+    if s.bare_line.is_some() {
+        for sec in ["sea", "vessel", "a_frame", "sheave", "drum"] {
+            refuse(
+                sec,
+                "a bare line has no ship, sea, A-frame, sheave or drum (its top follows \
+                 [bare_line])",
+            );
+        }
+    }
+    if s.model == crate::scene::Model::Rigid {
+        let why = "only the flexible model uses it (model = \"rigid\")";
+        for f in [
+            "simulation.substeps",
+            "simulation.pgs_iterations",
+            "simulation.stabilization_iterations",
+            "simulation.line_solver",
+            "rope.segments",
+            "rope.damping",
+            "rope.prestretch",
+            "drum.body",
+        ] {
+            refuse(f, why);
+        }
+    } else {
+        refuse(
+            "simulation.initial_swing_deg",
+            "only the rigid model starts from a swing angle",
+        );
+    }
+    if s.contact.is_none() {
+        for f in [
+            "sheave.mass_kg",
+            "sheave.groove_radius_ratio",
+            "sheave.groove_depth_ratio",
+            "sheave.throat_angle_deg",
+        ] {
+            refuse(f, "only the rope-sheave contact model ([contact]) uses it");
+        }
+    }
+    if let Some(c) = &s.contact {
+        if !c.drum {
+            for f in ["contact.drum_wound_m", "contact.span_segment_length_m"] {
+                refuse(f, "only the modelled drum (contact.drum = true) uses it");
+            }
+        } else if s.drum.body {
+            refuse(
+                "drum.body",
+                "contact.drum = true models the drum already (a second drum would pull the \
+                 same rope)",
+            );
+        }
+    }
+    if let Some(b) = &s.bare_line
+        && b.top_motion != TopMotion::Sinusoid
+    {
+        for f in [
+            "bare_line.amplitude_m",
+            "bare_line.period_s",
+            "bare_line.ramp_s",
+        ] {
+            refuse(f, "only top_motion = \"sinusoid\" uses it");
+        }
+    }
+    if s.bare_line.is_none() {
+        if s.sea.source != SeaSource::Spectrum {
+            let why = "only a spectrum sea (sea.source = \"spectrum\") uses it";
+            for f in [
+                "sea.spectrum",
+                "sea.sea_state",
+                "sea.hs_m",
+                "sea.tp_s",
+                "sea.gamma",
+                "sea.omega_min_rad_s",
+                "sea.omega_max_rad_s",
+                "sea.components",
+                "sea.jitter",
+                "sea.heading_deg",
+                "vessel.rao_file",
+            ] {
+                refuse(f, why);
+            }
+        }
+        if s.sea.source == SeaSource::Spectrum && s.vessel.motion == MotionModel::FollowWave {
+            let why = "vessel.motion = \"follow-wave\" heaves the ship with the wave, with no \
+                       RAO, pitch or roll";
+            for f in [
+                "vessel.rao_file",
+                "vessel.roll_period_s",
+                "vessel.roll_damping_ratio",
+                "vessel.gm_t_m",
+            ] {
+                refuse(f, why);
+            }
+        }
+    }
+}
+
+/// A start-up ramp (smoothstep 3u² − 2u³ on the motion, u = t/T) adds x·6/T² of
+/// acceleration to a motion that is at x when the run starts: a short ramp is a
+/// shock, not a gentle start. Refused where the ramp accelerates the driven point
+/// harder than the motion itself ever does ([`RAMP_SHOCK_FACTOR`] times its peak).
+fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
+    let (field, ramp) = match &s.bare_line {
+        Some(b) if b.top_motion != TopMotion::Sinusoid => return,
+        Some(b) => ("bare_line.ramp_s", b.ramp_s),
+        None => ("sea.ramp_s", s.sea.ramp_s),
+    };
+    if ramp <= 0.0 {
+        return;
+    }
+    let duration = s.simulation.duration_s;
+    // Vertical acceleration of the driven point (B, or the bare line's top), with
+    // and without the ramp.
+    let b = a_frame_points(&s.a_frame).1;
+    let full = motion.clone().with_ramp(0.0);
+    let accel = |t: f64, ramped: bool| -> f64 {
+        match &s.bare_line {
+            Some(l) => {
+                let w = std::f64::consts::TAU / l.period_s;
+                let (a, x) = (l.amplitude_m, w * t);
+                if !ramped || t >= ramp {
+                    return -a * w * w * x.sin();
+                }
+                let u = t / ramp;
+                let g = 3.0 * u * u - 2.0 * u * u * u;
+                let gd = (6.0 * u - 6.0 * u * u) / ramp;
+                let gdd = (6.0 - 12.0 * u) / (ramp * ramp);
+                a * (gdd * x.sin() + 2.0 * gd * w * x.cos() - g * w * w * x.sin())
+            }
+            None if ramped => motion.state(t).point(&b).a.z,
+            None => full.state(t).point(&b).a.z,
+        }
+    };
+    // The motion's own peak over the run, or over 10 minutes of a sea for a shorter
+    // run (a short run need not show the sea's character).
+    let window = match (&s.bare_line, s.sea.source) {
+        (None, SeaSource::Spectrum) => duration.max(600.0),
+        _ => duration,
+    };
+    let mut peak = 0.0f64;
+    let n = ((window / 0.05).ceil() as usize).min(200_000);
+    for i in 0..=n {
+        peak = peak.max(accel(window * i as f64 / n as f64, false).abs());
+    }
+    let mut worst = (0.0f64, 0.0);
+    let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
+    for i in 0..=m {
+        let t = ramp.min(duration) * i as f64 / m as f64;
+        let a = accel(t, true).abs();
+        if a > worst.0 {
+            worst = (a, t);
+        }
+    }
+    let limit = RAMP_SHOCK_FACTOR * peak.max(MIN_SHOCK_M_S2);
+    if worst.0 > limit {
+        p.push((
+            field.into(),
+            format!(
+                "a ramp of {ramp} s accelerates the driven point at {:.2} m/s² (t = {:.3} s), \
+                 more than {RAMP_SHOCK_FACTOR} times what the motion itself reaches ({:.2} m/s² \
+                 over {window:.0} s; 0.1 g at least): a shock the rope meets as an impact; use 0 \
+                 (start at full motion) or a ramp of a wave period or more",
+                worst.0, worst.1, peak
+            ),
+        ));
+    }
+}
+
+/// The wire must carry its own weight and the load's at rest.
+fn statics(s: &Scene, p: &mut Problems) {
+    let rope = crate::rope::RopeProps::from_scene(s);
+    let top = crate::rope::static_top_tension_n(s);
+    let strain = top / rope.ea();
+    let (limit, kind) = if rope.e_pa >= 5e10 {
+        (STEEL_STRAIN_LIMIT, "a steel wire rope breaks near 1 %")
+    } else {
+        (FIBRE_STRAIN_LIMIT, "a fibre rope breaks near 3–4 %")
+    };
+    if strain > limit {
+        p.push((
+            "load.mass_kg".into(),
+            format!(
+                "the wire cannot carry this load: the static top tension {:.1} kN stretches it \
+                 by {:.2} % (EA = {:.3e} N from rope.youngs_modulus_pa × rope.area_m2), and {kind}; \
+                 check the load and the rope's section and modulus (an area in mm² or a modulus in \
+                 N/mm² gives this)",
+                top / 1e3,
+                strain * 100.0,
+                rope.ea()
+            ),
+        ));
+    }
+    if top <= 0.0 {
+        p.push((
+            "rope.mass_per_length_kg_m".into(),
+            format!(
+                "the line does not hang: its static top tension is {:.1} kN (the rope floats \
+                 more than the load sinks)",
+                top / 1e3
+            ),
+        ));
+    }
+}
+
+/// The rope over the sheave, its legs, the drum and the free span between them.
+fn contact_geometry(s: &Scene, p: &mut Problems) {
+    let c = s.contact.as_ref().expect("contact scene");
+    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let mut bad = |field: &str, msg: String| p.push((field.into(), msg));
+    // The groove is cut into the wheel: there must be wheel under it.
+    if g.root_radius_m <= g.depth_m {
+        bad(
+            "sheave.diameter_m",
+            format!(
+                "a pitch diameter of {} m is smaller than its own groove: the groove bottom \
+                 (radius {:.4} m) is not above the groove depth ({:.4} m, \
+                 sheave.groove_depth_ratio × rope.diameter_m); wire-rope sheaves are 18–40 rope \
+                 diameters",
+                s.sheave.diameter_m, g.root_radius_m, g.depth_m
+            ),
+        );
+        return;
+    }
+    let max_seg = MAX_SEGMENT_PER_RADIUS * g.pitch_radius_m;
+    if c.segment_length_m > max_seg {
+        bad(
+            "contact.segment_length_m",
+            format!(
+                "{} m segments cannot follow a sheave of pitch radius {:.3} m (at most {:.3} m, \
+                 {:.0}° of arc a segment)",
+                c.segment_length_m,
+                g.pitch_radius_m,
+                max_seg,
+                MAX_SEGMENT_PER_RADIUS.to_degrees()
+            ),
+        );
+    }
+    let min_leg = MIN_LEG_SEGMENTS * c.segment_length_m;
+    for (field, leg) in [
+        ("contact.load_side_length_m", c.load_side_length_m),
+        ("contact.drum_side_length_m", c.drum_side_length_m),
+    ] {
+        if leg < min_leg {
+            bad(
+                field,
+                format!(
+                    "{leg} m holds fewer than {MIN_LEG_SEGMENTS} segments of \
+                     contact.segment_length_m = {} m (at least {min_leg} m)",
+                    c.segment_length_m
+                ),
+            );
+        }
+    }
+    let line = s.rope.length_m - c.load_side_length_m;
+    if line < 2.0 * s.rope.segments.fine_length_m {
+        bad(
+            "rope.length_m",
+            format!(
+                "{} m of rope is not longer than the contact model's load-side leg \
+                 (contact.load_side_length_m = {} m) plus two line segments \
+                 (rope.segments.fine_length_m = {} m): no line is left to hang the load",
+                s.rope.length_m, c.load_side_length_m, s.rope.segments.fine_length_m
+            ),
+        );
+    }
+    // Drum and sheave in the sheave plane (x aft, z up), as the contact model lays
+    // them: the wheel's centre one pitch radius forward of B, the rope arriving
+    // over its top from the drum forward of it.
+    let d = s.drum.position_m;
+    if d[1] != 0.0 {
+        bad(
+            "drum.position_m",
+            format!(
+                "y = {} m: the contact model lays drum and sheave in one vertical plane (no \
+                 fleet angle); use y = 0",
+                d[1]
+            ),
+        );
+    }
+    let rb = s.drum.barrel_diameter_m / 2.0;
+    let sheave = sheave_centre(s, &g);
+    let dist = ((d[0] - sheave[0]).powi(2) + (d[2] - sheave[1]).powi(2)).sqrt();
+    let flange = rb + crate::sheave_rig::DRUM_FLANGE_HEIGHT_M;
+    let clear = flange + g.flange_radius_m() + 2.0 * s.rope.diameter_m;
+    if d[0] >= sheave[0] {
+        bad(
+            "drum.position_m",
+            format!(
+                "x = {} m is not forward of the sheave's axle (x = {:.3} m): the rope comes \
+                 from the drum forward of the sheave, over its top, and down to the load",
+                d[0], sheave[0]
+            ),
+        );
+        return;
+    }
+    if dist < clear {
+        bad(
+            "drum.position_m",
+            format!(
+                "the drum's axis is {dist:.3} m from the sheave's, so drum and sheave overlap \
+                 (they need {clear:.3} m: barrel and flange radius {flange:.3} m, sheave flange \
+                 radius {:.3} m and the rope between)",
+                g.flange_radius_m()
+            ),
+        );
+        return;
+    }
+    let span = free_span_m(s, &g);
+    let need = if c.drum { 2.0 * min_leg } else { min_leg };
+    if span < need {
+        bad(
+            "drum.position_m",
+            format!(
+                "the free span from the drum to the sheave is {span:.3} m, too short to lay \
+                 the rope from one to the other (at least {need:.3} m); move the drum away \
+                 from the sheave"
+            ),
+        );
+    }
+    if c.drum {
+        let rd = rb + s.rope.diameter_m / 2.0;
+        let layer = std::f64::consts::TAU * rd;
+        let room = layer - 2.0 * MIN_LEG_SEGMENTS * c.segment_length_m;
+        if c.drum_wound_m > room {
+            bad(
+                "contact.drum_wound_m",
+                format!(
+                    "{} m does not fit on the drum: the model winds one layer, one turn of \
+                     {layer:.3} m on the {:.3} m barrel (drum.barrel_diameter_m), and keeps \
+                     {:.3} m of it free to haul in; at most {room:.3} m",
+                    c.drum_wound_m,
+                    s.drum.barrel_diameter_m,
+                    layer - room
+                ),
+            );
+        }
+    }
+}
+
+/// The sheave's axle in the ship's x–z plane: one pitch radius forward of B.
+fn sheave_centre(s: &Scene, g: &SheaveGeometry) -> [f64; 2] {
+    let b = a_frame_points(&s.a_frame).1;
+    [b.x - g.pitch_radius_m, b.z]
+}
+
+/// Length of the free span from the top of the drum's barrel to where it meets
+/// the sheave's pitch circle (the contact model's drum-side direction).
+fn free_span_m(s: &Scene, g: &SheaveGeometry) -> f64 {
+    let c = sheave_centre(s, g);
+    let d = s.drum.position_m;
+    let top = [d[0] - c[0], d[2] + s.drum.barrel_diameter_m / 2.0 - c[1]];
+    (top[0] * top[0] + top[1] * top[1] - g.pitch_radius_m.powi(2))
+        .max(0.0)
+        .sqrt()
+}
+
+/// The winch stroke the compensator asks for against what the contact model
+/// holds: ideal AHC pays out B's heave, which the ship motion gives before the
+/// dynamics. Realistic AHC tracks it within its limits, so its stroke is taken as
+/// B's heave with 10 % allowance before a scene is refused.
+fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
+    let c = s.contact.as_ref().expect("contact scene");
+    let allowance = match s.ahc.mode {
+        AhcMode::Off => return,
+        AhcMode::Ideal => 1.0,
+        AhcMode::Realistic => 1.1,
+    };
+    let b = a_frame_points(&s.a_frame).1;
+    let rest = b.z;
+    let dt = s.simulation.output_interval_s.min(0.05);
+    let n = (s.simulation.duration_s / dt).ceil() as usize;
+    let (mut lo, mut hi) = ((0.0, 0.0), (0.0, 0.0));
+    for i in 0..=n {
+        let t = (i as f64 * dt).min(s.simulation.duration_s);
+        let z = motion.state(t).point(&b).p.z - rest;
+        if z > hi.0 {
+            hi = (z, t);
+        }
+        if z < lo.0 {
+            lo = (z, t);
+        }
+    }
+    // As the contact model keeps them: two segments short of either end.
+    let margin = 2.0 * c.segment_length_m;
+    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let (pay_out, pay_field) = if c.drum {
+        (c.drum_wound_m - margin, "contact.drum_wound_m")
+    } else {
+        (
+            c.drum_side_length_m.min(free_span_m(s, &g)) - margin,
+            "contact.drum_side_length_m",
+        )
+    };
+    let turn = std::f64::consts::TAU * (s.drum.barrel_diameter_m + s.rope.diameter_m) / 2.0;
+    let (haul_in, haul_field) = if c.drum && turn - c.drum_wound_m < c.load_side_length_m {
+        (turn - c.drum_wound_m - margin, "contact.drum_wound_m")
+    } else {
+        (c.load_side_length_m - margin, "contact.load_side_length_m")
+    };
+    if hi.0 > allowance * pay_out {
+        p.push((
+            pay_field.into(),
+            format!(
+                "the compensator pays out {:.3} m at t = {:.2} s (B's heave above rest), more \
+                 than the contact model holds ({pay_out:.3} m); raise {pay_field}",
+                hi.0, hi.1
+            ),
+        ));
+    }
+    if -lo.0 > allowance * haul_in {
+        p.push((
+            haul_field.into(),
+            format!(
+                "the compensator hauls in {:.3} m at t = {:.2} s (B's heave below rest), more \
+                 than the contact model holds ({haul_in:.3} m); {}",
+                -lo.0,
+                lo.1,
+                if haul_field == "contact.drum_wound_m" {
+                    "lower contact.drum_wound_m or use a larger drum.barrel_diameter_m"
+                } else {
+                    "raise contact.load_side_length_m"
+                }
+            ),
+        ));
+    }
+}
