@@ -27,6 +27,14 @@ struct Batch {
 impl Batch {
     /// Sets the thread count and loads the sweep file; returns it and its folder.
     fn start(&self, file: &std::path::Path) -> ahcsim::Result<(ahcsim::sweep::Sweep, PathBuf)> {
+        if self.threads == Some(0) {
+            return Err(ahcsim::InputErrors::single(
+                file,
+                "--threads",
+                "must be at least 1 (leave it out to use every core)",
+            )
+            .into());
+        }
         if let Some(n) = self.threads {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(n)

@@ -46,6 +46,22 @@ pub fn check(scene: &Scene, path: &Path, text: &str) -> Result<ShipMotion> {
     let mut p = Problems::new();
     ignored_settings(scene, &doc, &mut p);
     statics(scene, &mut p);
+    geometry(scene, &mut p);
+    if scene.bare_line.is_none() && scene.sea.source == SeaSource::Spectrum {
+        spectrum(scene, &mut p);
+    }
+    if scene.output.record_fps * scene.simulation.dt_s > 1.0 + 1e-9 {
+        p.push((
+            "output.record_fps".into(),
+            format!(
+                "{} frames per simulated second is more than one a step (simulation.dt_s = \
+                 {} s gives at most {:.0})",
+                scene.output.record_fps,
+                scene.simulation.dt_s,
+                1.0 / scene.simulation.dt_s
+            ),
+        ));
+    }
     if scene.bare_line.is_none() && scene.contact.is_some() {
         contact_geometry(scene, &mut p);
     }
@@ -271,6 +287,138 @@ fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
                 worst.0, worst.1, peak
             ),
         ));
+    }
+}
+
+/// The A-frame on the ship, and the load in the water.
+fn geometry(s: &Scene, p: &mut Problems) {
+    let half_height = s.load.size_m[2] / 2.0;
+    match &s.bare_line {
+        Some(b) => {
+            let load_top = b.top_z_m - s.rope.length_m + half_height;
+            if load_top > 0.0 {
+                p.push((
+                    "rope.length_m".into(),
+                    format!(
+                        "{} m of rope from bare_line.top_z_m = {} m leaves the load's top {load_top:.2} m \
+                         above the sea surface; the model hangs a submerged load",
+                        s.rope.length_m, b.top_z_m
+                    ),
+                ));
+            }
+        }
+        None => {
+            let (a, b) = a_frame_points(&s.a_frame);
+            if b.z <= 0.0 {
+                p.push((
+                    "a_frame.alpha_deg".into(),
+                    format!(
+                        "puts the A-frame tip B at z = {:.2} m, at or below the waterline at O \
+                         (z = 0): the sheave must stand above the deck (0° < alpha_deg < 180°)",
+                        b.z
+                    ),
+                ));
+            }
+            if a.x.abs() > s.vessel.length_m / 2.0 {
+                p.push((
+                    "a_frame.l_oa_m".into(),
+                    format!(
+                        "{} m puts the A-frame's pivot A off the ship: O is amidships and the hull \
+                         is vessel.length_m = {} m long (|l_oa_m| at most {})",
+                        s.a_frame.l_oa_m,
+                        s.vessel.length_m,
+                        s.vessel.length_m / 2.0
+                    ),
+                ));
+            }
+            let load_top = b.z - s.rope.length_m + half_height;
+            if b.z > 0.0 && load_top > 0.0 {
+                p.push((
+                    "rope.length_m".into(),
+                    format!(
+                        "{} m of rope below the sheave (B at z = {:.2} m) leaves the load's top \
+                         {load_top:.2} m above the sea surface; the model hangs a submerged load \
+                         (the paper's §2)",
+                        s.rope.length_m, b.z
+                    ),
+                ));
+            }
+        }
+    }
+}
+
+/// Limiting steepness of a sea state (DNV-RP-C205 §3.5.5.4): S_p = 2π·Hs/(g·Tp²)
+/// at most 1/15 for Tp ≤ 8 s and 1/25 for Tp ≥ 15 s, linear in between.
+pub fn limiting_steepness(tp_s: f64) -> f64 {
+    let u = ((tp_s - 8.0) / 7.0).clamp(0.0, 1.0);
+    1.0 / 15.0 + u * (1.0 / 25.0 - 1.0 / 15.0)
+}
+
+/// Smallest share of the spectrum's variance the frequency band must hold.
+pub const MIN_BAND_ENERGY: f64 = 0.9;
+
+/// The spectrum: a sea that can exist, a band that holds it, and components
+/// that do not repeat within the run.
+fn spectrum(s: &Scene, p: &mut Problems) {
+    let sea = &s.sea;
+    let spec = crate::vessel::spectrum_of(s);
+    if let crate::sea::Spectrum::Jonswap { hs_m, tp_s, .. } = spec {
+        let steep = std::f64::consts::TAU * hs_m / (s.simulation.gravity_m_s2 * tp_s * tp_s);
+        let limit = limiting_steepness(tp_s);
+        if steep > limit {
+            p.push((
+                "sea.tp_s".into(),
+                format!(
+                    "{tp_s} s with Hs = {hs_m} m is a sea steeper than waves can stand: \
+                     steepness 2π·Hs/(g·Tp²) = {steep:.3} against DNV-RP-C205's limit {limit:.3} \
+                     (1/15 to 1/25); at this Hs Tp is at least {:.2} s",
+                    (std::f64::consts::TAU * hs_m / (s.simulation.gravity_m_s2 * limit)).sqrt()
+                ),
+            ));
+        }
+    }
+    let total = spec.moment(0, 1e-3, 50.0, 200_000);
+    let band = spec.moment(0, sea.omega_min_rad_s, sea.omega_max_rad_s, 20_000);
+    if total > 0.0 && band < MIN_BAND_ENERGY * total {
+        p.push((
+            if sea.omega_min_rad_s > spec.peak_omega() {
+                "sea.omega_min_rad_s"
+            } else {
+                "sea.omega_max_rad_s"
+            }
+            .into(),
+            format!(
+                "the band {}–{} rad/s holds {:.0} % of the spectrum's energy (peak at {:.3} \
+                 rad/s), so the sea would have Hs = {:.2} m, not {:.2} m; widen the band to hold \
+                 at least {:.0} %",
+                sea.omega_min_rad_s,
+                sea.omega_max_rad_s,
+                100.0 * band / total,
+                spec.peak_omega(),
+                4.0 * band.sqrt(),
+                4.0 * total.sqrt(),
+                100.0 * MIN_BAND_ENERGY
+            ),
+        ));
+    }
+    if !sea.jitter {
+        let d_omega = (sea.omega_max_rad_s - sea.omega_min_rad_s) / sea.components as f64;
+        let repeat = std::f64::consts::TAU / d_omega;
+        if repeat < s.simulation.duration_s {
+            p.push((
+                "sea.components".into(),
+                format!(
+                    "{} components on an even grid (sea.jitter = false) repeat the sea every \
+                     {repeat:.0} s, within the {} s run: its statistics would count the same \
+                     waves again; use at least {} components or sea.jitter = true",
+                    sea.components,
+                    s.simulation.duration_s,
+                    (s.simulation.duration_s * d_omega * sea.components as f64
+                        / std::f64::consts::TAU)
+                        .ceil() as usize
+                ),
+            ));
+        }
     }
 }
 

@@ -1636,6 +1636,11 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, path: &Path, what: &str) -> Result<Strin
             format!("not a UTF-8 text file (a zero byte at offset {i}); {what}"),
         ));
     }
+    // A UTF-8 byte-order mark (Windows editors write one) is not part of the text.
+    let bytes = match bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]) {
+        Some(rest) => rest.to_vec(),
+        None => bytes,
+    };
     String::from_utf8(bytes).map_err(|e| {
         InputErrors::single(
             path,

@@ -153,6 +153,44 @@ impl Sweep {
                 return Err(sweep_err(path, "stop.batch", "must be at least 1").into());
             }
         }
+        for (i, a) in spec.axes.iter().enumerate() {
+            if spec.axes[..i].iter().any(|b| b.field == a.field) {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is swept by two axes; give each field one axis",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+            let clash = match a.field.as_str() {
+                "sea.seed" if !spec.seeds.is_empty() => Some("seeds"),
+                "simulation.duration_s" if spec.duration_s.is_some() => Some("duration_s"),
+                _ => None,
+            };
+            if let Some(key) = clash {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is swept by an axis and set for every run by `{key}`; keep one",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+        }
+        if spec.stop.is_some() && spec.seeds.len() < 2 {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                "a stopping rule ([stop]) runs seeds in batches until the interval is narrow: \
+                 give at least two seeds",
+            )
+            .into());
+        }
         if spec.axes.iter().any(|a| a.values.is_empty()) {
             return Err(
                 sweep_err(path, "axis.values", "every axis needs at least one value").into(),
@@ -580,6 +618,21 @@ pub fn run_plans(
 /// Merges shard folders into `dir`: the results must come from one sweep (same
 /// hash), no run twice; with `complete`, every run of the sweep must be present.
 pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunResult>> {
+    let same = |a: &Path, b: &Path| match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    };
+    if let Some(s) = shards.iter().find(|s| same(s, dir)) {
+        return Err(sweep_err(
+            &sweep.path,
+            "--out",
+            format!(
+                "{} is one of the shards; merge into a new folder so the shard's results stay",
+                s.display()
+            ),
+        )
+        .into());
+    }
     let mut all: BTreeMap<usize, RunResult> = BTreeMap::new();
     for s in shards {
         let p = s.join("results.jsonl");

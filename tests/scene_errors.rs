@@ -232,3 +232,117 @@ fn every_bundled_scene_passes_check() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Sweep files that cannot mean what they say are refused before anything runs:
+/// a field on two axes, an axis that fights `seeds` or `duration_s`, a stopping
+/// rule without seeds; `--threads 0`; `merge` into one of its shards.
+#[test]
+fn contradictory_sweeps_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml");
+    let head = format!(
+        "name = \"s\"\nbase = \"{}\"\nduration_s = 2.0\n",
+        base.display()
+    );
+    let axis = |f: &str, v: &str| format!("[[axis]]\nfield = \"{f}\"\nvalues = [{v}]\n");
+    for (name, body, field, frag) in [
+        (
+            "twice",
+            axis("load.mass_kg", "9071.62") + &axis("load.mass_kg", "6010.4"),
+            "axis.field",
+            "swept by two axes",
+        ),
+        (
+            "seed",
+            "seeds = [1, 2]\n".to_string() + &axis("sea.seed", "3, 4"),
+            "axis.field",
+            "set for every run by `seeds`",
+        ),
+        (
+            "stop",
+            "[stop]\ninterval_width = 0.3\n".to_string(),
+            "seeds",
+            "at least two seeds",
+        ),
+    ] {
+        let f = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&f, format!("{head}{body}")).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("field `{field}`")) && err.contains(frag),
+            "{name}: {err}"
+        );
+        let out = Command::new(bin())
+            .arg("sweep")
+            .arg(&f)
+            .arg("--out")
+            .arg(tmp.path().join("out"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{name}: sweep");
+        assert!(!tmp.path().join("out").exists(), "{name}: wrote output");
+    }
+    let good = tmp.path().join("good.toml");
+    std::fs::write(&good, format!("{head}seeds = [1, 2]\n")).unwrap();
+    let out = Command::new(bin())
+        .args(["sweep", good.to_str().unwrap(), "--threads", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--threads"));
+    let shard = tmp.path().join("shard");
+    let out = Command::new(bin())
+        .args([
+            "sweep",
+            good.to_str().unwrap(),
+            "--out",
+            shard.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let before = std::fs::read(shard.join("results.jsonl")).unwrap();
+    let out = Command::new(bin())
+        .args([
+            "merge",
+            good.to_str().unwrap(),
+            shard.to_str().unwrap(),
+            "--out",
+        ])
+        .arg(&shard)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is one of the shards"));
+    assert_eq!(std::fs::read(shard.join("results.jsonl")).unwrap(), before);
+}
+
+/// Good controls: a scene saved with a UTF-8 byte-order mark or with CRLF line
+/// ends (as Windows editors write them) is the same scene.
+#[test]
+fn bom_and_crlf_scenes_are_accepted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text =
+        std::fs::read_to_string(root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
+            .unwrap();
+    let bom = tmp.path().join("bom.toml");
+    std::fs::write(&bom, [&[0xEF, 0xBB, 0xBF][..], text.as_bytes()].concat()).unwrap();
+    let crlf = tmp.path().join("crlf.toml");
+    std::fs::write(&crlf, text.replace('\n', "\r\n")).unwrap();
+    let plain =
+        ahcsim::Scene::load(&root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
+            .unwrap();
+    for f in [&bom, &crlf] {
+        let out = Command::new(bin()).arg("check").arg(f).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let s = ahcsim::Scene::load(f).unwrap();
+        assert_eq!(s.rope, plain.rope);
+        assert_eq!(s.sea, plain.sea);
+    }
+}
