@@ -48,7 +48,21 @@ pub fn file_kind(text: &str) -> FileKind {
     match toml::from_str::<toml::Table>(text) {
         Ok(t) if t.contains_key("base") || t.contains_key("axis") => FileKind::Sweep,
         Ok(t) if t.contains_key("model") || t.contains_key("simulation") => FileKind::Scene,
-        _ => FileKind::Unknown,
+        Ok(_) => FileKind::Unknown,
+        // Not TOML this parser takes: tell by the top-level keys' lines.
+        Err(_) => {
+            let has = |k: &str| {
+                text.lines().any(|l| {
+                    let l = l.trim_start();
+                    l.starts_with(k) && l[k.len()..].trim_start().starts_with(['=', ']'])
+                })
+            };
+            if has("base") || text.contains("[[axis]]") {
+                FileKind::Sweep
+            } else {
+                FileKind::Unknown
+            }
+        }
     }
 }
 
@@ -60,10 +74,15 @@ pub fn check_file(path: &Path) -> Result<String> {
         .unwrap_or(FileKind::Unknown);
     if kind == FileKind::Sweep {
         let sw = crate::sweep::Sweep::load(path)?;
-        let what = if sw.spec.stop.is_some() {
-            "escape study with a stopping rule"
-        } else {
-            "sweep or escape study"
+        crate::sweep::check_batch_dir(&sw, &sw.out_dir(None))?;
+        let contact = match sw.runs.first() {
+            Some(r) => sw.scene(r)?.contact.is_some(),
+            None => false,
+        };
+        let what = match (sw.spec.stop.is_some(), contact) {
+            (true, _) => "escape study with a stopping rule",
+            (false, true) => "sweep or escape study",
+            (false, false) => "sweep; no [contact], so not an escape study",
         };
         return Ok(format!(
             "ok ({what} {}, {} runs checked)",
@@ -72,6 +91,10 @@ pub fn check_file(path: &Path) -> Result<String> {
         ));
     }
     let scene = check(path)?;
+    // The run folder the scene names, as `run` without `--out` checks it.
+    let (dir, field) = scene.run_dir_from(None);
+    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+        .map_err(|m| InputErrors::single(path, field, m))?;
     Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
 }
 
@@ -110,13 +133,29 @@ pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<Run
     crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
         .map_err(|m| InputErrors::single(path, field, m))?;
     if let Some(r) = record {
-        check_recording_path(r).map_err(|m| InputErrors::single(path, "--record", m))?;
+        check_recording_path(r, &dir).map_err(|m| InputErrors::single(path, "--record", m))?;
     }
     run_scene(&scene, &dir, record)
 }
 
 /// A recording may go to a new path or replace an earlier `.rrd`, nothing else.
-fn check_recording_path(p: &Path) -> std::result::Result<(), String> {
+fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), String> {
+    let parent = p
+        .parent()
+        .filter(|q| !q.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(format!("the folder {} does not exist", parent.display()));
+    }
+    let abs = |q: &Path| std::path::absolute(q).unwrap_or_else(|_| q.to_path_buf());
+    if abs(parent).starts_with(abs(run_dir)) {
+        return Err(format!(
+            "`{}` is inside the run folder {}, which the run replaces; use output.record = true \
+             for a recording there",
+            p.display(),
+            run_dir.display()
+        ));
+    }
     if p.extension().is_none_or(|e| e != "rrd") {
         return Err(format!(
             "`{}` does not end in .rrd; a rerun recording is written there",
@@ -416,6 +455,25 @@ pub fn write_record(
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default()
     );
+    // Only a record (and parameters) this program wrote may be replaced.
+    for p in [out.to_path_buf(), out.with_extension("meta.toml")] {
+        if let Ok(old) = std::fs::read(&p) {
+            let ours = if p == out {
+                old.starts_with(b"# Synthesized by ahcsim")
+            } else {
+                String::from_utf8_lossy(&old).contains("\n# Measured on the written samples:")
+            };
+            if !ours {
+                return Err(InputErrors::single(
+                    &p,
+                    "--out",
+                    "exists and was not written by `ahcsim sea-record`; give a new name (the file \
+                     is left as it is)",
+                )
+                .into());
+            }
+        }
+    }
     let write = |p: &Path, s: &str| std::fs::write(p, s).map_err(|e| Error::io(p, e));
     write(out, &(header + &csv))?;
     write(&out.with_extension("meta.toml"), &meta)?;

@@ -144,7 +144,11 @@ impl Realistic {
         let mut v = prev.speed_m_s + a * dt;
         if v.abs() > c.max_speed_m_s {
             v = v.clamp(-c.max_speed_m_s, c.max_speed_m_s);
-            a = (v - prev.speed_m_s) / dt;
+            // The torque limit is the motor's physics, the speed limit the
+            // controller's: a motor that cannot hold the wire at the speed limit
+            // renders past it.
+            a = ((v - prev.speed_m_s) / dt).clamp(a_lo.min(a_hi), a_hi.max(a_lo));
+            v = prev.speed_m_s + a * dt;
         }
         WinchState {
             payout_m: prev.payout_m + v * dt,

@@ -347,6 +347,7 @@ impl<'a> FlexibleSim<'a> {
             }
             _ => None,
         };
+        let static_check_n = (scene.rope.prestretch && rig.chain.is_none()).then_some(top_tension);
         Ok(FlexibleSim {
             rig,
             drive,
@@ -359,7 +360,10 @@ impl<'a> FlexibleSim<'a> {
             load_az: 0.0,
             top_tension,
             slack: 0,
-            static_check_n: scene.rope.prestretch.then_some(top_tension),
+            // The start-up check catches rapier's iterations not converging on a long
+            // chain; the implicit solve is exact each step, so a departure from
+            // statics there is the motion's own transient.
+            static_check_n,
             impedance: (crate::rope::RopeProps::from_scene(scene).ea()
                 * scene.rope.mass_per_length_kg_m)
                 .sqrt(),
@@ -473,8 +477,10 @@ impl<'a> FlexibleSim<'a> {
     /// The settings to change for the solver in use.
     fn remedy(&self) -> String {
         match (&self.rig.chain, &self.contact) {
-            (Some(_), _) => "reduce simulation.dt_s; check the load, the wire and the segment \
-                 plan (rope.segments) for values far from a LARS"
+            (Some(_), _) => "reduce simulation.dt_s; the implicit solve is first order and made \
+                 for taut lines, so for a line that goes slack and snaps use line_solver = \
+                 \"rapier\"; check the load, the wire and the segment plan (rope.segments) for \
+                 values far from a LARS"
                 .into(),
             (None, Some(_)) => "increase contact.substeps or contact.pgs_iterations, or reduce \
                  simulation.dt_s"

@@ -259,6 +259,25 @@ fn main() -> ExitCode {
             } else {
                 "time_histories.png"
             };
+            // An existing file is replaced only if it is a plot of ours (by its name).
+            if let Some(o) = &out
+                && o.exists()
+                && ![
+                    "time_histories.png",
+                    "escape_probability.png",
+                    "tension_extremes.png",
+                ]
+                .iter()
+                .any(|n| o.file_name().is_some_and(|f| f == *n))
+            {
+                return Err(ahcsim::InputErrors::single(
+                    o,
+                    "--out",
+                    "exists and is not a plot this program names; give a new file's name (the \
+                     file is left as it is)",
+                )
+                .into());
+            }
             let out = out.unwrap_or_else(|| dirs[0].join(default));
             if study {
                 ahcsim::plot::escape_probability(&dirs[0], &out)?;

@@ -342,7 +342,13 @@ pub struct Summary {
 }
 
 /// The files a run folder holds: nothing else is ever replaced.
-pub const RUN_FILES: &[&str] = &["timeseries.csv", "summary.json", "summary.md", "run.rrd"];
+pub const RUN_FILES: &[&str] = &[
+    "timeseries.csv",
+    "summary.json",
+    "summary.md",
+    "run.rrd",
+    "time_histories.png",
+];
 
 /// Whether `dir` may be written as an output folder holding `files`: it does not
 /// exist, or it is a folder holding nothing but such files (an earlier output

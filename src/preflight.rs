@@ -41,16 +41,41 @@ type Problems = Vec<(String, String)>;
 /// is `text` (it tells which fields the file sets). Errors in a record file name
 /// that file; all others name the scene's field with its line and column.
 pub fn check(scene: &Scene, path: &Path, text: &str) -> Result<ShipMotion> {
+    check_varied(scene, path, text, &[])
+}
+
+/// Fields that choose what the model uses: a sweep that varies one of them
+/// shares its base's settings between runs that use them and runs that do not.
+pub const SELECTORS: &[&str] = &[
+    "model",
+    "ahc.mode",
+    "sea.source",
+    "vessel.motion",
+    "simulation.line_solver",
+    "contact.drum",
+    "drum.body",
+    "bare_line.top_motion",
+];
+
+/// As [`check`], for a run of a sweep whose axes vary `varied`: if one of them is
+/// a [`SELECTORS`] field, settings unused by this run are not refused.
+pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> Result<ShipMotion> {
     let map = SourceMap::new(text);
     let doc: toml::Table = toml::from_str(text).unwrap_or_default();
     let mut p = Problems::new();
-    ignored_settings(scene, &doc, &mut p);
+    if !varied.iter().any(|f| SELECTORS.contains(f)) {
+        ignored_settings(scene, &doc, &mut p);
+    }
     statics(scene, &mut p);
     geometry(scene, &mut p);
     if scene.bare_line.is_none() && scene.sea.source == SeaSource::Spectrum {
         spectrum(scene, &mut p);
     }
-    if scene.output.record_fps * scene.simulation.dt_s > 1.0 + 1e-9 {
+    // The default frame rate is met as nearly as the step allows; a rate the
+    // file asks for is met or refused.
+    if written(&doc, "output.record_fps")
+        && scene.output.record_fps * scene.simulation.dt_s > 1.0 + 1e-9
+    {
         p.push((
             "output.record_fps".into(),
             format!(
@@ -75,6 +100,15 @@ pub fn check(scene: &Scene, path: &Path, text: &str) -> Result<ShipMotion> {
     {
         let file = b.record.as_deref().expect("validated");
         let rec = MotionRecord::from_csv(file)?;
+        if rec.pitch.is_some() || rec.roll.is_some() {
+            return Err(InputErrors::single(
+                file,
+                "(header)",
+                "has pitch or roll columns, which a bare line does not use (its top follows \
+                 heave_m only); remove them or drive a ship with [sea] source = \"record\"",
+            )
+            .into());
+        }
         if rec.duration_s + 1e-9 < scene.simulation.duration_s {
             return Err(InputErrors::single(
                 file,
@@ -134,6 +168,7 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
     if s.model == crate::scene::Model::Rigid {
         let why = "only the flexible model uses it (model = \"rigid\")";
         for f in [
+            "rope.tangential_drag_coefficient",
             "simulation.substeps",
             "simulation.pgs_iterations",
             "simulation.stabilization_iterations",
@@ -150,6 +185,51 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             "simulation.initial_swing_deg",
             "only the rigid model starts from a swing angle",
         );
+    }
+    if s.ahc.mode != AhcMode::Realistic {
+        for f in [
+            "ahc.sensor_delay_s",
+            "ahc.sensor_noise_m",
+            "ahc.sensor_bias_m",
+            "ahc.kp_per_s",
+            "ahc.ki_per_s2",
+            "ahc.kd",
+            "ahc.feedforward_gain",
+            "ahc.max_speed_m_s",
+            "ahc.max_accel_m_s2",
+            "ahc.max_torque_n_m",
+        ] {
+            refuse(
+                f,
+                "only the realistic compensator (ahc.mode = \"realistic\") has a sensor, gains \
+                 and limits",
+            );
+        }
+    }
+    if s.model == crate::scene::Model::Flexible {
+        let direct = s.simulation.line_solver == crate::scene::LineSolver::Direct;
+        if s.contact.is_some() && s.bare_line.is_none() {
+            for f in ["simulation.substeps", "simulation.pgs_iterations"] {
+                refuse(
+                    f,
+                    "with [contact] the whole rig is one world stepped with contact.substeps and \
+                     contact.pgs_iterations",
+                );
+            }
+            if direct {
+                for f in ["contact.substeps", "contact.pgs_iterations"] {
+                    refuse(
+                        f,
+                        "the implicit solve (line_solver = \"direct\") steps the rope itself",
+                    );
+                }
+            }
+        } else if direct {
+            refuse(
+                "simulation.pgs_iterations",
+                "the implicit solve (line_solver = \"direct\") has no PGS iterations",
+            );
+        }
     }
     if s.contact.is_none() {
         for f in [
@@ -199,19 +279,31 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
                 "sea.components",
                 "sea.jitter",
                 "sea.heading_deg",
+                "sea.seed",
                 "vessel.rao_file",
+                "vessel.roll_period_s",
+                "vessel.roll_damping_ratio",
+                "vessel.gm_t_m",
+                "vessel.draft_m",
             ] {
                 refuse(f, why);
+            }
+            // A record is the ship's motion itself ("follow-wave" says as much);
+            // RAOs would be silently unused.
+            if s.vessel.motion == MotionModel::Rao {
+                refuse("vessel.motion", why);
             }
         }
         if s.sea.source == SeaSource::Spectrum && s.vessel.motion == MotionModel::FollowWave {
             let why = "vessel.motion = \"follow-wave\" heaves the ship with the wave, with no \
                        RAO, pitch or roll";
             for f in [
+                "sea.heading_deg",
                 "vessel.rao_file",
                 "vessel.roll_period_s",
                 "vessel.roll_damping_ratio",
                 "vessel.gm_t_m",
+                "vessel.draft_m",
             ] {
                 refuse(f, why);
             }
@@ -295,6 +387,22 @@ fn geometry(s: &Scene, p: &mut Problems) {
     let half_height = s.load.size_m[2] / 2.0;
     match &s.bare_line {
         Some(b) => {
+            let w = std::f64::consts::TAU / b.period_s;
+            let acc = b.amplitude_m * w * w;
+            if b.top_motion == TopMotion::Sinusoid && acc > MAX_TOP_ACCEL_M_S2 {
+                p.push((
+                    "bare_line.period_s".into(),
+                    format!(
+                        "{} s with bare_line.amplitude_m = {} m accelerates the top at {acc:.1} m/s² \
+                         ({:.1} g) and moves it at {:.1} m/s: beyond any LARS (at most 2 g); \
+                         lengthen the period or lower the amplitude",
+                        b.period_s,
+                        b.amplitude_m,
+                        acc / 9.81,
+                        b.amplitude_m * w
+                    ),
+                ));
+            }
             let load_top = b.top_z_m - s.rope.length_m + half_height;
             if load_top > 0.0 {
                 p.push((
@@ -347,12 +455,19 @@ fn geometry(s: &Scene, p: &mut Problems) {
     }
 }
 
+/// The most a bare line's prescribed top may accelerate (2 g): no ship or
+/// heave rig moves a LARS's top harder.
+pub const MAX_TOP_ACCEL_M_S2: f64 = 2.0 * 9.81;
+
 /// Limiting steepness of a sea state (DNV-RP-C205 §3.5.5.4): S_p = 2π·Hs/(g·Tp²)
 /// at most 1/15 for Tp ≤ 8 s and 1/25 for Tp ≥ 15 s, linear in between.
 pub fn limiting_steepness(tp_s: f64) -> f64 {
     let u = ((tp_s - 8.0) / 7.0).clamp(0.0, 1.0);
     1.0 / 15.0 + u * (1.0 / 25.0 - 1.0 / 15.0)
 }
+
+/// Fewest wave components that make an irregular sea.
+pub const MIN_COMPONENTS: usize = 32;
 
 /// Smallest share of the spectrum's variance the frequency band must hold.
 pub const MIN_BAND_ENERGY: f64 = 0.9;
@@ -401,6 +516,16 @@ fn spectrum(s: &Scene, p: &mut Problems) {
             ),
         ));
     }
+    if sea.components < MIN_COMPONENTS {
+        p.push((
+            "sea.components".into(),
+            format!(
+                "{} components do not make an irregular sea (a few regular waves); use at least \
+                 {MIN_COMPONENTS}",
+                sea.components
+            ),
+        ));
+    }
     if !sea.jitter {
         let d_omega = (sea.omega_max_rad_s - sea.omega_min_rad_s) / sea.components as f64;
         let repeat = std::f64::consts::TAU / d_omega;
@@ -445,6 +570,69 @@ fn statics(s: &Scene, p: &mut Problems) {
                 rope.ea()
             ),
         ));
+    }
+    // A rope's density: steel wire rope 4000–9000 kg/m³ over its nominal circle
+    // (a 32 mm 6×36 IWRC: 5100), fibre rope 500–2000.
+    let density = rope.mass_per_m / (std::f64::consts::PI * rope.diameter_m.powi(2) / 4.0);
+    let (lo, hi, what) = if rope.e_pa >= 5e10 {
+        (
+            3000.0,
+            10_000.0,
+            "a steel wire rope (E ≥ 50 GPa) weighs 4000–9000",
+        )
+    } else {
+        (500.0, 2500.0, "a fibre rope weighs 500–2000")
+    };
+    if !(lo..=hi).contains(&density) {
+        p.push((
+            "rope.mass_per_length_kg_m".into(),
+            format!(
+                "{} kg/m on a {} m rope is {density:.0} kg/m³ over its circle, and {what} kg/m³ \
+                 (a mass in t/m or g/m, or a diameter in another unit, gives this)",
+                rope.mass_per_m, rope.diameter_m
+            ),
+        ));
+    }
+    if s.rope.shear_modulus_pa >= s.rope.youngs_modulus_pa
+        && s.model == crate::scene::Model::Flexible
+    {
+        p.push((
+            "rope.shear_modulus_pa".into(),
+            format!(
+                "{} Pa is not below rope.youngs_modulus_pa = {} Pa: G = E/(2(1+ν)) is less than E \
+                 for any material (swapped?)",
+                s.rope.shear_modulus_pa, s.rope.youngs_modulus_pa
+            ),
+        ));
+    }
+    let [bx, by, bz] = s.load.size_m;
+    if s.load.volume_m3 > bx * by * bz * 1.0001 {
+        p.push((
+            "load.volume_m3".into(),
+            format!(
+                "{} m³ is more water than the load's box of {:.3} m³ (load.size_m = [{bx}, {by}, \
+                 {bz}]) displaces",
+                s.load.volume_m3,
+                bx * by * bz
+            ),
+        ));
+    }
+    // A winch that cannot hold the load at rest lets it fall: no operation.
+    if s.ahc.mode == AhcMode::Realistic && s.bare_line.is_none() {
+        let r = s.drum.barrel_diameter_m / 2.0;
+        let need = top * r;
+        if s.ahc.max_torque_n_m < need {
+            p.push((
+                "ahc.max_torque_n_m".into(),
+                format!(
+                    "{} N·m cannot hold the load: the static top tension {:.1} kN on the {r} m \
+                     drum radius needs {:.1} kN·m (a limit in kN·m entered as N·m gives this)",
+                    s.ahc.max_torque_n_m,
+                    top / 1e3,
+                    need / 1e3
+                ),
+            ));
+        }
     }
     if top <= 0.0 {
         p.push((

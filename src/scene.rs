@@ -994,6 +994,18 @@ impl Scene {
                     s.output_interval_s, s.duration_s
                 ),
             );
+            let n = s.duration_s / s.dt_s;
+            v.check(
+                n < 1.0 || (n - n.round()).abs() < 1e-6 * n.max(1.0),
+                "simulation.duration_s",
+                format!(
+                    "{} s is not a whole number of steps of simulation.dt_s = {} s ({n:.4}); the \
+                     run would end {:.4} s early or late",
+                    s.duration_s,
+                    s.dt_s,
+                    (n - n.round()).abs() * s.dt_s
+                ),
+            );
             v.check(
                 s.duration_s / s.dt_s <= 2.0e8,
                 "simulation.dt_s",
@@ -1066,7 +1078,8 @@ impl Scene {
             1e-3,
             0.2,
             "m",
-            (r.diameter_m > 1.0).then_some("it looks like millimetres; 32 mm is 0.032"),
+            (r.diameter_m > 0.2)
+                .then_some("it looks like millimetres or centimetres; 32 mm is 0.032"),
         );
         v.range_hint(
             "rope.youngs_modulus_pa",
@@ -1550,9 +1563,11 @@ impl Scene {
 
     /// The run folder and what set it: `--out`, `output.dir` or `name`.
     pub fn run_dir_from(&self, out: Option<&Path>) -> (PathBuf, &'static str) {
+        // `DIR/.` is `DIR`: the components drop the inner `.`.
+        let clean = |p: &Path| -> PathBuf { p.components().collect() };
         match (out, &self.output.dir) {
-            (Some(o), _) => (o.to_path_buf(), "--out"),
-            (None, Some(d)) => (d.clone(), "output.dir"),
+            (Some(o), _) => (clean(o), "--out"),
+            (None, Some(d)) => (clean(d), "output.dir"),
             (None, None) => (PathBuf::from("runs").join(&self.name), "name"),
         }
     }

@@ -257,6 +257,9 @@ impl CubicSpline {
     }
 }
 
+/// Longest sample interval of a motion record (s).
+pub const MAX_RECORD_STEP_S: f64 = 1.0;
+
 /// Largest pitch or roll a motion record may hold (45°).
 pub const MAX_RECORD_ANGLE_RAD: f64 = std::f64::consts::FRAC_PI_4;
 
@@ -442,6 +445,16 @@ impl MotionRecord {
         let max_step = steps.iter().cloned().fold(0.0, f64::max);
         steps.sort_by(f64::total_cmp);
         let median = steps[steps.len() / 2];
+        if median > MAX_RECORD_STEP_S {
+            return Err(err(
+                None,
+                "time_s",
+                format!(
+                    "samples every {median} s cannot follow sea waves (periods of 3–20 s need a \
+                     sample every {MAX_RECORD_STEP_S} s or less; times in ms?)"
+                ),
+            ));
+        }
         if max_step > 3.0 * median {
             let i = t
                 .windows(2)

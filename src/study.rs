@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::sweep::{
     RunPlan, RunResult, Shard, Sweep, previous_results, run_plans, wilson_interval, write_tables,
 };
@@ -135,11 +135,13 @@ pub fn run(
     let results = match &sweep.spec.stop {
         None => crate::sweep::run(sweep, dir, shard, resume, progress)?,
         Some(_) if shard.is_some() => {
-            return Err(Error::Other(
-                "an escape study with a stopping rule cannot be sharded: which seeds run \
-                 depends on the results so far"
-                    .into(),
-            ));
+            return Err(crate::error::InputErrors::single(
+                &sweep.path,
+                "stop",
+                "an escape study with a stopping rule cannot be sharded (--shard): which seeds \
+                 run depends on the results so far",
+            )
+            .into());
         }
         Some(rule) => {
             let results_path = dir.join("results.jsonl");

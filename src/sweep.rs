@@ -153,6 +153,59 @@ impl Sweep {
                 return Err(sweep_err(path, "stop.batch", "must be at least 1").into());
             }
         }
+        let name_ok = !spec.name.is_empty()
+            && spec.name.len() <= 100
+            && !matches!(spec.name.as_str(), "." | "..")
+            && spec
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+        if !name_ok {
+            return Err(sweep_err(
+                path,
+                "name",
+                format!(
+                    "`{}` cannot name the sweep's folder: use 1–100 letters, digits, '-', '_' or \
+                     '.' (not `.` or `..`)",
+                    spec.name
+                ),
+            )
+            .into());
+        }
+        if let Some(&s) = spec.seeds.iter().find(|&&s| s > i64::MAX as u64) {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                format!("{s} is above 2^63 − 1, the largest seed a scene file can hold"),
+            )
+            .into());
+        }
+        for (i, s) in spec.seeds.iter().enumerate() {
+            if spec.seeds[..i].contains(s) {
+                return Err(sweep_err(
+                    path,
+                    "seeds",
+                    format!("seed {s} is listed twice: the same run would count as two"),
+                )
+                .into());
+            }
+        }
+        if let Some(st) = &spec.stop
+            && st.batch >= spec.seeds.len()
+            && spec.seeds.len() >= 2
+        {
+            return Err(sweep_err(
+                path,
+                "stop.batch",
+                format!(
+                    "{} seeds a batch runs all {} seeds at once, so the stopping rule never acts; \
+                     use a smaller batch",
+                    st.batch,
+                    spec.seeds.len()
+                ),
+            )
+            .into());
+        }
         for (i, a) in spec.axes.iter().enumerate() {
             if spec.axes[..i].iter().any(|b| b.field == a.field) {
                 return Err(sweep_err(
@@ -204,6 +257,37 @@ impl Sweep {
                 format!("cannot read {}: {e}", base_path.display()),
             )
         })?;
+        if crate::app::file_kind(&base_text) == crate::app::FileKind::Sweep {
+            return Err(sweep_err(
+                path,
+                "base",
+                format!(
+                    "{} is a sweep file; the base of a sweep is a scene",
+                    base_path.display()
+                ),
+            )
+            .into());
+        }
+        // Seeds draw a spectrum's phases: any other sea is the same for every seed,
+        // and its runs would count as independent trials.
+        let source = toml::from_str::<toml::Table>(&base_text)
+            .ok()
+            .and_then(|t| t.get("sea")?.get("source")?.as_str().map(str::to_string));
+        if !spec.seeds.is_empty()
+            && !spec.axes.iter().any(|a| a.field == "sea.source")
+            && source.as_deref() != Some("spectrum")
+        {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                format!(
+                    "vary a spectrum sea's phases, but the base's sea is {}: every seed would \
+                     give the same run",
+                    source.map_or("a bare line's or calm".to_string(), |s| format!("\"{s}\""))
+                ),
+            )
+            .into());
+        }
         let mut runs = vec![];
         let seeds: Vec<Option<u64>> = if spec.seeds.is_empty() {
             vec![None]
@@ -302,7 +386,8 @@ impl Sweep {
             .into()
         };
         let scene = Scene::from_toml_str(&text, &self.base_path).map_err(relabel)?;
-        match crate::preflight::check(&scene, &self.base_path, &text) {
+        let varied: Vec<&str> = self.spec.axes.iter().map(|a| a.field.as_str()).collect();
+        match crate::preflight::check_varied(&scene, &self.base_path, &text, &varied) {
             Ok(_) => Ok(scene),
             Err(Error::Input(e)) => Err(relabel(e)),
             Err(e) => Err(e),
@@ -311,7 +396,7 @@ impl Sweep {
 
     /// The output folder.
     pub fn out_dir(&self, out: Option<&Path>) -> PathBuf {
-        out.map(Path::to_path_buf)
+        out.map(|p| p.components().collect())
             .or_else(|| self.spec.out.clone())
             .unwrap_or_else(|| PathBuf::from("runs/sweeps").join(&self.spec.name))
     }

@@ -272,6 +272,17 @@ impl RaoTable {
             {
                 return Err(err(line, "omega_rad_s", "must increase strictly".into()));
             }
+            if vals[1] > 3.0 {
+                return Err(err(
+                    line,
+                    "heave_amp_m_m",
+                    format!(
+                        "{} m/m: a ship's heave RAO is below about 2 m/m even at resonance \
+                         (amplitudes in cm/m or ×10?)",
+                        vals[1]
+                    ),
+                ));
+            }
             if vals[0] < 0.0 || vals[1] < 0.0 || vals[3] < 0.0 || vals[5] < 0.0 {
                 return Err(err(
                     line,

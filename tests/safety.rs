@@ -342,3 +342,115 @@ fn resume_reruns_a_run_recorded_as_interrupted() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("was interrupted; it runs again"));
     assert_eq!(std::fs::read(a.join("summary.csv")).unwrap(), reference);
 }
+
+/// Files other commands write are not overwritten either: `plot --out` onto a
+/// file that is not one of its plots, `sea-record --out` onto a file it did not
+/// write; `--record` into a folder that does not exist or into the run folder
+/// (which the run replaces) is refused before the run; `--out DIR/.` is `DIR`.
+#[test]
+fn other_outputs_overwrite_nothing_of_the_users() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = short_scene(tmp.path());
+    let run = tmp.path().join("run");
+    assert_ok(&run_in(
+        tmp.path(),
+        &[
+            "run".as_ref(),
+            scene.as_os_str(),
+            "--out".as_ref(),
+            run.as_os_str(),
+        ],
+    ));
+    let photo = tmp.path().join("photo.png");
+    std::fs::write(&photo, "not a plot").unwrap();
+    let out = run_in(
+        tmp.path(),
+        &[
+            "plot".as_ref(),
+            run.as_os_str(),
+            "--out".as_ref(),
+            photo.as_os_str(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&photo).unwrap(), "not a plot");
+    // The default plot lands in the run folder, and the folder can be run again.
+    assert_ok(&run_in(tmp.path(), &["plot".as_ref(), run.as_os_str()]));
+    assert!(run.join("time_histories.png").is_file());
+    assert_ok(&run_in(
+        tmp.path(),
+        &[
+            "run".as_ref(),
+            scene.as_os_str(),
+            "--out".as_ref(),
+            run.as_os_str(),
+        ],
+    ));
+
+    let mine = tmp.path().join("mine.csv");
+    std::fs::write(&mine, "time_s,heave_m\n0,0\n").unwrap();
+    let out = run_in(
+        tmp.path(),
+        &[
+            "sea-record".as_ref(),
+            "--out".as_ref(),
+            mine.as_os_str(),
+            "--hs".as_ref(),
+            "0.9".as_ref(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(&mine).unwrap(),
+        "time_s,heave_m\n0,0\n"
+    );
+    let made = tmp.path().join("gen.csv");
+    for _ in 0..2 {
+        let out = run_in(
+            tmp.path(),
+            &[
+                "sea-record".as_ref(),
+                "--out".as_ref(),
+                made.as_os_str(),
+                "--hs".as_ref(),
+                "0.9".as_ref(),
+            ],
+        );
+        assert_ok(&out);
+    }
+
+    for rrd in [tmp.path().join("no/such/dir/x.rrd"), run.join("x.rrd")] {
+        let other = tmp.path().join("other");
+        let out_dir = if rrd.starts_with(&run) {
+            run.clone()
+        } else {
+            other.clone()
+        };
+        let out = run_in(
+            tmp.path(),
+            &[
+                "run".as_ref(),
+                scene.as_os_str(),
+                "--out".as_ref(),
+                out_dir.as_os_str(),
+                "--record".as_ref(),
+                rrd.as_os_str(),
+            ],
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}: {err}", rrd.display());
+        assert!(err.contains("field `--record`"), "{err}");
+        assert!(!other.exists());
+    }
+    let dotted = tmp.path().join("run/.");
+    assert_ok(&run_in(
+        tmp.path(),
+        &[
+            "run".as_ref(),
+            scene.as_os_str(),
+            "--out".as_ref(),
+            dotted.as_os_str(),
+        ],
+    ));
+    assert!(hidden(tmp.path()).is_empty() && hidden(&run).is_empty());
+}

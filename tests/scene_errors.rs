@@ -346,3 +346,100 @@ fn bom_and_crlf_scenes_are_accepted() {
         assert_eq!(s.sea, plain.sea);
     }
 }
+
+/// More sweep files that cannot mean what they say: a name that would put the
+/// folder elsewhere, a seed no scene can hold, a seed twice, seeds on a sea they
+/// do not change (a record), a batch that runs every seed at once, a base that is
+/// itself a sweep; and a stopping rule with `--shard` (exit 2, not 1).
+#[test]
+fn sweeps_that_cannot_mean_what_they_say_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spectrum = root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml");
+    let record = root().join("scenes/paper/table2-level3-rigid.toml");
+    let contact = root().join("scenes/contact/ss3-55kN-ahc-contact.toml");
+    let nested = tmp.path().join("nested.toml");
+    std::fs::write(
+        &nested,
+        format!("name = \"n\"\nbase = \"{}\"\n", spectrum.display()),
+    )
+    .unwrap();
+    let cases: Vec<(&str, String, &str, &str)> = vec![
+        (
+            "name",
+            format!("name = \"../../x\"\nbase = \"{}\"\n", spectrum.display()),
+            "name",
+            "cannot name",
+        ),
+        (
+            "bigseed",
+            format!(
+                "name = \"s\"\nbase = \"{}\"\nseeds = [18446744073709551615]\n",
+                spectrum.display()
+            ),
+            "seeds",
+            "2^63",
+        ),
+        (
+            "twice",
+            format!(
+                "name = \"s\"\nbase = \"{}\"\nseeds = [1, 2, 1]\n",
+                spectrum.display()
+            ),
+            "seeds",
+            "listed twice",
+        ),
+        (
+            "record",
+            format!(
+                "name = \"s\"\nbase = \"{}\"\nseeds = [1, 2]\n",
+                record.display()
+            ),
+            "seeds",
+            "every seed would give the same run",
+        ),
+        (
+            "batch",
+            format!(
+                "name = \"s\"\nbase = \"{}\"\nseeds = [1, 2]\n[stop]\ninterval_width = 0.3\nbatch = 4\n",
+                contact.display()
+            ),
+            "stop.batch",
+            "never acts",
+        ),
+        (
+            "nested",
+            format!("name = \"s\"\nbase = \"{}\"\n", nested.display()),
+            "base",
+            "is a sweep file",
+        ),
+    ];
+    for (name, text, field, frag) in cases {
+        let f = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&f, text).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("field `{field}`")) && err.contains(frag),
+            "{name}: {err}"
+        );
+    }
+    let study = tmp.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"s\"\nbase = \"{}\"\nduration_s = 2.0\nseeds = [1, 2, 3]\n[stop]\ninterval_width = 0.3\nbatch = 1\n",
+            contact.display()
+        ),
+    )
+    .unwrap();
+    let out = Command::new(bin())
+        .arg("escape-study")
+        .arg(&study)
+        .args(["--shard", "1/2", "--out"])
+        .arg(tmp.path().join("o"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("field `stop`"));
+}
