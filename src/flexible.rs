@@ -169,7 +169,7 @@ pub struct FlexibleSim<'a> {
     top_tension: f64,
     slack: usize,
     /// Static top tension to hold over the first steps (None: the rope does not
-    /// start in equilibrium).
+    /// start in equilibrium, or the implicit solve moves it).
     static_check_n: Option<f64>,
     /// √(EA·m) of the rope and the top's speed on the last step.
     impedance: f64,
@@ -347,6 +347,9 @@ impl<'a> FlexibleSim<'a> {
             }
             _ => None,
         };
+        // The start-up check catches rapier's iterations not converging on a long
+        // chain; the implicit solve is exact each step, so a departure from statics
+        // there is the motion's own transient.
         let static_check_n = (scene.rope.prestretch && rig.chain.is_none()).then_some(top_tension);
         Ok(FlexibleSim {
             rig,
@@ -360,9 +363,6 @@ impl<'a> FlexibleSim<'a> {
             load_az: 0.0,
             top_tension,
             slack: 0,
-            // The start-up check catches rapier's iterations not converging on a long
-            // chain; the implicit solve is exact each step, so a departure from
-            // statics there is the motion's own transient.
             static_check_n,
             impedance: (crate::rope::RopeProps::from_scene(scene).ea()
                 * scene.rope.mass_per_length_kg_m)

@@ -2,7 +2,8 @@
 //! statics, geometry, capacities, the records it reads, and settings the chosen
 //! model would ignore. `ahcsim check` and every run call it, so a scene that
 //! passes `check` does not fail on input at `run` (exit 2), and a run that stops
-//! with exit 3 stopped for a reason only the dynamics could show.
+//! with exit 3 stopped for a reason only the dynamics could show. Each rule's
+//! reference or measurement: docs/preflight.md.
 
 use std::path::Path;
 
@@ -29,9 +30,8 @@ pub const MIN_SHOCK_M_S2: f64 = 0.981;
 /// clear of either end, so a leg of fewer has no stroke.
 pub const MIN_LEG_SEGMENTS: f64 = 5.0;
 /// Largest contact segment as a fraction of the sheave's pitch radius (about
-/// 29° of arc per segment): coarser segments cannot follow the groove. Measured
-/// on the sea state 3 contact scene with 0.1 m segments: a 0.35 m sheave
-/// (0.57 r) ran, a 0.25 m one (0.8 r) diverged in its first steps.
+/// 29° of arc per segment): coarser segments cannot follow the groove
+/// (measured: docs/preflight.md).
 pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
 
 /// Problems of one scene: (dotted field, message).
