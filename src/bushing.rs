@@ -686,3 +686,58 @@ impl DirectChain {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix6;
+
+    /// A symmetric positive definite 6×6 from a seeded product AᵀA + I.
+    fn spd(seed: u64) -> Matrix6<f64> {
+        let mut x = seed as f64 + 0.5;
+        let a = Matrix6::from_fn(|_, _| {
+            // A small linear congruential sequence on [−1, 1): no dependence.
+            x = (x * 7919.0 + 0.618).fract() * 2.0 - 1.0;
+            x
+        });
+        a.transpose() * a + Matrix6::identity() * 0.1
+    }
+
+    /// The fixed-array LDLᵀ against nalgebra's Cholesky: the same solution of a
+    /// 6×6 system and the same Schur complement UᵀM⁻¹U and gain M⁻¹U, to
+    /// round-off (1e-10 relative on matrices of condition up to ~1e3).
+    #[test]
+    fn chol6_matches_nalgebra() {
+        for seed in 0..20 {
+            let m = spd(seed);
+            let u = spd(seed + 100) - Matrix6::identity();
+            let b = Vector6::from_fn(|i, _| (i as f64 - 2.5) * (seed as f64 + 1.0));
+            let ours = Chol6::new(&m).expect("positive definite");
+            let reference = m.cholesky().expect("positive definite");
+            let x = ours.solve(&b);
+            let xr = reference.solve(&b);
+            assert!((x - xr).norm() <= 1e-10 * xr.norm(), "seed {seed}: solve");
+            let (gain, schur) = ours.gain_and_schur(&u);
+            let gr = reference.solve(&u);
+            let sr = u.transpose() * gr;
+            assert!((gain - gr).norm() <= 1e-10 * gr.norm(), "seed {seed}: gain");
+            assert!(
+                (schur - sr).norm() <= 1e-10 * sr.norm(),
+                "seed {seed}: Schur"
+            );
+        }
+        // Not positive definite: refused, as nalgebra refuses it.
+        let mut m = spd(3);
+        m[(4, 4)] = -1.0;
+        assert!(Chol6::new(&m).is_none());
+        assert!(m.cholesky().is_none());
+    }
+
+    /// skew(r)·v is r × v.
+    #[test]
+    fn skew_is_the_cross_product() {
+        let r = Vector3::new(0.3, -1.2, 2.0);
+        let v = Vector3::new(-0.7, 0.4, 1.1);
+        assert!((skew(&r) * v - r.cross(&v)).norm() < 1e-15);
+    }
+}

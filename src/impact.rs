@@ -562,3 +562,57 @@ impl Contact {
 fn rel_velocity(c: &Contact, v: &Vector6<f64>, spin: f64) -> Vector3<f64> {
     anchor_velocity(v, &c.lever) - c.v_known - c.w * spin
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The narrow phase against hand geometry: a rope sphere sitting on the groove
+    /// bottom touches it along +ρ with depth r − (ρ − r0); one against a flank
+    /// touches along the flank's normal; one far from the wheel touches nothing.
+    #[test]
+    fn groove_narrow_phase_by_hand() {
+        // Flat bottom 60 mm wide at r0 = 0.5 m (wider than the rope, so a rope on
+        // it touches only it), flanks out to lips at ±50 mm and ρ = 0.55 m,
+        // flanges 20 mm thick.
+        let g = GrooveProfile::with(0.03, 0.5, 0.05, 0.55, 0.02);
+        assert_eq!(g.outer_radius_m(), 0.55);
+        let r = 0.016;
+        let mut hits = vec![];
+        g.touches(0.0, 0.5 + r - 1e-4, r, r, |t| hits.push(t));
+        assert_eq!(hits.len(), 1, "{hits:?}");
+        assert!((hits[0].depth_m - 1e-4).abs() < 1e-12);
+        assert!((hits[0].normal[0]).abs() < 1e-12 && (hits[0].normal[1] - 1.0).abs() < 1e-12);
+
+        // On the right flank, from (b, r0) to (lip, rf): its normal is
+        // the edge's left normal (−Δρ, Δy)/|…|, out of the solid into the groove.
+        let (ax, ay, bx, by) = (0.03, 0.5, 0.05, 0.55);
+        let (ex, ey) = (bx - ax, by - ay);
+        let len = (ex * ex + ey * ey).sqrt();
+        let n = [-ey / len, ex / len];
+        let mid = [0.5 * (ax + bx), 0.5 * (ay + by)];
+        let gap = 0.005;
+        let centre = [mid[0] + n[0] * (r + gap), mid[1] + n[1] * (r + gap)];
+        let mut hits = vec![];
+        g.touches(centre[0], centre[1], r, 2.0 * r, |t| hits.push(t));
+        let flank = hits
+            .iter()
+            .find(|t| (t.normal[0] - n[0]).abs() < 1e-9 && (t.normal[1] - n[1]).abs() < 1e-9)
+            .expect("the flank is touched along its normal");
+        assert!((flank.depth_m + gap).abs() < 1e-12, "{flank:?}");
+
+        let mut hits = vec![];
+        g.touches(0.0, 0.7, r, r, |t| hits.push(t));
+        assert!(hits.is_empty());
+    }
+
+    /// Eq 14 for two equal steel spheres of radius R against the closed form
+    /// K = (4/3)·E*·√(R*), E* = E/(2(1 − ν²)), R* = R/2.
+    #[test]
+    fn hertz_stiffness_closed_form() {
+        let (e, nu, r) = (2.1e11, 0.3, 0.016);
+        let k = hertz_stiffness(r, r, e, nu, e, nu);
+        let want = 4.0 / 3.0 * (e / (2.0 * (1.0 - nu * nu))) * (r / 2.0).sqrt();
+        assert!((k / want - 1.0).abs() < 1e-12, "{k} vs {want}");
+    }
+}

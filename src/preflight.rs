@@ -868,3 +868,35 @@ fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
         ));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// DNV-RP-C205 §3.5.5.4's limits at and between their ends.
+    #[test]
+    fn limiting_steepness_follows_dnv() {
+        assert!((limiting_steepness(5.0) - 1.0 / 15.0).abs() < 1e-15);
+        assert!((limiting_steepness(8.0) - 1.0 / 15.0).abs() < 1e-15);
+        assert!((limiting_steepness(15.0) - 1.0 / 25.0).abs() < 1e-15);
+        assert!((limiting_steepness(30.0) - 1.0 / 25.0).abs() < 1e-15);
+        let mid = limiting_steepness(11.5);
+        assert!((mid - 0.5 * (1.0 / 15.0 + 1.0 / 25.0)).abs() < 1e-15);
+    }
+
+    /// A field is written when its key or its table is in the file, not when a
+    /// default fills it.
+    #[test]
+    fn written_tells_set_fields_from_defaults() {
+        let doc: toml::Table =
+            toml::from_str("[sea]\nsource = \"record\"\n[rope.segments]\nfine_length_m = 1.0\n")
+                .unwrap();
+        assert!(written(&doc, "sea"));
+        assert!(written(&doc, "sea.source"));
+        assert!(!written(&doc, "sea.hs_m"));
+        assert!(written(&doc, "rope.segments"));
+        assert!(written(&doc, "rope.segments.fine_length_m"));
+        assert!(!written(&doc, "rope.damping"));
+        assert!(!written(&doc, "sea.source.x"));
+    }
+}

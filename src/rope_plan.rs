@@ -54,3 +54,53 @@ fn plan(rope: &Rope, mut emit: impl FnMut(f64)) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rope(length: f64, fine: f64, span: f64, growth: f64, coarse: f64) -> Rope {
+        let mut r: Rope = toml::from_str(&format!(
+            "diameter_m = 0.032\nyoungs_modulus_pa = 1.4e11\nmass_per_length_kg_m = 4.1\n\
+             length_m = {length}\n[segments]\nfine_length_m = {fine}\nfine_span_m = {span}\n\
+             growth_ratio = {growth}\ncoarse_length_m = {coarse}\n"
+        ))
+        .unwrap();
+        r.area_m2 = 8.0425e-4;
+        r
+    }
+
+    /// The plan covers the rope exactly, fine segments first, growing by the
+    /// ratio (the last one absorbing the remainder) up to the coarse length, and
+    /// its count agrees with the count that does not allocate.
+    #[test]
+    fn plan_sums_to_the_rope_and_grades_geometrically() {
+        let r = rope(1000.0, 0.1, 5.0, 1.2, 20.0);
+        let l = segment_lengths(&r);
+        let total: f64 = l.iter().sum();
+        assert!((total - 1000.0).abs() < 1e-9, "{total}");
+        assert_eq!(segment_count(&r), Some(l.len()));
+        let fine = l.iter().take_while(|&&x| (x - 0.1).abs() < 1e-12).count();
+        assert_eq!(
+            fine,
+            50 + 1,
+            "fine span of 5 m in 0.1 m segments, then growth"
+        );
+        for w in l[fine..l.len() - 1].windows(2) {
+            let ratio = w[1] / w[0];
+            assert!(
+                (ratio - 1.2).abs() < 1e-9 || (w[1] - 20.0).abs() < 1e-12,
+                "{w:?}"
+            );
+        }
+        assert!(l.iter().all(|&x| x <= 20.0 + 1e-12));
+        // The last segment is never shorter than half a fine one.
+        assert!(*l.last().unwrap() >= 0.05);
+        // Uniform plan: 50 segments of 20 m.
+        let u = segment_lengths(&rope(1000.0, 20.0, 0.0, 1.0, 20.0));
+        assert_eq!(u.len(), 50);
+        assert!(u.iter().all(|&x| (x - 20.0).abs() < 1e-12));
+        // Numbers that cannot make a plan have no count.
+        assert_eq!(segment_count(&rope(1000.0, 0.1, 5.0, 0.5, 20.0)), None);
+    }
+}
