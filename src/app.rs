@@ -74,11 +74,20 @@ pub fn check_file(path: &Path) -> Result<String> {
         .unwrap_or(FileKind::Unknown);
     if kind == FileKind::Sweep {
         let sw = crate::sweep::Sweep::load(path)?;
-        crate::sweep::check_batch_dir(&sw, &sw.out_dir(None))?;
+        crate::sweep::check_fresh_dir(&sw, &sw.out_dir(None))?;
         let contact = match sw.runs.first() {
             Some(r) => sw.scene(r)?.contact.is_some(),
             None => false,
         };
+        if sw.spec.stop.is_some() && !contact {
+            return Err(InputErrors::single(
+                path,
+                "stop",
+                "a stopping rule is for `escape-study`, whose base needs [contact]: without the \
+                 contact model no escape can happen",
+            )
+            .into());
+        }
         let what = match (sw.spec.stop.is_some(), contact) {
             (true, _) => "escape study with a stopping rule",
             (false, true) => "sweep or escape study",
@@ -98,14 +107,28 @@ pub fn check_file(path: &Path) -> Result<String> {
     Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
 }
 
+/// The files a scene reads: motion records (sea or bare-line top) and RAO tables.
+pub fn files_read(scene: &Scene) -> Vec<PathBuf> {
+    [
+        scene.sea.record.clone(),
+        scene.vessel.rao_file.clone(),
+        scene.bare_line.as_ref().and_then(|b| b.record.clone()),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
 /// SHA-256 over the canonical scene (file paths left out) and the bytes of the
 /// files it reads, so the hash does not depend on the working directory.
 pub fn scene_hash(scene: &Scene) -> Result<String> {
+    let files = files_read(scene);
     let mut canon = scene.clone();
-    let files: Vec<PathBuf> = [canon.sea.record.take(), canon.vessel.rao_file.take()]
-        .into_iter()
-        .flatten()
-        .collect();
+    canon.sea.record = None;
+    canon.vessel.rao_file = None;
+    if let Some(b) = &mut canon.bare_line {
+        b.record = None;
+    }
     canon.output.dir = None;
     let mut h = Sha256::new();
     h.update(serde_json::to_vec(&canon).map_err(|e| Error::Other(e.to_string()))?);
@@ -367,6 +390,99 @@ pub struct RecordParams {
 }
 
 impl RecordParams {
+    /// Checks the parameters as a scene's sea is checked; errors name the option
+    /// and the output file.
+    pub fn validate(&self, out: &Path) -> std::result::Result<(), InputErrors> {
+        let mut errs = vec![];
+        let mut bad = |field: &str, msg: String| {
+            errs.push(crate::error::InputError {
+                file: out.to_path_buf(),
+                line: None,
+                column: None,
+                field: field.into(),
+                message: msg,
+            })
+        };
+        let range = |x: f64, lo: f64, hi: f64| x.is_finite() && x >= lo && x <= hi;
+        if !range(self.hs_m, 0.01, 20.0) {
+            bad("--hs", format!("{} is outside 0.01 to 20 m", self.hs_m));
+        }
+        if !range(self.gravity_m_s2, 9.7, 9.9) {
+            bad(
+                "--gravity",
+                format!("{} is outside 9.7 to 9.9 m/s²", self.gravity_m_s2),
+            );
+        }
+        if !range(self.omega_min_rad_s, 0.01, 10.0)
+            || !range(self.omega_max_rad_s, 0.02, 20.0)
+            || self.omega_max_rad_s <= self.omega_min_rad_s
+        {
+            bad(
+                "--omega-max",
+                format!(
+                    "the band {}–{} rad/s must be increasing, within 0.01–20 rad/s",
+                    self.omega_min_rad_s, self.omega_max_rad_s
+                ),
+            );
+        }
+        if self.components < crate::preflight::MIN_COMPONENTS || self.components > 100_000 {
+            bad(
+                "--components",
+                format!(
+                    "{} is outside {} to 100000",
+                    self.components,
+                    crate::preflight::MIN_COMPONENTS
+                ),
+            );
+        }
+        if !range(self.dt_s, 1e-3, crate::sea::MAX_RECORD_STEP_S) {
+            bad(
+                "--dt",
+                format!(
+                    "{} is outside 0.001 to {} s",
+                    self.dt_s,
+                    crate::sea::MAX_RECORD_STEP_S
+                ),
+            );
+        }
+        if !range(self.duration_s, 1.0, 86_400.0) {
+            bad(
+                "--duration",
+                format!("{} is outside 1 to 86400 s", self.duration_s),
+            );
+        }
+        match (self.spectrum, self.tp_s) {
+            (SpectrumKind::PiersonMoskowitz, Some(_)) => bad(
+                "--tp",
+                "the paper's P–M (Eq 2) has its peak fixed by Hs; use --spectrum jonswap to set \
+                 the peak period"
+                    .into(),
+            ),
+            (SpectrumKind::Jonswap, Some(tp)) if !range(tp, 1.0, 30.0) => {
+                bad("--tp", format!("{tp} is outside 1 to 30 s"))
+            }
+            (SpectrumKind::Jonswap, Some(tp)) if self.hs_m.is_finite() => {
+                let steep = std::f64::consts::TAU * self.hs_m / (self.gravity_m_s2 * tp * tp);
+                if steep > crate::preflight::limiting_steepness(tp) {
+                    bad(
+                        "--tp",
+                        format!(
+                            "{tp} s with Hs {} m is steeper than waves stand (DNV-RP-C205 \
+                             §3.5.5.4)",
+                            self.hs_m
+                        ),
+                    )
+                }
+            }
+            _ => {}
+        }
+        if errs.is_empty() {
+            Ok(())
+        } else {
+            Err(InputErrors(errs))
+        }
+    }
+
     fn sea(&self) -> IrregularSea {
         let spectrum = match self.spectrum {
             SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz {

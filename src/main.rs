@@ -136,7 +136,7 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Significant wave height (m).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         hs: f64,
         #[arg(long, value_enum, default_value = "pm")]
         spectrum: SpectrumArg,
@@ -171,7 +171,8 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    // Ctrl-C: finish the current step, write what is there, exit 130.
+    // Ctrl-C, SIGTERM (a job's time limit) or SIGHUP: finish the current step,
+    // write what is there, exit 130.
     let _ = ctrlc::set_handler(|| {
         ahcsim::error::STOP.store(true, std::sync::atomic::Ordering::Relaxed)
     });
@@ -217,6 +218,20 @@ fn main() -> ExitCode {
         })(),
         Command::EscapeStudy { study, batch } => (|| {
             let (sw, dir) = batch.start(&study)?;
+            let seeds = sw.spec.seeds.len()
+                + sw.spec
+                    .axes
+                    .iter()
+                    .find(|a| a.field == "sea.seed")
+                    .map_or(0, |a| a.values.len());
+            if seeds < 2 {
+                return Err(ahcsim::InputErrors::single(
+                    &study,
+                    "seeds",
+                    "an escape probability needs trials: give at least two sea seeds",
+                )
+                .into());
+            }
             if let Some(first) = sw.runs.first()
                 && sw.scene(first)?.contact.is_none()
             {
@@ -328,6 +343,10 @@ fn main() -> ExitCode {
                 duration_s: duration,
                 dt_s: dt,
             };
+            if let Err(e) = p.validate(&out) {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
             let target = target_min.zip(target_max);
             if let (Some(n), Some(t)) = (search, target) {
                 p.seed = app::search_seed(&p, t, seed, n).0;

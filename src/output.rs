@@ -371,6 +371,33 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
             name.len()
         ));
     }
+    let text = dir.to_string_lossy();
+    if text.contains('\\') {
+        return Err(format!(
+            "`{text}` holds a backslash: paths here are written with `/`"
+        ));
+    }
+    if text.starts_with('~') {
+        return Err(format!(
+            "`{text}` starts with `~`, which only a shell expands; write the folder out"
+        ));
+    }
+    let mut up = dir.parent();
+    while let Some(a) = up {
+        if a.as_os_str().is_empty() {
+            break;
+        }
+        if a.exists() {
+            if !a.is_dir() {
+                return Err(format!(
+                    "`{}` is a file, so no folder can be made under it",
+                    a.display()
+                ));
+            }
+            break;
+        }
+        up = a.parent();
+    }
     if let (Ok(cwd), Ok(abs)) = (std::env::current_dir(), std::fs::canonicalize(dir))
         && cwd.starts_with(&abs)
     {

@@ -14,11 +14,12 @@ use crate::sheave::SheaveGeometry;
 use crate::source::SourceMap;
 use crate::vessel::{ShipMotion, a_frame_points};
 
-/// Static strain above which a steel wire (E ≥ 50 GPa) cannot hold the load: a
-/// steel wire rope breaks near 1 % strain (its minimum breaking load over EA).
-pub const STEEL_STRAIN_LIMIT: f64 = 0.01;
+/// Static strain above which a steel wire (E ≥ 50 GPa) is past any working load:
+/// a steel wire rope breaks near 0.7–1 % strain (its minimum breaking load over
+/// EA), and a static load is kept below half of that.
+pub const STEEL_STRAIN_LIMIT: f64 = 0.004;
 /// The same for a fibre rope (E < 50 GPa): HMPE and aramid break near 3–4 %.
-pub const FIBRE_STRAIN_LIMIT: f64 = 0.04;
+pub const FIBRE_STRAIN_LIMIT: f64 = 0.02;
 /// How much harder than the motion's own peak a start-up ramp may accelerate the
 /// driven point before it counts as a shock.
 pub const RAMP_SHOCK_FACTOR: f64 = 2.0;
@@ -66,7 +67,7 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     if !varied.iter().any(|f| SELECTORS.contains(f)) {
         ignored_settings(scene, &doc, &mut p);
     }
-    statics(scene, &mut p);
+    statics(scene, &mut p, written(&doc, "rope.shear_modulus_pa"));
     geometry(scene, &mut p);
     if scene.bare_line.is_none() && scene.sea.source == SeaSource::Spectrum {
         spectrum(scene, &mut p);
@@ -123,6 +124,9 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
         }
     }
     ramp_shock(scene, &motion, &mut p);
+    if scene.bare_line.is_none() {
+        ship_bounds(scene, &motion, &mut p);
+    }
     if scene.bare_line.is_none() && scene.contact.is_some() {
         stroke(scene, &motion, &mut p);
     }
@@ -225,10 +229,15 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
                 }
             }
         } else if direct {
-            refuse(
+            for f in [
                 "simulation.pgs_iterations",
-                "the implicit solve (line_solver = \"direct\") has no PGS iterations",
-            );
+                "simulation.stabilization_iterations",
+            ] {
+                refuse(
+                    f,
+                    "the implicit solve (line_solver = \"direct\") has no PGS iterations",
+                );
+            }
         }
     }
     if s.contact.is_none() {
@@ -266,6 +275,27 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
         }
     }
     if s.bare_line.is_none() {
+        refuse(
+            "vessel.gm_t_m",
+            "the closed-form roll RAO takes its stiffness from vessel.roll_period_s, not from GM",
+        );
+        if s.sea.source == SeaSource::Calm {
+            refuse("sea.ramp_s", "a calm sea has no motion to ramp");
+        }
+        if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_some() {
+            for f in [
+                "sea.heading_deg",
+                "vessel.roll_period_s",
+                "vessel.roll_damping_ratio",
+                "vessel.draft_m",
+            ] {
+                refuse(
+                    f,
+                    "vessel.rao_file gives the ship's response at its own heading; the \
+                     closed-form RAOs these set are not built",
+                );
+            }
+        }
         if s.sea.source != SeaSource::Spectrum {
             let why = "only a spectrum sea (sea.source = \"spectrum\") uses it";
             for f in [
@@ -382,8 +412,31 @@ fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     }
 }
 
+/// Most segments per rapier substep × PGS iteration that rapier's joints hold a
+/// chain started in static equilibrium with (measured: 25 hold, 125 do not;
+/// docs/preflight.md).
+pub const MAX_SEGMENTS_PER_ITERATION: f64 = 50.0;
+
 /// The A-frame on the ship, and the load in the water.
 fn geometry(s: &Scene, p: &mut Problems) {
+    if s.model == crate::scene::Model::Flexible
+        && s.simulation.line_solver == crate::scene::LineSolver::Rapier
+        && s.contact.is_none()
+        && let Some(n) = crate::rope_plan::segment_count(&s.rope)
+    {
+        let it = (s.simulation.substeps * s.simulation.pgs_iterations) as f64;
+        if n as f64 > MAX_SEGMENTS_PER_ITERATION * it {
+            p.push((
+                "rope.segments".into(),
+                format!(
+                    "gives {n} segments, more than rapier's joints hold with simulation.substeps \
+                     × pgs_iterations = {it:.0} (about {MAX_SEGMENTS_PER_ITERATION:.0} segments \
+                     each); use fewer, longer segments, more substeps, or line_solver = \
+                     \"direct\""
+                ),
+            ));
+        }
+    }
     let half_height = s.load.size_m[2] / 2.0;
     match &s.bare_line {
         Some(b) => {
@@ -419,7 +472,12 @@ fn geometry(s: &Scene, p: &mut Problems) {
             let (a, b) = a_frame_points(&s.a_frame);
             if b.z <= 0.0 {
                 p.push((
-                    "a_frame.alpha_deg".into(),
+                    if s.a_frame.l_ab_m == 0.0 {
+                        "a_frame.l_ab_m"
+                    } else {
+                        "a_frame.alpha_deg"
+                    }
+                    .into(),
                     format!(
                         "puts the A-frame tip B at z = {:.2} m, at or below the waterline at O \
                          (z = 0): the sheave must stand above the deck (0° < alpha_deg < 180°)",
@@ -438,6 +496,22 @@ fn geometry(s: &Scene, p: &mut Problems) {
                         s.vessel.length_m / 2.0
                     ),
                 ));
+            }
+            if s.contact.is_some() && b.z > 0.0 {
+                let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+                if b.z < g.flange_radius_m() + g.pitch_radius_m {
+                    p.push((
+                        "a_frame.alpha_deg".into(),
+                        format!(
+                            "puts B at z = {:.2} m, so the sheave (flange radius {:.2} m, its \
+                             axle {:.2} m forward of B) dips into the sea; raise the A-frame \
+                             (alpha_deg is in degrees)",
+                            b.z,
+                            g.flange_radius_m(),
+                            g.pitch_radius_m
+                        ),
+                    ));
+                }
             }
             let load_top = b.z - s.rope.length_m + half_height;
             if b.z > 0.0 && load_top > 0.0 {
@@ -547,15 +621,91 @@ fn spectrum(s: &Scene, p: &mut Problems) {
     }
 }
 
-/// The wire must carry its own weight and the load's at rest.
-fn statics(s: &Scene, p: &mut Problems) {
+/// Most a ship may pitch or roll (45°), heave (±30 m, as records) or accelerate
+/// B (2 g) in a run: beyond them the motion is a unit slip (an RAO in rad typed
+/// as deg, a record in cm) or a sea no LARS works in.
+fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
+    let b = a_frame_points(&s.a_frame).1;
+    let dt = s.simulation.output_interval_s.min(0.05);
+    let n = ((s.simulation.duration_s / dt).ceil() as usize).min(2_000_000);
+    let (mut angle, mut heave, mut accel) = ((0.0f64, 0.0, ""), (0.0f64, 0.0), (0.0f64, 0.0));
+    for i in 0..=n {
+        let t = (i as f64 * dt).min(s.simulation.duration_s);
+        let st = motion.state(t);
+        for (x, name) in [(st.pitch[0], "pitch"), (st.roll[0], "roll")] {
+            if x.abs() > angle.0 {
+                angle = (x.abs(), t, name);
+            }
+        }
+        if st.heave[0].abs() > heave.0 {
+            heave = (st.heave[0].abs(), t);
+        }
+        let a = st.point(&b).a.z.abs();
+        if a > accel.0 {
+            accel = (a, t);
+        }
+    }
+    let source = match (s.sea.source, &s.vessel.rao_file) {
+        (SeaSource::Record, _) => "sea.record",
+        (_, Some(_)) => "vessel.rao_file",
+        _ => "sea.hs_m",
+    };
+    if angle.0 > crate::sea::MAX_RECORD_ANGLE_RAD {
+        p.push((
+            if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_none() {
+                "vessel.roll_damping_ratio"
+            } else {
+                source
+            }
+            .into(),
+            format!(
+                "the ship would {} {:.0}° (t = {:.1} s): beyond 45° no LARS works (an RAO in rad \
+                 typed as deg, or a roll resonance with little damping)",
+                angle.2,
+                angle.0.to_degrees(),
+                angle.1
+            ),
+        ));
+    }
+    if heave.0 > 30.0 {
+        p.push((
+            source.into(),
+            format!(
+                "the ship would heave {:.1} m (t = {:.1} s): beyond ±30 m (heave in cm?)",
+                heave.0, heave.1
+            ),
+        ));
+    }
+    if accel.0 > MAX_TOP_ACCEL_M_S2 {
+        p.push((
+            source.into(),
+            format!(
+                "the A-frame tip B would accelerate at {:.1} m/s² ({:.1} g, t = {:.1} s): beyond \
+                 2 g no ship moves (a record in cm, or RAOs far too large?)",
+                accel.0,
+                accel.0 / 9.81,
+                accel.1
+            ),
+        ));
+    }
+}
+
+/// The wire must carry its own weight and the load's at rest. `written_g`: the
+/// file sets the shear modulus (the default is steel's).
+fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
     let rope = crate::rope::RopeProps::from_scene(s);
     let top = crate::rope::static_top_tension_n(s);
     let strain = top / rope.ea();
     let (limit, kind) = if rope.e_pa >= 5e10 {
-        (STEEL_STRAIN_LIMIT, "a steel wire rope breaks near 1 %")
+        (
+            STEEL_STRAIN_LIMIT,
+            "a steel wire rope breaks near 0.7–1 % and a static load stays below half of that (0.4 %)",
+        )
     } else {
-        (FIBRE_STRAIN_LIMIT, "a fibre rope breaks near 3–4 %")
+        (
+            FIBRE_STRAIN_LIMIT,
+            "a fibre rope breaks near 3–4 % and a static load stays below half of that (2 %)",
+        )
     };
     if strain > limit {
         p.push((
@@ -595,6 +745,7 @@ fn statics(s: &Scene, p: &mut Problems) {
     }
     if s.rope.shear_modulus_pa >= s.rope.youngs_modulus_pa
         && s.model == crate::scene::Model::Flexible
+        && written_g
     {
         p.push((
             "rope.shear_modulus_pa".into(),
@@ -841,6 +992,11 @@ fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     } else {
         (c.load_side_length_m - margin, "contact.load_side_length_m")
     };
+    // A constant sensor bias shifts the realistic compensator's payout by itself.
+    if s.ahc.mode == AhcMode::Realistic {
+        hi.0 = (hi.0 + s.ahc.sensor_bias_m).max(0.0);
+        lo.0 = (lo.0 + s.ahc.sensor_bias_m).min(0.0);
+    }
     if hi.0 > allowance * pay_out {
         p.push((
             pay_field.into(),

@@ -1250,9 +1250,9 @@ impl Scene {
         v.range(
             "sheave.throat_angle_deg",
             sh.throat_angle_deg,
-            0.0,
+            10.0,
             90.0,
-            "deg",
+            "deg (wire-rope sheaves: 30–60°)",
         );
         let dr = &self.drum;
         if dr.barrel_diameter_m != 0.0 {
@@ -1428,6 +1428,27 @@ impl Scene {
                 "a bare line has no winch: use ahc.mode = \"off\"",
             );
         }
+        if let Some(d) = &self.output.dir {
+            let t = d.to_string_lossy();
+            v.check(
+                !t.contains('\\'),
+                "output.dir",
+                format!("`{t}` holds a backslash: paths here are written with `/`"),
+            );
+            v.check(
+                !t.starts_with('~'),
+                "output.dir",
+                format!("`{t}` starts with `~`, which only a shell expands; write the folder out"),
+            );
+            v.check(
+                matches!(
+                    d.components().next_back(),
+                    Some(std::path::Component::Normal(_))
+                ),
+                "output.dir",
+                format!("`{t}` does not name a folder of its own"),
+            );
+        }
         v.range(
             "output.record_fps",
             self.output.record_fps,
@@ -1436,7 +1457,14 @@ impl Scene {
             "frames per simulated second",
         );
         let h = &self.ahc;
-        v.range("ahc.sensor_delay_s", h.sensor_delay_s, 0.0, 5.0, "s");
+        v.range_hint(
+            "ahc.sensor_delay_s",
+            h.sensor_delay_s,
+            0.0,
+            1.0,
+            "s",
+            (h.sensor_delay_s > 1.0).then_some("motion sensors lag by milliseconds: 50 ms is 0.05"),
+        );
         v.range("ahc.sensor_noise_m", h.sensor_noise_m, 0.0, 1.0, "m");
         v.range("ahc.sensor_bias_m", h.sensor_bias_m, -1.0, 1.0, "m");
         v.range("ahc.kp_per_s", h.kp_per_s, 0.0, 1e3, "1/s");

@@ -207,6 +207,31 @@ impl Sweep {
             .into());
         }
         for (i, a) in spec.axes.iter().enumerate() {
+            if a.field == "name" || a.field.starts_with("output") {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is not used by a sweep's runs (they write only results.jsonl and \
+                         the tables); sweep a physical field",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+            for (k, v) in a.values.iter().enumerate() {
+                if a.values[..k].contains(v) {
+                    return Err(sweep_err(
+                        path,
+                        "axis.values",
+                        format!(
+                            "`{}` takes {v} twice: the same run would count as two",
+                            a.field
+                        ),
+                    )
+                    .into());
+                }
+            }
             if spec.axes[..i].iter().any(|b| b.field == a.field) {
                 return Err(sweep_err(
                     path,
@@ -316,20 +341,30 @@ impl Sweep {
                 });
             }
         }
-        let mut h = Sha256::new();
-        h.update(text.as_bytes());
-        h.update(base_text.as_bytes());
-        let sweep = Sweep {
+        let mut sweep = Sweep {
             spec,
             path: path.to_path_buf(),
             base_text,
             base_path,
-            sha256: format!("{:x}", h.finalize()),
+            sha256: String::new(),
             runs,
         };
+        // The hash covers the sweep file, the base scene and every file a run
+        // reads (records, RAO tables), so shards and resumed runs of a changed
+        // input never mix.
+        let mut h = Sha256::new();
+        h.update(text.as_bytes());
+        h.update(sweep.base_text.as_bytes());
+        let mut files = std::collections::BTreeSet::new();
         for r in &sweep.runs {
-            sweep.scene(r)?;
+            let scene = sweep.scene(r)?;
+            files.extend(crate::app::files_read(&scene));
         }
+        for f in &files {
+            h.update(f.to_string_lossy().as_bytes());
+            h.update(std::fs::read(f).map_err(|e| Error::io(f, e))?);
+        }
+        sweep.sha256 = format!("{:x}", h.finalize());
         Ok(sweep)
     }
 
@@ -566,7 +601,34 @@ pub fn previous_results(
     dir: &Path,
     resume: bool,
 ) -> Result<BTreeMap<usize, RunResult>> {
+    // Every check first: a refused sweep touches nothing in the folder.
     check_batch_dir(sweep, dir)?;
+    let results_path = dir.join("results.jsonl");
+    let old = read_results(&results_path)?;
+    if let Some(r) = old.iter().find(|r| r.sweep_sha256 != sweep.sha256) {
+        let (field, what) = if resume {
+            (
+                "--resume",
+                "resume in that sweep's folder or start afresh without --resume",
+            )
+        } else {
+            (
+                "--out",
+                "they would be lost: give another --out, or remove the file",
+            )
+        };
+        return Err(sweep_err(
+            &sweep.path,
+            field,
+            format!(
+                "{} holds results of another sweep (hash {}), or of this file or the files it \
+                 reads before they changed; {what}",
+                results_path.display(),
+                r.sweep_sha256
+            ),
+        )
+        .into());
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     // The tables are written again at the end; until then none may stand beside
     // results they do not summarise.
@@ -576,47 +638,39 @@ pub fn previous_results(
             std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
         }
     }
-    let results_path = dir.join("results.jsonl");
     let mut done = BTreeMap::new();
     if resume {
-        for r in read_results(&results_path)? {
-            if r.sweep_sha256 != sweep.sha256 {
-                return Err(sweep_err(
-                    &sweep.path,
-                    "--resume",
-                    format!(
-                        "{} holds results of another sweep (hash {}), or of this file before \
-                         it changed; resume in that sweep's folder or start afresh without \
-                         --resume",
-                        results_path.display(),
-                        r.sweep_sha256
-                    ),
-                )
-                .into());
-            }
+        for r in old {
             done.insert(r.run, r);
         }
     } else if results_path.exists() {
-        // Starting afresh replaces this sweep's earlier results, never another's.
-        if let Some(r) = read_results(&results_path)?
-            .into_iter()
-            .find(|r| r.sweep_sha256 != sweep.sha256)
-        {
-            return Err(sweep_err(
-                &sweep.path,
-                "--out",
-                format!(
-                    "{} holds results of another sweep (hash {}), or of this file before it \
-                     changed; they would be lost: give another --out, or remove the file",
-                    results_path.display(),
-                    r.sweep_sha256
-                ),
-            )
-            .into());
-        }
+        // Starting afresh replaces this sweep's earlier results.
         std::fs::remove_file(&results_path).map_err(|e| Error::io(&results_path, e))?;
     }
     Ok(done)
+}
+
+/// Whether `dir` could take this sweep's outputs afresh: a folder of its own
+/// files whose results, if any, are this sweep's (what `sweep` checks first).
+pub fn check_fresh_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
+    check_batch_dir(sweep, dir)?;
+    let results_path = dir.join("results.jsonl");
+    if let Some(r) = read_results(&results_path)?
+        .iter()
+        .find(|r| r.sweep_sha256 != sweep.sha256)
+    {
+        return Err(sweep_err(
+            &sweep.path,
+            "out",
+            format!(
+                "{} holds results of another sweep (hash {}); they would be lost",
+                results_path.display(),
+                r.sweep_sha256
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// The files a sweep or study folder holds; nothing else there is replaced.

@@ -34,15 +34,14 @@ fn check_incomplete(dir: &std::path::Path, want: &str) {
     assert!(rows >= 1);
 }
 
-/// A chain the solver cannot hold (0.5 m segments, dt 0.05 s, one substep) stops
+/// A chain the solver cannot hold (50 segments, dt 0.05 s, one substep: within
+/// the preflight's segments-per-iteration rule, so only the dynamics show it) stops
 /// at once with exit code 3 and a diagnostic naming time, body and remedy.
 #[test]
 fn a_run_that_goes_unstable_stops_with_a_diagnostic() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root().join("scenes/bare/line-1000m-still.toml"))
         .unwrap()
-        .replace("fine_length_m = 20.0", "fine_length_m = 0.5")
-        .replace("coarse_length_m = 20.0", "coarse_length_m = 0.5")
         .replace("dt_s = 0.002", "dt_s = 0.05")
         .replace("substeps = 8", "substeps = 1");
     assert!(text.contains("dt_s = 0.05") && text.contains("substeps = 1"));

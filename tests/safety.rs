@@ -454,3 +454,40 @@ fn other_outputs_overwrite_nothing_of_the_users() {
     ));
     assert!(hidden(tmp.path()).is_empty() && hidden(&run).is_empty());
 }
+
+/// SIGTERM (a batch system's time limit, `timeout`) stops a run as Ctrl-C does:
+/// the step finishes, the folder is written marked incomplete, exit 130, and no
+/// hidden folder is left.
+#[test]
+fn sigterm_stops_a_run_like_ctrl_c() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("run");
+    let child = Command::new(bin())
+        .current_dir(tmp.path())
+        .arg("run")
+        .arg(root().join("scenes/paper/table5-level3-55kN-1000m-ahc-off.toml"))
+        .arg("--out")
+        .arg(&out_dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let tmp_dir = tmp.path().join(format!(".run.tmp-{}", child.id()));
+    wait_for("the run's hidden folder", || {
+        tmp_dir
+            .join("timeseries.csv")
+            .metadata()
+            .is_ok_and(|m| m.len() > 1000)
+    });
+    let sent = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    let json = std::fs::read_to_string(out_dir.join("summary.json")).unwrap();
+    assert!(json.contains("\"status\": \"incomplete\""), "{json}");
+    assert!(hidden(tmp.path()).is_empty(), "{:?}", hidden(tmp.path()));
+}
