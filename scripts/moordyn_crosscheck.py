@@ -212,7 +212,11 @@ def ahcsim_case(binary, workdir, amp, period, rapier=None, timer="ahcsim"):
         area=AREA, mu=MU, length=LENGTH, seg=LENGTH / SEGMENTS, c=C_JOINT,
         mass=MASS, volume=VOLUME,
     )
-    text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
+    # The implicit solve has no PGS iterations (a scene that sets them is refused).
+    if solver and solver[0] == "direct":
+        text = text.replace("substeps = 8", f"substeps = {ss}")
+    else:
+        text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
     if solver:
         text = text.replace("substeps = ", f'line_solver = "{solver[0]}"\nsubsteps = ', 1)
     if rapier and abs(round(0.01 / dt) - 0.01 / dt) < 1e-9:

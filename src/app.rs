@@ -15,6 +15,23 @@ use crate::vessel::{RaoTable, ShipMotion, hull_of};
 /// Validates a scene file and everything it refers to (records, RAO tables),
 /// without running it.
 pub fn check(path: &Path) -> Result<Scene> {
+    if let Ok(bytes) = std::fs::read(path) {
+        let text = String::from_utf8_lossy(&bytes);
+        let first = text
+            .lines()
+            .map(str::trim)
+            .find(|l| !l.is_empty() && !l.starts_with('#'))
+            .unwrap_or("");
+        if first.contains(',') && !first.contains('=') && !first.starts_with('[') {
+            return Err(InputErrors::single(
+                path,
+                "(file)",
+                "looks like a CSV table (a record or RAO table), not a scene; a scene names it \
+                 in sea.record, bare_line.record or vessel.rao_file",
+            )
+            .into());
+        }
+    }
     if let Ok(bytes) = std::fs::read(path)
         && file_kind(&String::from_utf8_lossy(&bytes)) == FileKind::Sweep
     {

@@ -447,8 +447,8 @@ fn geometry(s: &Scene, p: &mut Problems) {
                     "bare_line.period_s".into(),
                     format!(
                         "{} s with bare_line.amplitude_m = {} m accelerates the top at {acc:.1} m/s² \
-                         ({:.1} g) and moves it at {:.1} m/s: beyond any LARS (at most 2 g); \
-                         lengthen the period or lower the amplitude",
+                         ({:.1} g) and moves it at {:.1} m/s: beyond any LARS or test rig (at \
+                         most 5 g); lengthen the period or lower the amplitude",
                         b.period_s,
                         b.amplitude_m,
                         acc / 9.81,
@@ -529,9 +529,13 @@ fn geometry(s: &Scene, p: &mut Problems) {
     }
 }
 
-/// The most a bare line's prescribed top may accelerate (2 g): no ship or
-/// heave rig moves a LARS's top harder.
-pub const MAX_TOP_ACCEL_M_S2: f64 = 2.0 * 9.81;
+/// The most the ship may accelerate the A-frame tip B (2 g): no ship moves
+/// harder.
+pub const MAX_SHIP_ACCEL_M_S2: f64 = 2.0 * 9.81;
+/// The most a bare line's prescribed top may accelerate (5 g): a test rig may
+/// drive harder than a ship (the MoorDyn cross-check's 1.5 m / 1.5 s case is
+/// 2.7 g), but beyond this the input is a unit slip (a period in Hz, say).
+pub const MAX_TOP_ACCEL_M_S2: f64 = 5.0 * 9.81;
 
 /// Limiting steepness of a sea state (DNV-RP-C205 §3.5.5.4): S_p = 2π·Hs/(g·Tp²)
 /// at most 1/15 for Tp ≤ 8 s and 1/25 for Tp ≥ 15 s, linear in between.
@@ -676,7 +680,7 @@ fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
             ),
         ));
     }
-    if accel.0 > MAX_TOP_ACCEL_M_S2 {
+    if accel.0 > MAX_SHIP_ACCEL_M_S2 {
         p.push((
             source.into(),
             format!(

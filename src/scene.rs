@@ -1059,11 +1059,7 @@ impl Scene {
         );
         v.range("vessel.gm_t_m", ve.gm_t_m, 0.05, 20.0, "m");
         if let Some(p) = &ve.rao_file {
-            v.check(
-                p.is_file(),
-                "vessel.rao_file",
-                format!("file {} does not exist", p.display()),
-            );
+            v.check(p.is_file(), "vessel.rao_file", missing_file(p));
         }
 
         let a = &self.a_frame;
@@ -1317,8 +1313,14 @@ impl Scene {
                 format!(
                     "the load floats: {} kg in air against {:.1} kg of displaced water \
                      (load.volume_m3 × simulation.water_density_kg_m3); a hanging load must be \
-                     heavier than the water it displaces",
-                    l.mass_kg, buoyant
+                     heavier than the water it displaces{}",
+                    l.mass_kg,
+                    buoyant,
+                    if l.volume_m3 > 100.0 {
+                        " (load.volume_m3 in litres?)"
+                    } else {
+                        ""
+                    }
                 ),
             );
         }
@@ -1379,10 +1381,15 @@ impl Scene {
             v.range("contact.bending_scale", c.bending_scale, 0.0, 1.0, "");
             v.range("contact.mass_scale", c.mass_scale, 1.0, 1e4, "");
             v.range("contact.drum_wound_m", c.drum_wound_m, 0.5, 50.0, "m");
+            // Bounded below by the contact segment, once that one is valid.
             v.range(
                 "contact.span_segment_length_m",
                 c.span_segment_length_m,
-                c.segment_length_m,
+                if (0.02..=1.0).contains(&c.segment_length_m) {
+                    c.segment_length_m
+                } else {
+                    0.02
+                },
                 5.0,
                 "m",
             );
@@ -1411,11 +1418,9 @@ impl Scene {
                     "bare_line.record",
                     "is required with top_motion = \"record\"",
                 ),
-                (TopMotion::Record, Some(p)) => v.check(
-                    p.is_file(),
-                    "bare_line.record",
-                    format!("file {} does not exist", p.display()),
-                ),
+                (TopMotion::Record, Some(p)) => {
+                    v.check(p.is_file(), "bare_line.record", missing_file(p))
+                }
                 (_, Some(_)) => v.problem(
                     "bare_line.record",
                     "is only used with top_motion = \"record\"",
@@ -1574,11 +1579,7 @@ impl Scene {
             }
             SeaSource::Record => match &sea.record {
                 None => v.problem("sea.record", "is required with source = \"record\""),
-                Some(p) => v.check(
-                    p.is_file(),
-                    "sea.record",
-                    format!("file {} does not exist", p.display()),
-                ),
+                Some(p) => v.check(p.is_file(), "sea.record", missing_file(p)),
             },
             SeaSource::Calm => {}
         }
@@ -1694,6 +1695,15 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, path: &Path, what: &str) -> Result<Strin
             ),
         )
     })
+}
+
+/// Why a file a scene names cannot be read as one.
+fn missing_file(p: &Path) -> String {
+    if p.is_dir() {
+        format!("{} is a folder, not a file", p.display())
+    } else {
+        format!("file {} does not exist", p.display())
+    }
 }
 
 /// Collects validation problems.
