@@ -308,14 +308,11 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
                 "sea.omega_max_rad_s",
                 "sea.components",
                 "sea.jitter",
-                "sea.heading_deg",
                 "sea.seed",
-                "vessel.rao_file",
-                "vessel.roll_period_s",
-                "vessel.roll_damping_ratio",
-                "vessel.gm_t_m",
-                "vessel.draft_m",
-            ] {
+            ]
+            .iter()
+            .chain(RAO_SETTINGS)
+            {
                 refuse(f, why);
             }
             // A record is the ship's motion itself ("follow-wave" says as much);
@@ -327,19 +324,22 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
         if s.sea.source == SeaSource::Spectrum && s.vessel.motion == MotionModel::FollowWave {
             let why = "vessel.motion = \"follow-wave\" heaves the ship with the wave, with no \
                        RAO, pitch or roll";
-            for f in [
-                "sea.heading_deg",
-                "vessel.rao_file",
-                "vessel.roll_period_s",
-                "vessel.roll_damping_ratio",
-                "vessel.gm_t_m",
-                "vessel.draft_m",
-            ] {
+            for f in RAO_SETTINGS {
                 refuse(f, why);
             }
         }
     }
 }
+
+/// What sets the ship's RAOs: a table, or the closed form's heading and hull
+/// (`vessel.gm_t_m` is refused everywhere: no RAO uses it).
+const RAO_SETTINGS: &[&str] = &[
+    "sea.heading_deg",
+    "vessel.rao_file",
+    "vessel.roll_period_s",
+    "vessel.roll_damping_ratio",
+    "vessel.draft_m",
+];
 
 /// A start-up ramp (smoothstep 3u² − 2u³ on the motion, u = t/T) adds x·6/T² of
 /// acceleration to a motion that is at x when the run starts: a short ramp is a
