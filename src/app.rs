@@ -15,26 +15,26 @@ use crate::vessel::{RaoTable, ShipMotion, hull_of};
 /// Validates a scene file and everything it refers to (records, RAO tables),
 /// without running it.
 pub fn check(path: &Path) -> Result<Scene> {
-    if let Ok(bytes) = std::fs::read(path) {
-        let text = String::from_utf8_lossy(&bytes);
-        let first = text
-            .lines()
-            .map(str::trim)
-            .find(|l| !l.is_empty() && !l.starts_with('#'))
-            .unwrap_or("");
-        if first.contains(',') && !first.contains('=') && !first.starts_with('[') {
-            return Err(InputErrors::single(
-                path,
-                "(file)",
-                "looks like a CSV table (a record or RAO table), not a scene; a scene names it \
-                 in sea.record, bare_line.record or vessel.rao_file",
-            )
-            .into());
-        }
+    // One read: the file's kind is told before it is parsed as a scene.
+    let bytes = std::fs::read(path).map_err(|e| {
+        InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
+    })?;
+    let text = crate::scene::utf8_text(bytes, path, "a scene is TOML text")?;
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .unwrap_or("");
+    if first.contains(',') && !first.contains('=') && !first.starts_with('[') {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "looks like a CSV table (a record or RAO table), not a scene; a scene names it \
+             in sea.record, bare_line.record or vessel.rao_file",
+        )
+        .into());
     }
-    if let Ok(bytes) = std::fs::read(path)
-        && file_kind(&String::from_utf8_lossy(&bytes)) == FileKind::Sweep
-    {
+    if file_kind(&text) == FileKind::Sweep {
         return Err(InputErrors::single(
             path,
             "(file)",
@@ -43,7 +43,7 @@ pub fn check(path: &Path) -> Result<Scene> {
         )
         .into());
     }
-    let (scene, text) = Scene::load_with_text(path)?;
+    let scene = Scene::from_toml_str(&text, path)?;
     // Statics, geometry, capacities, and the records and RAO tables read whole.
     crate::preflight::check(&scene, path, &text)?;
     Ok(scene)

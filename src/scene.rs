@@ -837,16 +837,6 @@ impl Scene {
         Scene::from_toml_str(&text, path)
     }
 
-    /// As [`Scene::load`], also returning the file's text (for locating fields
-    /// in later checks).
-    pub fn load_with_text(path: &Path) -> Result<(Scene, String), InputErrors> {
-        let bytes = std::fs::read(path).map_err(|e| {
-            InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
-        })?;
-        let text = utf8_text(bytes, path, "a scene is TOML text")?;
-        Scene::from_toml_str(&text, path).map(|s| (s, text))
-    }
-
     /// Parses and validates scene text; `path` names the file in errors and is the
     /// base for relative paths.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Scene, InputErrors> {

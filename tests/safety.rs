@@ -28,6 +28,19 @@ fn run_in(cwd: &Path, args: &[&std::ffi::OsStr]) -> std::process::Output {
         .unwrap()
 }
 
+/// `ahcsim run SCENE --out OUT` in `cwd`.
+fn run_to(cwd: &Path, scene: &Path, out: &Path) -> std::process::Output {
+    run_in(
+        cwd,
+        &[
+            "run".as_ref(),
+            scene.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ],
+    )
+}
+
 /// Names in `dir` that start with a dot (hidden temporary folders).
 fn hidden(dir: &Path) -> Vec<String> {
     std::fs::read_dir(dir)
@@ -43,15 +56,7 @@ fn out_onto_an_existing_file_is_refused_and_the_file_kept() {
     let scene = short_scene(tmp.path());
     let file = tmp.path().join("notes.txt");
     std::fs::write(&file, "my notes").unwrap();
-    let out = run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            scene.as_os_str(),
-            "--out".as_ref(),
-            file.as_os_str(),
-        ],
-    );
+    let out = run_to(tmp.path(), &scene, &file);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -69,15 +74,7 @@ fn out_into_a_folder_of_other_files_is_refused_and_they_are_kept() {
     let dir = tmp.path().join("project");
     std::fs::create_dir(&dir).unwrap();
     std::fs::write(dir.join("report.docx"), "draft").unwrap();
-    let out = run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            scene.as_os_str(),
-            "--out".as_ref(),
-            dir.as_os_str(),
-        ],
-    );
+    let out = run_to(tmp.path(), &scene, &dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("report.docx"), "{err}");
@@ -88,15 +85,7 @@ fn out_into_a_folder_of_other_files_is_refused_and_they_are_kept() {
     // An earlier run folder is replaced, as the README says.
     let run = tmp.path().join("run");
     for _ in 0..2 {
-        let out = run_in(
-            tmp.path(),
-            &[
-                "run".as_ref(),
-                scene.as_os_str(),
-                "--out".as_ref(),
-                run.as_os_str(),
-            ],
-        );
+        let out = run_to(tmp.path(), &scene, &run);
         assert_ok(&out);
     }
     assert!(run.join("summary.json").is_file());
@@ -163,15 +152,7 @@ fn a_killed_run_keeps_the_earlier_folder_and_its_leftovers_are_removed() {
     let tmp = tempfile::tempdir().unwrap();
     let short = short_scene(tmp.path());
     let out_dir = tmp.path().join("out");
-    assert_ok(&run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            short.as_os_str(),
-            "--out".as_ref(),
-            out_dir.as_os_str(),
-        ],
-    ));
+    assert_ok(&run_to(tmp.path(), &short, &out_dir));
     let before = std::fs::read(out_dir.join("timeseries.csv")).unwrap();
     let long = root().join("scenes/paper/table5-level3-55kN-1000m-ahc-off.toml");
     let mut child = Command::new(bin())
@@ -198,15 +179,7 @@ fn a_killed_run_keeps_the_earlier_folder_and_its_leftovers_are_removed() {
         std::fs::read(out_dir.join("timeseries.csv")).unwrap(),
         before
     );
-    assert_ok(&run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            short.as_os_str(),
-            "--out".as_ref(),
-            out_dir.as_os_str(),
-        ],
-    ));
+    assert_ok(&run_to(tmp.path(), &short, &out_dir));
     assert!(hidden(tmp.path()).is_empty(), "{:?}", hidden(tmp.path()));
 }
 
@@ -352,15 +325,7 @@ fn other_outputs_overwrite_nothing_of_the_users() {
     let tmp = tempfile::tempdir().unwrap();
     let scene = short_scene(tmp.path());
     let run = tmp.path().join("run");
-    assert_ok(&run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            scene.as_os_str(),
-            "--out".as_ref(),
-            run.as_os_str(),
-        ],
-    ));
+    assert_ok(&run_to(tmp.path(), &scene, &run));
     let photo = tmp.path().join("photo.png");
     std::fs::write(&photo, "not a plot").unwrap();
     let out = run_in(
@@ -377,15 +342,7 @@ fn other_outputs_overwrite_nothing_of_the_users() {
     // The default plot lands in the run folder, and the folder can be run again.
     assert_ok(&run_in(tmp.path(), &["plot".as_ref(), run.as_os_str()]));
     assert!(run.join("time_histories.png").is_file());
-    assert_ok(&run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            scene.as_os_str(),
-            "--out".as_ref(),
-            run.as_os_str(),
-        ],
-    ));
+    assert_ok(&run_to(tmp.path(), &scene, &run));
 
     let mine = tmp.path().join("mine.csv");
     std::fs::write(&mine, "time_s,heave_m\n0,0\n").unwrap();
@@ -443,15 +400,7 @@ fn other_outputs_overwrite_nothing_of_the_users() {
         assert!(!other.exists());
     }
     let dotted = tmp.path().join("run/.");
-    assert_ok(&run_in(
-        tmp.path(),
-        &[
-            "run".as_ref(),
-            scene.as_os_str(),
-            "--out".as_ref(),
-            dotted.as_os_str(),
-        ],
-    ));
+    assert_ok(&run_to(tmp.path(), &scene, &dotted));
     assert!(hidden(tmp.path()).is_empty() && hidden(&run).is_empty());
 }
 
