@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use sha2::{Digest, Sha256};
 
 use crate::error::{Error, InputErrors, Result};
-use crate::output::{RunDir, Summary, TimeSeries, table2_markdown};
-use crate::scene::{Model, Scene, SpectrumKind};
-use crate::sea::{IrregularSea, Spectrum, elevation_range, record_csv};
-use crate::vessel::{RaoTable, ShipMotion, hull_of};
+use crate::observe::{RunDir, Summary, TimeSeries, table2_markdown};
+use crate::input::{Model, Scene, SpectrumKind};
+use crate::env::sea::{IrregularSea, Spectrum, elevation_range, record_csv};
+use crate::env::rao::RaoTable;
+use crate::env::vessel::{ShipMotion, hull_of};
 
 /// Validates a scene file and everything it refers to (records, RAO tables),
 /// without running it.
@@ -19,7 +20,7 @@ pub fn check(path: &Path) -> Result<Scene> {
     let bytes = std::fs::read(path).map_err(|e| {
         InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
     })?;
-    let text = crate::scene::utf8_text(bytes, path, "a scene is TOML text")?;
+    let text = crate::input::utf8_text(bytes, path, "a scene is TOML text")?;
     let first = text
         .lines()
         .map(str::trim)
@@ -45,7 +46,7 @@ pub fn check(path: &Path) -> Result<Scene> {
     }
     let scene = Scene::from_toml_str(&text, path)?;
     // Statics, geometry, capacities, and the records and RAO tables read whole.
-    crate::preflight::check(&scene, path, &text)?;
+    crate::model::preflight::check(&scene, path, &text)?;
     Ok(scene)
 }
 
@@ -90,8 +91,8 @@ pub fn check_file(path: &Path) -> Result<String> {
         .map(|b| file_kind(&String::from_utf8_lossy(&b)))
         .unwrap_or(FileKind::Unknown);
     if kind == FileKind::Sweep {
-        let sw = crate::sweep::Sweep::load(path)?;
-        crate::sweep::check_fresh_dir(&sw, &sw.out_dir(None))?;
+        let sw = crate::study::sweep::Sweep::load(path)?;
+        crate::study::sweep::check_fresh_dir(&sw, &sw.out_dir(None))?;
         let contact = match sw.runs.first() {
             Some(r) => sw.scene(r)?.contact.is_some(),
             None => false,
@@ -119,7 +120,7 @@ pub fn check_file(path: &Path) -> Result<String> {
     let scene = check(path)?;
     // The run folder the scene names, as `run` without `--out` checks it.
     let (dir, field) = scene.run_dir_from(None);
-    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+    crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)
         .map_err(|m| InputErrors::single(path, field, m))?;
     Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
 }
@@ -170,7 +171,7 @@ pub struct RunReport {
 pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<RunReport> {
     let scene = check(path)?;
     let (dir, field) = scene.run_dir_from(out);
-    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+    crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)
         .map_err(|m| InputErrors::single(path, field, m))?;
     if let Some(r) = record {
         check_recording_path(r, &dir).map_err(|m| InputErrors::single(path, "--record", m))?;
@@ -220,12 +221,12 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
         None => scene.output.record.then(|| run_dir.path("run.rrd")),
     };
     let mut recorder = match &rrd_path {
-        Some(p) => Some(crate::record::Recorder::create(
+        Some(p) => Some(crate::observe::recorder::Recorder::create(
             p,
             scene,
             &match scene.model {
                 Model::Rigid => vec![],
-                Model::Flexible => crate::rope_plan::segment_lengths(&scene.rope),
+                Model::Flexible => crate::rope::plan::segment_lengths(&scene.rope),
             },
             static_tensions(scene).1,
             scene.simulation.dt_s,
@@ -235,9 +236,9 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
     };
     let csv_path = run_dir.path("timeseries.csv");
     let (mut series, failure) = match scene.model {
-        Model::Rigid => crate::analytic::run_streamed(scene, &motion, recorder.as_mut(), &csv_path),
+        Model::Rigid => crate::model::rigid::run_streamed(scene, &motion, recorder.as_mut(), &csv_path),
         Model::Flexible => {
-            crate::flexible::run_streamed(scene, &motion, recorder.as_mut(), &csv_path)
+            crate::model::flexible::run_streamed(scene, &motion, recorder.as_mut(), &csv_path)
         }
     };
     if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
@@ -442,23 +443,23 @@ impl RecordParams {
                 ),
             );
         }
-        if self.components < crate::preflight::MIN_COMPONENTS || self.components > 100_000 {
+        if self.components < crate::model::preflight::MIN_COMPONENTS || self.components > 100_000 {
             bad(
                 "--components",
                 format!(
                     "{} is outside {} to 100000",
                     self.components,
-                    crate::preflight::MIN_COMPONENTS
+                    crate::model::preflight::MIN_COMPONENTS
                 ),
             );
         }
-        if !range(self.dt_s, 1e-3, crate::sea::MAX_RECORD_STEP_S) {
+        if !range(self.dt_s, 1e-3, crate::env::sea::MAX_RECORD_STEP_S) {
             bad(
                 "--dt",
                 format!(
                     "{} is outside 0.001 to {} s",
                     self.dt_s,
-                    crate::sea::MAX_RECORD_STEP_S
+                    crate::env::sea::MAX_RECORD_STEP_S
                 ),
             );
         }
@@ -480,7 +481,7 @@ impl RecordParams {
             }
             (SpectrumKind::Jonswap, Some(tp)) if self.hs_m.is_finite() => {
                 let steep = std::f64::consts::TAU * self.hs_m / (self.gravity_m_s2 * tp * tp);
-                if steep > crate::preflight::limiting_steepness(tp) {
+                if steep > crate::model::preflight::limiting_steepness(tp) {
                     bad(
                         "--tp",
                         format!(
@@ -509,11 +510,11 @@ impl RecordParams {
             SpectrumKind::Jonswap => {
                 let tp = self
                     .tp_s
-                    .unwrap_or_else(|| crate::sea::pm_peak_period(self.hs_m));
+                    .unwrap_or_else(|| crate::env::sea::pm_peak_period(self.hs_m));
                 Spectrum::Jonswap {
                     hs_m: self.hs_m,
                     tp_s: tp,
-                    gamma: crate::sea::dnv_gamma(self.hs_m, tp),
+                    gamma: crate::env::sea::dnv_gamma(self.hs_m, tp),
                 }
             }
         };

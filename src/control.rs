@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
-use crate::scene::{Ahc, AhcMode};
+use crate::input::{Ahc, AhcMode};
 
 /// Winch state and what the controller asked of it in the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -11,31 +11,21 @@
 //! [`hydro`] and [`control`]) → observers ([`output`]). Equations are named after
 //! the paper's numbers.
 
-pub mod analytic;
 pub mod app;
-pub mod bushing;
 pub mod contact;
 pub mod control;
-pub mod drum;
+pub mod env;
 pub mod error;
-pub mod flexible;
-pub mod hydro;
-pub mod impact;
-pub mod output;
-pub mod plot;
-pub mod preflight;
-pub mod record;
+pub mod math;
+pub mod model;
+pub mod observe;
 pub mod rig;
 pub mod rope;
-pub mod rope_plan;
-pub mod scene;
-pub mod sea;
-pub mod sheave;
-pub mod sheave_rig;
+#[path = "scene.rs"]
+pub mod input;
+pub mod solver;
 pub mod source;
 pub mod study;
-pub mod sweep;
-pub mod vessel;
 
 pub use error::{Error, InputError, InputErrors, Result};
-pub use scene::Scene;
+pub use input::Scene;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use ahcsim::app::{self, RecordParams};
-use ahcsim::scene::SpectrumKind;
+use ahcsim::input::SpectrumKind;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// How a sweep or an escape study runs.
@@ -15,7 +15,7 @@ struct Batch {
     out: Option<PathBuf>,
     /// Run only the K-th of N deterministic slices, e.g. 2/8.
     #[arg(long)]
-    shard: Option<ahcsim::sweep::Shard>,
+    shard: Option<ahcsim::study::sweep::Shard>,
     /// Skip runs already in the output folder's results.jsonl.
     #[arg(long)]
     resume: bool,
@@ -26,7 +26,7 @@ struct Batch {
 
 impl Batch {
     /// Sets the thread count and loads the sweep file; returns it and its folder.
-    fn start(&self, file: &std::path::Path) -> ahcsim::Result<(ahcsim::sweep::Sweep, PathBuf)> {
+    fn start(&self, file: &std::path::Path) -> ahcsim::Result<(ahcsim::study::sweep::Sweep, PathBuf)> {
         if self.threads == Some(0) {
             return Err(ahcsim::InputErrors::single(
                 file,
@@ -41,7 +41,7 @@ impl Batch {
                 .build_global()
                 .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
         }
-        let sw = ahcsim::sweep::Sweep::load(file)?;
+        let sw = ahcsim::study::sweep::Sweep::load(file)?;
         let dir = sw.out_dir(self.out.as_deref());
         Ok((sw, dir))
     }
@@ -197,7 +197,7 @@ fn main() -> ExitCode {
         }
         Command::Run { scene, out, record } => app::run(&scene, out.as_deref(), record.as_deref())
             .map(|r| {
-                print!("{}", ahcsim::output::table2_markdown(&r.summary));
+                print!("{}", ahcsim::observe::table2_markdown(&r.summary));
                 println!("\nwrote {}", r.dir.display());
                 if let Some(p) = &record {
                     println!("recorded {}", p.display());
@@ -212,7 +212,7 @@ fn main() -> ExitCode {
                     sweep.display()
                 );
             }
-            let results = ahcsim::sweep::run(&sw, &dir, batch.shard, batch.resume, true)?;
+            let results = ahcsim::study::sweep::run(&sw, &dir, batch.shard, batch.resume, true)?;
             println!("{} runs in {}", results.len(), dir.display());
             Ok(())
         })(),
@@ -243,7 +243,7 @@ fn main() -> ExitCode {
                 )
                 .into());
             }
-            let table = ahcsim::study::run(&sw, &dir, batch.shard, batch.resume, true)?;
+            let table = ahcsim::study::escape::run(&sw, &dir, batch.shard, batch.resume, true)?;
             for c in &table {
                 let label: Vec<String> =
                     c.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
@@ -295,18 +295,18 @@ fn main() -> ExitCode {
             }
             let out = out.unwrap_or_else(|| dirs[0].join(default));
             if study {
-                ahcsim::plot::escape_probability(&dirs[0], &out)?;
+                ahcsim::observe::plot::escape_probability(&dirs[0], &out)?;
             } else if sweep {
-                ahcsim::plot::sweep_extremes(&dirs[0], &out)?;
+                ahcsim::observe::plot::sweep_extremes(&dirs[0], &out)?;
             } else {
-                ahcsim::plot::time_histories(&dirs, &out)?;
+                ahcsim::observe::plot::time_histories(&dirs, &out)?;
             }
             println!("wrote {}", out.display());
             Ok(())
         })(),
         Command::Merge { sweep, shards, out } => (|| {
-            let sw = ahcsim::sweep::Sweep::load(&sweep)?;
-            let results = ahcsim::sweep::merge(&sw, &shards, &out)?;
+            let sw = ahcsim::study::sweep::Sweep::load(&sweep)?;
+            let results = ahcsim::study::sweep::merge(&sw, &shards, &out)?;
             println!("merged {} runs into {}", results.len(), out.display());
             Ok(())
         })(),

@@ -8,11 +8,11 @@
 use std::path::Path;
 
 use crate::error::{InputErrors, Result};
-use crate::scene::{AhcMode, MotionModel, Scene, SeaSource, TopMotion, locate};
-use crate::sea::MotionRecord;
-use crate::sheave::SheaveGeometry;
+use crate::input::{AhcMode, MotionModel, Scene, SeaSource, TopMotion, locate};
+use crate::env::sea::MotionRecord;
+use crate::contact::SheaveGeometry;
 use crate::source::SourceMap;
-use crate::vessel::{ShipMotion, a_frame_points};
+use crate::env::vessel::{ShipMotion, a_frame_points};
 
 /// Static strain above which a steel wire (E ≥ 50 GPa) is past any working load:
 /// a steel wire rope breaks near 0.7–1 % strain (its minimum breaking load over
@@ -169,7 +169,7 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             );
         }
     }
-    if s.model == crate::scene::Model::Rigid {
+    if s.model == crate::input::Model::Rigid {
         let why = "only the flexible model uses it (model = \"rigid\")";
         for f in [
             "rope.tangential_drag_coefficient",
@@ -210,8 +210,8 @@ fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             );
         }
     }
-    if s.model == crate::scene::Model::Flexible {
-        let direct = s.simulation.line_solver == crate::scene::LineSolver::Direct;
+    if s.model == crate::input::Model::Flexible {
+        let direct = s.simulation.line_solver == crate::input::LineSolver::Direct;
         if s.contact.is_some() && s.bare_line.is_none() {
             for f in ["simulation.substeps", "simulation.pgs_iterations"] {
                 refuse(
@@ -419,10 +419,10 @@ pub const MAX_SEGMENTS_PER_ITERATION: f64 = 50.0;
 
 /// The A-frame on the ship, and the load in the water.
 fn geometry(s: &Scene, p: &mut Problems) {
-    if s.model == crate::scene::Model::Flexible
-        && s.simulation.line_solver == crate::scene::LineSolver::Rapier
+    if s.model == crate::input::Model::Flexible
+        && s.simulation.line_solver == crate::input::LineSolver::Rapier
         && s.contact.is_none()
-        && let Some(n) = crate::rope_plan::segment_count(&s.rope)
+        && let Some(n) = crate::rope::plan::segment_count(&s.rope)
     {
         let it = (s.simulation.substeps * s.simulation.pgs_iterations) as f64;
         if n as f64 > MAX_SEGMENTS_PER_ITERATION * it {
@@ -554,8 +554,8 @@ pub const MIN_BAND_ENERGY: f64 = 0.9;
 /// that do not repeat within the run.
 fn spectrum(s: &Scene, p: &mut Problems) {
     let sea = &s.sea;
-    let spec = crate::vessel::spectrum_of(s);
-    if let crate::sea::Spectrum::Jonswap { hs_m, tp_s, .. } = spec {
+    let spec = crate::env::vessel::spectrum_of(s);
+    if let crate::env::sea::Spectrum::Jonswap { hs_m, tp_s, .. } = spec {
         let steep = std::f64::consts::TAU * hs_m / (s.simulation.gravity_m_s2 * tp_s * tp_s);
         let limit = limiting_steepness(tp_s);
         if steep > limit {
@@ -654,7 +654,7 @@ fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
         (_, Some(_)) => "vessel.rao_file",
         _ => "sea.hs_m",
     };
-    if angle.0 > crate::sea::MAX_RECORD_ANGLE_RAD {
+    if angle.0 > crate::env::sea::MAX_RECORD_ANGLE_RAD {
         p.push((
             if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_none() {
                 "vessel.roll_damping_ratio"
@@ -748,7 +748,7 @@ fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
         ));
     }
     if s.rope.shear_modulus_pa >= s.rope.youngs_modulus_pa
-        && s.model == crate::scene::Model::Flexible
+        && s.model == crate::input::Model::Flexible
         && written_g
     {
         p.push((
@@ -879,7 +879,7 @@ fn contact_geometry(s: &Scene, p: &mut Problems) {
     let rb = s.drum.barrel_diameter_m / 2.0;
     let sheave = sheave_centre(s, &g);
     let dist = ((d[0] - sheave[0]).powi(2) + (d[2] - sheave[1]).powi(2)).sqrt();
-    let flange = rb + crate::sheave_rig::DRUM_FLANGE_HEIGHT_M;
+    let flange = rb + crate::rig::sheave::DRUM_FLANGE_HEIGHT_M;
     let clear = flange + g.flange_radius_m() + 2.0 * s.rope.diameter_m;
     if d[0] >= sheave[0] {
         bad(

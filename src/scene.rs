@@ -822,7 +822,7 @@ pub fn sea_state_preset(code: u8) -> Option<SeaStatePreset> {
         code,
         hs_band_m: band,
         hs_m: hs,
-        tp_s: crate::sea::pm_peak_period(hs),
+        tp_s: crate::env::sea::pm_peak_period(hs),
     })
 }
 
@@ -912,7 +912,7 @@ impl Scene {
             && self.sea.gamma.is_none()
         {
             let (hs, tp) = (self.sea.hs_m.unwrap_or(1.0), self.sea.tp_s.unwrap_or(5.0));
-            self.sea.gamma = Some(crate::sea::dnv_gamma(hs, tp));
+            self.sea.gamma = Some(crate::env::sea::dnv_gamma(hs, tp));
         }
     }
 
@@ -1148,7 +1148,7 @@ impl Scene {
             );
         }
         if self.model == Model::Flexible
-            && let Some(n) = crate::rope_plan::segment_count(r)
+            && let Some(n) = crate::rope::plan::segment_count(r)
         {
             v.check(
                 n <= 20_000,
@@ -1164,9 +1164,9 @@ impl Scene {
         // implicit terms give the margin).
         if self.model == Model::Flexible
             && self.simulation.line_solver == LineSolver::Direct
-            && crate::rope_plan::segment_count(r).is_some_and(|n| n <= 20_000)
+            && crate::rope::plan::segment_count(r).is_some_and(|n| n <= 20_000)
         {
-            let shortest = crate::rope_plan::segment_lengths(r)
+            let shortest = crate::rope::plan::segment_lengths(r)
                 .into_iter()
                 .fold(f64::INFINITY, f64::min);
             let c = self.transverse_wave_speed_m_s(r.mass_per_length_kg_m);

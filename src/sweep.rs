@@ -15,10 +15,10 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::error::{Error, InputErrors, Result};
-use crate::output::Stats;
-use crate::scene::{Model, Scene};
+use crate::observe::Stats;
+use crate::input::{Model, Scene};
 use crate::source::SourceMap;
-use crate::vessel::ShipMotion;
+use crate::env::vessel::ShipMotion;
 
 /// A sweep file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -129,7 +129,7 @@ impl Sweep {
     pub fn load(path: &Path) -> Result<Sweep> {
         let bytes = std::fs::read(path)
             .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
-        let text = crate::scene::utf8_text(bytes, path, "a sweep file is TOML text")?;
+        let text = crate::input::utf8_text(bytes, path, "a sweep file is TOML text")?;
         if crate::app::file_kind(&text) == crate::app::FileKind::Scene {
             return Err(sweep_err(
                 path,
@@ -422,7 +422,7 @@ impl Sweep {
         };
         let scene = Scene::from_toml_str(&text, &self.base_path).map_err(relabel)?;
         let varied: Vec<&str> = self.spec.axes.iter().map(|a| a.field.as_str()).collect();
-        match crate::preflight::check_varied(&scene, &self.base_path, &text, &varied) {
+        match crate::model::preflight::check_varied(&scene, &self.base_path, &text, &varied) {
             Ok(_) => Ok(scene),
             Err(Error::Input(e)) => Err(relabel(e)),
             Err(e) => Err(e),
@@ -500,8 +500,8 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
     let scene = sweep.scene(plan)?;
     let motion = ShipMotion::from_scene(&scene)?;
     let (series, failure) = match scene.model {
-        Model::Rigid => crate::analytic::run(&scene, &motion),
-        Model::Flexible => crate::flexible::run(&scene, &motion),
+        Model::Rigid => crate::model::rigid::run(&scene, &motion),
+        Model::Flexible => crate::model::flexible::run(&scene, &motion),
     };
     // An interrupted run is no result: it is not written, and `--resume` runs it.
     if let Some(e @ Error::Interrupted { .. }) = failure {
@@ -691,10 +691,10 @@ const TABLE_FILES: &[&str] = &[
     "escape_study.md",
 ];
 
-/// Whether `dir` may take a sweep's outputs ([`crate::output::check_out_dir`]):
+/// Whether `dir` may take a sweep's outputs ([`crate::observe::check_out_dir`]):
 /// an input error on the sweep file if not.
 pub fn check_batch_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
-    crate::output::check_out_dir(dir, BATCH_FILES)
+    crate::observe::check_out_dir(dir, BATCH_FILES)
         .map_err(|m| sweep_err(&sweep.path, "--out", m).into())
 }
 
@@ -876,7 +876,7 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
         }
         rows.push(row);
     }
-    crate::output::write_table(
+    crate::observe::write_table(
         dir,
         "summary",
         &format!("# Sweep {}\n\n", sweep.spec.name),

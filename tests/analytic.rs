@@ -2,8 +2,8 @@
 
 use std::f64::consts::PI;
 
-use ahcsim::analytic;
-use ahcsim::vessel::ShipMotion;
+use ahcsim::model::rigid as analytic;
+use ahcsim::env::vessel::ShipMotion;
 
 use crate::common::{CALM_RIGID, rel, scene, scene_from, up_crossings};
 
@@ -112,7 +112,7 @@ fn drag_dissipates_energy() {
 fn ideal_ahc_cancels_load_heave_in_the_rigid_model() {
     let off = scene("scenes/paper/table2-level3-rigid.toml");
     let mut on = off.clone();
-    on.ahc.mode = ahcsim::scene::AhcMode::Ideal;
+    on.ahc.mode = ahcsim::input::AhcMode::Ideal;
     on.simulation.duration_s = 120.0;
     let mut off = off;
     off.simulation.duration_s = 120.0;

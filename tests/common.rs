@@ -86,7 +86,7 @@ pub fn assert_ok(out: &std::process::Output) {
 }
 
 /// Range (max − min) of a run's column.
-pub fn range(series: &ahcsim::output::TimeSeries, name: &str) -> f64 {
+pub fn range(series: &ahcsim::observe::TimeSeries, name: &str) -> f64 {
     let st = &series.stats()[name];
     st.max - st.min
 }

@@ -2,11 +2,12 @@
 //! the capstan equation, the force balance of the wrap, rolling without slip, and
 //! the escape criterion.
 
-use ahcsim::impact::{GrooveProfile, ImpactLaw, hertz_stiffness};
+use ahcsim::contact::{GrooveProfile, ImpactLaw, hertz_stiffness};
 use ahcsim::rope::RopeProps;
-use ahcsim::scene::LineSolver;
-use ahcsim::sheave::SheaveGeometry;
-use ahcsim::sheave_rig::{End, SheaveModel, SheaveRigSpec};
+use ahcsim::input::LineSolver;
+use ahcsim::contact::SheaveGeometry;
+use ahcsim::model::SheaveModel;
+use ahcsim::rig::sheave::{End, SheaveRigSpec};
 use rapier3d_f64::math::Vector;
 
 use crate::common::{range, root};
@@ -45,14 +46,12 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
     let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
     let rp = g.pitch_radius_m;
     let rope = RopeProps::from_scene(&scene);
-    let direct = (solver == Solver::Direct).then(|| {
-        ImpactLaw::standard(
-            scene.rope.diameter_m,
-            scene.rope.youngs_modulus_pa,
-            rope.mass_per_m * 0.1,
-            friction,
-        )
-    });
+    let law = ImpactLaw::standard(
+        scene.rope.diameter_m,
+        scene.rope.youngs_modulus_pa,
+        rope.mass_per_m * 0.1,
+        friction,
+    );
     SheaveRigSpec {
         geometry: g,
         rope: RopeProps::from_scene(&scene),
@@ -73,7 +72,11 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
         origin: rapier3d_f64::math::Pose::IDENTITY,
         mount_kinematic: false,
         drum: None,
-        direct,
+        solver: match solver {
+            Solver::Direct => LineSolver::Direct,
+            Solver::Rapier => LineSolver::Rapier,
+        },
+        law,
     }
 }
 
@@ -372,9 +375,9 @@ both_solvers!(
 /// chain, and nothing escapes.
 fn coupled_still(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
-    s.ahc.mode = ahcsim::scene::AhcMode::Off;
-    let motion = ahcsim::vessel::ShipMotion::calm();
-    let mut sim = ahcsim::flexible::FlexibleSim::new(&s, &motion).unwrap();
+    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    let motion = ahcsim::env::vessel::ShipMotion::calm();
+    let mut sim = ahcsim::model::flexible::FlexibleSim::new(&s, &motion).unwrap();
     {
         let c = sim.contact.as_ref().unwrap();
         assert_eq!(
@@ -440,8 +443,8 @@ fn payout_beyond_the_local_rope_stops_the_run() {
     let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
     s.contact.as_mut().unwrap().drum_side_length_m = 0.3;
     s.simulation.duration_s = 20.0;
-    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (_, err) = ahcsim::flexible::run(&s, &motion);
+    let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (_, err) = ahcsim::model::flexible::run(&s, &motion);
     let err = err.expect("ran on with 0.3 m of drum-side rope");
     assert_eq!(err.exit_code(), 3);
     let msg = err.to_string();
@@ -462,12 +465,12 @@ both_solvers!(
 fn coupled_ahc(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.simulation.duration_s = 20.0;
-    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     assert_eq!(series.events.get("escape_events"), Some(&0.0));
     let lat = series.column("rope_lateral_offset_m").unwrap();
-    let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let lip = ahcsim::contact::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
     let worst = lat.iter().cloned().fold(0.0, f64::max);
     eprintln!("coupled AHC ({solver:?}): max lateral offset {worst:.5} m (lip {lip:.4} m)");
     assert!(worst < 0.5 * lip);
@@ -487,8 +490,8 @@ fn groove_escapes(solver: Solver) {
     let run = |rel: &str| {
         let mut s = contact_scene(rel, solver);
         s.simulation.duration_s = 13.0;
-        let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
-        let (series, err) = ahcsim::flexible::run(&s, &motion);
+        let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::flexible::run(&s, &motion);
         assert!(err.is_none(), "{rel}: {err:?}");
         let lat = series.column("rope_lateral_offset_m").unwrap();
         let worst = lat.iter().cloned().fold(0.0, f64::max);
@@ -501,7 +504,7 @@ fn groove_escapes(solver: Solver) {
     );
     assert!(shallow["escape_events"] >= 1.0);
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
-    let lip = ahcsim::sheave::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let lip = ahcsim::contact::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
     assert!(shallow["first_escape_lateral_offset_m"].abs() > lip);
     assert!(shallow["first_escape_tension_before_n"] > 0.0);
     assert!(
@@ -532,12 +535,12 @@ fn escape_study_stops_on_the_interval_width() {
         ),
     )
     .unwrap();
-    let sw = ahcsim::sweep::Sweep::load(&study).unwrap();
+    let sw = ahcsim::study::sweep::Sweep::load(&study).unwrap();
     let out = dir.path().join("out");
-    let table = ahcsim::study::run(&sw, &out, None, false, false).unwrap();
+    let table = ahcsim::study::escape::run(&sw, &out, None, false, false).unwrap();
     assert_eq!(table.len(), 2);
     let lines = std::fs::read_to_string(out.join("results.jsonl")).unwrap();
-    let results: Vec<ahcsim::sweep::RunResult> = lines
+    let results: Vec<ahcsim::study::sweep::RunResult> = lines
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
@@ -549,7 +552,7 @@ fn escape_study_stops_on_the_interval_width() {
             .filter(|r| r.metrics["escape_events"] > 0.0)
             .count();
         assert_eq!(k, c.escaped);
-        let (lo, hi) = ahcsim::sweep::wilson_interval(k as u64, c.runs as u64, 1.959963984540054);
+        let (lo, hi) = ahcsim::study::sweep::wilson_interval(k as u64, c.runs as u64, 1.959963984540054);
         assert!((c.interval.0 - lo).abs() < 1e-12 && (c.interval.1 - hi).abs() < 1e-12);
         // One run never settles it (n = 1 gives a width of 0.79); all three seeds
         // run only if the first two disagree.
@@ -583,10 +586,10 @@ both_solvers!(
 fn drum_winds(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss4-55kN-no-ahc-contact.toml", solver);
     s.simulation.duration_s = 12.0;
-    s.ahc.mode = ahcsim::scene::AhcMode::Ideal;
+    s.ahc.mode = ahcsim::input::AhcMode::Ideal;
     s.contact.as_mut().unwrap().drum = true;
-    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let col = |n: &str| series.column(n).unwrap();
     let (pay, wrap, cmd) = (col("drum_payout_m"), col("drum_wrap_rad"), col("payout_m"));
@@ -759,8 +762,8 @@ fn direct_top_of_sea_state_4_on_the_beam_lifts_the_rope_out_of_the_standard_groo
     s.simulation.duration_s = 30.0;
     assert_eq!(s.simulation.line_solver, LineSolver::Direct);
     assert_eq!(s.sheave.groove_depth_ratio, 1.5, "the standard groove");
-    let motion = ahcsim::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::flexible::run(&s, &motion);
+    let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let e = &series.events;
     let lip = SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use ahcsim::Scene;
-use ahcsim::flexible::{self, FlexibleSim};
-use ahcsim::vessel::ShipMotion;
+use ahcsim::model::flexible::{self, FlexibleSim};
+use ahcsim::env::vessel::ShipMotion;
 use rapier3d_f64::math::Vector;
 
 use crate::common::{range, rel, root, scene, up_crossings};
@@ -137,7 +137,7 @@ fn direct_solver_holds_statics_and_natural_period() {
         (1000.0, 2000, 0.002, 4.0, 12.0),
     ] {
         let s = bare(length, |s| {
-            s.simulation.line_solver = ahcsim::scene::LineSolver::Direct;
+            s.simulation.line_solver = ahcsim::input::LineSolver::Direct;
             s.simulation.dt_s = dt;
             s.simulation.output_interval_s = dt;
             s.simulation.substeps = 1;
@@ -181,12 +181,12 @@ fn direct_solver_holds_statics_and_natural_period() {
 fn slack_and_snap_under_violent_heave() {
     for direct in [false, true] {
         let s = bare(1000.0, |s| {
-            s.bare_line.as_mut().unwrap().top_motion = ahcsim::scene::TopMotion::Sinusoid;
+            s.bare_line.as_mut().unwrap().top_motion = ahcsim::input::TopMotion::Sinusoid;
             s.bare_line.as_mut().unwrap().amplitude_m = 1.5;
             s.bare_line.as_mut().unwrap().period_s = 2.0;
             s.simulation.duration_s = 30.0;
             if direct {
-                s.simulation.line_solver = ahcsim::scene::LineSolver::Direct;
+                s.simulation.line_solver = ahcsim::input::LineSolver::Direct;
                 s.simulation.substeps = 1;
             }
         });
@@ -242,7 +242,7 @@ fn ideal_ahc_cuts_load_heave_by_90_percent() {
 #[test]
 fn realistic_ahc_respects_winch_limits() {
     let mut s = paper_55kn("on", 60.0);
-    s.ahc.mode = ahcsim::scene::AhcMode::Realistic;
+    s.ahc.mode = ahcsim::input::AhcMode::Realistic;
     s.ahc.sensor_delay_s = 0.05;
     s.ahc.sensor_noise_m = 0.005;
     s.ahc.max_speed_m_s = 0.8;
@@ -336,7 +336,7 @@ fn drum_body_follows_ideal_ahc() {
 fn drum_body_renders_beyond_its_torque_limit() {
     let mut s = paper_55kn("on", 3.0);
     s.drum.body = true;
-    s.ahc.mode = ahcsim::scene::AhcMode::Realistic;
+    s.ahc.mode = ahcsim::input::AhcMode::Realistic;
     let r = s.drum.barrel_diameter_m / 2.0;
     s.ahc.max_torque_n_m = 0.5 * ahcsim::rope::static_top_tension_n(&s) * r;
     let (series, err) = flexible::run(&s, &ShipMotion::calm());
@@ -368,7 +368,7 @@ fn bundled_bare_scene_exists() {
 fn halving_segment_length_changes_tension_extremes_by_under_2_percent() {
     let extremes = |seg: f64| {
         let mut s = paper_55kn("on", 60.0);
-        s.ahc.mode = ahcsim::scene::AhcMode::Realistic;
+        s.ahc.mode = ahcsim::input::AhcMode::Realistic;
         s.rope.segments.fine_length_m = seg;
         s.rope.segments.coarse_length_m = seg;
         let motion = ShipMotion::from_scene(&s).unwrap();

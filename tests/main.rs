@@ -3,6 +3,7 @@
 //! independent reference: analytic solutions or published formulas.
 
 mod analytic;
+mod architecture;
 mod cli;
 mod common;
 mod contact;

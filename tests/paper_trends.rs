@@ -4,13 +4,13 @@
 //! displacement.
 
 use ahcsim::Scene;
-use ahcsim::flexible;
-use ahcsim::scene::AhcMode;
-use ahcsim::vessel::ShipMotion;
+use ahcsim::model::flexible;
+use ahcsim::input::AhcMode;
+use ahcsim::env::vessel::ShipMotion;
 
 use crate::common::{range, scene};
 
-fn run(level: u8, mass_kg: f64, ahc: AhcMode) -> ahcsim::output::TimeSeries {
+fn run(level: u8, mass_kg: f64, ahc: AhcMode) -> ahcsim::observe::TimeSeries {
     let mut s: Scene = scene(&format!(
         "scenes/paper/table5-level{level}-55kN-1000m-ahc-on.toml"
     ));

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use ahcsim::app::RecordParams;
-use ahcsim::sea::*;
+use ahcsim::env::sea::*;
 
 use crate::common::{rel, root, up_crossings};
 

@@ -126,7 +126,7 @@ fn a_bad_sweep_value_is_an_input_error_before_anything_runs() {
 /// (p̂ + z²/2n ± z·√(p̂(1−p̂)/n + z²/4n²)) / (1 + z²/n), z = 1.96.
 #[test]
 fn wilson_interval_known_values() {
-    use ahcsim::sweep::wilson_interval;
+    use ahcsim::study::sweep::wilson_interval;
     let close = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 5e-4 && (a.1 - b.1).abs() < 5e-4;
     assert!(
         close(wilson_interval(0, 20, 1.96), (0.0, 0.1611)),

@@ -1,8 +1,9 @@
 //! Vessel: Eq 3–5 kinematics written out by hand, finite differences, RAO limits.
 
-use ahcsim::scene::AFrame;
-use ahcsim::sea::{IrregularSea, WaveComponent};
-use ahcsim::vessel::*;
+use ahcsim::input::AFrame;
+use ahcsim::env::sea::{IrregularSea, WaveComponent};
+use ahcsim::env::rao::*;
+use ahcsim::env::vessel::*;
 use nalgebra::Vector3;
 
 use crate::common::rel;

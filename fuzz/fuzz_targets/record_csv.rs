@@ -5,7 +5,7 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    if let Ok(rec) = ahcsim::sea::MotionRecord::from_csv_bytes(data, std::path::Path::new("fuzz.csv")) {
+    if let Ok(rec) = ahcsim::env::sea::MotionRecord::from_csv_bytes(data, std::path::Path::new("fuzz.csv")) {
         for i in 0..8 {
             let t = rec.duration_s * i as f64 / 7.0;
             let [z, zd, zdd] = rec.heave.eval(t);

@@ -1,0 +1,261 @@
+//! The ship's response amplitude operators: a table read from a file, or the
+//! closed form of a box hull (Eq 1–2).
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use nalgebra::Complex;
+
+use crate::error::{InputError, InputErrors};
+
+/// Response amplitude operators: complex response per unit wave amplitude at O,
+/// tabulated over ω (heave m/m, pitch rad/m, roll rad/m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaoTable {
+    /// Frequencies, increasing.
+    pub omega: Vec<f64>,
+    /// Heave response.
+    pub heave: Vec<Complex<f64>>,
+    /// Pitch response.
+    pub pitch: Vec<Complex<f64>>,
+    /// Roll response.
+    pub roll: Vec<Complex<f64>>,
+}
+
+/// Inputs of the closed-form RAOs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HullParticulars {
+    /// Length.
+    pub length_m: f64,
+    /// Breadth.
+    pub beam_m: f64,
+    /// Draught.
+    pub draft_m: f64,
+    /// Natural roll period.
+    pub roll_period_s: f64,
+    /// Roll damping ratio.
+    pub roll_damping_ratio: f64,
+    /// Gravity.
+    pub g: f64,
+}
+
+/// Closed-form RAOs of a homogeneously loaded box-shaped hull at zero speed.
+///
+/// Heave and pitch: Jensen, Mansour & Olsen, "Estimation of ship motions using
+/// closed-form expressions", Ocean Eng. 31 (2004) 61–85, with Fn = 0:
+/// k = ω²/g, k_e = |k cos β|, σ = k_e·L/2, κ = e^(−k_e·T), A = 2 sin(kB/2)·e^(−kT),
+/// f = √((1−kT)² + (A²/(kB))²), F = κ f sin σ/σ, G = κ f (6/L)(1/σ)(sin σ/σ − cos σ),
+/// heave = F / (1 − 2kT + i·A²/(kB)), pitch = i·sgn(d_x)·G / (same), so that in
+/// long waves heave → 1 and pitch → the wave slope.
+///
+/// Roll (not from Jensen et al.): the effective-wave-slope model, a linear
+/// oscillator with natural period T₄ and damping ratio ζ₄ forced by the beam-wise
+/// slope k·d_y, reduced by e^(−kT) and by sinc(k·|d_y|·B/2) for waves short against
+/// the beam: roll = −i·k·d_y·e^(−kT)·sinc / (1 − (ω/ω₄)² + 2iζ₄ω/ω₄).
+pub fn closed_form_rao(hull: &HullParticulars, heading_deg: f64, omega: f64) -> [Complex<f64>; 3] {
+    let HullParticulars {
+        length_m: l,
+        beam_m: b,
+        draft_m: t,
+        ..
+    } = *hull;
+    let beta = heading_deg.to_radians();
+    let (dx, dy) = (-beta.cos(), -beta.sin());
+    let k = omega * omega / hull.g;
+    let ke = k * dx.abs();
+    let sigma = ke * l / 2.0;
+    let kappa = (-ke * t).exp();
+    let a = 2.0 * (k * b / 2.0).sin() * (-k * t).exp();
+    let damp = if k > 0.0 { a * a / (k * b) } else { 0.0 };
+    let f = ((1.0 - k * t).powi(2) + damp * damp).sqrt();
+    let (sinc, g_shape) = if sigma < 1e-4 {
+        (1.0, 2.0 * sigma / l)
+    } else {
+        let s = sigma.sin() / sigma;
+        (s, (6.0 / l) / sigma * (s - sigma.cos()))
+    };
+    let big_f = kappa * f * sinc;
+    let big_g = kappa * f * g_shape;
+    let denom = Complex::new(1.0 - 2.0 * k * t, damp);
+    let heave = Complex::new(big_f, 0.0) / denom;
+    let pitch = Complex::new(0.0, dx.signum() * big_g) / denom;
+    let w4 = 2.0 * PI / hull.roll_period_s;
+    let r = omega / w4;
+    let kb = k * dy.abs() * b / 2.0;
+    let beam_sinc = if kb < 1e-6 { 1.0 } else { kb.sin() / kb };
+    let roll = Complex::new(0.0, -k * dy * (-k * t).exp() * beam_sinc)
+        / Complex::new(1.0 - r * r, 2.0 * hull.roll_damping_ratio * r);
+    [heave, pitch, roll]
+}
+
+impl RaoTable {
+    /// Tabulates [`closed_form_rao`] at `n` frequencies over [lo, hi].
+    pub fn closed_form(
+        hull: &HullParticulars,
+        heading_deg: f64,
+        lo: f64,
+        hi: f64,
+        n: usize,
+    ) -> Self {
+        let mut t = RaoTable {
+            omega: vec![],
+            heave: vec![],
+            pitch: vec![],
+            roll: vec![],
+        };
+        for i in 0..n {
+            let w = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+            let [h, p, r] = closed_form_rao(hull, heading_deg, w);
+            t.omega.push(w);
+            t.heave.push(h);
+            t.pitch.push(p);
+            t.roll.push(r);
+        }
+        t
+    }
+
+    /// Reads a table from CSV with columns `omega_rad_s, heave_amp_m_m,
+    /// heave_phase_deg, pitch_amp_deg_m, pitch_phase_deg, roll_amp_deg_m,
+    /// roll_phase_deg` (phase: response = amp·cos(ωt + ε + phase) for a wave
+    /// a·cos(ωt + ε) at O).
+    pub fn from_csv(path: &Path) -> Result<Self, InputErrors> {
+        let err = |line: Option<usize>, field: &str, msg: String| {
+            InputErrors(vec![InputError {
+                file: path.to_path_buf(),
+                line,
+                column: None,
+                field: field.into(),
+                message: msg,
+            }])
+        };
+        let bytes = std::fs::read(path)
+            .map_err(|e| err(None, "(file)", format!("cannot read the RAO table: {e}")))?;
+        let bytes = crate::input::utf8_text(bytes, path, "an RAO table is CSV text")?.into_bytes();
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .from_reader(&bytes[..]);
+        const COLS: [&str; 7] = [
+            "omega_rad_s",
+            "heave_amp_m_m",
+            "heave_phase_deg",
+            "pitch_amp_deg_m",
+            "pitch_phase_deg",
+            "roll_amp_deg_m",
+            "roll_phase_deg",
+        ];
+        let headers = rdr
+            .headers()
+            .map_err(|e| err(Some(1), "(header)", e.to_string()))?
+            .clone();
+        let idx: Vec<usize> = COLS
+            .iter()
+            .map(|c| {
+                headers
+                    .iter()
+                    .position(|h| h == *c)
+                    .ok_or_else(|| err(Some(1), c, format!("missing column `{c}`")))
+            })
+            .collect::<Result<_, _>>()?;
+        let mut t = RaoTable {
+            omega: vec![],
+            heave: vec![],
+            pitch: vec![],
+            roll: vec![],
+        };
+        let d2r = PI / 180.0;
+        for rec in rdr.records() {
+            let rec = rec.map_err(|e| err(None, "(row)", e.to_string()))?;
+            let line = rec.position().map(|p| p.line() as usize);
+            let mut vals = [0.0; 7];
+            for (k, &c) in idx.iter().enumerate() {
+                let s = rec.get(c).unwrap_or("");
+                vals[k] = s
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| err(line, COLS[k], format!("`{s}` is not a finite number")))?;
+            }
+            if let Some(&prev) = t.omega.last()
+                && vals[0] <= prev
+            {
+                return Err(err(line, "omega_rad_s", "must increase strictly".into()));
+            }
+            if vals[1] > 3.0 {
+                return Err(err(
+                    line,
+                    "heave_amp_m_m",
+                    format!(
+                        "{} m/m: a ship's heave RAO is below about 2 m/m even at resonance \
+                         (amplitudes in cm/m or ×10?)",
+                        vals[1]
+                    ),
+                ));
+            }
+            if vals[0] < 0.0 || vals[1] < 0.0 || vals[3] < 0.0 || vals[5] < 0.0 {
+                return Err(err(
+                    line,
+                    "(row)",
+                    "frequencies and amplitudes must be ≥ 0".into(),
+                ));
+            }
+            t.omega.push(vals[0]);
+            t.heave.push(Complex::from_polar(vals[1], vals[2] * d2r));
+            t.pitch
+                .push(Complex::from_polar(vals[3] * d2r, vals[4] * d2r));
+            t.roll
+                .push(Complex::from_polar(vals[5] * d2r, vals[6] * d2r));
+        }
+        if t.omega.len() < 2 {
+            return Err(err(None, "(file)", "needs at least 2 rows".into()));
+        }
+        Ok(t)
+    }
+
+    /// Writes the table as CSV (the format [`RaoTable::from_csv`] reads).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from(
+            "omega_rad_s,heave_amp_m_m,heave_phase_deg,pitch_amp_deg_m,pitch_phase_deg,roll_amp_deg_m,roll_phase_deg\n",
+        );
+        for i in 0..self.omega.len() {
+            let (h, p, r) = (self.heave[i], self.pitch[i], self.roll[i]);
+            s.push_str(&format!(
+                "{:.4},{:.6},{:.3},{:.6},{:.3},{:.6},{:.3}\n",
+                self.omega[i],
+                h.norm(),
+                h.arg().to_degrees(),
+                p.norm().to_degrees(),
+                p.arg().to_degrees(),
+                r.norm().to_degrees(),
+                r.arg().to_degrees()
+            ));
+        }
+        s
+    }
+
+    /// Linear interpolation of amplitude and (shortest-way) phase at ω; None
+    /// outside the table.
+    pub fn at(&self, omega: f64) -> Option<[Complex<f64>; 3]> {
+        let n = self.omega.len();
+        if omega < self.omega[0] || omega > self.omega[n - 1] {
+            return None;
+        }
+        let i = self.omega.partition_point(|&w| w <= omega).clamp(1, n - 1) - 1;
+        let u = (omega - self.omega[i]) / (self.omega[i + 1] - self.omega[i]);
+        let lerp = |a: Complex<f64>, b: Complex<f64>| {
+            let amp = a.norm() + u * (b.norm() - a.norm());
+            let mut dp = b.arg() - a.arg();
+            if dp > PI {
+                dp -= 2.0 * PI;
+            } else if dp < -PI {
+                dp += 2.0 * PI;
+            }
+            Complex::from_polar(amp, a.arg() + u * dp)
+        };
+        Some([
+            lerp(self.heave[i], self.heave[i + 1]),
+            lerp(self.pitch[i], self.pitch[i + 1]),
+            lerp(self.roll[i], self.roll[i + 1]),
+        ])
+    }
+}

@@ -1,0 +1,412 @@
+//! Ship motion in the sea and the kinematics of the A-frame (Eq 3–5).
+//!
+//! Ship frame: origin O, x aft (towards the A-frame at the stern), z up, y = z × x.
+//! Attitude R = R_y(pitch)·R_x(roll); positive pitch lowers points at +x (Eq 3).
+//! Wave heading β: 180° = head seas (waves travel aft, +x), 90° = beam seas
+//! (waves travel along −y); the propagation direction is d = (−cos β, −sin β).
+
+use std::path::Path;
+
+use nalgebra::{Complex, Matrix3, Vector3};
+
+use super::rao::{HullParticulars, RaoTable};
+use super::sea::{IrregularSea, MotionRecord, Spectrum};
+use crate::error::InputErrors;
+use crate::input::{AFrame, MotionModel, Scene, SeaSource, SpectrumKind};
+
+/// Heave, pitch and roll of the ship: value, rate, acceleration of each.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShipState {
+    /// Heave of O: [m, m/s, m/s²].
+    pub heave: [f64; 3],
+    /// Pitch: [rad, rad/s, rad/s²].
+    pub pitch: [f64; 3],
+    /// Roll: [rad, rad/s, rad/s²].
+    pub roll: [f64; 3],
+}
+
+/// Position, velocity and acceleration of a point in the inertial frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointKinematics {
+    /// Position (m).
+    pub p: Vector3<f64>,
+    /// Velocity (m/s).
+    pub v: Vector3<f64>,
+    /// Acceleration (m/s²).
+    pub a: Vector3<f64>,
+}
+
+fn ry(t: f64) -> [Matrix3<f64>; 3] {
+    let (s, c) = t.sin_cos();
+    [
+        Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        Matrix3::new(-s, 0.0, c, 0.0, 0.0, 0.0, -c, 0.0, -s),
+        Matrix3::new(-c, 0.0, -s, 0.0, 0.0, 0.0, s, 0.0, -c),
+    ]
+}
+
+fn rx(t: f64) -> [Matrix3<f64>; 3] {
+    let (s, c) = t.sin_cos();
+    [
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        Matrix3::new(0.0, 0.0, 0.0, 0.0, -s, -c, 0.0, c, -s),
+        Matrix3::new(0.0, 0.0, 0.0, 0.0, -c, s, 0.0, -s, -c),
+    ]
+}
+
+impl ShipState {
+    /// R, Ṙ and R̈ of the ship attitude R = R_y(θ)·R_x(φ).
+    pub fn rotation(&self) -> [Matrix3<f64>; 3] {
+        let [th, thd, thdd] = self.pitch;
+        let [ph, phd, phdd] = self.roll;
+        let y = ry(th);
+        let x = rx(ph);
+        let yd = y[1] * thd;
+        let xd = x[1] * phd;
+        let ydd = y[2] * thd * thd + y[1] * thdd;
+        let xdd = x[2] * phd * phd + x[1] * phdd;
+        [
+            y[0] * x[0],
+            yd * x[0] + y[0] * xd,
+            ydd * x[0] + 2.0 * yd * xd + y[0] * xdd,
+        ]
+    }
+
+    /// Kinematics of a point fixed in the ship frame at `local` (the homogeneous
+    /// transform of Eq 3 and its time derivatives, Eq 5).
+    pub fn point(&self, local: &Vector3<f64>) -> PointKinematics {
+        let [r, rd, rdd] = self.rotation();
+        let o = Vector3::new(0.0, 0.0, self.heave[0]);
+        let od = Vector3::new(0.0, 0.0, self.heave[1]);
+        let odd = Vector3::new(0.0, 0.0, self.heave[2]);
+        PointKinematics {
+            p: o + r * local,
+            v: od + rd * local,
+            a: odd + rdd * local,
+        }
+    }
+}
+
+/// The A-frame pivot A and tip B in the ship frame (Eq 3's local vector).
+pub fn a_frame_points(a: &AFrame) -> (Vector3<f64>, Vector3<f64>) {
+    let alpha = a.alpha_deg.to_radians();
+    let pa = Vector3::new(a.l_oa_m, 0.0, 0.0);
+    let pb = Vector3::new(
+        a.l_oa_m + a.l_ab_m * alpha.cos(),
+        0.0,
+        a.l_ab_m * alpha.sin(),
+    );
+    (pa, pb)
+}
+
+/// One wave component's share of the three motion channels (heave, pitch,
+/// roll): Re(A·e^{i(ωt + phase)}) each, with A the component's amplitude times
+/// the channel's RAO.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Harmonic {
+    omega: f64,
+    phase: f64,
+    amp: [Complex<f64>; 3],
+}
+
+/// Displacement, velocity and acceleration of the three channels at `t`: one
+/// sin_cos per component for all three.
+fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    for c in h {
+        add_harmonic(&mut out, c, (c.omega * t + c.phase).sin_cos());
+    }
+    out
+}
+
+/// One component's share, with (sin, cos) of its phase ωt + φ.
+fn add_harmonic(out: &mut [[f64; 3]; 3], c: &Harmonic, (s, co): (f64, f64)) {
+    for (o, a) in out.iter_mut().zip(&c.amp) {
+        // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in this
+        // order, a real A gives exactly the elevation's sums).
+        let (w, w2) = (a * c.omega, a * c.omega * c.omega);
+        o[0] += a.re * co - a.im * s;
+        o[1] -= w.re * s + w.im * co;
+        o[2] -= w2.re * co - w2.im * s;
+    }
+}
+
+/// Evaluates a ship motion at times one step apart without a sin_cos per wave
+/// component: each component's phasor e^{i(ωt + φ)} is turned by e^{iωh} per
+/// step, and recomputed exactly every [`RESYNC_STEPS`] steps or whenever the time
+/// is not the next step. Over 60 s at 2 ms it stays within 2e-14 of the exact
+/// sums (test `phasor_stepped_motion_equals_the_exact_sums`).
+#[derive(Debug, Clone)]
+pub struct MotionStepper {
+    h: f64,
+    t: f64,
+    count: usize,
+    phasors: Vec<(f64, f64)>,
+    turns: Vec<(f64, f64)>,
+}
+
+/// Steps between exact phasors in a [`MotionStepper`].
+const RESYNC_STEPS: usize = 1000;
+
+impl MotionStepper {
+    /// For steps of `h` seconds.
+    pub fn new(h: f64) -> Self {
+        MotionStepper {
+            h,
+            t: f64::NAN,
+            count: 0,
+            phasors: vec![],
+            turns: vec![],
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Source {
+    Calm,
+    Spectral {
+        sea: IrregularSea,
+        harmonics: Vec<Harmonic>,
+    },
+    Record(MotionRecord),
+}
+
+/// The ship's motion over time, from a sea (through RAOs or "follow the wave") or
+/// from a record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShipMotion {
+    source: Source,
+    /// Start-up ramp length (0: none).
+    ramp_s: f64,
+}
+
+impl ShipMotion {
+    /// A ship at rest.
+    pub fn calm() -> Self {
+        ShipMotion {
+            source: Source::Calm,
+            ramp_s: 0.0,
+        }
+    }
+
+    /// From an irregular sea through an RAO table (None: follow the wave — heave
+    /// equals the elevation at O, no pitch or roll).
+    pub fn from_sea(sea: IrregularSea, rao: Option<&RaoTable>) -> Result<Self, String> {
+        let mut harmonics = vec![];
+        for c in &sea.components {
+            let h = match rao {
+                None => [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0)],
+                Some(t) => t.at(c.omega).ok_or_else(|| {
+                    format!(
+                        "the RAO table covers {:.3}–{:.3} rad/s but the sea has a component at {:.3} rad/s",
+                        t.omega[0],
+                        t.omega[t.omega.len() - 1],
+                        c.omega
+                    )
+                })?,
+            };
+            harmonics.push(Harmonic {
+                omega: c.omega,
+                phase: c.phase,
+                amp: h.map(|r| r * c.amplitude),
+            });
+        }
+        Ok(ShipMotion {
+            source: Source::Spectral { sea, harmonics },
+            ramp_s: 0.0,
+        })
+    }
+
+    /// Straight from a motion record.
+    pub fn from_record(rec: MotionRecord) -> Self {
+        ShipMotion {
+            source: Source::Record(rec),
+            ramp_s: 0.0,
+        }
+    }
+
+    /// The same motion, grown from rest over `ramp_s` seconds.
+    pub fn with_ramp(mut self, ramp_s: f64) -> Self {
+        self.ramp_s = ramp_s;
+        self
+    }
+
+    /// Builds the motion a validated scene asks for.
+    pub fn from_scene(scene: &Scene) -> Result<Self, InputErrors> {
+        Self::unramped(scene).map(|m| m.with_ramp(scene.sea.ramp_s))
+    }
+
+    fn unramped(scene: &Scene) -> Result<Self, InputErrors> {
+        let sea = &scene.sea;
+        match sea.source {
+            SeaSource::Calm => Ok(ShipMotion::calm()),
+            SeaSource::Record => {
+                let path = sea.record.as_ref().expect("validated");
+                let rec = MotionRecord::from_csv(path)?;
+                if rec.duration_s + 1e-9 < scene.simulation.duration_s {
+                    return Err(InputErrors::single(
+                        path,
+                        "time_s",
+                        format!(
+                            "the record lasts {} s but simulation.duration_s is {} s",
+                            rec.duration_s, scene.simulation.duration_s
+                        ),
+                    ));
+                }
+                Ok(ShipMotion::from_record(rec))
+            }
+            SeaSource::Spectrum => {
+                let irregular = IrregularSea::synthesize(
+                    &spectrum_of(scene),
+                    sea.omega_min_rad_s,
+                    sea.omega_max_rad_s,
+                    sea.components,
+                    sea.seed,
+                    sea.jitter,
+                );
+                let table = match scene.vessel.motion {
+                    MotionModel::FollowWave => None,
+                    MotionModel::Rao => Some(match &scene.vessel.rao_file {
+                        Some(p) => RaoTable::from_csv(p)?,
+                        None => RaoTable::closed_form(
+                            &hull_of(scene),
+                            sea.heading_deg,
+                            sea.omega_min_rad_s,
+                            sea.omega_max_rad_s,
+                            400,
+                        ),
+                    }),
+                };
+                ShipMotion::from_sea(irregular, table.as_ref()).map_err(|m| {
+                    InputErrors::single(
+                        scene
+                            .vessel
+                            .rao_file
+                            .as_deref()
+                            .unwrap_or(Path::new("(scene)")),
+                        "omega_rad_s",
+                        m,
+                    )
+                })
+            }
+        }
+    }
+
+    /// Ship state at time t.
+    pub fn state(&self, t: f64) -> ShipState {
+        self.ramped(self.full_state(t), t)
+    }
+
+    /// `full` grown from rest over the ramp.
+    fn ramped(&self, full: ShipState, t: f64) -> ShipState {
+        if self.ramp_s <= 0.0 || t >= self.ramp_s {
+            return full;
+        }
+        // x·g(t) with g = 3u² − 2u³: (x g)' = ẋ g + x g', (x g)'' = ẍ g + 2 ẋ g' + x g''.
+        let r = self.ramp_s;
+        let u = (t / r).max(0.0);
+        let g = 3.0 * u * u - 2.0 * u * u * u;
+        let gd = (6.0 * u - 6.0 * u * u) / r;
+        let gdd = (6.0 - 12.0 * u) / (r * r);
+        let ramp = |[x, v, a]: [f64; 3]| [x * g, v * g + x * gd, a * g + 2.0 * v * gd + x * gdd];
+        ShipState {
+            heave: ramp(full.heave),
+            pitch: ramp(full.pitch),
+            roll: ramp(full.roll),
+        }
+    }
+
+    fn full_state(&self, t: f64) -> ShipState {
+        match &self.source {
+            Source::Calm => ShipState::default(),
+            Source::Spectral { harmonics, .. } => {
+                let [heave, pitch, roll] = sum_harmonics(harmonics, t);
+                ShipState { heave, pitch, roll }
+            }
+            Source::Record(r) => ShipState {
+                heave: r.heave.eval(t),
+                pitch: r.pitch.as_ref().map_or([0.0; 3], |s| s.eval(t)),
+                roll: r.roll.as_ref().map_or([0.0; 3], |s| s.eval(t)),
+            },
+        }
+    }
+
+    /// As [`ShipMotion::state`], through `stepper`: cheaper when `t` is one step
+    /// after the last call's.
+    pub fn state_stepped(&self, stepper: &mut MotionStepper, t: f64) -> ShipState {
+        let Source::Spectral { harmonics, .. } = &self.source else {
+            return self.state(t);
+        };
+        let st = stepper;
+        let next = (t - (st.t + st.h)).abs() <= 1e-9 * st.h;
+        if next && st.count < RESYNC_STEPS && st.phasors.len() == harmonics.len() {
+            for (p, r) in st.phasors.iter_mut().zip(&st.turns) {
+                // (s, c)·e^{iωh}: sin(x + y) = s·cy + c·sy, cos(x + y) = c·cy − s·sy.
+                *p = (p.0 * r.1 + p.1 * r.0, p.1 * r.1 - p.0 * r.0);
+            }
+            st.count += 1;
+        } else {
+            st.phasors.clear();
+            st.phasors
+                .extend(harmonics.iter().map(|c| (c.omega * t + c.phase).sin_cos()));
+            st.turns.clear();
+            st.turns
+                .extend(harmonics.iter().map(|c| (c.omega * st.h).sin_cos()));
+            st.count = 0;
+        }
+        st.t = t;
+        let mut out = [[0.0; 3]; 3];
+        for (c, &p) in harmonics.iter().zip(&st.phasors) {
+            add_harmonic(&mut out, c, p);
+        }
+        let [heave, pitch, roll] = out;
+        self.ramped(ShipState { heave, pitch, roll }, t)
+    }
+
+    /// Wave elevation at O (for a record: its heave column).
+    pub fn wave_elevation(&self, t: f64) -> f64 {
+        match &self.source {
+            Source::Calm => 0.0,
+            Source::Spectral { sea, .. } => sea.elevation(t)[0],
+            Source::Record(r) => r.heave.eval(t)[0],
+        }
+    }
+
+    /// The irregular sea, when the motion comes from one.
+    pub fn sea(&self) -> Option<&IrregularSea> {
+        match &self.source {
+            Source::Spectral { sea, .. } => Some(sea),
+            _ => None,
+        }
+    }
+}
+
+/// The spectrum a validated scene with `source = "spectrum"` describes.
+pub fn spectrum_of(scene: &Scene) -> Spectrum {
+    let sea = &scene.sea;
+    let hs = sea.hs_m.expect("validated");
+    match sea.spectrum {
+        SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz {
+            hs_m: hs,
+            g: scene.simulation.gravity_m_s2,
+        },
+        SpectrumKind::Jonswap => Spectrum::Jonswap {
+            hs_m: hs,
+            tp_s: sea.tp_s.expect("validated"),
+            gamma: sea.gamma.expect("filled"),
+        },
+    }
+}
+
+/// Hull particulars of a scene.
+pub fn hull_of(scene: &Scene) -> HullParticulars {
+    let v = &scene.vessel;
+    HullParticulars {
+        length_m: v.length_m,
+        beam_m: v.beam_m,
+        draft_m: v.draft_m,
+        roll_period_s: v.roll_period_s,
+        roll_damping_ratio: v.roll_damping_ratio,
+        g: scene.simulation.gravity_m_s2,
+    }
+}

@@ -1,0 +1,103 @@
+//! Where the top of the rope is driven from: the ship's point B, a bare line's
+//! sinusoid or record, or nothing.
+
+use crate::env::sea::MotionRecord;
+use crate::env::vessel::{MotionStepper, ShipMotion, ShipState};
+
+/// Where the top of the rope is driven from.
+pub(super) enum Drive<'a> {
+    Ship {
+        motion: &'a ShipMotion,
+        b_local: nalgebra::Vector3<f64>,
+        stepper: MotionStepper,
+    },
+    Sinusoid {
+        amplitude: f64,
+        omega: f64,
+        ramp: f64,
+    },
+    Record(MotionRecord),
+    Still,
+}
+
+/// One state of the driven point: position, velocity (inertial frame), and the
+/// ship's state (for a bare line: its top's heave as the ship's).
+pub(super) struct DriveState {
+    pub(super) p: [f64; 3],
+    pub(super) v: [f64; 3],
+    pub(super) ship: ShipState,
+}
+
+/// A ship state that only heaves.
+fn heaving(z: f64, zd: f64) -> ShipState {
+    ShipState {
+        heave: [z, zd, 0.0],
+        ..ShipState::default()
+    }
+}
+
+impl Drive<'_> {
+    pub(super) fn at(&mut self, t: f64, top_z: f64) -> DriveState {
+        match self {
+            Drive::Ship {
+                motion,
+                b_local,
+                stepper,
+            } => {
+                let st = motion.state_stepped(stepper, t);
+                let k = st.point(b_local);
+                DriveState {
+                    p: [k.p.x, k.p.y, k.p.z],
+                    v: [k.v.x, k.v.y, k.v.z],
+                    ship: st,
+                }
+            }
+            &mut Drive::Sinusoid {
+                amplitude,
+                omega,
+                ramp,
+            } => {
+                // Amplitude ramp g(t) = 3u² − 2u³, u = t/ramp: z = A·g·sin ωt.
+                let (g, gd) = if ramp > 0.0 && t < ramp {
+                    let u = t / ramp;
+                    (
+                        3.0 * u * u - 2.0 * u * u * u,
+                        (6.0 * u - 6.0 * u * u) / ramp,
+                    )
+                } else {
+                    (1.0, 0.0)
+                };
+                let (s, c) = (omega * t).sin_cos();
+                let z = amplitude * g * s;
+                let zd = amplitude * (gd * s + g * omega * c);
+                DriveState {
+                    p: [0.0, 0.0, top_z + z],
+                    v: [0.0, 0.0, zd],
+                    ship: heaving(z, zd),
+                }
+            }
+            Drive::Record(r) => {
+                let [z, zd, _] = r.heave.eval(t);
+                DriveState {
+                    p: [0.0, 0.0, top_z + z],
+                    v: [0.0, 0.0, zd],
+                    ship: heaving(z, zd),
+                }
+            }
+            Drive::Still => DriveState {
+                p: [0.0, 0.0, top_z],
+                v: [0.0; 3],
+                ship: ShipState::default(),
+            },
+        }
+    }
+
+    /// Wave elevation for the outputs (a bare line's record: its heave).
+    pub(super) fn wave(&self, t: f64) -> f64 {
+        match self {
+            Drive::Ship { motion, .. } => motion.wave_elevation(t),
+            Drive::Record(r) => r.heave.eval(t)[0],
+            Drive::Sinusoid { .. } | Drive::Still => 0.0,
+        }
+    }
+}

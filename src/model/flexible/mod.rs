@@ -1,0 +1,408 @@
+//! The flexible-rope simulation: each step runs sea → ship → controller →
+//! hydrodynamic forces → rapier step, then samples the observers' quantities.
+//!
+//! The rope hangs from the hoisting point B (or a bare line's top). AHC payout is
+//! applied by lowering the rope's attachment below B by the payout, which equals
+//! paying wire out over the sheave for the vertical water column.
+
+use rapier3d_f64::math::Vector as V3;
+
+use crate::control::Controller;
+use crate::error::Error;
+use crate::env::sea::MotionRecord;
+use crate::env::vessel::MotionStepper;
+use crate::input::{Scene, TopMotion};
+use crate::rig::{Rig, WinchDrum};
+use crate::solver::RopeSolver;
+use crate::solver::implicit::ImplicitLine;
+use crate::solver::rapier::RapierJoints;
+use crate::env::vessel::{ShipMotion, a_frame_points};
+use drive::{Drive, DriveState};
+use guards::solve_failed;
+use sheave::SheaveContact;
+
+mod drive;
+mod events;
+mod guards;
+mod run;
+pub mod sheave;
+
+pub use run::{run, run_streamed, run_with};
+
+/// Column names and units of the flexible model's time series.
+pub const COLUMNS: &[(&str, &str)] = &[
+    ("time_s", "s"),
+    ("wave_elevation_m", "m"),
+    ("ship_heave_m", "m"),
+    ("ship_pitch_rad", "rad"),
+    ("ship_roll_rad", "rad"),
+    ("b_heave_m", "m"),
+    ("b_heave_velocity_m_s", "m/s"),
+    ("payout_m", "m"),
+    ("payout_speed_m_s", "m/s"),
+    ("payout_acceleration_m_s2", "m/s^2"),
+    ("drum_torque_n_m", "N*m"),
+    ("rope_tension_n", "N"),
+    ("load_tension_n", "N"),
+    ("load_x_m", "m"),
+    ("load_y_m", "m"),
+    ("load_displacement_z_m", "m"),
+    ("load_velocity_z_m_s", "m/s"),
+    ("load_acceleration_z_m_s2", "m/s^2"),
+    ("slack_joints", "1"),
+];
+
+/// A flexible-rope run in progress.
+pub struct FlexibleSim<'a> {
+    /// The rapier rig.
+    pub rig: Rig,
+    /// What steps the rope's bodies.
+    solver: Box<dyn RopeSolver>,
+    drive: Drive<'a>,
+    /// The AHC controller.
+    pub controller: Controller,
+    rest: [f64; 3],
+    top_z: f64,
+    dt: f64,
+    /// Steps taken.
+    pub steps: u64,
+    last_load_vz: f64,
+    load_az: f64,
+    top_tension: f64,
+    slack: usize,
+    /// Static top tension to hold over the first steps (None: the rope does not
+    /// start in equilibrium, or the implicit solve moves it).
+    static_check_n: Option<f64>,
+    /// √(EA·m) of the rope and the top's speed on the last step.
+    impedance: f64,
+    top_speed: f64,
+    /// The rope–sheave contact model, when the scene has `[contact]`.
+    pub contact: Option<SheaveContact>,
+    /// The winch drum as a rapier body, when the scene has `drum.body`.
+    pub drum: Option<WinchDrum>,
+    /// An escape that began on the last step.
+    pub new_escape: Option<sheave::EscapeEvent>,
+    /// Last time a joint of the line was slack.
+    last_slack_s: f64,
+    /// The driven point now.
+    now: DriveState,
+    /// Output columns.
+    columns: Vec<(&'static str, &'static str)>,
+}
+
+/// Steps the rig with `solver`; when the solver holds the rope over the sheave,
+/// the contact model's couplings go in and come out around the step.
+fn step_rig(
+    rig: &mut Rig,
+    solver: &mut dyn RopeSolver,
+    contact: Option<&mut SheaveContact>,
+) -> Result<(), String> {
+    match contact {
+        Some(c) if solver.holds_sheave() => c.step_in(rig, solver),
+        _ => solver.step(rig, &mut []),
+    }
+}
+
+/// Steps of dynamic relaxation of the contact model before t = 0 (0.2 s at the
+/// default 2 ms).
+const RELAX_STEPS: usize = 100;
+
+/// The output columns of a flexible run of `scene`: [`COLUMNS`], and the contact
+/// model's when it has a ship and `[contact]`.
+pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
+    let mut c = COLUMNS.to_vec();
+    if let (Some(k), None) = (&scene.contact, &scene.bare_line) {
+        c.extend_from_slice(sheave::COLUMNS);
+        if k.drum {
+            c.extend_from_slice(sheave::DRUM_COLUMNS);
+        }
+    }
+    c
+}
+
+impl<'a> FlexibleSim<'a> {
+    /// Builds the rig for a validated scene. `motion` drives the ship (ignored for a
+    /// bare line).
+    pub fn new(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
+        let (mut drive, top_z) = match &scene.bare_line {
+            Some(b) => (
+                match b.top_motion {
+                    TopMotion::Still => Drive::Still,
+                    TopMotion::Sinusoid => Drive::Sinusoid {
+                        amplitude: b.amplitude_m,
+                        omega: 2.0 * std::f64::consts::PI / b.period_s,
+                        ramp: b.ramp_s,
+                    },
+                    TopMotion::Record => Drive::Record(MotionRecord::from_csv(
+                        b.record.as_ref().expect("validated"),
+                    )?),
+                },
+                b.top_z_m,
+            ),
+            None => (
+                Drive::Ship {
+                    motion,
+                    b_local: a_frame_points(&scene.a_frame).1,
+                    stepper: MotionStepper::new(scene.simulation.dt_s),
+                },
+                0.0,
+            ),
+        };
+        // Rest position of the driven point: ship at rest / top at rest.
+        let rest = match &drive {
+            Drive::Ship { b_local, .. } => [b_local.x, b_local.y, b_local.z],
+            _ => [0.0, 0.0, top_z],
+        };
+        let mut controller = Controller::new(
+            &scene.ahc,
+            scene.simulation.dt_s,
+            scene.drum.barrel_diameter_m / 2.0,
+            scene.drum.inertia_kg_m2,
+            scene.sea.seed,
+        );
+        // The rope starts in static equilibrium below where the top is at t = 0, so
+        // a run starts without a transient; the load's static height is referred to
+        // the rest position.
+        let d0 = drive.at(0.0, top_z);
+        let static_top = crate::rope::static_top_tension_n(scene);
+        let ws = controller.update(
+            scene.simulation.dt_s,
+            d0.p[2] - rest[2],
+            d0.v[2],
+            static_top,
+        );
+        let (mut rig, solver, contact) = match (&scene.contact, &drive) {
+            // One world: the rope over the sheave, and the line hanging from it.
+            (Some(c), Drive::Ship { .. }) => {
+                let (contact, world) =
+                    SheaveContact::new(scene, c, &d0.ship, ws.payout_m, static_top);
+                let (junction, p) = contact.junction(&world);
+                let leg = contact.leg_below_b_m(&world);
+                let implicit = contact.rig.implicit;
+                let mut rig = Rig::build_hanging(
+                    scene,
+                    world,
+                    junction,
+                    p,
+                    scene.rope.length_m - leg,
+                    implicit,
+                );
+                rig.load_static_z -= p.z - (rest[2] - leg);
+                // The direct solve spans the rope over the sheave and the line, and
+                // computes their contacts with the wheel and the drum.
+                let mut solver: Box<dyn RopeSolver> = if rig.implicit {
+                    let mut s = ImplicitLine::new(&rig, &contact.rig.joints);
+                    s.attach_sheave(&contact.rig);
+                    Box::new(s)
+                } else {
+                    Box::new(RapierJoints { sheave: true })
+                };
+                // With the drum: dynamic relaxation before t = 0 (as line codes do
+                // for their initial conditions). The solver starts cold, and on the
+                // long drum-side chain its first steps would run rope over the free
+                // wheel. Wheel braked, drum held, ship at its t = 0 state.
+                let mut contact = contact;
+                if c.drum {
+                    contact.brake_wheel(&mut rig.world, solver.as_mut(), true);
+                    for _ in 0..RELAX_STEPS {
+                        contact
+                            .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
+                            .expect("no payout while relaxing");
+                        solver.before_forces(&mut rig);
+                        rig.apply_hydro();
+                        step_rig(&mut rig, solver.as_mut(), Some(&mut contact))
+                            .map_err(|body| solve_failed(0.0, body))?;
+                        contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
+                    }
+                    contact.brake_wheel(&mut rig.world, solver.as_mut(), false);
+                }
+                (rig, solver, Some(contact))
+            }
+            _ => {
+                let top0 = V3::new(d0.p[0], d0.p[1], d0.p[2] - ws.payout_m);
+                let mut rig = Rig::build(scene, top0);
+                rig.load_static_z -= top0.z - rest[2];
+                let solver: Box<dyn RopeSolver> = if rig.implicit {
+                    Box::new(ImplicitLine::new(&rig, &[]))
+                } else {
+                    Box::new(RapierJoints { sheave: false })
+                };
+                (rig, solver, None)
+            }
+        };
+        let top_tension = rig.static_tension_n[0];
+        let drum = match (&drive, scene.drum.body) {
+            (Drive::Ship { .. }, true) => {
+                let p = scene.drum.position_m;
+                Some(WinchDrum::build(
+                    &mut rig.world,
+                    V3::new(p[0], p[1], p[2]),
+                    scene.drum.inertia_kg_m2,
+                    scene.drum.barrel_diameter_m / 2.0,
+                    scene.drum_torque_limit_n_m(),
+                    ws.payout_m,
+                    ws.speed_m_s,
+                ))
+            }
+            _ => None,
+        };
+        // The start-up check catches rapier's iterations not converging on a long
+        // chain; the implicit solve is exact each step, so a departure from statics
+        // there is the motion's own transient.
+        let static_check_n = (scene.rope.prestretch && !solver.exact()).then_some(top_tension);
+        Ok(FlexibleSim {
+            rig,
+            solver,
+            drive,
+            controller,
+            rest,
+            top_z,
+            dt: scene.simulation.dt_s,
+            steps: 0,
+            last_load_vz: 0.0,
+            load_az: 0.0,
+            top_tension,
+            slack: 0,
+            static_check_n,
+            impedance: (crate::rope::RopeProps::from_scene(scene).ea()
+                * scene.rope.mass_per_length_kg_m)
+                .sqrt(),
+            top_speed: 0.0,
+            contact,
+            drum,
+            new_escape: None,
+            last_slack_s: f64::NEG_INFINITY,
+            now: d0,
+            columns: columns_for(scene),
+        })
+    }
+
+    /// The output columns of this run.
+    pub fn columns(&self) -> &[(&'static str, &'static str)] {
+        &self.columns
+    }
+
+    /// Simulated time.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// One step: drive → controller → slack → hydrodynamics → rapier.
+    pub fn step(&mut self) -> Result<(), Error> {
+        self.new_escape = None;
+        let t_next = (self.steps + 1) as f64 * self.dt;
+        let d = self.drive.at(t_next, self.top_z);
+        self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt()
+            + self
+                .drum
+                .as_ref()
+                .map_or(0.0, |dr| dr.speed_m_s(&self.rig.world).abs());
+        let ws = self
+            .controller
+            .update(self.dt, d.p[2] - self.rest[2], d.v[2], self.top_tension);
+        // With a drum body the controller's payout is a command to its motor, and
+        // the rope moves with the drum.
+        let payout = match &self.drum {
+            Some(dr) => {
+                dr.command(&mut self.rig.world, ws.payout_m, ws.speed_m_s);
+                dr.pull(&mut self.rig.world, self.top_tension);
+                dr.payout_next_m(&self.rig.world, self.dt)
+            }
+            None => ws.payout_m,
+        };
+        match &mut self.contact {
+            Some(c) => {
+                let hint = if c.rig.drum.is_some() {
+                    "the drum holds one layer: raise contact.drum_wound_m (paying out) or \
+                     lower it (hauling in), or a larger drum diameter"
+                } else {
+                    "lengthen contact.drum_side_length_m (paying out) or \
+                     contact.load_side_length_m (hauling in)"
+                };
+                c.prepare(&mut self.rig.world, &d.ship, payout, ws.speed_m_s)
+                    .map_err(|what| Error::ModelLimit {
+                        time_s: t_next,
+                        what,
+                        hint: hint.into(),
+                    })?
+            }
+            None => self
+                .rig
+                .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - payout)),
+        }
+        self.solver.before_forces(&mut self.rig);
+        self.rig.apply_hydro();
+        step_rig(&mut self.rig, self.solver.as_mut(), self.contact.as_mut())
+            .map_err(|body| solve_failed(t_next, body))?;
+        self.slack = self.solver.slack_joints(&self.rig);
+        if let Some(dr) = &mut self.drum {
+            dr.after_step(&self.rig.world, self.dt);
+        }
+        self.steps += 1;
+        let vz = self.rig.world.bodies[self.rig.load].linvel().z;
+        self.load_az = (vz - self.last_load_vz) / self.dt;
+        self.last_load_vz = vz;
+        self.top_tension = self.rig.axial(0).tension_n;
+        if let Some(c) = &mut self.contact {
+            if self.slack > 0 {
+                self.last_slack_s = t_next;
+            }
+            let slack = t_next - self.last_slack_s < 2.0;
+            let world = &self.rig.world;
+            if let Some(e) = c.after_step(world, t_next, &d.ship, self.top_tension, slack) {
+                self.new_escape = Some(e);
+            }
+            if let Some(what) = c.check(world) {
+                return Err(Error::Numerical {
+                    time_s: t_next,
+                    body: what,
+                    quantity: "position or velocity".into(),
+                    hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
+                });
+            }
+        }
+        self.now = d;
+        self.check()
+    }
+
+    /// The output row at the current time.
+    pub fn row(&self) -> Vec<f64> {
+        let t = self.time();
+        let d = &self.now;
+        let load = &self.rig.world.bodies[self.rig.load];
+        let lp = load.translation();
+        let n = self.rig.joints.len();
+        let ws = self
+            .drum
+            .as_ref()
+            .map_or(self.controller.state, |dr| dr.state(&self.rig.world));
+        let mut row = vec![
+            t,
+            self.drive.wave(t),
+            d.ship.heave[0],
+            d.ship.pitch[0],
+            d.ship.roll[0],
+            d.p[2] - self.rest[2],
+            d.v[2],
+            ws.payout_m,
+            ws.speed_m_s,
+            ws.accel_m_s2,
+            ws.torque_n_m,
+            self.rig.axial(0).tension_n,
+            self.rig.axial(n - 1).tension_n,
+            lp.x,
+            lp.y,
+            lp.z - self.rig.load_static_z,
+            load.linvel().z,
+            self.load_az,
+            self.slack as f64,
+        ];
+        if let Some(c) = &self.contact {
+            row.extend(c.row(&self.rig.world));
+            if let Some(d) = c.drum_row(&self.rig.world) {
+                row.extend(d);
+            }
+        }
+        row
+    }
+}

@@ -1,0 +1,10 @@
+//! The simulations: the paper's rigid-rope model, the flexible multibody model,
+//! the sheave model alone, and the checks made before a run.
+
+pub mod flexible;
+#[path = "../preflight.rs"]
+pub mod preflight;
+pub mod rigid;
+pub mod sheave_model;
+
+pub use sheave_model::SheaveModel;

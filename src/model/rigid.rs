@@ -1,0 +1,313 @@
+//! The paper's rigid-rope reference model (§2): the load hangs from B on a
+//! massless rigid rope of length l(t) and swings in the ship's Oxz plane.
+//!
+//! Generalized coordinate: the swing angle β from the downward vertical, with the
+//! load at G = B + l·(sin β, 0, −cos β) (Eq 4). Lagrange's equation (Eq 6, 7, 9),
+//! with the load's added mass A and buoyancy ρgV included:
+//!   (m+A)·l·(l β̈ + 2 l̇ β̇ + a_B·e_β) + (m − ρV)·g·l·sin β = Q_β,
+//! e_β = (cos β, sin β) in (x, z). Q_β (Eq 8) is the generalized force of the load
+//! drag D = −½ρ C S |v|v on each axis (Eq 10's terms), l·(D·e_β), plus the rope's
+//! normal drag integrated along the rope, −½ρ C_n d |β̇|β̇ l⁴/4 (Eq 8 writes this
+//! term lumped at the tip, which overstates the moment fourfold). Rope tension
+//! from Newton's law along the rope (Eq 10):
+//!   F = (m − ρV)·g·cos β − (m+A)·a_G·e_r + D·e_r,  e_r = (sin β, −cos β).
+//! The ship is still water's only disturbance: waves do not reach the load at depth.
+
+use nalgebra::Vector3;
+
+use crate::error::Error;
+use crate::observe::TimeSeries;
+use crate::input::{AhcMode, Scene};
+use crate::env::vessel::{ShipMotion, a_frame_points};
+
+/// Constant parameters of the rigid model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidParams {
+    /// Load mass in air.
+    pub mass_kg: f64,
+    /// Added mass.
+    pub added_mass_kg: f64,
+    /// Mass of displaced water ρV.
+    pub displaced_kg: f64,
+    /// Gravity.
+    pub g: f64,
+    /// Water density.
+    pub rho: f64,
+    /// ½ρ C_x S_x.
+    pub drag_x: f64,
+    /// ½ρ C_z S_z.
+    pub drag_z: f64,
+    /// ½ρ C_n d (per metre of rope).
+    pub rope_drag: f64,
+    /// Rope length at t = 0.
+    pub length0_m: f64,
+    /// Ideal AHC: payout cancels the vertical motion of B.
+    pub ideal_ahc: bool,
+    /// B in the ship frame.
+    pub b_local: Vector3<f64>,
+}
+
+impl RigidParams {
+    /// From a validated scene.
+    pub fn from_scene(s: &Scene) -> Self {
+        let rho = s.simulation.water_density_kg_m3;
+        let l = &s.load;
+        RigidParams {
+            mass_kg: l.mass_kg,
+            added_mass_kg: s.load_added_mass_kg(),
+            displaced_kg: rho * l.volume_m3,
+            g: s.simulation.gravity_m_s2,
+            rho,
+            drag_x: 0.5 * rho * l.drag_coefficient_x * l.drag_area_x_m2,
+            drag_z: 0.5 * rho * l.drag_coefficient_z * l.drag_area_z_m2,
+            rope_drag: 0.5 * rho * s.rope.normal_drag_coefficient * s.rope.diameter_m,
+            length0_m: s.rope.length_m,
+            ideal_ahc: s.ahc.mode == AhcMode::Ideal,
+            b_local: a_frame_points(&s.a_frame).1,
+        }
+    }
+}
+
+/// Everything known at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidSample {
+    /// Swing angle and its rates [β, β̇, β̈].
+    pub beta: [f64; 3],
+    /// Rope length [l, l̇, l̈].
+    pub length: [f64; 3],
+    /// Load position (x, z), velocity, acceleration.
+    pub load_p: [f64; 2],
+    /// Load velocity.
+    pub load_v: [f64; 2],
+    /// Load acceleration.
+    pub load_a: [f64; 2],
+    /// Rope tension (N); negative means the rigid rope would have to push.
+    pub tension_n: f64,
+}
+
+/// The rigid model bound to a ship motion.
+pub struct RigidModel<'a> {
+    p: RigidParams,
+    motion: &'a ShipMotion,
+    zb0: f64,
+}
+
+impl<'a> RigidModel<'a> {
+    /// Binds parameters to a motion.
+    pub fn new(p: RigidParams, motion: &'a ShipMotion) -> Self {
+        // B's height with the ship at rest: the reference for heave, payout and the
+        // load's static position.
+        let zb0 = p.b_local.z;
+        RigidModel { p, motion, zb0 }
+    }
+
+    fn b(&self, t: f64) -> crate::env::vessel::PointKinematics {
+        self.motion.state(t).point(&self.p.b_local)
+    }
+
+    fn length(&self, bk: &crate::env::vessel::PointKinematics) -> [f64; 3] {
+        if self.p.ideal_ahc {
+            [self.p.length0_m + bk.p.z - self.zb0, bk.v.z, bk.a.z]
+        } else {
+            [self.p.length0_m, 0.0, 0.0]
+        }
+    }
+
+    /// β̈ and the full sample at (t, β, β̇) — Eq 9 solved for β̈, Eq 10 for F.
+    pub fn sample(&self, t: f64, beta: f64, beta_d: f64) -> RigidSample {
+        let p = &self.p;
+        let bk = self.b(t);
+        let [l, ld, ldd] = self.length(&bk);
+        let (sb, cb) = beta.sin_cos();
+        let e_r = [sb, -cb];
+        let e_b = [cb, sb];
+        let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        let ab = [bk.a.x, bk.a.z];
+        // Load velocity (Eq 5, planar): v_G = v_B + l̇ e_r + l β̇ e_β.
+        let v = [
+            bk.v.x + ld * e_r[0] + l * beta_d * e_b[0],
+            bk.v.z + ld * e_r[1] + l * beta_d * e_b[1],
+        ];
+        let drag = [-p.drag_x * v[0].abs() * v[0], -p.drag_z * v[1].abs() * v[1]];
+        let inertia = p.mass_kg + p.added_mass_kg;
+        let wet_weight = (p.mass_kg - p.displaced_kg) * p.g;
+        // Eq 8: generalized force of load drag plus the rope's distributed drag.
+        let q_beta = l * dot(drag, e_b) - p.rope_drag * beta_d.abs() * beta_d * l.powi(4) / 4.0;
+        // Eq 9 solved for β̈.
+        let beta_dd = (q_beta - wet_weight * l * sb) / (inertia * l * l)
+            - (2.0 * ld * beta_d + dot(ab, e_b)) / l;
+        let radial = ldd - l * beta_d * beta_d;
+        let tangential = 2.0 * ld * beta_d + l * beta_dd;
+        let a = [
+            ab[0] + radial * e_r[0] + tangential * e_b[0],
+            ab[1] + radial * e_r[1] + tangential * e_b[1],
+        ];
+        // Eq 10 projected on the rope.
+        let tension = wet_weight * cb - inertia * dot(a, e_r) + dot(drag, e_r);
+        RigidSample {
+            beta: [beta, beta_d, beta_dd],
+            length: [l, ld, ldd],
+            load_p: [bk.p.x + l * e_r[0], bk.p.z + l * e_r[1]],
+            load_v: v,
+            load_a: a,
+            tension_n: tension,
+        }
+    }
+
+    /// Static load height z_G with the ship at rest (β = 0, l = l₀).
+    pub fn static_load_z(&self) -> f64 {
+        self.zb0 - self.p.length0_m
+    }
+
+    /// One classical RK4 step of (β, β̇).
+    pub fn rk4(&self, t: f64, y: [f64; 2], dt: f64) -> [f64; 2] {
+        let f = |t: f64, y: [f64; 2]| [y[1], self.sample(t, y[0], y[1]).beta[2]];
+        let k1 = f(t, y);
+        let k2 = f(
+            t + dt / 2.0,
+            [y[0] + dt / 2.0 * k1[0], y[1] + dt / 2.0 * k1[1]],
+        );
+        let k3 = f(
+            t + dt / 2.0,
+            [y[0] + dt / 2.0 * k2[0], y[1] + dt / 2.0 * k2[1]],
+        );
+        let k4 = f(t + dt, [y[0] + dt * k3[0], y[1] + dt * k3[1]]);
+        [
+            y[0] + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+            y[1] + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        ]
+    }
+}
+
+/// Column names and units of the rigid model's time series.
+pub const COLUMNS: &[(&str, &str)] = &[
+    ("time_s", "s"),
+    ("wave_elevation_m", "m"),
+    ("ship_heave_m", "m"),
+    ("ship_heave_velocity_m_s", "m/s"),
+    ("ship_heave_acceleration_m_s2", "m/s^2"),
+    ("ship_pitch_rad", "rad"),
+    ("ship_roll_rad", "rad"),
+    ("b_x_m", "m"),
+    ("b_heave_m", "m"),
+    ("b_heave_velocity_m_s", "m/s"),
+    ("b_heave_acceleration_m_s2", "m/s^2"),
+    ("rope_length_m", "m"),
+    ("payout_m", "m"),
+    ("swing_angle_rad", "rad"),
+    ("load_x_m", "m"),
+    ("load_displacement_z_m", "m"),
+    ("load_velocity_x_m_s", "m/s"),
+    ("load_velocity_z_m_s", "m/s"),
+    ("load_acceleration_z_m_s2", "m/s^2"),
+    ("rope_tension_n", "N"),
+];
+
+/// Runs the rigid model over the scene's duration. Returns the series written so
+/// far and, if the run stopped early, the numerical error that stopped it.
+pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
+    run_with(scene, motion, None)
+}
+
+/// As [`run`], logging frames to a rerun recorder.
+pub fn run_with(
+    scene: &Scene,
+    motion: &ShipMotion,
+    rec: Option<&mut crate::observe::recorder::Recorder>,
+) -> (TimeSeries, Option<Error>) {
+    simulate(scene, motion, rec, TimeSeries::new(COLUMNS))
+}
+
+/// As [`run_with`], streaming the series to a CSV file instead of keeping it.
+pub fn run_streamed(
+    scene: &Scene,
+    motion: &ShipMotion,
+    rec: Option<&mut crate::observe::recorder::Recorder>,
+    csv: &std::path::Path,
+) -> (TimeSeries, Option<Error>) {
+    match TimeSeries::streaming(COLUMNS, csv) {
+        Ok(series) => simulate(scene, motion, rec, series),
+        Err(e) => (TimeSeries::new(COLUMNS), Some(e)),
+    }
+}
+
+fn simulate(
+    scene: &Scene,
+    motion: &ShipMotion,
+    mut rec: Option<&mut crate::observe::recorder::Recorder>,
+    mut series: TimeSeries,
+) -> (TimeSeries, Option<Error>) {
+    let sim = &scene.simulation;
+    let model = RigidModel::new(RigidParams::from_scene(scene), motion);
+    let z_static = model.static_load_z();
+    let zb0 = model.zb0;
+    let steps = (sim.duration_s / sim.dt_s).round() as u64;
+    let every = (sim.output_interval_s / sim.dt_s).round().max(1.0) as u64;
+    let mut y = [sim.initial_swing_deg.to_radians(), 0.0];
+    for i in 0..=steps {
+        let t = i as f64 * sim.dt_s;
+        if crate::error::stop_requested() {
+            return (series, Some(Error::Interrupted { time_s: t }));
+        }
+        if !(y[0].is_finite() && y[1].is_finite()) || y[0].abs() > 80f64.to_radians() {
+            let err = Error::Numerical {
+                time_s: t,
+                body: "load (rigid pendulum)".into(),
+                quantity: format!("swing angle β = {} rad, rate {} rad/s", y[0], y[1]),
+                hint: "reduce simulation.dt_s, or check drag and mass values; a swing beyond 80° is outside the rigid model".into(),
+            };
+            return (series, Some(err));
+        }
+        let record_now = rec.as_ref().is_some_and(|r| i % r.every == 0);
+        if i % every == 0 || record_now {
+            let s = model.sample(t, y[0], y[1]);
+            let ship = motion.state(t);
+            let bk = ship.point(&model.p.b_local);
+            let row = [
+                t,
+                motion.wave_elevation(t),
+                ship.heave[0],
+                ship.heave[1],
+                ship.heave[2],
+                ship.pitch[0],
+                ship.roll[0],
+                bk.p.x,
+                bk.p.z - zb0,
+                bk.v.z,
+                bk.a.z,
+                s.length[0],
+                s.length[0] - model.p.length0_m,
+                s.beta[0],
+                s.load_p[0],
+                s.load_p[1] - z_static,
+                s.load_v[0],
+                s.load_v[1],
+                s.load_a[1],
+                s.tension_n,
+            ];
+            if i % every == 0 {
+                series.push(&row);
+            }
+            if let (true, Some(r)) = (record_now, rec.as_mut()) {
+                r.time(t);
+                r.ship(&ship);
+                r.winch(scene, s.length[0] - model.p.length0_m, None);
+                r.compensation(bk.p.z - zb0, s.load_p[1] - z_static);
+                let g = [s.load_p[0], 0.0, s.load_p[1]];
+                r.rope(
+                    &[],
+                    &[],
+                    &[],
+                    &[[bk.p.x, bk.p.y, bk.p.z], g],
+                    &[s.tension_n],
+                );
+                r.load(g);
+                r.scalars(COLUMNS, &row);
+            }
+        }
+        if i < steps {
+            y = model.rk4(t, y, sim.dt_s);
+        }
+    }
+    (series, None)
+}

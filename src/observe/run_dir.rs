@@ -1,0 +1,224 @@
+//! The run folder: checked before a run, written completely or not at all.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+
+/// The files a run folder holds: nothing else is ever replaced.
+pub const RUN_FILES: &[&str] = &[
+    "timeseries.csv",
+    "summary.json",
+    "summary.md",
+    "run.rrd",
+    "time_histories.png",
+];
+
+/// Whether `dir` may be written as an output folder holding `files`: it does not
+/// exist, or it is a folder holding nothing but such files (an earlier output
+/// of this program). Refuses, with the reason, a path that is a file, the
+/// working folder or one of its parents, a folder that holds anything else, or
+/// a path whose last part cannot name a folder (`.`, `..`, empty).
+pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), String> {
+    let last = dir.components().next_back();
+    if !matches!(last, Some(std::path::Component::Normal(_))) {
+        return Err(format!(
+            "`{}` does not name a folder of its own; give a new folder's name",
+            dir.display()
+        ));
+    }
+    if let Some(name) = dir.file_name()
+        && name.len() > 200
+    {
+        return Err(format!(
+            "the folder name is {} bytes long (at most 200)",
+            name.len()
+        ));
+    }
+    let text = dir.to_string_lossy();
+    if text.contains('\\') {
+        return Err(format!(
+            "`{text}` holds a backslash: paths here are written with `/`"
+        ));
+    }
+    if text.starts_with('~') {
+        return Err(format!(
+            "`{text}` starts with `~`, which only a shell expands; write the folder out"
+        ));
+    }
+    let mut up = dir.parent();
+    while let Some(a) = up {
+        if a.as_os_str().is_empty() {
+            break;
+        }
+        if a.exists() {
+            if !a.is_dir() {
+                return Err(format!(
+                    "`{}` is a file, so no folder can be made under it",
+                    a.display()
+                ));
+            }
+            break;
+        }
+        up = a.parent();
+    }
+    if let (Ok(cwd), Ok(abs)) = (std::env::current_dir(), std::fs::canonicalize(dir))
+        && cwd.starts_with(&abs)
+    {
+        return Err(format!(
+            "`{}` is the working folder or one of its parents; give a new folder's name",
+            dir.display()
+        ));
+    }
+    match std::fs::symlink_metadata(dir) {
+        Err(_) => Ok(()),
+        Ok(m) if !m.is_dir() => Err(format!(
+            "`{}` is an existing file, not an output folder; give a folder's name (the file \
+             is left as it is)",
+            dir.display()
+        )),
+        Ok(_) => {
+            let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let mut foreign = vec![];
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().to_string();
+                let known = files.iter().any(|f| {
+                    f.strip_prefix("*.")
+                        .map_or(*f == name, |ext| name.ends_with(&format!(".{ext}")))
+                });
+                if !known || !e.file_type().is_ok_and(|t| t.is_file()) {
+                    foreign.push(name);
+                }
+            }
+            if foreign.is_empty() {
+                Ok(())
+            } else {
+                foreign.sort();
+                Err(format!(
+                    "`{}` holds files this program did not write ({}{}); they would be \
+                     replaced: give another folder, or move them away",
+                    dir.display(),
+                    foreign[..foreign.len().min(3)].join(", "),
+                    if foreign.len() > 3 { ", …" } else { "" }
+                ))
+            }
+        }
+    }
+}
+
+/// A run folder written atomically: files go into a hidden sibling folder while
+/// the run goes on, and [`RunDir::commit`] renames it onto the real name (replacing
+/// an earlier run there, which [`check_out_dir`] allows). Dropped without a commit,
+/// it leaves nothing behind, not even the parent folders it made; hidden folders
+/// of killed runs are removed when the next run of the same folder starts.
+#[derive(Debug)]
+pub struct RunDir {
+    dir: PathBuf,
+    tmp: PathBuf,
+    made: Vec<PathBuf>,
+    committed: bool,
+}
+
+/// Whether the process `pid` is running (Linux `/proc`; elsewhere assumed so).
+fn alive(pid: u32) -> bool {
+    let proc_root = Path::new("/proc");
+    !proc_root.is_dir() || proc_root.join(pid.to_string()).exists()
+}
+
+impl RunDir {
+    /// Creates the temporary folder for `dir`, after checking that `dir` may be
+    /// written ([`check_out_dir`]) and removing what killed runs left.
+    pub fn create(dir: &Path) -> Result<RunDir> {
+        check_out_dir(dir, RUN_FILES).map_err(Error::Other)?;
+        let parent = match dir.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let mut made = vec![];
+        let mut p = parent.as_path();
+        while !p.as_os_str().is_empty() && !p.exists() {
+            made.push(p.to_path_buf());
+            match p.parent() {
+                Some(q) => p = q,
+                None => break,
+            }
+        }
+        std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+        let base = dir
+            .file_name()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "run".into());
+        let prefix = format!(".{base}.tmp-");
+        if let Ok(entries) = std::fs::read_dir(&parent) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().to_string();
+                let pid = name
+                    .strip_prefix(&prefix)
+                    .map(|r| r.strip_suffix(".old").unwrap_or(r))
+                    .and_then(|r| r.parse::<u32>().ok());
+                if let Some(pid) = pid
+                    && (pid == std::process::id() || !alive(pid))
+                {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
+        let tmp = parent.join(format!("{prefix}{}", std::process::id()));
+        let created = std::fs::create_dir(&tmp).map_err(|e| Error::io(&tmp, e));
+        let run_dir = RunDir {
+            dir: dir.to_path_buf(),
+            tmp,
+            made,
+            committed: false,
+        };
+        created.map(|_| run_dir)
+    }
+
+    /// Where a file of the run goes while the run is in progress.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.tmp.join(name)
+    }
+
+    /// Writes the remaining files and moves the folder into place.
+    pub fn commit(mut self, files: &[(&str, String)]) -> Result<()> {
+        for (name, contents) in files {
+            let p = self.tmp.join(name);
+            let mut f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
+            f.write_all(contents.as_bytes())
+                .and_then(|_| f.sync_all())
+                .map_err(|e| Error::io(&p, e))?;
+        }
+        let dir = self.dir.clone();
+        // Checked again: the folder may have changed while the run went on.
+        check_out_dir(&dir, RUN_FILES).map_err(Error::Other)?;
+        if dir.exists() {
+            let old = self.tmp.with_file_name(format!(
+                "{}.old",
+                self.tmp.file_name().expect("named").to_string_lossy()
+            ));
+            std::fs::rename(&dir, &old).map_err(|e| Error::io(&dir, e))?;
+            if let Err(e) = std::fs::rename(&self.tmp, &dir) {
+                // Put the earlier run back where it was.
+                let _ = std::fs::rename(&old, &dir);
+                return Err(Error::io(&dir, e));
+            }
+            std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+        } else {
+            std::fs::rename(&self.tmp, &dir).map_err(|e| Error::io(&dir, e))?;
+        }
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for RunDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            // The parents this run made, innermost first, if still empty.
+            for p in &self.made {
+                let _ = std::fs::remove_dir(p);
+            }
+        }
+    }
+}

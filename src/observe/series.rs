@@ -1,0 +1,342 @@
+//! A run's time series with units, its running statistics, and the summary
+//! written beside it.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// Running min, max, mean and M2 (Welford) of one column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Running {
+    n: f64,
+    min: f64,
+    max: f64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Running {
+    fn new() -> Self {
+        Running {
+            n: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            mean: 0.0,
+            m2: 0.0,
+        }
+    }
+
+    fn push(&mut self, x: f64) {
+        self.n += 1.0;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        let d = x - self.mean;
+        self.mean += d / self.n;
+        self.m2 += d * (x - self.mean);
+    }
+
+    fn stats(&self, unit: &str) -> Stats {
+        if self.n == 0.0 {
+            return Stats::of(&[], unit);
+        }
+        Stats {
+            unit: unit.into(),
+            min: self.min,
+            max: self.max,
+            mean: self.mean,
+            std: (self.m2 / self.n).sqrt(),
+        }
+    }
+}
+
+/// Slack statistics gathered row by row: a sample is slack when any flexible
+/// joint is slack (`slack_joints` > 0) or, for the rigid rope, when the tension is
+/// negative (the rope would have to push).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SlackStats {
+    /// Samples seen.
+    pub samples: usize,
+    /// Slack samples.
+    pub slack_samples: usize,
+    /// Times the wire went slack.
+    pub events: usize,
+    /// Highest top tension within 2 s after a slack spell ends (N).
+    pub snap_peak_n: f64,
+    /// Lowest tension at the load (N).
+    pub min_load_tension_n: f64,
+    prev_slack: bool,
+    snap_until: Option<f64>,
+}
+
+impl SlackStats {
+    fn push(&mut self, t: f64, top: f64, slack_joints: Option<f64>, load: f64) {
+        let slack = slack_joints.map_or(top < 0.0, |n| n > 0.0);
+        if self.samples == 0 {
+            self.min_load_tension_n = f64::INFINITY;
+        }
+        self.samples += 1;
+        if slack {
+            self.slack_samples += 1;
+            if !self.prev_slack && self.samples > 1 {
+                self.events += 1;
+            }
+        }
+        if self.prev_slack && !slack {
+            self.snap_until = Some(t + 2.0);
+        }
+        if let Some(end) = self.snap_until {
+            if t <= end {
+                self.snap_peak_n = self.snap_peak_n.max(top);
+            } else {
+                self.snap_until = None;
+            }
+        }
+        self.min_load_tension_n = self.min_load_tension_n.min(load);
+        self.prev_slack = slack;
+    }
+}
+
+/// Columns of equal length, each with a name and a unit. Statistics are kept as
+/// rows arrive; the rows themselves are kept in memory, or streamed to a CSV file
+/// (see [`TimeSeries::stream_to`]) so a long run's memory stays flat.
+#[derive(Debug)]
+pub struct TimeSeries {
+    columns: Vec<(String, String)>,
+    data: Vec<Vec<f64>>,
+    keep: bool,
+    rows: usize,
+    running: Vec<Running>,
+    slack: Option<(usize, usize, Option<usize>, usize, SlackStats)>,
+    sink: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    /// Figures the model reports beside the series (events such as a sheave
+    /// escape); they go into the summary's metrics.
+    pub events: BTreeMap<String, f64>,
+}
+
+impl TimeSeries {
+    /// An empty series with these (name, unit) columns, kept in memory.
+    pub fn new(columns: &[(&str, &str)]) -> Self {
+        let pos = |n: &str| columns.iter().position(|(c, _)| *c == n);
+        let slack = match (pos("time_s"), pos("rope_tension_n")) {
+            (Some(t), Some(top)) => Some((
+                t,
+                top,
+                pos("slack_joints"),
+                pos("load_tension_n").unwrap_or(top),
+                SlackStats::default(),
+            )),
+            _ => None,
+        };
+        TimeSeries {
+            columns: columns
+                .iter()
+                .map(|(n, u)| (n.to_string(), u.to_string()))
+                .collect(),
+            data: vec![Vec::new(); columns.len()],
+            keep: true,
+            rows: 0,
+            running: vec![Running::new(); columns.len()],
+            slack,
+            sink: None,
+            events: BTreeMap::new(),
+        }
+    }
+
+    /// An empty series that streams its rows to a CSV file at `path`.
+    pub fn streaming(columns: &[(&str, &str)], path: &Path) -> Result<Self> {
+        let mut s = TimeSeries::new(columns);
+        s.stream_to(path)?;
+        Ok(s)
+    }
+
+    /// From now on, writes rows to a CSV file at `path` (header first) instead of
+    /// keeping them; call before the first row.
+    pub fn stream_to(&mut self, path: &Path) -> Result<()> {
+        let f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+        let mut w = std::io::BufWriter::new(f);
+        let names: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
+        writeln!(w, "{}", names.join(",")).map_err(|e| Error::io(path, e))?;
+        self.sink = Some((path.to_path_buf(), w));
+        self.keep = false;
+        Ok(())
+    }
+
+    /// Flushes a streamed CSV to disk.
+    pub fn flush(&mut self) -> Result<()> {
+        if let Some((p, w)) = &mut self.sink {
+            w.flush()
+                .and_then(|_| w.get_ref().sync_all())
+                .map_err(|e| Error::io(p, e))?;
+        }
+        Ok(())
+    }
+
+    /// Appends one row (one value per column).
+    pub fn push(&mut self, row: &[f64]) {
+        assert_eq!(row.len(), self.columns.len(), "row width");
+        for (r, &x) in self.running.iter_mut().zip(row) {
+            r.push(x);
+        }
+        if let Some((t, top, sj, load, s)) = &mut self.slack {
+            s.push(row[*t], row[*top], sj.map(|i| row[i]), row[*load]);
+        }
+        if self.keep {
+            for (c, &x) in self.data.iter_mut().zip(row) {
+                c.push(x);
+            }
+        }
+        if let Some((_, w)) = &mut self.sink {
+            let mut line = String::with_capacity(16 * row.len());
+            for (i, x) in row.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&format!("{x}"));
+            }
+            line.push('\n');
+            // A write error surfaces at flush().
+            let _ = w.write_all(line.as_bytes());
+        }
+        self.rows += 1;
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.rows
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.rows == 0
+    }
+
+    /// A column by name (None when streamed or unknown).
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        if !self.keep {
+            return None;
+        }
+        self.columns
+            .iter()
+            .position(|(n, _)| n == name)
+            .map(|i| &self.data[i][..])
+    }
+
+    /// (name, unit) pairs.
+    pub fn columns(&self) -> &[(String, String)] {
+        &self.columns
+    }
+
+    /// The largest time reached (s).
+    pub fn time_span(&self) -> f64 {
+        self.columns
+            .iter()
+            .position(|(n, _)| n == "time_s")
+            .filter(|&i| self.running[i].n > 0.0)
+            .map_or(0.0, |i| self.running[i].max)
+    }
+
+    /// CSV text of a series kept in memory; the header names each column with its
+    /// unit in the name.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::new();
+        let names: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
+        s.push_str(&names.join(","));
+        s.push('\n');
+        for r in 0..self.data.first().map_or(0, Vec::len) {
+            for (i, c) in self.data.iter().enumerate() {
+                if i > 0 {
+                    s.push(',');
+                }
+                s.push_str(&format!("{}", c[r]));
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Statistics of every column but time.
+    pub fn stats(&self) -> BTreeMap<String, Stats> {
+        self.columns
+            .iter()
+            .zip(&self.running)
+            .filter(|((n, _), _)| n != "time_s")
+            .map(|((n, u), r)| (n.clone(), r.stats(u)))
+            .collect()
+    }
+
+    /// Slack statistics, when the series has a rope tension column.
+    pub fn slack(&self) -> Option<&SlackStats> {
+        self.slack.as_ref().map(|s| &s.4)
+    }
+}
+
+/// Min, max, mean and (population) standard deviation of one quantity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Unit.
+    pub unit: String,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+}
+
+impl Stats {
+    /// Statistics of `d` (all zero for an empty slice).
+    pub fn of(d: &[f64], unit: &str) -> Self {
+        if d.is_empty() {
+            return Stats {
+                unit: unit.into(),
+                min: 0.0,
+                max: 0.0,
+                mean: 0.0,
+                std: 0.0,
+            };
+        }
+        let n = d.len() as f64;
+        let mean = d.iter().sum::<f64>() / n;
+        let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+        Stats {
+            unit: unit.into(),
+            min: d.iter().cloned().fold(f64::INFINITY, f64::min),
+            max: d.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            mean,
+            std: var.sqrt(),
+        }
+    }
+}
+
+/// The JSON summary of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// ahcsim version that made the run.
+    pub ahcsim_version: String,
+    /// Scene name.
+    pub scene_name: String,
+    /// SHA-256 of the canonical scene (and of any record it reads).
+    pub scene_sha256: String,
+    /// Sea seed.
+    pub seed: u64,
+    /// Model.
+    pub model: String,
+    /// "complete", or "incomplete" when the run stopped early.
+    pub status: String,
+    /// Why the run stopped early.
+    pub error: Option<String>,
+    /// Simulated time covered by the outputs.
+    pub simulated_s: f64,
+    /// Output samples.
+    pub samples: usize,
+    /// Derived figures (efficiency, slack fraction, …).
+    pub metrics: BTreeMap<String, f64>,
+    /// Per-quantity statistics.
+    pub quantities: BTreeMap<String, Stats>,
+}

@@ -1,0 +1,197 @@
+//! The winch drum as a rapier body: a revolute joint to a fixed mount, the drum's
+//! inertia about its axle, and a motor. The motor is a speed loop (torque per unit
+//! speed error, implicit in rapier's solver) on the commanded line speed plus a
+//! payout-error correction, and its torque is limited to the winch's. The line's
+//! top tension pulls the drum round with T·r. The payout is the drum's rotation
+//! times the barrel radius, so a winch that cannot hold the load renders.
+
+use rapier3d_f64::prelude::*;
+
+use super::body::{axle_angle_rad, axle_speed_rad_s, substep_s};
+use crate::control::WinchState;
+
+/// Torque per unit speed error of the motor's speed loop (N·m·s/rad).
+const SPEED_GAIN: f64 = 2.0e7;
+
+/// Payout-error gain of the outer loop (1/s).
+const POSITION_GAIN: f64 = 50.0;
+
+/// The drum in a rig's world.
+#[derive(Debug, Clone)]
+pub struct WinchDrum {
+    /// The drum body.
+    pub body: RigidBodyHandle,
+    /// Its revolute joint (with the motor).
+    pub joint: ImpulseJointHandle,
+    mount: RigidBodyHandle,
+    /// Radius the rope runs at (m).
+    pub radius_m: f64,
+    /// Torque per unit speed error of the motor's speed loop (N·m·s/rad).
+    speed_gain: f64,
+    /// Drum angle from t = 0, unwrapped (rad), and the last wrapped reading.
+    angle: [f64; 2],
+    /// Payout at t = 0 (m).
+    payout0_m: f64,
+    /// Line speed a step ago (m/s), for the acceleration.
+    last_speed_m_s: f64,
+    /// Line acceleration over the last step (m/s²).
+    pub accel_m_s2: f64,
+    /// The motor's torque over the last step when the direct solve drives the
+    /// drum ([`SpinDrive`]), along the axle; rapier's motor is not used then.
+    pub direct_torque_n_m: Option<f64>,
+}
+
+impl WinchDrum {
+    /// Adds the drum to `world` at `position` (its axle along world y), with
+    /// rotational inertia `inertia_kg_m2`, barrel radius `radius_m` and motor torque
+    /// limit `max_torque_n_m`, turning at the line speed `speed0_m_s` with
+    /// `payout0_m` paid out at t = 0.
+    pub fn build(
+        world: &mut PhysicsWorld,
+        position: Vector,
+        inertia_kg_m2: f64,
+        radius_m: f64,
+        max_torque_n_m: f64,
+        payout0_m: f64,
+        speed0_m_s: f64,
+    ) -> WinchDrum {
+        let mount = world
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(position).build());
+        let body = world.bodies.insert(
+            body_builder(Pose::from_translation(position), inertia_kg_m2)
+                .gravity_scale(0.0)
+                .angvel(Vector::Y * (speed0_m_s / radius_m))
+                .build(),
+        );
+        let joint = world.impulse_joints.insert(
+            mount,
+            body,
+            RevoluteJointBuilder::new(Vector::Y)
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(0.0, SPEED_GAIN)
+                .motor_max_force(max_torque_n_m)
+                .contacts_enabled(false)
+                .build(),
+            true,
+        );
+        Self::attach(
+            body, joint, mount, radius_m, SPEED_GAIN, payout0_m, speed0_m_s,
+        )
+    }
+
+    /// Drives a drum built elsewhere (the contact model's, with the rope wound on
+    /// it): `body` turns on the revolute `joint` (with a speed motor) relative to
+    /// `mount`; the rope runs at `radius_m`; `speed_gain` is the motor's.
+    pub fn attach(
+        body: RigidBodyHandle,
+        joint: ImpulseJointHandle,
+        mount: RigidBodyHandle,
+        radius_m: f64,
+        speed_gain: f64,
+        payout0_m: f64,
+        speed0_m_s: f64,
+    ) -> WinchDrum {
+        WinchDrum {
+            body,
+            joint,
+            mount,
+            radius_m,
+            speed_gain,
+            angle: [0.0; 2],
+            payout0_m,
+            last_speed_m_s: speed0_m_s,
+            accel_m_s2: 0.0,
+            direct_torque_n_m: None,
+        }
+    }
+
+    /// The motor's speed command (rad/s relative to the mount): the commanded
+    /// line speed `speed_m_s`, corrected towards the commanded payout `payout_m`.
+    pub fn speed_command_rad_s(&self, payout_m: f64, speed_m_s: f64) -> f64 {
+        (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m
+    }
+
+    /// Before a step: asks the motor for the commanded line speed `speed_m_s`,
+    /// corrected towards the commanded payout `payout_m`.
+    pub fn command(&self, world: &mut PhysicsWorld, payout_m: f64, speed_m_s: f64) {
+        let omega = self.speed_command_rad_s(payout_m, speed_m_s);
+        if let Some(j) = world.impulse_joints.get_mut(self.joint, true)
+            && let Some(r) = j.data.as_revolute_mut()
+        {
+            r.set_motor_velocity(omega, self.speed_gain);
+        }
+    }
+
+    /// Before a step, for a drum the rope does not touch: the line's pull
+    /// `tension_n` on it, T·r (positive paying out).
+    pub fn pull(&self, world: &mut PhysicsWorld, tension_n: f64) {
+        let b = &mut world.bodies[self.body];
+        b.reset_torques(false);
+        b.add_torque(Vector::Y * (tension_n.max(0.0) * self.radius_m), true);
+    }
+
+    /// After a step: tracks the drum's angle.
+    pub fn after_step(&mut self, world: &PhysicsWorld, dt: f64) {
+        let a = axle_angle_rad(world, self.mount, self.body);
+        let pi = std::f64::consts::PI;
+        let step = (a - self.angle[1] + pi).rem_euclid(2.0 * pi) - pi;
+        self.angle = [self.angle[0] + step, a];
+        let v = self.speed_m_s(world);
+        self.accel_m_s2 = (v - self.last_speed_m_s) / dt;
+        self.last_speed_m_s = v;
+    }
+
+    /// Rope paid out (m).
+    pub fn payout_m(&self) -> f64 {
+        self.payout0_m + self.angle[0] * self.radius_m
+    }
+
+    /// Line speed, positive paying out (m/s).
+    pub fn speed_m_s(&self, world: &PhysicsWorld) -> f64 {
+        axle_speed_rad_s(world, self.mount, self.body) * self.radius_m
+    }
+
+    /// The payout expected at the end of the next step of length `dt`.
+    pub fn payout_next_m(&self, world: &PhysicsWorld, dt: f64) -> f64 {
+        self.payout_m() + self.speed_m_s(world) * dt
+    }
+
+    /// Torque the motor applied over the last substep, in the controller's sign
+    /// (`WinchState::torque_n_m`): negative while it holds against the line.
+    pub fn motor_torque_n_m(&self, world: &PhysicsWorld) -> f64 {
+        if let Some(t) = self.direct_torque_n_m {
+            return -t;
+        }
+        world
+            .impulse_joints
+            .get(self.joint)
+            .and_then(|j| j.data.as_revolute())
+            .and_then(|r| r.motor().map(|m| -m.impulse / substep_s(world)))
+            .unwrap_or(0.0)
+    }
+
+    /// The winch's state as the drum has it (the output row's payout, speed,
+    /// acceleration and torque).
+    pub fn state(&self, world: &PhysicsWorld) -> WinchState {
+        WinchState {
+            payout_m: self.payout_m(),
+            speed_m_s: self.speed_m_s(world),
+            accel_m_s2: self.accel_m_s2,
+            torque_n_m: self.motor_torque_n_m(world),
+        }
+    }
+}
+
+/// A drum body at `pose` (its axle along local Y) with rotational inertia
+/// `inertia_kg_m2` about the axle (half of it about the other axes).
+pub fn body_builder(pose: Pose, inertia_kg_m2: f64) -> RigidBodyBuilder {
+    RigidBodyBuilder::dynamic()
+        .pose(pose)
+        .can_sleep(false)
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            1000.0,
+            Vector::new(0.5 * inertia_kg_m2, inertia_kg_m2, 0.5 * inertia_kg_m2),
+        ))
+}

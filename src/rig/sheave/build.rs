@@ -1,0 +1,449 @@
+//! Building the rope over the sheave: the world's integration parameters for it,
+//! the wheel, the drum, and the rope laid along its path.
+
+use rapier3d_f64::prelude::*;
+
+use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
+use super::spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRigSpec};
+use super::SheaveRig;
+use crate::contact::ROPE_COLLIDER;
+use crate::input::LineSolver;
+use crate::rig::bushing::{make_joint, make_joint_from};
+
+/// The drum body (barrel and two flanges, rope colliding with them), on a
+/// revolute joint to `mount` with a speed-controlled motor (none when the
+/// direct solve drives it).
+fn build_drum(
+    world: &mut PhysicsWorld,
+    d: &DrumSpec,
+    dp: &DrumPath,
+    mount: RigidBodyHandle,
+    origin: Pose,
+    groups: InteractionGroups,
+    direct: bool,
+) -> DrumParts {
+    let local = Vector::new(d.centre[0], 0.0, d.centre[1]);
+    let pose = Pose::from_parts(origin.transform_point(local), origin.rotation);
+    let body = world
+        .bodies
+        .insert(crate::rig::drum::body_builder(pose, d.inertia_kg_m2).build());
+    // Local Y is the axle: parry's cylinders are along Y.
+    let rb = d.barrel_radius_m;
+    let half = d.width_m / 2.0;
+    let flange = DRUM_FLANGE_THICKNESS_M;
+    let shape = SharedShape::compound(vec![
+        (Pose::IDENTITY, SharedShape::cylinder(half, rb)),
+        (
+            Pose::from_translation(Vector::new(0.0, half + flange / 2.0, 0.0)),
+            SharedShape::cylinder(flange / 2.0, rb + DRUM_FLANGE_HEIGHT_M),
+        ),
+        (
+            Pose::from_translation(Vector::new(0.0, -half - flange / 2.0, 0.0)),
+            SharedShape::cylinder(flange / 2.0, rb + DRUM_FLANGE_HEIGHT_M),
+        ),
+    ]);
+    let collider = world.colliders.insert_with_parent(
+        // Frictionless: the rope is laid on the barrel at the line's tension and
+        // the anchor holds all of it. (Friction over the wraps would let the
+        // iterative solver creep the rope round the barrel; a real drum keeps
+        // dead wraps, which this single-layer model has no room for.)
+        ColliderBuilder::new(shape)
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .collision_groups(groups)
+            .build(),
+        body,
+        &mut world.bodies,
+    );
+    let mut revolute = RevoluteJointBuilder::new(Vector::Y)
+        .local_anchor1(local)
+        .local_anchor2(Vector::ZERO)
+        .contacts_enabled(false);
+    if !direct {
+        revolute = revolute
+            .motor_model(MotorModel::ForceBased)
+            .motor_velocity(0.0, d.speed_gain_n_m_s)
+            .motor_max_force(d.max_torque_n_m);
+    }
+    let joint = world
+        .impulse_joints
+        .insert(mount, body, revolute.build(), true);
+    DrumParts {
+        body,
+        collider,
+        joint,
+        pitch_radius_m: dp.pitch_radius_m,
+        initial_wrap_rad: dp.wrap_rad,
+        span_start_joint: dp.span_start,
+        spec: *d,
+    }
+}
+
+impl SheaveRig {
+    /// An empty world with the integration parameters this model needs: the
+    /// spec's dt, substeps and PGS iterations, no stabilization pass, Coulomb
+    /// friction, and the contact slop of Table 4.
+    pub fn world(spec: &SheaveRigSpec) -> PhysicsWorld {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -spec.gravity_m_s2);
+        let ip = &mut world.integration_parameters;
+        ip.dt = spec.dt_s;
+        ip.num_solver_iterations = spec.substeps;
+        ip.num_internal_pgs_iterations = spec.pgs_iterations;
+        // The stabilization pass made fine stiff chains blow up (measured); contacts
+        // are corrected in the main pass instead.
+        ip.num_internal_stabilization_iterations = 0;
+        ip.friction_model = FrictionModel::Coulomb;
+        // Table 4's penetration depth (0.1 mm) as the contact slop; rapier's default
+        // (5 mm) would sink a 32 mm rope onto the groove flanks.
+        ip.normalized_allowed_linear_error = 1e-4;
+        ip.normalized_prediction_distance = 0.005;
+        // Fresh manifolds every step: a turning wheel under a sliding rope is
+        // exactly what recycled (world-frozen) contact points get wrong.
+        // (Clustering merges per-point friction: measured, it moved the capstan
+        // ratio from 1.85 to 2.03.)
+        ip.contact_recycling = false;
+        ip.contact_clustering = false;
+        // Stiff, critically damped contact correction (Table 4: 0.1 mm). rapier's
+        // default (30 Hz, ζ = 10) lets a mass-scaled segment sink millimetres under
+        // the wrap's load: onto the groove's flanks, where it wedges (measured,
+        // 5.5 % of spurious friction in the capstan ratio), and into a drum's
+        // barrel, where the wound rope lost two thirds of its tension.
+        ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
+        ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
+        if spec.solver == LineSolver::Direct {
+            // rapier only moves the bodies and holds the wheel on its axle.
+            ip.num_solver_iterations = 1;
+            ip.num_internal_pgs_iterations = 1;
+            ip.max_ccd_substeps = 0;
+        }
+
+        world
+    }
+
+    /// Builds the wheel into `world` and lays the rope from end A over the top to
+    /// end B, each joint pre-stretched for the spec's initial tension.
+    pub fn build(world: &mut PhysicsWorld, spec: &SheaveRigSpec) -> SheaveRig {
+        let g = spec.geometry;
+        let rp = g.pitch_radius_m;
+        let pitch = spec.segment_length_m;
+        // With a drum, leg 1 is the rope wound on it and the free span, which
+        // leaves the drum and meets the sheave on their common upper tangent.
+        let drum_path = spec.drum.map(|d| drum_path(&d, rp, pitch, g.rope_radius_m));
+        let (mut phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
+        if let Some(dp) = &drum_path {
+            phi_a = dp.phi_sheave;
+        }
+        let tau = std::f64::consts::TAU;
+        let wrap = (phi_a - phi_b).rem_euclid(tau);
+        let ta = [rp * phi_a.cos(), rp * phi_a.sin()];
+        let tb = [rp * phi_b.cos(), rp * phi_b.sin()];
+        let a = drum_path.as_ref().map_or(spec.end_a.0, |dp| dp.verts[0]);
+        let b = spec.end_b.0;
+        let dist =
+            |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        let (l1, l3) = (dist(a, ta), dist(tb, b));
+        // Axial strain of the initial tension: every segment is laid that much
+        // shorter than its chord, so each joint starts stretched by T/K.
+        let strain = spec.initial_tension_n.max(0.0) / (spec.axial_scale * spec.rope.ea());
+        // Lay the joints (vertices) one pitch apart: up leg 1, round the wheel on
+        // the circle whose chords' midpoints lie on the pitch circle, down leg 2.
+        // End B lands on the last vertex, within a pitch of where asked.
+        let mut verts: Vec<[f64; 2]> = match &drum_path {
+            Some(dp) => dp.verts.clone(),
+            None => {
+                let mut v = vec![a];
+                let d1 = [(ta[0] - a[0]) / l1, (ta[1] - a[1]) / l1];
+                let mut u = pitch;
+                while u <= l1 {
+                    v.push([a[0] + d1[0] * u, a[1] + d1[1] * u]);
+                    u += pitch;
+                }
+                v
+            }
+        };
+        let arc_start = verts.len() - 1;
+        let dphi = 2.0 * (pitch / (2.0 * rp)).atan();
+        let rv = rp / (dphi / 2.0).cos();
+        let v = verts[arc_start];
+        let nv = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        let c = ((rv * rv + nv * nv - pitch * pitch) / (2.0 * rv * nv)).clamp(-1.0, 1.0);
+        let mut phi = v[1].atan2(v[0]);
+        // Unwrap so that the travel (clockwise) decreases the angle from phi_a.
+        while phi < phi_a - std::f64::consts::PI {
+            phi += tau;
+        }
+        while phi > phi_a + std::f64::consts::PI {
+            phi -= tau;
+        }
+        phi -= c.acos();
+        let phi_end = phi_a - wrap;
+        while phi >= phi_end {
+            verts.push([rv * phi.cos(), rv * phi.sin()]);
+            phi -= dphi;
+        }
+        let arc_end = verts.len() - 1;
+        let d2 = [(b[0] - tb[0]) / l3, (b[1] - tb[1]) / l3];
+        let mut u = pitch_along(verts[arc_end], tb, d2, pitch);
+        while u <= l3 + 0.5 * pitch {
+            verts.push([tb[0] + d2[0] * u, tb[1] + d2[1] * u]);
+            u += pitch;
+        }
+        let n = verts.len() - 1;
+        let vec3 = |p: [f64; 2]| Vector::new(p[0], 0.0, p[1]);
+        let seg_ends: Vec<(Vector, Vector)> = (0..n)
+            .map(|k| (vec3(verts[k]), vec3(verts[k + 1])))
+            .collect();
+        let end_pts = [vec3(verts[0]), vec3(verts[n])];
+
+        let direct = spec.solver == LineSolver::Direct;
+        // With the direct solve the rope's colliders touch nothing in rapier: the
+        // capsules give the mass properties and the drawing.
+        let rope_groups = if direct {
+            InteractionGroups::none()
+        } else {
+            InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And)
+        };
+        let wheel_groups =
+            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+
+        let o = spec.origin;
+        let mount = world.bodies.insert(
+            if spec.mount_kinematic {
+                RigidBodyBuilder::kinematic_position_based()
+            } else {
+                RigidBodyBuilder::fixed()
+            }
+            .pose(o)
+            .build(),
+        );
+        let wheel_builder = if spec.free_wheel {
+            RigidBodyBuilder::dynamic()
+        } else {
+            RigidBodyBuilder::fixed()
+        };
+        let i_axle = g.inertia_kg_m2();
+        let wheel = world.bodies.insert(
+            wheel_builder
+                .pose(o)
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    g.mass_kg,
+                    Vector::new(0.5 * i_axle, i_axle, 0.5 * i_axle),
+                ))
+                .build(),
+        );
+        let wheel_collider = world.colliders.insert_with_parent(
+            ColliderBuilder::new(g.shape())
+                .density(0.0)
+                .friction(spec.friction)
+                .collision_groups(wheel_groups)
+                .build(),
+            wheel,
+            &mut world.bodies,
+        );
+        let wheel_joint = spec.free_wheel.then(|| {
+            world.impulse_joints.insert(
+                mount,
+                wheel,
+                RevoluteJointBuilder::new(Vector::Y)
+                    .motor_model(MotorModel::ForceBased)
+                    .contacts_enabled(false)
+                    .build(),
+                true,
+            )
+        });
+
+        let radius = g.rope_radius_m;
+        let chord: Vec<f64> = seg_ends.iter().map(|(a, b)| (*b - *a).length()).collect();
+        // Eq 12 for the rope a joint carries: half of each neighbour (an end joint,
+        // half of its one neighbour), so every joint starts at the tension T.
+        let elastic = |j: usize| match j {
+            0 => 0.5 * chord[0],
+            j if j == n => 0.5 * chord[n - 1],
+            j => 0.5 * (chord[j - 1] + chord[j]),
+        };
+        let stiff = |j: usize| {
+            let mut k = spec.rope.bushing_stiffness(elastic(j));
+            for k in &mut k[..3] {
+                *k *= spec.axial_scale;
+            }
+            k[4] *= spec.bending_scale;
+            k[5] *= spec.bending_scale;
+            k
+        };
+        let damping = spec.rope.bushing_damping();
+        // Local +Y of every body points back along the path (towards A) and local
+        // +Z along the axle (world +y), so neighbours differ by bending only: no
+        // spurious twist preloads the stiff torsion springs.
+        let rot_of = |k: usize| {
+            let (a, b) = seg_ends[k];
+            let d = b - a;
+            o.rotation
+                * Rotation::from_rotation_y(d.x.atan2(d.z))
+                * Rotation::from_rotation_x(-std::f64::consts::FRAC_PI_2)
+        };
+        let make_end = |world: &mut PhysicsWorld, p: Vector, rot: Rotation, end: End| match end {
+            End::Kinematic => world.bodies.insert(
+                RigidBodyBuilder::kinematic_position_based()
+                    .pose(Pose::from_parts(p, rot))
+                    .build(),
+            ),
+            End::Mass { mass_kg } | End::Force { mass_kg } => {
+                let weightless = matches!(end, End::Force { .. });
+                let b = world.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(Pose::from_parts(p, rot))
+                        .gravity_scale(if weightless { 0.0 } else { 1.0 })
+                        .can_sleep(false)
+                        .build(),
+                );
+                world.colliders.insert_with_parent(
+                    ColliderBuilder::ball(0.05)
+                        .mass(mass_kg)
+                        .collision_groups(InteractionGroups::none())
+                        .build(),
+                    b,
+                    &mut world.bodies,
+                );
+                b
+            }
+        };
+        let (end_a, drum) = match (&spec.drum, &drum_path) {
+            (Some(d), Some(dp)) => {
+                let parts = build_drum(world, d, dp, mount, o, wheel_groups, direct);
+                (parts.body, Some(parts))
+            }
+            _ => (
+                make_end(
+                    world,
+                    o.transform_point(end_pts[0]),
+                    rot_of(0),
+                    spec.end_a.1,
+                ),
+                None,
+            ),
+        };
+        let mut segments = Vec::with_capacity(n);
+        let mut half_core = Vec::with_capacity(n);
+        let mut joints = Vec::with_capacity(n + 1);
+        let mut upper = end_a;
+        let mut upper_anchor = Vector::ZERO;
+        for k in 0..n {
+            // Centred on its chord, shorter by the strain: each joint starts
+            // stretched by T/K.
+            let ds = chord[k] * (1.0 - strain);
+            let half = (ds / 2.0 - radius).max(ds / 4.0);
+            // Every segment gets the inertia of a mass-scaled fine segment: equal
+            // masses along the chain are what the iterative solver handles best.
+            // The weight stays physical.
+            let scale = (spec.mass_scale * pitch / chord[k]).max(1.0);
+            let centre = o.transform_point((seg_ends[k].0 + seg_ends[k].1) * 0.5);
+            let body = world.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(Pose::from_parts(centre, rot_of(k)))
+                    .gravity_scale(1.0 / scale)
+                    .can_sleep(false)
+                    // The direct solve leaves out the (negligible) gyroscopic terms.
+                    .gyroscopic_forces_enabled(!direct)
+                    .build(),
+            );
+            let capsule = ColliderBuilder::capsule_y(half, radius)
+                .mass(spec.rope.mass_per_m * ds * scale)
+                .friction(spec.friction)
+                .collision_groups(rope_groups)
+                .user_data(ROPE_COLLIDER)
+                .build();
+            if direct {
+                // No collider: the direct solve finds the contacts itself, and
+                // colliderless bodies skip rapier's broad phase.
+                let mp = capsule.mass_properties();
+                world.bodies[body].set_additional_mass_properties(mp, false);
+            } else {
+                world
+                    .colliders
+                    .insert_with_parent(capsule, body, &mut world.bodies);
+            }
+            half_core.push(half);
+            let anchor = Vector::new(0.0, ds / 2.0, 0.0);
+            let joint = match (k, &drum) {
+                // The rope's end is fixed to the barrel: joint frames set so that
+                // they coincide at rest.
+                (0, Some(parts)) => {
+                    let drum_pose = *world.bodies[parts.body].position();
+                    make_joint_from(
+                        (!direct).then_some(&mut *world),
+                        upper,
+                        body,
+                        drum_pose.inverse_transform_point(o.transform_point(end_pts[0])),
+                        anchor,
+                        drum_pose.rotation.inverse() * rot_of(0),
+                        elastic(0),
+                        stiff(0),
+                        damping,
+                    )
+                }
+                _ => make_joint(
+                    (!direct).then_some(&mut *world),
+                    upper,
+                    body,
+                    upper_anchor,
+                    anchor,
+                    elastic(k),
+                    stiff(k),
+                    damping,
+                ),
+            };
+            joints.push(joint);
+            segments.push(body);
+            upper = body;
+            upper_anchor = -anchor;
+        }
+        let end_b = make_end(
+            world,
+            o.transform_point(end_pts[1]),
+            rot_of(n - 1),
+            spec.end_b.1,
+        );
+        joints.push(make_joint(
+            (!direct).then_some(&mut *world),
+            upper,
+            end_b,
+            upper_anchor,
+            Vector::ZERO,
+            elastic(n),
+            stiff(n),
+            damping,
+        ));
+        if direct {
+            // rapier fills in mass properties at the first step; the direct solve
+            // needs them before it.
+            for &h in segments.iter().chain([&end_a, &end_b]) {
+                world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
+            }
+        }
+        let tangent_joints = [arc_start, arc_end];
+        SheaveRig {
+            geometry: g,
+            wheel,
+            wheel_collider,
+            ends: [end_a, end_b],
+            segments,
+            segment_length_m: pitch,
+            joints,
+            tangent_joints,
+            initial_wrap_rad: wrap,
+            mount,
+            wheel_joint,
+            friction: spec.friction,
+            ends_local: end_pts,
+            drum,
+            implicit: direct,
+            law: spec.law,
+            solved_reports: [None, None],
+            half_core_m: half_core,
+        }
+    }
+}

@@ -1,0 +1,85 @@
+//! Wire rope properties and the bushing stiffness of one segment (Eq 12).
+
+use std::f64::consts::PI;
+
+use crate::input::Scene;
+
+/// Section and material properties of the rope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RopeProps {
+    /// Nominal diameter d.
+    pub diameter_m: f64,
+    /// Metallic area A.
+    pub area_m2: f64,
+    /// Young's modulus E.
+    pub e_pa: f64,
+    /// Shear modulus G_r.
+    pub g_pa: f64,
+    /// Mass per metre in air.
+    pub mass_per_m: f64,
+    /// Displaced water per metre, ρπd²/4.
+    pub displaced_per_m: f64,
+    /// Bushing damping: axial, shear, rotational.
+    pub damping: [f64; 3],
+}
+
+impl RopeProps {
+    /// From a validated scene.
+    pub fn from_scene(s: &Scene) -> Self {
+        let r = &s.rope;
+        RopeProps {
+            diameter_m: r.diameter_m,
+            area_m2: r.area_m2,
+            e_pa: r.youngs_modulus_pa,
+            g_pa: r.shear_modulus_pa,
+            mass_per_m: r.mass_per_length_kg_m,
+            displaced_per_m: s.simulation.water_density_kg_m3 * PI * r.diameter_m.powi(2) / 4.0,
+            damping: [
+                r.damping.axial_n_s_m,
+                r.damping.shear_n_s_m,
+                r.damping.rotational_n_m_s_rad,
+            ],
+        }
+    }
+
+    /// EA.
+    pub fn ea(&self) -> f64 {
+        self.e_pa * self.area_m2
+    }
+
+    /// Bushing stiffness of a rope length `l` (Eq 12), ordered as rapier's joint
+    /// axes [LinX (axial), LinY, LinZ (shear), AngX (torsion), AngY, AngZ (bending)]:
+    /// K11 = EA/L, K22 = K33 = G_r·A/L, K44 = G_r·πR⁴/(2L), K55 = K66 = E·πR⁴/(4L).
+    pub fn bushing_stiffness(&self, l: f64) -> [f64; 6] {
+        let r4 = (self.diameter_m / 2.0).powi(4);
+        let shear = self.g_pa * self.area_m2 / l;
+        let bend = self.e_pa * PI * r4 / (4.0 * l);
+        [
+            self.ea() / l,
+            shear,
+            shear,
+            self.g_pa * PI * r4 / (2.0 * l),
+            bend,
+            bend,
+        ]
+    }
+
+    /// Bushing damping (Table 3, force-based) in the same axis order.
+    pub fn bushing_damping(&self) -> [f64; 6] {
+        let [a, s, r] = self.damping;
+        [a, s, s, r, r, r]
+    }
+
+    /// Submerged weight per metre (N/m).
+    pub fn wet_weight_per_m(&self, g: f64) -> f64 {
+        (self.mass_per_m - self.displaced_per_m) * g
+    }
+}
+
+/// Static tension at the top of a hanging line: the load's submerged weight plus
+/// the rope's submerged weight (the rope taken as all under water).
+pub fn static_top_tension_n(scene: &Scene) -> f64 {
+    scene.load_submerged_weight_n()
+        + RopeProps::from_scene(scene).wet_weight_per_m(scene.simulation.gravity_m_s2)
+            * scene.rope.length_m
+}

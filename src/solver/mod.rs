@@ -1,0 +1,53 @@
+//! How the rope's bodies are stepped, behind one seam, [`RopeSolver`]:
+//! rapier's iterative joints ([`rapier::RapierJoints`]) or the implicit solve of
+//! the whole chain ([`implicit::ImplicitLine`], on [`chain::DirectChain`]). A new
+//! solver is one more implementation; a new term of the implicit solve (a second
+//! sheave) goes in `chain/`.
+
+pub mod chain;
+pub mod implicit;
+pub mod rapier;
+
+use crate::contact::ContactReport;
+use crate::rig::{Rig, RopeJoint};
+
+/// A solver of the rope's bushings. One step of a run calls
+/// [`RopeSolver::before_forces`], applies the external forces, then
+/// [`RopeSolver::step`].
+pub trait RopeSolver {
+    /// The solver as the diagnostics name it.
+    fn name(&self) -> &'static str;
+    /// The settings to change when this solver fails on `rig`.
+    fn remedy(&self, rig: &Rig) -> String;
+    /// Whether each step is solved exactly (no iterations that may not converge).
+    fn exact(&self) -> bool;
+    /// Before a step's forces are applied: what the solver must set up first (the
+    /// slack switch of rapier's joints).
+    fn before_forces(&mut self, rig: &mut Rig);
+    /// Steps `rig`'s world by one dt. `above`: the joints of the rope over the
+    /// sheave when they are in this solve, else empty. An error names the body at
+    /// which the solve broke down.
+    fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String>;
+    /// Slack joints of the line in the last step.
+    fn slack_joints(&self, rig: &Rig) -> usize;
+    /// Whether the rope over the sheave, its wheel and drum are in this solve
+    /// (else rapier's contacts and motors hold them).
+    fn holds_sheave(&self) -> bool {
+        false
+    }
+    /// The drum motor's speed command for the next step (rad/s), when the solve
+    /// drives the drum.
+    fn set_drum_command(&mut self, _target_rad_s: f64) {}
+    /// The drum motor's torque over the last step along the axle (N·m), when the
+    /// solve drives the drum.
+    fn drum_torque_n_m(&self) -> Option<f64> {
+        None
+    }
+    /// The solve's own rope contact on the wheel and on the drum after the last
+    /// step, when it computes them.
+    fn contact_reports(&self) -> [Option<ContactReport>; 2] {
+        [None, None]
+    }
+    /// Brakes (`on`) or frees the wheel in the solve, when it holds the wheel.
+    fn brake_wheel(&mut self, _on: bool) {}
+}
