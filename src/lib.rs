@@ -34,6 +34,7 @@ pub mod sheave;
 pub mod sheave_rig;
 pub mod source;
 pub mod study;
+pub mod summary;
 pub mod sweep;
 pub mod vessel;
 

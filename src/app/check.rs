@@ -1,0 +1,84 @@
+//! `check`: a scene, sweep or study file checked without running it.
+
+use std::path::Path;
+
+use crate::error::{InputErrors, Result};
+use crate::scene::{FileKind, Scene, file_kind};
+
+/// Validates a scene file and everything it refers to (records, RAO tables),
+/// without running it.
+pub fn check(path: &Path) -> Result<Scene> {
+    // One read: the file's kind is told before it is parsed as a scene.
+    let bytes = std::fs::read(path).map_err(|e| {
+        InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
+    })?;
+    let text = crate::scene::utf8_text(bytes, path, "a scene is TOML text")?;
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .unwrap_or("");
+    if first.contains(',') && !first.contains('=') && !first.starts_with('[') {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "looks like a CSV table (a record or RAO table), not a scene; a scene names it \
+             in sea.record, bare_line.record or vessel.rao_file",
+        )
+        .into());
+    }
+    if file_kind(&text) == FileKind::Sweep {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "is a sweep or study file, not a scene: run it with `ahcsim sweep` or \
+             `ahcsim escape-study`",
+        )
+        .into());
+    }
+    let scene = Scene::from_toml_str(&text, path)?;
+    // Statics, geometry, capacities, and the records and RAO tables read whole.
+    crate::preflight::check(&scene, path, &text)?;
+    Ok(scene)
+}
+
+/// Checks a scene, sweep or study file as `run`, `sweep` or `escape-study`
+/// would before running anything (a sweep's every run), and says what it holds.
+pub fn check_file(path: &Path) -> Result<String> {
+    let kind = std::fs::read(path)
+        .map(|b| file_kind(&String::from_utf8_lossy(&b)))
+        .unwrap_or(FileKind::Unknown);
+    if kind == FileKind::Sweep {
+        let sw = crate::sweep::Sweep::load(path)?;
+        crate::sweep::check_fresh_dir(&sw, &sw.out_dir(None))?;
+        let contact = match sw.runs.first() {
+            Some(r) => sw.scene(r)?.contact.is_some(),
+            None => false,
+        };
+        if sw.spec.stop.is_some() && !contact {
+            return Err(InputErrors::single(
+                path,
+                "stop",
+                "a stopping rule is for `escape-study`, whose base needs [contact]: without the \
+                 contact model no escape can happen",
+            )
+            .into());
+        }
+        let what = match (sw.spec.stop.is_some(), contact) {
+            (true, _) => "escape study with a stopping rule",
+            (false, true) => "sweep or escape study",
+            (false, false) => "sweep; no [contact], so not an escape study",
+        };
+        return Ok(format!(
+            "ok ({what} {}, {} runs checked)",
+            sw.spec.name,
+            sw.runs.len()
+        ));
+    }
+    let scene = check(path)?;
+    // The run folder the scene names, as `run` without `--out` checks it.
+    let (dir, field) = scene.run_dir_from(None);
+    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+        .map_err(|m| InputErrors::single(path, field, m))?;
+    Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
+}

@@ -1,0 +1,16 @@
+//! What the command-line verbs do, as library functions: each takes paths and
+//! options and returns a report or an [`Error`](crate::Error) with its exit code.
+
+mod check;
+mod record;
+mod replay;
+mod run;
+
+pub use check::{check, check_file};
+pub use record::{RecordParams, search_seed, write_record};
+pub use replay::{RERUN_VERSION, rao_csv, replay};
+pub use run::{RunReport, run, run_scene};
+
+// Moved to `crate::scene` and `crate::summary`; still reachable here.
+pub use crate::scene::{FileKind, file_kind, files_read, scene_hash};
+pub use crate::summary::{static_tensions, summarize};

@@ -1,0 +1,117 @@
+//! `run`: a scene run into its run folder.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, InputErrors, Result};
+use crate::output::{RunDir, Summary, table2_markdown};
+use crate::scene::{Model, Scene, scene_hash};
+use crate::summary::{static_tensions, summarize};
+use crate::vessel::ShipMotion;
+
+use super::check;
+
+/// What a finished (or stopped) run produced.
+#[derive(Debug)]
+pub struct RunReport {
+    /// The run folder.
+    pub dir: PathBuf,
+    /// The summary written there.
+    pub summary: Summary,
+}
+
+/// Runs a scene and writes its run folder (`out`, else the scene's `output.dir`,
+/// else `runs/<name>`). A run that goes numerically unstable still writes what it
+/// has, marked incomplete, and returns the error.
+pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<RunReport> {
+    let scene = check(path)?;
+    let (dir, field) = scene.run_dir_from(out);
+    crate::output::check_out_dir(&dir, crate::output::RUN_FILES)
+        .map_err(|m| InputErrors::single(path, field, m))?;
+    if let Some(r) = record {
+        check_recording_path(r, &dir).map_err(|m| InputErrors::single(path, "--record", m))?;
+    }
+    run_scene(&scene, &dir, record)
+}
+
+/// A recording may go to a new path or replace an earlier `.rrd`, nothing else.
+fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), String> {
+    let parent = p
+        .parent()
+        .filter(|q| !q.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(format!("the folder {} does not exist", parent.display()));
+    }
+    let abs = |q: &Path| std::path::absolute(q).unwrap_or_else(|_| q.to_path_buf());
+    if abs(parent).starts_with(abs(run_dir)) {
+        return Err(format!(
+            "`{}` is inside the run folder {}, which the run replaces; use output.record = true \
+             for a recording there",
+            p.display(),
+            run_dir.display()
+        ));
+    }
+    if p.extension().is_none_or(|e| e != "rrd") {
+        return Err(format!(
+            "`{}` does not end in .rrd; a rerun recording is written there",
+            p.display()
+        ));
+    }
+    match std::fs::symlink_metadata(p) {
+        Ok(m) if !m.is_file() => Err(format!("`{}` exists and is not a file", p.display())),
+        _ => Ok(()),
+    }
+}
+
+/// Runs an already validated scene into `dir`. A rerun recording goes to `record`
+/// if given, else to `dir/run.rrd` when the scene's `output.record` is set. The time
+/// series streams into the run folder as the run goes.
+pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<RunReport> {
+    let motion = ShipMotion::from_scene(scene)?;
+    let hash = scene_hash(scene)?;
+    let run_dir = RunDir::create(dir)?;
+    let rrd_path = match record {
+        Some(p) => Some(p.to_path_buf()),
+        None => scene.output.record.then(|| run_dir.path("run.rrd")),
+    };
+    let mut recorder = match &rrd_path {
+        Some(p) => Some(crate::record::Recorder::create(
+            p,
+            scene,
+            &match scene.model {
+                Model::Rigid => vec![],
+                Model::Flexible => crate::rope_plan::segment_lengths(&scene.rope),
+            },
+            static_tensions(scene).1,
+            scene.simulation.dt_s,
+            scene.output.record_fps,
+        )?),
+        None => None,
+    };
+    let csv_path = run_dir.path("timeseries.csv");
+    let (mut series, failure) = match scene.model {
+        Model::Rigid => crate::analytic::run_streamed(scene, &motion, recorder.as_mut(), &csv_path),
+        Model::Flexible => {
+            crate::flexible::run_streamed(scene, &motion, recorder.as_mut(), &csv_path)
+        }
+    };
+    if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
+        // Nothing ran: leave nothing behind.
+        return Err(failure.expect("matched"));
+    }
+    series.flush()?;
+    if let Some(r) = recorder {
+        r.finish()?;
+    }
+    let summary = summarize(scene, &series, &hash, failure.as_ref());
+    let md = table2_markdown(&summary);
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Other(e.to_string()))?;
+    run_dir.commit(&[("summary.json", json + "\n"), ("summary.md", md)])?;
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(RunReport {
+            dir: dir.to_path_buf(),
+            summary,
+        }),
+    }
+}

@@ -1,0 +1,129 @@
+//! Geometry and solver limits: the A-frame, the hanging load, rapier's chain.
+
+use crate::scene::{Scene, TopMotion};
+use crate::sheave::SheaveGeometry;
+use crate::vessel::a_frame_points;
+
+use super::Problems;
+
+/// Most segments per rapier substep × PGS iteration that rapier's joints hold a
+/// chain started in static equilibrium with (measured: 25 hold, 125 do not;
+/// docs/preflight.md).
+pub const MAX_SEGMENTS_PER_ITERATION: f64 = 50.0;
+
+/// The A-frame on the ship, and the load in the water.
+pub(super) fn geometry(s: &Scene, p: &mut Problems) {
+    if s.model == crate::scene::Model::Flexible
+        && s.simulation.line_solver == crate::scene::LineSolver::Rapier
+        && s.contact.is_none()
+        && let Some(n) = crate::rope_plan::segment_count(&s.rope)
+    {
+        let it = (s.simulation.substeps * s.simulation.pgs_iterations) as f64;
+        if n as f64 > MAX_SEGMENTS_PER_ITERATION * it {
+            p.push((
+                "rope.segments".into(),
+                format!(
+                    "gives {n} segments, more than rapier's joints hold with simulation.substeps \
+                     × pgs_iterations = {it:.0} (about {MAX_SEGMENTS_PER_ITERATION:.0} segments \
+                     each); use fewer, longer segments, more substeps, or line_solver = \
+                     \"direct\""
+                ),
+            ));
+        }
+    }
+    let half_height = s.load.size_m[2] / 2.0;
+    match &s.bare_line {
+        Some(b) => {
+            let w = std::f64::consts::TAU / b.period_s;
+            let acc = b.amplitude_m * w * w;
+            if b.top_motion == TopMotion::Sinusoid && acc > MAX_TOP_ACCEL_M_S2 {
+                p.push((
+                    "bare_line.period_s".into(),
+                    format!(
+                        "{} s with bare_line.amplitude_m = {} m accelerates the top at {acc:.1} m/s² \
+                         ({:.1} g) and moves it at {:.1} m/s: beyond any LARS or test rig (at \
+                         most 5 g); lengthen the period or lower the amplitude",
+                        b.period_s,
+                        b.amplitude_m,
+                        acc / 9.81,
+                        b.amplitude_m * w
+                    ),
+                ));
+            }
+            let load_top = b.top_z_m - s.rope.length_m + half_height;
+            if load_top > 0.0 {
+                p.push((
+                    "rope.length_m".into(),
+                    format!(
+                        "{} m of rope from bare_line.top_z_m = {} m leaves the load's top {load_top:.2} m \
+                         above the sea surface; the model hangs a submerged load",
+                        s.rope.length_m, b.top_z_m
+                    ),
+                ));
+            }
+        }
+        None => {
+            let (a, b) = a_frame_points(&s.a_frame);
+            if b.z <= 0.0 {
+                p.push((
+                    if s.a_frame.l_ab_m == 0.0 {
+                        "a_frame.l_ab_m"
+                    } else {
+                        "a_frame.alpha_deg"
+                    }
+                    .into(),
+                    format!(
+                        "puts the A-frame tip B at z = {:.2} m, at or below the waterline at O \
+                         (z = 0): the sheave must stand above the deck (0° < alpha_deg < 180°)",
+                        b.z
+                    ),
+                ));
+            }
+            if a.x.abs() > s.vessel.length_m / 2.0 {
+                p.push((
+                    "a_frame.l_oa_m".into(),
+                    format!(
+                        "{} m puts the A-frame's pivot A off the ship: O is amidships and the hull \
+                         is vessel.length_m = {} m long (|l_oa_m| at most {})",
+                        s.a_frame.l_oa_m,
+                        s.vessel.length_m,
+                        s.vessel.length_m / 2.0
+                    ),
+                ));
+            }
+            if s.contact.is_some() && b.z > 0.0 {
+                let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+                if b.z < g.flange_radius_m() + g.pitch_radius_m {
+                    p.push((
+                        "a_frame.alpha_deg".into(),
+                        format!(
+                            "puts B at z = {:.2} m, so the sheave (flange radius {:.2} m, its \
+                             axle {:.2} m forward of B) dips into the sea; raise the A-frame \
+                             (alpha_deg is in degrees)",
+                            b.z,
+                            g.flange_radius_m(),
+                            g.pitch_radius_m
+                        ),
+                    ));
+                }
+            }
+            let load_top = b.z - s.rope.length_m + half_height;
+            if b.z > 0.0 && load_top > 0.0 {
+                p.push((
+                    "rope.length_m".into(),
+                    format!(
+                        "{} m of rope below the sheave (B at z = {:.2} m) leaves the load's top \
+                         {load_top:.2} m above the sea surface; the model hangs a submerged load \
+                         (the paper's §2)",
+                        s.rope.length_m, b.z
+                    ),
+                ));
+            }
+        }
+    }
+}
+
+/// The most a bare line's prescribed top may accelerate (5 g): a test rig may
+/// drive harder than a ship (the MoorDyn cross-check's 1.5 m / 1.5 s case is
+/// 2.7 g), but beyond this the input is a unit slip (a period in Hz, say).
+pub const MAX_TOP_ACCEL_M_S2: f64 = 5.0 * 9.81;

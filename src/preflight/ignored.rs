@@ -1,0 +1,195 @@
+//! Settings the file gives that the chosen model would not use.
+
+use crate::scene::{AhcMode, MotionModel, Scene, SeaSource, TopMotion};
+
+use super::{Problems, written};
+
+/// Settings the file gives that the chosen model would not use: refused, so no
+/// one believes a result depends on them.
+pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
+    // `drum.body = false` is the default written out, not a setting.
+    let mut refuse = |field: &str, why: &str| {
+        if written(doc, field) && (field != "drum.body" || s.drum.body) {
+            p.push((field.to_string(), format!("is not used: {why}; remove it")));
+        }
+    };
+    if s.bare_line.is_some() {
+        for sec in ["sea", "vessel", "a_frame", "sheave", "drum"] {
+            refuse(
+                sec,
+                "a bare line has no ship, sea, A-frame, sheave or drum (its top follows \
+                 [bare_line])",
+            );
+        }
+    }
+    if s.model == crate::scene::Model::Rigid {
+        let why = "only the flexible model uses it (model = \"rigid\")";
+        for f in [
+            "rope.tangential_drag_coefficient",
+            "simulation.substeps",
+            "simulation.pgs_iterations",
+            "simulation.stabilization_iterations",
+            "simulation.line_solver",
+            "rope.segments",
+            "rope.damping",
+            "rope.prestretch",
+            "drum.body",
+        ] {
+            refuse(f, why);
+        }
+    } else {
+        refuse(
+            "simulation.initial_swing_deg",
+            "only the rigid model starts from a swing angle",
+        );
+    }
+    if s.ahc.mode != AhcMode::Realistic {
+        for f in [
+            "ahc.sensor_delay_s",
+            "ahc.sensor_noise_m",
+            "ahc.sensor_bias_m",
+            "ahc.kp_per_s",
+            "ahc.ki_per_s2",
+            "ahc.kd",
+            "ahc.feedforward_gain",
+            "ahc.max_speed_m_s",
+            "ahc.max_accel_m_s2",
+            "ahc.max_torque_n_m",
+        ] {
+            refuse(
+                f,
+                "only the realistic compensator (ahc.mode = \"realistic\") has a sensor, gains \
+                 and limits",
+            );
+        }
+    }
+    if s.model == crate::scene::Model::Flexible {
+        let direct = s.simulation.line_solver == crate::scene::LineSolver::Direct;
+        if s.contact.is_some() && s.bare_line.is_none() {
+            for f in ["simulation.substeps", "simulation.pgs_iterations"] {
+                refuse(
+                    f,
+                    "with [contact] the whole rig is one world stepped with contact.substeps and \
+                     contact.pgs_iterations",
+                );
+            }
+            if direct {
+                for f in ["contact.substeps", "contact.pgs_iterations"] {
+                    refuse(
+                        f,
+                        "the implicit solve (line_solver = \"direct\") steps the rope itself",
+                    );
+                }
+            }
+        } else if direct {
+            for f in [
+                "simulation.pgs_iterations",
+                "simulation.stabilization_iterations",
+            ] {
+                refuse(
+                    f,
+                    "the implicit solve (line_solver = \"direct\") has no PGS iterations",
+                );
+            }
+        }
+    }
+    if s.contact.is_none() {
+        for f in [
+            "sheave.mass_kg",
+            "sheave.groove_radius_ratio",
+            "sheave.groove_depth_ratio",
+            "sheave.throat_angle_deg",
+        ] {
+            refuse(f, "only the rope-sheave contact model ([contact]) uses it");
+        }
+    }
+    if let Some(c) = &s.contact {
+        if !c.drum {
+            for f in ["contact.drum_wound_m", "contact.span_segment_length_m"] {
+                refuse(f, "only the modelled drum (contact.drum = true) uses it");
+            }
+        } else if s.drum.body {
+            refuse(
+                "drum.body",
+                "contact.drum = true models the drum already (a second drum would pull the \
+                 same rope)",
+            );
+        }
+    }
+    if let Some(b) = &s.bare_line
+        && b.top_motion != TopMotion::Sinusoid
+    {
+        for f in [
+            "bare_line.amplitude_m",
+            "bare_line.period_s",
+            "bare_line.ramp_s",
+        ] {
+            refuse(f, "only top_motion = \"sinusoid\" uses it");
+        }
+    }
+    if s.bare_line.is_none() {
+        refuse(
+            "vessel.gm_t_m",
+            "the closed-form roll RAO takes its stiffness from vessel.roll_period_s, not from GM",
+        );
+        if s.sea.source == SeaSource::Calm {
+            refuse("sea.ramp_s", "a calm sea has no motion to ramp");
+        }
+        if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_some() {
+            for f in [
+                "sea.heading_deg",
+                "vessel.roll_period_s",
+                "vessel.roll_damping_ratio",
+                "vessel.draft_m",
+            ] {
+                refuse(
+                    f,
+                    "vessel.rao_file gives the ship's response at its own heading; the \
+                     closed-form RAOs these set are not built",
+                );
+            }
+        }
+        if s.sea.source != SeaSource::Spectrum {
+            let why = "only a spectrum sea (sea.source = \"spectrum\") uses it";
+            for f in [
+                "sea.spectrum",
+                "sea.sea_state",
+                "sea.hs_m",
+                "sea.tp_s",
+                "sea.gamma",
+                "sea.omega_min_rad_s",
+                "sea.omega_max_rad_s",
+                "sea.components",
+                "sea.jitter",
+                "sea.seed",
+            ]
+            .iter()
+            .chain(RAO_SETTINGS)
+            {
+                refuse(f, why);
+            }
+            // A record is the ship's motion itself ("follow-wave" says as much);
+            // RAOs would be silently unused.
+            if s.vessel.motion == MotionModel::Rao {
+                refuse("vessel.motion", why);
+            }
+        }
+        if s.sea.source == SeaSource::Spectrum && s.vessel.motion == MotionModel::FollowWave {
+            let why = "vessel.motion = \"follow-wave\" heaves the ship with the wave, with no \
+                       RAO, pitch or roll";
+            for f in RAO_SETTINGS {
+                refuse(f, why);
+            }
+        }
+    }
+}
+
+/// What sets the ship's RAOs: a table, or the closed form's heading and hull
+/// (`vessel.gm_t_m` is refused everywhere: no RAO uses it).
+const RAO_SETTINGS: &[&str] = &[
+    "sea.heading_deg",
+    "vessel.rao_file",
+    "vessel.roll_period_s",
+    "vessel.roll_damping_ratio",
+    "vessel.draft_m",
+];

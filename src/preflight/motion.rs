@@ -1,0 +1,158 @@
+//! Ship and top motion: start-up ramp shocks and the ship's bounds.
+
+use crate::scene::{Scene, SeaSource, TopMotion};
+use crate::vessel::{ShipMotion, a_frame_points};
+
+use super::Problems;
+
+/// How much harder than the motion's own peak a start-up ramp may accelerate the
+/// driven point before it counts as a shock.
+pub const RAMP_SHOCK_FACTOR: f64 = 2.0;
+/// Floor on the motion's peak acceleration in that comparison (m/s²): a ramp
+/// that accelerates the driven point by no more than twice 0.1 g is no shock to
+/// a LARS whatever the motion.
+pub const MIN_SHOCK_M_S2: f64 = 0.981;
+
+/// A start-up ramp (smoothstep 3u² − 2u³ on the motion, u = t/T) adds x·6/T² of
+/// acceleration to a motion that is at x when the run starts: a short ramp is a
+/// shock, not a gentle start. Refused where the ramp accelerates the driven point
+/// harder than the motion itself ever does ([`RAMP_SHOCK_FACTOR`] times its peak).
+pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
+    let (field, ramp) = match &s.bare_line {
+        Some(b) if b.top_motion != TopMotion::Sinusoid => return,
+        Some(b) => ("bare_line.ramp_s", b.ramp_s),
+        None => ("sea.ramp_s", s.sea.ramp_s),
+    };
+    if ramp <= 0.0 {
+        return;
+    }
+    let duration = s.simulation.duration_s;
+    // Vertical acceleration of the driven point (B, or the bare line's top), with
+    // and without the ramp.
+    let b = a_frame_points(&s.a_frame).1;
+    let full = motion.clone().with_ramp(0.0);
+    let accel = |t: f64, ramped: bool| -> f64 {
+        match &s.bare_line {
+            Some(l) => {
+                let w = std::f64::consts::TAU / l.period_s;
+                let (a, x) = (l.amplitude_m, w * t);
+                if !ramped || t >= ramp {
+                    return -a * w * w * x.sin();
+                }
+                let u = t / ramp;
+                let g = 3.0 * u * u - 2.0 * u * u * u;
+                let gd = (6.0 * u - 6.0 * u * u) / ramp;
+                let gdd = (6.0 - 12.0 * u) / (ramp * ramp);
+                a * (gdd * x.sin() + 2.0 * gd * w * x.cos() - g * w * w * x.sin())
+            }
+            None if ramped => motion.state(t).point(&b).a.z,
+            None => full.state(t).point(&b).a.z,
+        }
+    };
+    // The motion's own peak over the run, or over 10 minutes of a sea for a shorter
+    // run (a short run need not show the sea's character).
+    let window = match (&s.bare_line, s.sea.source) {
+        (None, SeaSource::Spectrum) => duration.max(600.0),
+        _ => duration,
+    };
+    let mut peak = 0.0f64;
+    let n = ((window / 0.05).ceil() as usize).min(200_000);
+    for i in 0..=n {
+        peak = peak.max(accel(window * i as f64 / n as f64, false).abs());
+    }
+    let mut worst = (0.0f64, 0.0);
+    let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
+    for i in 0..=m {
+        let t = ramp.min(duration) * i as f64 / m as f64;
+        let a = accel(t, true).abs();
+        if a > worst.0 {
+            worst = (a, t);
+        }
+    }
+    let limit = RAMP_SHOCK_FACTOR * peak.max(MIN_SHOCK_M_S2);
+    if worst.0 > limit {
+        p.push((
+            field.into(),
+            format!(
+                "a ramp of {ramp} s accelerates the driven point at {:.2} m/s² (t = {:.3} s), \
+                 more than {RAMP_SHOCK_FACTOR} times what the motion itself reaches ({:.2} m/s² \
+                 over {window:.0} s; 0.1 g at least): a shock the rope meets as an impact; use 0 \
+                 (start at full motion) or a ramp of a wave period or more",
+                worst.0, worst.1, peak
+            ),
+        ));
+    }
+}
+
+/// The most the ship may accelerate the A-frame tip B (2 g): no ship moves
+/// harder.
+pub const MAX_SHIP_ACCEL_M_S2: f64 = 2.0 * 9.81;
+
+/// Most a ship may pitch or roll (45°), heave (±30 m, as records) or accelerate
+/// B (2 g) in a run: beyond them the motion is a unit slip (an RAO in rad typed
+/// as deg, a record in cm) or a sea no LARS works in.
+pub(super) fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
+    let b = a_frame_points(&s.a_frame).1;
+    let dt = s.simulation.output_interval_s.min(0.05);
+    let n = ((s.simulation.duration_s / dt).ceil() as usize).min(2_000_000);
+    let (mut angle, mut heave, mut accel) = ((0.0f64, 0.0, ""), (0.0f64, 0.0), (0.0f64, 0.0));
+    for i in 0..=n {
+        let t = (i as f64 * dt).min(s.simulation.duration_s);
+        let st = motion.state(t);
+        for (x, name) in [(st.pitch[0], "pitch"), (st.roll[0], "roll")] {
+            if x.abs() > angle.0 {
+                angle = (x.abs(), t, name);
+            }
+        }
+        if st.heave[0].abs() > heave.0 {
+            heave = (st.heave[0].abs(), t);
+        }
+        let a = st.point(&b).a.z.abs();
+        if a > accel.0 {
+            accel = (a, t);
+        }
+    }
+    let source = match (s.sea.source, &s.vessel.rao_file) {
+        (SeaSource::Record, _) => "sea.record",
+        (_, Some(_)) => "vessel.rao_file",
+        _ => "sea.hs_m",
+    };
+    if angle.0 > crate::sea::MAX_RECORD_ANGLE_RAD {
+        p.push((
+            if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_none() {
+                "vessel.roll_damping_ratio"
+            } else {
+                source
+            }
+            .into(),
+            format!(
+                "the ship would {} {:.0}° (t = {:.1} s): beyond 45° no LARS works (an RAO in rad \
+                 typed as deg, or a roll resonance with little damping)",
+                angle.2,
+                angle.0.to_degrees(),
+                angle.1
+            ),
+        ));
+    }
+    if heave.0 > 30.0 {
+        p.push((
+            source.into(),
+            format!(
+                "the ship would heave {:.1} m (t = {:.1} s): beyond ±30 m (heave in cm?)",
+                heave.0, heave.1
+            ),
+        ));
+    }
+    if accel.0 > MAX_SHIP_ACCEL_M_S2 {
+        p.push((
+            source.into(),
+            format!(
+                "the A-frame tip B would accelerate at {:.1} m/s² ({:.1} g, t = {:.1} s): beyond \
+                 2 g no ship moves (a record in cm, or RAOs far too large?)",
+                accel.0,
+                accel.0 / 9.81,
+                accel.1
+            ),
+        ));
+    }
+}

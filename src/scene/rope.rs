@@ -1,0 +1,126 @@
+//! The `[rope]` and `[load]` sections.
+
+use serde::{Deserialize, Serialize};
+
+use super::ship::default_true;
+
+/// The wire rope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rope {
+    /// Nominal diameter d (paper: 32 mm = 0.032 m).
+    pub diameter_m: f64,
+    /// Young's modulus E (Table 3: 140 000 N/mm² = 1.4e11 Pa).
+    pub youngs_modulus_pa: f64,
+    /// Shear modulus G_r (Table 3: 80 GPa).
+    #[serde(default = "default_shear_modulus")]
+    pub shear_modulus_pa: f64,
+    /// Metallic cross-section; 0 means the solid circle πd²/4 (Table 3: 804.25 mm²).
+    #[serde(default)]
+    pub area_m2: f64,
+    /// Mass per metre in air (not in the paper; 6×36 IWRC 32 mm ≈ 4.1 kg/m).
+    pub mass_per_length_kg_m: f64,
+    /// Paid-out length from the sheave to the load (underwater penetration).
+    pub length_m: f64,
+    /// Normal drag coefficient C_n (Eq 8: 0.4).
+    #[serde(default = "default_cn")]
+    pub normal_drag_coefficient: f64,
+    /// Tangential drag coefficient.
+    #[serde(default = "default_ct")]
+    pub tangential_drag_coefficient: f64,
+    /// Segment plan (flexible model).
+    #[serde(default)]
+    pub segments: SegmentPlan,
+    /// Bushing damping (Table 3).
+    #[serde(default)]
+    pub damping: BushingDamping,
+    /// Start the flexible rope stretched to static equilibrium (no start transient).
+    #[serde(default = "default_true")]
+    pub prestretch: bool,
+}
+
+fn default_shear_modulus() -> f64 {
+    8.0e10
+}
+fn default_cn() -> f64 {
+    0.4
+}
+fn default_ct() -> f64 {
+    0.01
+}
+
+/// How the rope is cut into capsule segments: fine near sheave and drum, growing
+/// geometrically by `growth_ratio` into the water column up to `coarse_length_m`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentPlan {
+    /// Segment length where the rope touches sheave and drum (paper: 0.1 m).
+    pub fine_length_m: f64,
+    /// Length of rope, below the sheave, cut into fine segments.
+    pub fine_span_m: f64,
+    /// Ratio of successive segment lengths in the grading zone (≥ 1).
+    pub growth_ratio: f64,
+    /// Largest segment length, in the water column.
+    pub coarse_length_m: f64,
+}
+
+impl Default for SegmentPlan {
+    fn default() -> Self {
+        SegmentPlan {
+            fine_length_m: 0.1,
+            fine_span_m: 5.0,
+            growth_ratio: 1.2,
+            coarse_length_m: 20.0,
+        }
+    }
+}
+
+/// Bushing damping per Table 3, interpreted as physical (force-based) values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BushingDamping {
+    /// C11 (Table 3: 1 N·s/mm).
+    pub axial_n_s_m: f64,
+    /// C22 = C33 (Table 3: 1 N·s/mm).
+    pub shear_n_s_m: f64,
+    /// C44–C66 (Table 3: "10", unit garbled; read as N·m·s/rad).
+    pub rotational_n_m_s_rad: f64,
+}
+
+impl Default for BushingDamping {
+    fn default() -> Self {
+        BushingDamping {
+            axial_n_s_m: 1000.0,
+            shear_n_s_m: 1000.0,
+            rotational_n_m_s_rad: 10.0,
+        }
+    }
+}
+
+/// The underwater load (a box).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Load {
+    /// Mass in air.
+    pub mass_kg: f64,
+    /// Displaced volume (Table 1: 3.375 m³).
+    pub volume_m3: f64,
+    /// Box dimensions [x, y, z], for inertia and display.
+    #[serde(default = "default_box")]
+    pub size_m: [f64; 3],
+    /// Drag coefficient along x, C_x (Table 1: 1.53).
+    pub drag_coefficient_x: f64,
+    /// Drag area along x, S_x (Table 1: 7.07 m²).
+    pub drag_area_x_m2: f64,
+    /// Drag coefficient along z, C_z (Table 1: 0.02).
+    pub drag_coefficient_z: f64,
+    /// Drag area along z, S_z (Table 1: 7.07 m²).
+    pub drag_area_z_m2: f64,
+    /// Added-mass coefficient C_A on ρ·V (0 reproduces the paper; DNV cube ≈ 0.69).
+    #[serde(default)]
+    pub added_mass_coefficient: f64,
+}
+
+fn default_box() -> [f64; 3] {
+    [1.5, 1.5, 1.5]
+}

@@ -1,0 +1,72 @@
+//! The `[simulation]` section: time stepping, environment and line solver.
+
+use serde::{Deserialize, Serialize};
+
+/// Time stepping and environment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Simulated duration.
+    pub duration_s: f64,
+    /// Integration time step.
+    pub dt_s: f64,
+    /// Interval between output samples; a whole multiple of `dt_s`.
+    #[serde(default = "default_output_interval")]
+    pub output_interval_s: f64,
+    /// Gravitational acceleration (the paper uses 9.8).
+    #[serde(default = "default_g")]
+    pub gravity_m_s2: f64,
+    /// Seawater density (Table 1: 1.025 g/cm³).
+    #[serde(default = "default_rho")]
+    pub water_density_kg_m3: f64,
+    /// Initial swing angle β of the load (rigid model).
+    #[serde(default)]
+    pub initial_swing_deg: f64,
+    /// rapier substeps per step (flexible model).
+    #[serde(default = "default_substeps")]
+    pub substeps: u32,
+    /// rapier PGS iterations per substep (flexible model). Iterations are cheaper
+    /// than substeps and converge the chain as well on a taut line; substeps add
+    /// time resolution, which snap loads need (docs/convergence.md).
+    #[serde(default = "default_pgs")]
+    pub pgs_iterations: u32,
+    /// rapier stabilization (bias-free) iterations per substep (flexible model).
+    #[serde(default = "default_stabilization")]
+    pub stabilization_iterations: u32,
+    /// How the line's bushings are solved (flexible model).
+    #[serde(default)]
+    pub line_solver: LineSolver,
+}
+
+/// How the bushings of the line (the rope below the sheave) are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineSolver {
+    /// Each bushing is a rapier joint with six force-based motors, solved by
+    /// rapier's PGS with the other constraints.
+    #[default]
+    Rapier,
+    /// The bushings are force elements, linearised and integrated by backward
+    /// Euler in one block-tridiagonal solve per step (exact and O(N);
+    /// `crate::bushing`); rapier integrates the bodies.
+    Direct,
+}
+
+fn default_output_interval() -> f64 {
+    0.05
+}
+fn default_g() -> f64 {
+    9.81
+}
+fn default_rho() -> f64 {
+    1025.0
+}
+fn default_substeps() -> u32 {
+    4
+}
+fn default_pgs() -> u32 {
+    1
+}
+fn default_stabilization() -> u32 {
+    1
+}

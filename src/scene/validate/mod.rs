@@ -1,0 +1,102 @@
+//! Field checks of a parsed scene, one function per section, in file order.
+
+mod bare_line;
+mod contact;
+mod output;
+mod rope;
+mod ship;
+mod simulation;
+mod winch;
+
+use super::Scene;
+
+impl Scene {
+    /// Checks every field; returns (field path, message) pairs.
+    pub(super) fn validate(&self) -> Vec<(String, String)> {
+        let mut v = Validator::default();
+        self.validate_name(&mut v);
+        self.validate_simulation(&mut v);
+        self.validate_sea(&mut v);
+        self.validate_vessel(&mut v);
+        self.validate_a_frame(&mut v);
+        self.validate_rope(&mut v);
+        self.validate_sheave(&mut v);
+        self.validate_drum(&mut v);
+        self.validate_load(&mut v);
+        self.validate_contact(&mut v);
+        self.validate_bare_line(&mut v);
+        self.validate_output(&mut v);
+        self.validate_ahc(&mut v);
+        v.problems
+    }
+
+    /// The scene's name, which names the run folder.
+    fn validate_name(&self, v: &mut Validator) {
+        v.check(!self.name.trim().is_empty(), "name", "must not be empty");
+        v.check(
+            self.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)),
+            "name",
+            "may hold only letters, digits, '-', '_' and '.' (it names the run folder)",
+        );
+        v.check(
+            !matches!(self.name.as_str(), "." | ".."),
+            "name",
+            format!(
+                "`{}` cannot name a run folder; give the scene a name",
+                self.name
+            ),
+        );
+        v.check(
+            self.name.len() <= 100,
+            "name",
+            format!(
+                "is {} characters long; at most 100 (it names the run folder)",
+                self.name.len()
+            ),
+        );
+    }
+}
+
+/// Collects validation problems.
+#[derive(Default)]
+struct Validator {
+    problems: Vec<(String, String)>,
+}
+
+impl Validator {
+    fn problem(&mut self, field: &str, msg: impl Into<String>) {
+        self.problems.push((field.to_string(), msg.into()));
+    }
+
+    fn check(&mut self, ok: bool, field: &str, msg: impl Into<String>) {
+        if !ok {
+            self.problem(field, msg);
+        }
+    }
+
+    fn range(&mut self, field: &str, x: f64, lo: f64, hi: f64, unit: &str) {
+        self.range_hint(field, x, lo, hi, unit, None);
+    }
+
+    fn range_hint(
+        &mut self,
+        field: &str,
+        x: f64,
+        lo: f64,
+        hi: f64,
+        unit: &str,
+        hint: Option<&str>,
+    ) {
+        if !x.is_finite() {
+            self.problem(field, format!("must be a finite number (got {x})"));
+        } else if x < lo || x > hi {
+            let mut m = format!("{x} is outside the allowed range {lo} to {hi} {unit}");
+            if let Some(h) = hint {
+                m.push_str(&format!(" ({h})"));
+            }
+            self.problem(field, m.trim_end().to_string());
+        }
+    }
+}

@@ -1,0 +1,337 @@
+//! Reading and checking a sweep file, and building each run's scene.
+
+use std::path::{Path, PathBuf};
+
+use sha2::{Digest, Sha256};
+
+use crate::error::{Error, InputErrors, Result};
+use crate::scene::Scene;
+use crate::source::SourceMap;
+
+use super::{RunPlan, Sweep, SweepSpec, sweep_err};
+
+impl Sweep {
+    /// Reads and checks a sweep file: every run's scene is built and validated now,
+    /// so a bad value stops the sweep before anything runs.
+    pub fn load(path: &Path) -> Result<Sweep> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
+        let text = crate::scene::utf8_text(bytes, path, "a sweep file is TOML text")?;
+        if crate::scene::file_kind(&text) == crate::scene::FileKind::Scene {
+            return Err(sweep_err(
+                path,
+                "(file)",
+                "is a scene file, not a sweep or study file: run it with `ahcsim run`",
+            )
+            .into());
+        }
+        let map = SourceMap::new(&text);
+        let spec: SweepSpec = toml::from_str(&text).map_err(|e| map.input_error(&e, path))?;
+        if let Some(st) = &spec.stop {
+            if !(st.interval_width > 0.0 && st.interval_width <= 1.0) {
+                return Err(sweep_err(
+                    path,
+                    "stop.interval_width",
+                    format!("{} is outside the allowed range 0 to 1", st.interval_width),
+                )
+                .into());
+            }
+            if st.batch == 0 {
+                return Err(sweep_err(path, "stop.batch", "must be at least 1").into());
+            }
+        }
+        let name_ok = !spec.name.is_empty()
+            && spec.name.len() <= 100
+            && !matches!(spec.name.as_str(), "." | "..")
+            && spec
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+        if !name_ok {
+            return Err(sweep_err(
+                path,
+                "name",
+                format!(
+                    "`{}` cannot name the sweep's folder: use 1–100 letters, digits, '-', '_' or \
+                     '.' (not `.` or `..`)",
+                    spec.name
+                ),
+            )
+            .into());
+        }
+        if let Some(&s) = spec.seeds.iter().find(|&&s| s > i64::MAX as u64) {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                format!("{s} is above 2^63 − 1, the largest seed a scene file can hold"),
+            )
+            .into());
+        }
+        for (i, s) in spec.seeds.iter().enumerate() {
+            if spec.seeds[..i].contains(s) {
+                return Err(sweep_err(
+                    path,
+                    "seeds",
+                    format!("seed {s} is listed twice: the same run would count as two"),
+                )
+                .into());
+            }
+        }
+        if let Some(st) = &spec.stop
+            && st.batch >= spec.seeds.len()
+            && spec.seeds.len() >= 2
+        {
+            return Err(sweep_err(
+                path,
+                "stop.batch",
+                format!(
+                    "{} seeds a batch runs all {} seeds at once, so the stopping rule never acts; \
+                     use a smaller batch",
+                    st.batch,
+                    spec.seeds.len()
+                ),
+            )
+            .into());
+        }
+        for (i, a) in spec.axes.iter().enumerate() {
+            if a.field == "name" || a.field.starts_with("output") {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is not used by a sweep's runs (they write only results.jsonl and \
+                         the tables); sweep a physical field",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+            for (k, v) in a.values.iter().enumerate() {
+                if a.values[..k].contains(v) {
+                    return Err(sweep_err(
+                        path,
+                        "axis.values",
+                        format!(
+                            "`{}` takes {v} twice: the same run would count as two",
+                            a.field
+                        ),
+                    )
+                    .into());
+                }
+            }
+            if spec.axes[..i].iter().any(|b| b.field == a.field) {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is swept by two axes; give each field one axis",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+            let clash = match a.field.as_str() {
+                "sea.seed" if !spec.seeds.is_empty() => Some("seeds"),
+                "simulation.duration_s" if spec.duration_s.is_some() => Some("duration_s"),
+                _ => None,
+            };
+            if let Some(key) = clash {
+                return Err(sweep_err(
+                    path,
+                    "axis.field",
+                    format!(
+                        "`{}` is swept by an axis and set for every run by `{key}`; keep one",
+                        a.field
+                    ),
+                )
+                .into());
+            }
+        }
+        if spec.stop.is_some() && spec.seeds.len() < 2 {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                "a stopping rule ([stop]) runs seeds in batches until the interval is narrow: \
+                 give at least two seeds",
+            )
+            .into());
+        }
+        if spec.axes.iter().any(|a| a.values.is_empty()) {
+            return Err(
+                sweep_err(path, "axis.values", "every axis needs at least one value").into(),
+            );
+        }
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(&spec.base);
+        let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+            sweep_err(
+                path,
+                "base",
+                format!("cannot read {}: {e}", base_path.display()),
+            )
+        })?;
+        if crate::scene::file_kind(&base_text) == crate::scene::FileKind::Sweep {
+            return Err(sweep_err(
+                path,
+                "base",
+                format!(
+                    "{} is a sweep file; the base of a sweep is a scene",
+                    base_path.display()
+                ),
+            )
+            .into());
+        }
+        // Seeds draw a spectrum's phases: any other sea is the same for every seed,
+        // and its runs would count as independent trials.
+        let source = toml::from_str::<toml::Table>(&base_text)
+            .ok()
+            .and_then(|t| t.get("sea")?.get("source")?.as_str().map(str::to_string));
+        if !spec.seeds.is_empty()
+            && !spec.axes.iter().any(|a| a.field == "sea.source")
+            && source.as_deref() != Some("spectrum")
+        {
+            return Err(sweep_err(
+                path,
+                "seeds",
+                format!(
+                    "vary a spectrum sea's phases, but the base's sea is {}: every seed would \
+                     give the same run",
+                    source.map_or("a bare line's or calm".to_string(), |s| format!("\"{s}\""))
+                ),
+            )
+            .into());
+        }
+        let mut runs = vec![];
+        let seeds: Vec<Option<u64>> = if spec.seeds.is_empty() {
+            vec![None]
+        } else {
+            spec.seeds.iter().map(|&s| Some(s)).collect()
+        };
+        let mut combos: Vec<Vec<(String, toml::Value)>> = vec![vec![]];
+        for a in &spec.axes {
+            combos = combos
+                .into_iter()
+                .flat_map(|c| {
+                    a.values.iter().map(move |v| {
+                        let mut c = c.clone();
+                        c.push((a.field.clone(), v.clone()));
+                        c
+                    })
+                })
+                .collect();
+        }
+        for params in combos {
+            for &seed in &seeds {
+                runs.push(RunPlan {
+                    index: runs.len(),
+                    params: params.clone(),
+                    seed,
+                });
+            }
+        }
+        let mut sweep = Sweep {
+            spec,
+            path: path.to_path_buf(),
+            base_text,
+            base_path,
+            sha256: String::new(),
+            runs,
+        };
+        // The hash covers the sweep file, the base scene and every file a run
+        // reads (records, RAO tables), so shards and resumed runs of a changed
+        // input never mix.
+        let mut h = Sha256::new();
+        h.update(text.as_bytes());
+        h.update(sweep.base_text.as_bytes());
+        let mut files = std::collections::BTreeSet::new();
+        for r in &sweep.runs {
+            let scene = sweep.scene(r)?;
+            files.extend(crate::scene::files_read(&scene));
+        }
+        for f in &files {
+            h.update(f.to_string_lossy().as_bytes());
+            h.update(std::fs::read(f).map_err(|e| Error::io(f, e))?);
+        }
+        sweep.sha256 = format!("{:x}", h.finalize());
+        Ok(sweep)
+    }
+
+    /// The validated scene of one run.
+    pub fn scene(&self, run: &RunPlan) -> Result<Scene> {
+        let mut doc: toml::Table = toml::from_str(&self.base_text)
+            .map_err(|e| sweep_err(&self.base_path, "(document)", e.message().to_string()))?;
+        let mut set = |field: &str, value: toml::Value| -> std::result::Result<(), InputErrors> {
+            let parts: Vec<&str> = field.split('.').collect();
+            let mut t = &mut doc;
+            for p in &parts[..parts.len() - 1] {
+                t = t
+                    .entry(p.to_string())
+                    .or_insert_with(|| toml::Value::Table(Default::default()))
+                    .as_table_mut()
+                    .ok_or_else(|| {
+                        sweep_err(
+                            &self.path,
+                            field,
+                            format!("`{p}` is not a table in the base scene"),
+                        )
+                    })?;
+            }
+            t.insert(parts[parts.len() - 1].to_string(), value);
+            Ok(())
+        };
+        for (f, v) in &run.params {
+            set(f, v.clone())?;
+        }
+        if let Some(seed) = run.seed {
+            set("sea.seed", toml::Value::Integer(seed as i64))?;
+        }
+        if let Some(d) = self.spec.duration_s {
+            set("simulation.duration_s", toml::Value::Float(d))?;
+        }
+        let text = toml::to_string(&doc).map_err(|e| Error::Other(e.to_string()))?;
+        // Errors in the scene name the sweep file and the run, with the scene's
+        // field; errors in a record or table the scene reads name that file.
+        let relabel = |e: InputErrors| -> Error {
+            let label = run_label(run);
+            InputErrors(
+                e.0.into_iter()
+                    .map(|mut x| {
+                        if x.file == self.base_path {
+                            x.file = self.path.clone();
+                            x.line = None;
+                            x.column = None;
+                        }
+                        x.message = format!("{} (run {}: {label})", x.message, run.index);
+                        x
+                    })
+                    .collect(),
+            )
+            .into()
+        };
+        let scene = Scene::from_toml_str(&text, &self.base_path).map_err(relabel)?;
+        let varied: Vec<&str> = self.spec.axes.iter().map(|a| a.field.as_str()).collect();
+        match crate::preflight::check_varied(&scene, &self.base_path, &text, &varied) {
+            Ok(_) => Ok(scene),
+            Err(Error::Input(e)) => Err(relabel(e)),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The output folder.
+    pub fn out_dir(&self, out: Option<&Path>) -> PathBuf {
+        out.map(|p| p.components().collect())
+            .or_else(|| self.spec.out.clone())
+            .unwrap_or_else(|| PathBuf::from("runs/sweeps").join(&self.spec.name))
+    }
+}
+
+fn run_label(run: &RunPlan) -> String {
+    let mut parts: Vec<String> = run
+        .params
+        .iter()
+        .map(|(f, v)| format!("{f} = {v}"))
+        .collect();
+    if let Some(s) = run.seed {
+        parts.push(format!("seed = {s}"));
+    }
+    parts.join(", ")
+}

@@ -1,0 +1,85 @@
+//! Merging the results of a sweep's shards.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+
+use super::resume::{check_batch_dir, read_results};
+use super::tables::write_tables;
+use super::{RunResult, Sweep, sweep_err};
+
+/// Merges shard folders into `dir`: the results must come from one sweep (same
+/// hash), no run twice; with `complete`, every run of the sweep must be present.
+pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunResult>> {
+    let same = |a: &Path, b: &Path| match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    };
+    if let Some(s) = shards.iter().find(|s| same(s, dir)) {
+        return Err(sweep_err(
+            &sweep.path,
+            "--out",
+            format!(
+                "{} is one of the shards; merge into a new folder so the shard's results stay",
+                s.display()
+            ),
+        )
+        .into());
+    }
+    let mut all: BTreeMap<usize, RunResult> = BTreeMap::new();
+    for s in shards {
+        let p = s.join("results.jsonl");
+        if !p.is_file() {
+            return Err(sweep_err(&p, "(file)", "no results.jsonl in this shard folder").into());
+        }
+        for r in read_results(&p)? {
+            if r.sweep_sha256 != sweep.sha256 {
+                return Err(sweep_err(
+                    &p,
+                    "sweep_sha256",
+                    format!("run {} comes from another sweep", r.run),
+                )
+                .into());
+            }
+            if all.insert(r.run, r.clone()).is_some() {
+                return Err(sweep_err(
+                    &p,
+                    "run",
+                    format!("run {} appears in more than one shard", r.run),
+                )
+                .into());
+            }
+        }
+    }
+    let missing: BTreeSet<usize> = sweep
+        .runs
+        .iter()
+        .map(|r| r.index)
+        .filter(|i| !all.contains_key(i))
+        .collect();
+    if !missing.is_empty() {
+        return Err(sweep_err(
+            &sweep.path,
+            "shards",
+            format!(
+                "the shards lack {} of {} runs (first missing: {}); merge every shard's folder",
+                missing.len(),
+                sweep.runs.len(),
+                missing.iter().next().expect("non-empty")
+            ),
+        )
+        .into());
+    }
+    check_batch_dir(sweep, dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let results: Vec<RunResult> = all.into_values().collect();
+    let mut text = String::new();
+    for r in &results {
+        text.push_str(&serde_json::to_string(r).map_err(|e| Error::Other(e.to_string()))?);
+        text.push('\n');
+    }
+    std::fs::write(dir.join("results.jsonl"), text).map_err(|e| Error::io(dir, e))?;
+    write_tables(sweep, dir, &results)?;
+    Ok(results)
+}

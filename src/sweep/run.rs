@@ -1,0 +1,140 @@
+//! Running a sweep's runs in parallel, each result appended as it finishes.
+
+use std::io::Write;
+use std::path::Path;
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::scene::Model;
+use crate::vessel::ShipMotion;
+
+use super::resume::previous_results;
+use super::tables::write_tables;
+use super::{RunPlan, RunResult, Shard, Sweep};
+
+/// Runs a sweep (or one shard of it) into `dir`. With `resume`, runs already in
+/// `dir/results.jsonl` are skipped. Returns the results in run order.
+pub fn run(
+    sweep: &Sweep,
+    dir: &Path,
+    shard: Option<Shard>,
+    resume: bool,
+    progress: bool,
+) -> Result<Vec<RunResult>> {
+    let results_path = dir.join("results.jsonl");
+    let mut done = previous_results(sweep, dir, resume)?;
+    let mine: Vec<&RunPlan> = sweep
+        .runs
+        .iter()
+        .filter(|r| shard.is_none_or(|s| r.index % s.n == s.k - 1))
+        .collect();
+    let todo: Vec<&RunPlan> = mine
+        .iter()
+        .filter(|r| !done.contains_key(&r.index))
+        .copied()
+        .collect();
+    for r in run_plans(sweep, &results_path, &todo, progress)? {
+        done.insert(r.run, r);
+    }
+    let results: Vec<RunResult> = mine
+        .iter()
+        .filter_map(|p| done.get(&p.index).cloned())
+        .collect();
+    write_tables(sweep, dir, &results)?;
+    Ok(results)
+}
+
+/// Runs `todo` in parallel, appending each result to `results_path` (flushed and
+/// synced) as it finishes.
+pub fn run_plans(
+    sweep: &Sweep,
+    results_path: &Path,
+    todo: &[&RunPlan],
+    progress: bool,
+) -> Result<Vec<RunResult>> {
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(results_path)
+        .map_err(|e| Error::io(results_path, e))?;
+    let sink = Mutex::new(file);
+    let bar = if progress {
+        let b = indicatif::ProgressBar::new(todo.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta} {msg}",
+            )
+            .expect("valid template"),
+        );
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let fresh: Vec<Result<RunResult>> = todo
+        .par_iter()
+        .map(|plan| {
+            if crate::error::stop_requested() {
+                return Err(Error::Interrupted { time_s: 0.0 });
+            }
+            let r = run_one(sweep, plan)?;
+            let line = serde_json::to_string(&r).map_err(|e| Error::Other(e.to_string()))? + "\n";
+            let mut f = sink.lock().expect("results file lock");
+            f.write_all(line.as_bytes())
+                .and_then(|_| f.flush())
+                .and_then(|_| f.sync_data())
+                .map_err(|e| Error::io(results_path, e))?;
+            bar.inc(1);
+            Ok(r)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let fresh: Vec<RunResult> = match fresh.into_iter().collect() {
+        Ok(v) => v,
+        Err(Error::Interrupted { .. }) => {
+            return Err(Error::BatchInterrupted {
+                results: results_path.to_path_buf(),
+            });
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(fresh)
+}
+
+/// Runs one plan and returns its result line.
+pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
+    let scene = sweep.scene(plan)?;
+    let motion = ShipMotion::from_scene(&scene)?;
+    let (series, failure) = match scene.model {
+        Model::Rigid => crate::analytic::run(&scene, &motion),
+        Model::Flexible => crate::flexible::run(&scene, &motion),
+    };
+    // An interrupted run is no result: it is not written, and `--resume` runs it.
+    if let Some(e @ Error::Interrupted { .. }) = failure {
+        return Err(e);
+    }
+    let summary = crate::summary::summarize(&scene, &series, "", failure.as_ref());
+    Ok(RunResult {
+        run: plan.index,
+        sweep_sha256: sweep.sha256.clone(),
+        params: plan
+            .params
+            .iter()
+            .map(|(f, v)| (f.clone(), value_text(v)))
+            .collect(),
+        seed: scene.sea.seed,
+        status: summary.status,
+        error: summary.error,
+        metrics: summary.metrics,
+        quantities: summary.quantities,
+    })
+}
+
+/// A parameter value as a table cell: strings without their TOML quotes.
+fn value_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}

@@ -1,0 +1,63 @@
+//! The summary tables (`summary.csv`, `summary.md`) of a sweep's results.
+
+use std::path::Path;
+
+use crate::error::Result;
+
+use super::{RunResult, Sweep};
+
+/// The quantities tabulated per run: (column, quantity, statistic, scale).
+const TABLE: &[(&str, &str, &str, f64)] = &[
+    ("load_disp_min_m", "load_displacement_z_m", "min", 1.0),
+    ("load_disp_max_m", "load_displacement_z_m", "max", 1.0),
+    ("load_vel_max_m_s", "load_velocity_z_m_s", "max", 1.0),
+    ("tension_min_kN", "rope_tension_n", "min", 1e-3),
+    ("tension_max_kN", "rope_tension_n", "max", 1e-3),
+];
+
+/// Writes `summary.csv` and `summary.md` for `results`.
+pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<()> {
+    let fields: Vec<&str> = sweep.spec.axes.iter().map(|a| a.field.as_str()).collect();
+    let mut header: Vec<String> = vec!["run".into()];
+    header.extend(fields.iter().map(|f| f.to_string()));
+    header.extend(["seed".into(), "status".into()]);
+    header.extend(TABLE.iter().map(|t| t.0.to_string()));
+    header.extend([
+        "compensation_efficiency_std".into(),
+        "slack_fraction".into(),
+    ]);
+    let mut rows = Vec::with_capacity(results.len());
+    for r in results {
+        let mut row: Vec<String> = vec![r.run.to_string()];
+        row.extend(
+            fields
+                .iter()
+                .map(|f| r.params.get(*f).cloned().unwrap_or_default()),
+        );
+        row.extend([r.seed.to_string(), r.status.clone()]);
+        for (_, q, stat, scale) in TABLE {
+            row.push(r.quantities.get(*q).map_or(String::new(), |s| {
+                let v = match *stat {
+                    "min" => s.min,
+                    _ => s.max,
+                };
+                format!("{:.4}", v * scale)
+            }));
+        }
+        for m in ["compensation_efficiency_std", "slack_fraction"] {
+            row.push(
+                r.metrics
+                    .get(m)
+                    .map_or(String::new(), |v| format!("{v:.4}")),
+            );
+        }
+        rows.push(row);
+    }
+    crate::output::write_table(
+        dir,
+        "summary",
+        &format!("# Sweep {}\n\n", sweep.spec.name),
+        &header,
+        &rows,
+    )
+}
