@@ -16,15 +16,13 @@ pub mod contact;
 pub mod control;
 pub mod env;
 pub mod error;
+pub mod input;
 pub mod math;
 pub mod model;
 pub mod observe;
 pub mod rig;
 pub mod rope;
-#[path = "scene.rs"]
-pub mod input;
 pub mod solver;
-pub mod source;
 pub mod study;
 
 pub use error::{Error, InputError, InputErrors, Result};

@@ -2,7 +2,6 @@
 //! the sheave model alone, and the checks made before a run.
 
 pub mod flexible;
-#[path = "../preflight.rs"]
 pub mod preflight;
 pub mod rigid;
 pub mod sheave_model;

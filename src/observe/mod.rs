@@ -5,6 +5,7 @@ pub mod plot;
 pub mod recorder;
 pub mod run_dir;
 pub mod series;
+pub mod summary;
 pub mod tables;
 
 pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
