@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
-use crate::input::{Ahc, AhcMode};
+use serde::{Deserialize, Serialize};
 
 /// Winch state and what the controller asked of it in the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -155,6 +155,97 @@ impl Realistic {
             speed_m_s: v,
             accel_m_s2: a,
             torque_n_m: self.drum_inertia * a / r - tension * r,
+        }
+    }
+}
+
+/// AHC mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AhcMode {
+    /// Drum held.
+    Off,
+    /// The paper's ideal compensation: payout cancels the vertical motion of B.
+    Ideal,
+    /// Sensor + PID + feed-forward + winch limits (flexible model).
+    Realistic,
+}
+
+/// Active heave compensation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ahc {
+    /// Mode.
+    #[serde(default = "default_ahc_mode")]
+    pub mode: AhcMode,
+    /// Motion sensor delay.
+    #[serde(default = "default_delay")]
+    pub sensor_delay_s: f64,
+    /// Motion sensor white noise (standard deviation) on heave.
+    #[serde(default)]
+    pub sensor_noise_m: f64,
+    /// Motion sensor bias on heave.
+    #[serde(default)]
+    pub sensor_bias_m: f64,
+    /// Proportional gain on payout error (1/s: m/s per m).
+    #[serde(default = "default_kp")]
+    pub kp_per_s: f64,
+    /// Integral gain (1/s²).
+    #[serde(default)]
+    pub ki_per_s2: f64,
+    /// Derivative gain (dimensionless).
+    #[serde(default)]
+    pub kd: f64,
+    /// Feed-forward of measured heave velocity (0–1).
+    #[serde(default = "default_ff")]
+    pub feedforward_gain: f64,
+    /// Winch line-speed limit.
+    #[serde(default = "default_vmax")]
+    pub max_speed_m_s: f64,
+    /// Winch line-acceleration limit.
+    #[serde(default = "default_amax")]
+    pub max_accel_m_s2: f64,
+    /// Drum torque limit.
+    #[serde(default = "default_tmax")]
+    pub max_torque_n_m: f64,
+}
+
+fn default_ahc_mode() -> AhcMode {
+    AhcMode::Off
+}
+fn default_delay() -> f64 {
+    0.05
+}
+fn default_kp() -> f64 {
+    2.0
+}
+fn default_ff() -> f64 {
+    1.0
+}
+fn default_vmax() -> f64 {
+    2.0
+}
+fn default_amax() -> f64 {
+    2.0
+}
+fn default_tmax() -> f64 {
+    2.0e5
+}
+
+impl Default for Ahc {
+    fn default() -> Self {
+        Ahc {
+            mode: default_ahc_mode(),
+            sensor_delay_s: default_delay(),
+            sensor_noise_m: 0.0,
+            sensor_bias_m: 0.0,
+            kp_per_s: default_kp(),
+            ki_per_s2: 0.0,
+            kd: 0.0,
+            feedforward_gain: default_ff(),
+            max_speed_m_s: default_vmax(),
+            max_accel_m_s2: default_amax(),
+            max_torque_n_m: default_tmax(),
         }
     }
 }

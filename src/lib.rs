@@ -24,6 +24,7 @@ pub mod rig;
 pub mod rope;
 pub mod solver;
 pub mod study;
+pub mod text;
 
 pub use error::{Error, InputError, InputErrors, Result};
 pub use input::Scene;

@@ -10,8 +10,8 @@ use crate::common::root;
 /// The library's top-level modules, lowest first. A module may use only those
 /// before it (and itself). docs/architecture.md draws the same order.
 const LAYERS: &[&str] = &[
-    "error", "math", "input", "env", "rope", "control", "contact", "rig", "solver", "observe",
-    "model", "study", "app",
+    "error", "text", "math", "env", "rope", "control", "contact", "rig", "solver", "observe",
+    "input", "model", "study", "app",
 ];
 
 /// Longest source file, in lines.

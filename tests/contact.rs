@@ -3,9 +3,7 @@
 //! the escape criterion.
 
 use ahcsim::contact::{GrooveProfile, ImpactLaw, hertz_stiffness};
-use ahcsim::rope::RopeProps;
 use ahcsim::input::LineSolver;
-use ahcsim::contact::SheaveGeometry;
 use ahcsim::model::SheaveModel;
 use ahcsim::rig::sheave::{End, SheaveRigSpec};
 use rapier3d_f64::math::Vector;
@@ -43,9 +41,9 @@ enum Solver {
 /// `end_b` = [x beyond the rim, z] from the wheel's centre.
 fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
     let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
-    let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
+    let g = scene.sheave_geometry();
     let rp = g.pitch_radius_m;
-    let rope = RopeProps::from_scene(&scene);
+    let rope = scene.rope_props();
     let law = ImpactLaw::standard(
         scene.rope.diameter_m,
         scene.rope.youngs_modulus_pa,
@@ -54,7 +52,7 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
     );
     SheaveRigSpec {
         geometry: g,
-        rope: RopeProps::from_scene(&scene),
+        rope: scene.rope_props(),
         // The capstan law is for a perfectly flexible rope: bending stiffness off.
         bending_scale: 1e-3,
         axial_scale: 1.0,
@@ -377,7 +375,7 @@ fn coupled_still(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.ahc.mode = ahcsim::input::AhcMode::Off;
     let motion = ahcsim::env::vessel::ShipMotion::calm();
-    let mut sim = ahcsim::model::flexible::FlexibleSim::new(&s, &motion).unwrap();
+    let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
     {
         let c = sim.contact.as_ref().unwrap();
         assert_eq!(
@@ -412,7 +410,7 @@ fn coupled_still(solver: Solver) {
     let z_a = world.bodies[c.rig.ends[0]].translation().z;
     let z_j = world.bodies[c.rig.ends[1]].translation().z;
     let expected_drum_side = tension + w * (z_a - z_j);
-    let static_top = ahcsim::rope::static_top_tension_n(&s);
+    let static_top = s.static_top_tension_n();
     eprintln!(
         "coupled still ({solver:?}): wrap {wrap:.4} rad (geometry {theta:.4}, ±{seg:.3}); line top {tension:.0} N \
          (static {static_top:.0} N); drum side {drum_side:.0} N, expected {expected_drum_side:.0} N"
@@ -470,7 +468,7 @@ fn coupled_ahc(solver: Solver) {
     assert!(err.is_none(), "{err:?}");
     assert_eq!(series.events.get("escape_events"), Some(&0.0));
     let lat = series.column("rope_lateral_offset_m").unwrap();
-    let lip = ahcsim::contact::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let lip = s.sheave_geometry().lip_offset_m();
     let worst = lat.iter().cloned().fold(0.0, f64::max);
     eprintln!("coupled AHC ({solver:?}): max lateral offset {worst:.5} m (lip {lip:.4} m)");
     assert!(worst < 0.5 * lip);
@@ -504,7 +502,7 @@ fn groove_escapes(solver: Solver) {
     );
     assert!(shallow["escape_events"] >= 1.0);
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
-    let lip = ahcsim::contact::SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let lip = s.sheave_geometry().lip_offset_m();
     assert!(shallow["first_escape_lateral_offset_m"].abs() > lip);
     assert!(shallow["first_escape_tension_before_n"] > 0.0);
     assert!(
@@ -633,8 +631,8 @@ fn hertz_stiffness_and_the_default_penetration() {
     assert!((k / 1.5385e10 - 1.0).abs() < 1e-4, "K_c {k:e}");
     let s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
     let law = ImpactLaw::standard(s.rope.diameter_m, s.rope.youngs_modulus_pa, 41.0, 0.15);
-    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
-    let load = ahcsim::rope::static_top_tension_n(&s) * 0.1 / g.pitch_radius_m;
+    let g = s.sheave_geometry();
+    let load = s.static_top_tension_n() * 0.1 / g.pitch_radius_m;
     let x = law.depth_for(load);
     eprintln!(
         "Eq 14: K_c {:.4e} N/m^1.5; {load:.0} N sinks a segment {:.4} mm",
@@ -659,7 +657,7 @@ fn direct_narrow_phase_matches_parry() {
     use rapier3d_f64::parry::query;
     use rapier3d_f64::parry::shape::Ball;
     let s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
-    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let g = s.sheave_geometry();
     let shape = g.shape();
     let profile = GrooveProfile::new(&g);
     let a = g.rope_radius_m;
@@ -766,7 +764,7 @@ fn direct_top_of_sea_state_4_on_the_beam_lifts_the_rope_out_of_the_standard_groo
     let (series, err) = ahcsim::model::flexible::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let e = &series.events;
-    let lip = SheaveGeometry::new(&s.sheave, s.rope.diameter_m).lip_offset_m();
+    let lip = s.sheave_geometry().lip_offset_m();
     eprintln!("top of sea state 4, beam seas: {e:?} (lip {lip:.4} m)");
     assert!(e["escape_events"] >= 1.0);
     assert!(

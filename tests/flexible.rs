@@ -81,7 +81,7 @@ fn natural_period_1000_and_3000_m() {
             s.simulation.duration_s = 30.0;
         });
         let motion = ShipMotion::calm();
-        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
         let period = free_period(&mut sim, 6000);
         let t0 = t0(&s, length);
         assert!(
@@ -104,7 +104,7 @@ fn taut_line_setting_holds_statics_and_natural_period() {
         s.simulation.duration_s = 30.0;
     });
     let motion = ShipMotion::calm();
-    let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+    let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
     let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * 1000.0;
     let mut top = vec![];
     for _ in 0..2000 {
@@ -147,7 +147,7 @@ fn direct_solver_holds_statics_and_natural_period() {
             s.rope.segments.coarse_length_m = seg;
         });
         let motion = ShipMotion::calm();
-        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
         assert_eq!(sim.rig.segments.len(), segments);
         let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * length;
         let mut top = vec![];
@@ -338,7 +338,7 @@ fn drum_body_renders_beyond_its_torque_limit() {
     s.drum.body = true;
     s.ahc.mode = ahcsim::input::AhcMode::Realistic;
     let r = s.drum.barrel_diameter_m / 2.0;
-    s.ahc.max_torque_n_m = 0.5 * ahcsim::rope::static_top_tension_n(&s) * r;
+    s.ahc.max_torque_n_m = 0.5 * s.static_top_tension_n() * r;
     let (series, err) = flexible::run(&s, &ShipMotion::calm());
     let c = |n| series.column(n).unwrap();
     let paid = *c("payout_m").last().unwrap();

@@ -77,7 +77,7 @@ fn a_run_that_goes_unstable_stops_with_a_diagnostic() {
 fn injected_nan_is_caught_within_one_step() {
     let s = scene("scenes/bare/line-1000m-still.toml");
     let motion = ShipMotion::calm();
-    let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+    let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
     for _ in 0..10 {
         sim.step().unwrap();
     }
@@ -111,7 +111,7 @@ fn a_stop_names_the_solver_in_use() {
     ] {
         let s = scene(rel);
         let motion = ShipMotion::calm();
-        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
         for _ in 0..5 {
             sim.step().unwrap();
         }
@@ -179,7 +179,7 @@ fn converged_tension_or_a_stop_as_the_chain_gets_long() {
         s.rope.segments.coarse_length_m = seg;
         s.simulation.duration_s = 1.0;
         let motion = ShipMotion::calm();
-        let mut sim = FlexibleSim::new(&s, &motion).unwrap();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
         let statics = sim.rig.static_tension_n[0];
         let mut mean = 0.0;
         let mut result = Ok(());

@@ -1,6 +1,6 @@
 //! Vessel: Eq 3–5 kinematics written out by hand, finite differences, RAO limits.
 
-use ahcsim::input::AFrame;
+use ahcsim::input::{AFrame, a_frame_points};
 use ahcsim::env::sea::{IrregularSea, WaveComponent};
 use ahcsim::env::rao::*;
 use ahcsim::env::vessel::*;

@@ -12,7 +12,7 @@ pub fn check(path: &Path) -> Result<Scene> {
     let bytes = std::fs::read(path).map_err(|e| {
         InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
     })?;
-    let text = crate::input::utf8_text(bytes, path, "a scene is TOML text")?;
+    let text = crate::text::utf8_text(bytes, path, "a scene is TOML text")?;
     let first = text
         .lines()
         .map(str::trim)

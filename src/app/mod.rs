@@ -13,4 +13,4 @@ pub use run::{RunReport, run, run_scene};
 
 // Moved to `crate::scene` and `crate::summary`; still reachable here.
 pub use crate::input::{FileKind, file_kind, files_read, scene_hash};
-pub use crate::observe::summary::{static_tensions, summarize};
+pub use crate::model::summary::{static_tensions, summarize};

@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::error::{Error, InputErrors, Result};
 use crate::input::Scene;
 use crate::env::rao::RaoTable;
-use crate::env::vessel::hull_of;
+use crate::model::lower::hull_of;
 
 /// Opens a recording in the rerun viewer (`rerun FILE`), which must be on PATH:
 /// the PyPI package `rerun-sdk` at the version of the crate that wrote it.

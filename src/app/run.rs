@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, InputErrors, Result};
 use crate::observe::{RunDir, Summary, table2_markdown};
 use crate::input::{Model, Scene, scene_hash};
-use crate::observe::summary::{static_tensions, summarize};
+use crate::model::summary::{static_tensions, summarize};
 use crate::env::vessel::ShipMotion;
 
 use super::check;
@@ -77,10 +77,10 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
     let mut recorder = match &rrd_path {
         Some(p) => Some(crate::observe::recorder::Recorder::create(
             p,
-            scene,
+            &crate::model::lower::stage(scene),
             &match scene.model {
                 Model::Rigid => vec![],
-                Model::Flexible => crate::rope::plan::segment_lengths(&scene.rope),
+                Model::Flexible => crate::rope::plan::segment_lengths(&scene.rope.segments, scene.rope.length_m),
             },
             static_tensions(scene).1,
             scene.simulation.dt_s,
@@ -89,12 +89,8 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
         None => None,
     };
     let csv_path = run_dir.path("timeseries.csv");
-    let (mut series, failure) = match scene.model {
-        Model::Rigid => crate::model::rigid::run_streamed(scene, &motion, recorder.as_mut(), &csv_path),
-        Model::Flexible => {
-            crate::model::flexible::run_streamed(scene, &motion, recorder.as_mut(), &csv_path)
-        }
-    };
+    let (mut series, failure) =
+        crate::model::run::run(scene, &motion, recorder.as_mut(), Some(&csv_path));
     if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
         // Nothing ran: leave nothing behind.
         return Err(failure.expect("matched"));

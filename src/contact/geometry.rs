@@ -6,7 +6,6 @@
 
 use rapier3d_f64::prelude::*;
 
-use crate::input::Sheave as SheaveScene;
 
 /// Points per circle in the polyhedral flanks (chord sag 0.05 % of the radius).
 const CIRCLE_POINTS: usize = 96;
@@ -33,21 +32,30 @@ pub struct SheaveGeometry {
 }
 
 impl SheaveGeometry {
-    /// From the scene's sheave and the rope diameter.
-    pub fn new(s: &SheaveScene, rope_diameter_m: f64) -> Self {
+    /// A sheave of pitch diameter `diameter_m` and mass `mass_kg` for a rope of
+    /// `rope_diameter_m`: groove radius and depth as ratios of the rope diameter,
+    /// and the throat (the angle between the flanks, degrees).
+    pub fn new(
+        diameter_m: f64,
+        groove_radius_ratio: f64,
+        groove_depth_ratio: f64,
+        throat_angle_deg: f64,
+        mass_kg: f64,
+        rope_diameter_m: f64,
+    ) -> Self {
         let r = rope_diameter_m / 2.0;
-        let rg = s.groove_radius_ratio * rope_diameter_m;
-        let h = (s.throat_angle_deg / 2.0).to_radians();
+        let rg = groove_radius_ratio * rope_diameter_m;
+        let h = (throat_angle_deg / 2.0).to_radians();
         SheaveGeometry {
-            pitch_radius_m: s.diameter_m / 2.0,
+            pitch_radius_m: diameter_m / 2.0,
             rope_radius_m: r,
-            root_radius_m: s.diameter_m / 2.0 - r,
+            root_radius_m: diameter_m / 2.0 - r,
             // Flanks tangent to the groove circle of radius rg that holds the rope.
             bottom_half_width_m: rg * (1.0 - h.sin()) / h.cos(),
-            depth_m: s.groove_depth_ratio * rope_diameter_m,
+            depth_m: groove_depth_ratio * rope_diameter_m,
             flank_half_angle_rad: h,
             flange_thickness_m: 1.5 * rope_diameter_m,
-            mass_kg: s.mass_kg,
+            mass_kg,
         }
     }
 

@@ -130,7 +130,7 @@ impl RaoTable {
         };
         let bytes = std::fs::read(path)
             .map_err(|e| err(None, "(file)", format!("cannot read the RAO table: {e}")))?;
-        let bytes = crate::input::utf8_text(bytes, path, "an RAO table is CSV text")?.into_bytes();
+        let bytes = crate::text::utf8_text(bytes, path, "an RAO table is CSV text")?.into_bytes();
         let mut rdr = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .trim(csv::Trim::All)

@@ -288,7 +288,7 @@ impl MotionRecord {
         let bytes = std::fs::read(path).map_err(|e| {
             InputErrors::single(path, "(file)", format!("cannot read the record: {e}"))
         })?;
-        let text = crate::input::utf8_text(bytes, path, "a record is CSV text")?;
+        let text = crate::text::utf8_text(bytes, path, "a record is CSV text")?;
         Self::from_csv_bytes(text.as_bytes(), path)
     }
 

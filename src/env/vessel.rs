@@ -5,14 +5,11 @@
 //! Wave heading β: 180° = head seas (waves travel aft, +x), 90° = beam seas
 //! (waves travel along −y); the propagation direction is d = (−cos β, −sin β).
 
-use std::path::Path;
 
 use nalgebra::{Complex, Matrix3, Vector3};
 
-use super::rao::{HullParticulars, RaoTable};
-use super::sea::{IrregularSea, MotionRecord, Spectrum};
-use crate::error::InputErrors;
-use crate::input::{AFrame, MotionModel, Scene, SeaSource, SpectrumKind};
+use super::rao::RaoTable;
+use super::sea::{IrregularSea, MotionRecord};
 
 /// Heave, pitch and roll of the ship: value, rate, acceleration of each.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -85,18 +82,6 @@ impl ShipState {
             a: odd + rdd * local,
         }
     }
-}
-
-/// The A-frame pivot A and tip B in the ship frame (Eq 3's local vector).
-pub fn a_frame_points(a: &AFrame) -> (Vector3<f64>, Vector3<f64>) {
-    let alpha = a.alpha_deg.to_radians();
-    let pa = Vector3::new(a.l_oa_m, 0.0, 0.0);
-    let pb = Vector3::new(
-        a.l_oa_m + a.l_ab_m * alpha.cos(),
-        0.0,
-        a.l_ab_m * alpha.sin(),
-    );
-    (pa, pb)
 }
 
 /// One wave component's share of the three motion channels (heave, pitch,
@@ -231,67 +216,6 @@ impl ShipMotion {
         self
     }
 
-    /// Builds the motion a validated scene asks for.
-    pub fn from_scene(scene: &Scene) -> Result<Self, InputErrors> {
-        Self::unramped(scene).map(|m| m.with_ramp(scene.sea.ramp_s))
-    }
-
-    fn unramped(scene: &Scene) -> Result<Self, InputErrors> {
-        let sea = &scene.sea;
-        match sea.source {
-            SeaSource::Calm => Ok(ShipMotion::calm()),
-            SeaSource::Record => {
-                let path = sea.record.as_ref().expect("validated");
-                let rec = MotionRecord::from_csv(path)?;
-                if rec.duration_s + 1e-9 < scene.simulation.duration_s {
-                    return Err(InputErrors::single(
-                        path,
-                        "time_s",
-                        format!(
-                            "the record lasts {} s but simulation.duration_s is {} s",
-                            rec.duration_s, scene.simulation.duration_s
-                        ),
-                    ));
-                }
-                Ok(ShipMotion::from_record(rec))
-            }
-            SeaSource::Spectrum => {
-                let irregular = IrregularSea::synthesize(
-                    &spectrum_of(scene),
-                    sea.omega_min_rad_s,
-                    sea.omega_max_rad_s,
-                    sea.components,
-                    sea.seed,
-                    sea.jitter,
-                );
-                let table = match scene.vessel.motion {
-                    MotionModel::FollowWave => None,
-                    MotionModel::Rao => Some(match &scene.vessel.rao_file {
-                        Some(p) => RaoTable::from_csv(p)?,
-                        None => RaoTable::closed_form(
-                            &hull_of(scene),
-                            sea.heading_deg,
-                            sea.omega_min_rad_s,
-                            sea.omega_max_rad_s,
-                            400,
-                        ),
-                    }),
-                };
-                ShipMotion::from_sea(irregular, table.as_ref()).map_err(|m| {
-                    InputErrors::single(
-                        scene
-                            .vessel
-                            .rao_file
-                            .as_deref()
-                            .unwrap_or(Path::new("(scene)")),
-                        "omega_rad_s",
-                        m,
-                    )
-                })
-            }
-        }
-    }
-
     /// Ship state at time t.
     pub fn state(&self, t: f64) -> ShipState {
         self.ramped(self.full_state(t), t)
@@ -378,35 +302,5 @@ impl ShipMotion {
             Source::Spectral { sea, .. } => Some(sea),
             _ => None,
         }
-    }
-}
-
-/// The spectrum a validated scene with `source = "spectrum"` describes.
-pub fn spectrum_of(scene: &Scene) -> Spectrum {
-    let sea = &scene.sea;
-    let hs = sea.hs_m.expect("validated");
-    match sea.spectrum {
-        SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz {
-            hs_m: hs,
-            g: scene.simulation.gravity_m_s2,
-        },
-        SpectrumKind::Jonswap => Spectrum::Jonswap {
-            hs_m: hs,
-            tp_s: sea.tp_s.expect("validated"),
-            gamma: sea.gamma.expect("filled"),
-        },
-    }
-}
-
-/// Hull particulars of a scene.
-pub fn hull_of(scene: &Scene) -> HullParticulars {
-    let v = &scene.vessel;
-    HullParticulars {
-        length_m: v.length_m,
-        beam_m: v.beam_m,
-        draft_m: v.draft_m,
-        roll_period_s: v.roll_period_s,
-        roll_damping_ratio: v.roll_damping_ratio,
-        g: scene.simulation.gravity_m_s2,
     }
 }

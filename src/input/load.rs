@@ -5,7 +5,8 @@ use std::path::Path;
 use crate::error::InputErrors;
 use crate::input::source::SourceMap;
 
-use super::text::{locate, utf8_text};
+use super::text::locate;
+use crate::text::utf8_text;
 use super::{Scene, SeaSource, SpectrumKind, sea_state_preset};
 
 impl Scene {

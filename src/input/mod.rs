@@ -7,6 +7,7 @@
 
 mod bare_line;
 mod contact;
+mod derived;
 mod files;
 mod load;
 mod output;
@@ -29,11 +30,12 @@ pub use files::{FileKind, file_kind, files_read, scene_hash};
 pub use output::Output;
 pub use rope::{BushingDamping, Load, Rope, SegmentPlan};
 pub use ship::{
-    AFrame, MotionModel, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, sea_state_preset,
+    AFrame, MotionModel, a_frame_points, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, sea_state_preset,
 };
 pub use simulation::{LineSolver, Simulation};
-pub(crate) use text::{locate, utf8_text};
-pub use winch::{Ahc, AhcMode, Drum, Sheave};
+pub(crate) use text::locate;
+pub use crate::control::{Ahc, AhcMode};
+pub use winch::{Drum, Sheave};
 
 /// Which dynamic model a scene runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -123,7 +125,7 @@ impl Scene {
     /// Speed of a transverse wave, √(T/m′), at the static top tension on a rope
     /// of `mass_per_m_kg` per metre (its inertia: scaled, over the sheave).
     fn transverse_wave_speed_m_s(&self, mass_per_m_kg: f64) -> f64 {
-        (crate::rope::static_top_tension_n(self) / mass_per_m_kg).sqrt()
+        (self.static_top_tension_n() / mass_per_m_kg).sqrt()
     }
 
     /// The drum motor's torque limit (N·m): the winch's under the realistic

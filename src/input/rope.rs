@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::rope::plan::SegmentPlan;
+
 use super::ship::default_true;
 
 /// The wire rope.
@@ -47,32 +49,6 @@ fn default_cn() -> f64 {
 }
 fn default_ct() -> f64 {
     0.01
-}
-
-/// How the rope is cut into capsule segments: fine near sheave and drum, growing
-/// geometrically by `growth_ratio` into the water column up to `coarse_length_m`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SegmentPlan {
-    /// Segment length where the rope touches sheave and drum (paper: 0.1 m).
-    pub fine_length_m: f64,
-    /// Length of rope, below the sheave, cut into fine segments.
-    pub fine_span_m: f64,
-    /// Ratio of successive segment lengths in the grading zone (≥ 1).
-    pub growth_ratio: f64,
-    /// Largest segment length, in the water column.
-    pub coarse_length_m: f64,
-}
-
-impl Default for SegmentPlan {
-    fn default() -> Self {
-        SegmentPlan {
-            fine_length_m: 0.1,
-            fine_span_m: 5.0,
-            growth_ratio: 1.2,
-            coarse_length_m: 20.0,
-        }
-    }
 }
 
 /// Bushing damping per Table 3, interpreted as physical (force-based) values.

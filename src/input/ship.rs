@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Where the sea comes from.
@@ -229,4 +230,16 @@ pub fn sea_state_preset(code: u8) -> Option<SeaStatePreset> {
         hs_m: hs,
         tp_s: crate::env::sea::pm_peak_period(hs),
     })
+}
+
+/// The A-frame pivot A and tip B in the ship frame (Eq 3's local vector).
+pub fn a_frame_points(a: &AFrame) -> (Vector3<f64>, Vector3<f64>) {
+    let alpha = a.alpha_deg.to_radians();
+    let pa = Vector3::new(a.l_oa_m, 0.0, 0.0);
+    let pb = Vector3::new(
+        a.l_oa_m + a.l_ab_m * alpha.cos(),
+        0.0,
+        a.l_ab_m * alpha.sin(),
+    );
+    (pa, pb)
 }

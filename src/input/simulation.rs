@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::rig::LineSolver;
+
 /// Time stepping and environment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -38,19 +40,6 @@ pub struct Simulation {
     pub line_solver: LineSolver,
 }
 
-/// How the bushings of the line (the rope below the sheave) are solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum LineSolver {
-    /// Each bushing is a rapier joint with six force-based motors, solved by
-    /// rapier's PGS with the other constraints.
-    #[default]
-    Rapier,
-    /// The bushings are force elements, linearised and integrated by backward
-    /// Euler in one block-tridiagonal solve per step (exact and O(N);
-    /// `crate::bushing`); rapier integrates the bodies.
-    Direct,
-}
 
 fn default_output_interval() -> f64 {
     0.05

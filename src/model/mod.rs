@@ -2,8 +2,11 @@
 //! the sheave model alone, and the checks made before a run.
 
 pub mod flexible;
+pub mod lower;
 pub mod preflight;
 pub mod rigid;
+pub mod run;
 pub mod sheave_model;
+pub mod summary;
 
 pub use sheave_model::SheaveModel;

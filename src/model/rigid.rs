@@ -16,9 +16,11 @@
 use nalgebra::Vector3;
 
 use crate::error::Error;
-use crate::observe::TimeSeries;
-use crate::input::{AhcMode, Scene};
-use crate::env::vessel::{ShipMotion, a_frame_points};
+use crate::env::vessel::{PointKinematics, ShipMotion, ShipState};
+use crate::input::Scene;
+use crate::model::run::Simulation;
+use crate::observe::recorder::Recorder;
+use crate::observe::{Drawable, TimeSeries};
 
 /// Constant parameters of the rigid model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,27 +47,6 @@ pub struct RigidParams {
     pub ideal_ahc: bool,
     /// B in the ship frame.
     pub b_local: Vector3<f64>,
-}
-
-impl RigidParams {
-    /// From a validated scene.
-    pub fn from_scene(s: &Scene) -> Self {
-        let rho = s.simulation.water_density_kg_m3;
-        let l = &s.load;
-        RigidParams {
-            mass_kg: l.mass_kg,
-            added_mass_kg: s.load_added_mass_kg(),
-            displaced_kg: rho * l.volume_m3,
-            g: s.simulation.gravity_m_s2,
-            rho,
-            drag_x: 0.5 * rho * l.drag_coefficient_x * l.drag_area_x_m2,
-            drag_z: 0.5 * rho * l.drag_coefficient_z * l.drag_area_z_m2,
-            rope_drag: 0.5 * rho * s.rope.normal_drag_coefficient * s.rope.diameter_m,
-            length0_m: s.rope.length_m,
-            ideal_ahc: s.ahc.mode == AhcMode::Ideal,
-            b_local: a_frame_points(&s.a_frame).1,
-        }
-    }
 }
 
 /// Everything known at one instant.
@@ -203,111 +184,134 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ("rope_tension_n", "N"),
 ];
 
-/// Runs the rigid model over the scene's duration. Returns the series written so
-/// far and, if the run stopped early, the numerical error that stopped it.
+/// Runs a validated rigid scene (as [`crate::model::run::run`] without a
+/// recorder, the series kept). Returns the series written so far and, if the run
+/// stopped early, the numerical error that stopped it.
 pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
-    run_with(scene, motion, None)
+    crate::model::run::run(scene, motion, None, None)
 }
 
-/// As [`run`], logging frames to a rerun recorder.
-pub fn run_with(
-    scene: &Scene,
-    motion: &ShipMotion,
-    rec: Option<&mut crate::observe::recorder::Recorder>,
-) -> (TimeSeries, Option<Error>) {
-    simulate(scene, motion, rec, TimeSeries::new(COLUMNS))
+/// The rigid model being stepped by RK4.
+pub struct RigidSim<'a> {
+    model: RigidModel<'a>,
+    /// Swing angle β and its rate (rad, rad/s).
+    y: [f64; 2],
+    /// Steps taken.
+    steps: u64,
+    /// Time step (s).
+    dt: f64,
+    /// The load's static height, and B's at t = 0 (m).
+    z_static: f64,
+    zb0: f64,
 }
 
-/// As [`run_with`], streaming the series to a CSV file instead of keeping it.
-pub fn run_streamed(
-    scene: &Scene,
-    motion: &ShipMotion,
-    rec: Option<&mut crate::observe::recorder::Recorder>,
-    csv: &std::path::Path,
-) -> (TimeSeries, Option<Error>) {
-    match TimeSeries::streaming(COLUMNS, csv) {
-        Ok(series) => simulate(scene, motion, rec, series),
-        Err(e) => (TimeSeries::new(COLUMNS), Some(e)),
+impl<'a> RigidSim<'a> {
+    /// The run of a validated rigid scene, the ship moved by `motion`.
+    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Self {
+        let sim = &scene.simulation;
+        let model = RigidModel::new(crate::model::lower::rigid(scene), motion);
+        RigidSim {
+            z_static: model.static_load_z(),
+            zb0: model.zb0,
+            model,
+            y: [sim.initial_swing_deg.to_radians(), 0.0],
+            steps: 0,
+            dt: sim.dt_s,
+        }
+    }
+
+    /// The state's sample, the ship's state and B's kinematics now.
+    fn now(&self) -> (RigidSample, ShipState, PointKinematics) {
+        let t = Simulation::time(self);
+        let s = self.model.sample(t, self.y[0], self.y[1]);
+        let ship = self.model.motion.state(t);
+        let bk = ship.point(&self.model.p.b_local);
+        (s, ship, bk)
     }
 }
 
-fn simulate(
-    scene: &Scene,
-    motion: &ShipMotion,
-    mut rec: Option<&mut crate::observe::recorder::Recorder>,
-    mut series: TimeSeries,
-) -> (TimeSeries, Option<Error>) {
-    let sim = &scene.simulation;
-    let model = RigidModel::new(RigidParams::from_scene(scene), motion);
-    let z_static = model.static_load_z();
-    let zb0 = model.zb0;
-    let steps = (sim.duration_s / sim.dt_s).round() as u64;
-    let every = (sim.output_interval_s / sim.dt_s).round().max(1.0) as u64;
-    let mut y = [sim.initial_swing_deg.to_radians(), 0.0];
-    for i in 0..=steps {
-        let t = i as f64 * sim.dt_s;
-        if crate::error::stop_requested() {
-            return (series, Some(Error::Interrupted { time_s: t }));
-        }
+impl Simulation for RigidSim<'_> {
+    fn columns(&self) -> &[(&'static str, &'static str)] {
+        COLUMNS
+    }
+
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    fn check(&self) -> Result<(), Error> {
+        let y = self.y;
         if !(y[0].is_finite() && y[1].is_finite()) || y[0].abs() > 80f64.to_radians() {
-            let err = Error::Numerical {
-                time_s: t,
+            return Err(Error::Numerical {
+                time_s: Simulation::time(self),
                 body: "load (rigid pendulum)".into(),
                 quantity: format!("swing angle β = {} rad, rate {} rad/s", y[0], y[1]),
                 hint: "reduce simulation.dt_s, or check drag and mass values; a swing beyond 80° is outside the rigid model".into(),
-            };
-            return (series, Some(err));
+            });
         }
-        let record_now = rec.as_ref().is_some_and(|r| i % r.every == 0);
-        if i % every == 0 || record_now {
-            let s = model.sample(t, y[0], y[1]);
-            let ship = motion.state(t);
-            let bk = ship.point(&model.p.b_local);
-            let row = [
-                t,
-                motion.wave_elevation(t),
-                ship.heave[0],
-                ship.heave[1],
-                ship.heave[2],
-                ship.pitch[0],
-                ship.roll[0],
-                bk.p.x,
-                bk.p.z - zb0,
-                bk.v.z,
-                bk.a.z,
-                s.length[0],
-                s.length[0] - model.p.length0_m,
-                s.beta[0],
-                s.load_p[0],
-                s.load_p[1] - z_static,
-                s.load_v[0],
-                s.load_v[1],
-                s.load_a[1],
-                s.tension_n,
-            ];
-            if i % every == 0 {
-                series.push(&row);
-            }
-            if let (true, Some(r)) = (record_now, rec.as_mut()) {
-                r.time(t);
-                r.ship(&ship);
-                r.winch(scene, s.length[0] - model.p.length0_m, None);
-                r.compensation(bk.p.z - zb0, s.load_p[1] - z_static);
-                let g = [s.load_p[0], 0.0, s.load_p[1]];
-                r.rope(
-                    &[],
-                    &[],
-                    &[],
-                    &[[bk.p.x, bk.p.y, bk.p.z], g],
-                    &[s.tension_n],
-                );
-                r.load(g);
-                r.scalars(COLUMNS, &row);
-            }
-        }
-        if i < steps {
-            y = model.rk4(t, y, sim.dt_s);
-        }
+        Ok(())
     }
-    (series, None)
+
+    fn step(&mut self) -> Result<(), Error> {
+        self.y = self.model.rk4(Simulation::time(self), self.y, self.dt);
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn row(&self) -> Vec<f64> {
+        let t = Simulation::time(self);
+        let (s, ship, bk) = self.now();
+        let model = &self.model;
+        vec![
+            t,
+            model.motion.wave_elevation(t),
+            ship.heave[0],
+            ship.heave[1],
+            ship.heave[2],
+            ship.pitch[0],
+            ship.roll[0],
+            bk.p.x,
+            bk.p.z - self.zb0,
+            bk.v.z,
+            bk.a.z,
+            s.length[0],
+            s.length[0] - model.p.length0_m,
+            s.beta[0],
+            s.load_p[0],
+            s.load_p[1] - self.z_static,
+            s.load_v[0],
+            s.load_v[1],
+            s.load_a[1],
+            s.tension_n,
+        ]
+    }
+
+    fn row_on_failure(&self) -> bool {
+        false
+    }
+}
+
+impl Drawable for RigidSim<'_> {
+    fn draw(&self, r: &mut Recorder, row: &[f64]) {
+        let t = Simulation::time(self);
+        let (s, ship, bk) = self.now();
+        r.time(t);
+        r.ship(&ship);
+        r.winch(s.length[0] - self.model.p.length0_m, None);
+        r.compensation(bk.p.z - self.zb0, s.load_p[1] - self.z_static);
+        let g = [s.load_p[0], 0.0, s.load_p[1]];
+        r.rope(
+            &[],
+            &[],
+            &[],
+            &[[bk.p.x, bk.p.y, bk.p.z], g],
+            &[s.tension_n],
+        );
+        r.load(g);
+        r.scalars(COLUMNS, row);
+    }
 }

@@ -1,13 +1,94 @@
-//! What a run hands out: the time series and its summary, the run folder, the
-//! Markdown tables, the rerun recorder and the plots.
+//! What a run hands out, through one interface, [`Observer`]: the time series,
+//! the event log and the rerun recorder; and the run folder, the Markdown tables
+//! and the plots made from them.
 
+pub mod events;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;
 pub mod series;
-pub mod summary;
 pub mod tables;
 
 pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
 pub use series::{SlackStats, Stats, Summary, TimeSeries};
 pub use tables::{range_text, table2_markdown, write_table};
+
+use recorder::Recorder;
+
+/// A line for a run's text log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// `INFO`, `WARN` or `ERROR`.
+    pub level: &'static str,
+    /// What happened.
+    pub text: String,
+}
+
+/// A state that draws itself into a recording.
+pub trait Drawable {
+    /// Logs the current frame; `row` is the state's output row.
+    fn draw(&self, r: &mut Recorder, row: &[f64]);
+}
+
+/// Something that watches a run step by step. The step loop
+/// ([`crate::model::run`]) hands every observer the rows it asks for, the run's
+/// events, its last row when it stops early, and its figures at the end.
+pub trait Observer {
+    /// Whether it samples the state after `step` steps.
+    fn wants(&self, step: u64) -> bool;
+    /// Samples the state after `step` steps: its output row, and the state to
+    /// draw. Returns the events it finds in it.
+    fn sample(&mut self, step: u64, row: &[f64], state: &dyn Drawable) -> Vec<Event>;
+    /// An event of the run.
+    fn event(&mut self, _event: &Event) {}
+    /// The state a run stopped in early (failed, or stopped by a rule).
+    fn last_row(&mut self, _row: &[f64]) {}
+    /// A figure of the whole run (the first escape's time, …).
+    fn figure(&mut self, _name: &str, _value: f64) {}
+}
+
+/// Takes a [`TimeSeries`] of every `every`-th step, the last row, and the
+/// run's figures.
+pub struct SeriesObserver<'a> {
+    /// The series written.
+    pub series: &'a mut TimeSeries,
+    /// Steps between rows.
+    pub every: u64,
+}
+
+impl Observer for SeriesObserver<'_> {
+    fn wants(&self, step: u64) -> bool {
+        step % self.every == 0
+    }
+
+    fn sample(&mut self, _step: u64, row: &[f64], _state: &dyn Drawable) -> Vec<Event> {
+        self.series.push(row);
+        vec![]
+    }
+
+    fn last_row(&mut self, row: &[f64]) {
+        self.series.push(row);
+    }
+
+    fn figure(&mut self, name: &str, value: f64) {
+        self.series.events.insert(name.into(), value);
+    }
+}
+
+impl Observer for Recorder {
+    fn wants(&self, step: u64) -> bool {
+        step % self.every == 0
+    }
+
+    fn sample(&mut self, _step: u64, row: &[f64], state: &dyn Drawable) -> Vec<Event> {
+        state.draw(self, row);
+        vec![]
+    }
+
+    fn event(&mut self, e: &Event) {
+        self.time(e.time_s);
+        Recorder::event(self, e.level, &e.text);
+    }
+}

@@ -15,8 +15,65 @@ use rerun::blueprint::{
 };
 
 use crate::error::{Error, Result};
-use crate::input::Scene;
-use crate::env::vessel::{ShipState, a_frame_points};
+use nalgebra::Vector3;
+
+use crate::env::vessel::ShipState;
+
+/// What the recording draws, lowered from a scene
+/// ([`crate::model::lower::stage`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// Rope diameter (m).
+    pub rope_diameter_m: f64,
+    /// The load box's size x, y, z (m).
+    pub load_size_m: [f64; 3],
+    /// The ship and its winch (none for a bare line).
+    pub ship: Option<ShipStage>,
+}
+
+/// The ship, A-frame, sheave and drum as drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShipStage {
+    /// Hull length, beam and draft (m).
+    pub length_m: f64,
+    /// Beam (m).
+    pub beam_m: f64,
+    /// Draft (m).
+    pub draft_m: f64,
+    /// A-frame pivot A in the ship frame (m).
+    pub a: Vector3<f64>,
+    /// The sheave's groove: depth and radius as ratios of the rope diameter, and
+    /// the throat angle (degrees).
+    pub sheave: SheaveStage,
+    /// Drum width between flanges (m).
+    pub drum_width_m: f64,
+    /// What moves with the payout.
+    pub winch: WinchStage,
+}
+
+/// The sheave's groove as drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SheaveStage {
+    /// Groove depth / rope diameter.
+    pub groove_depth_ratio: f64,
+    /// Groove radius / rope diameter.
+    pub groove_radius_ratio: f64,
+    /// Angle between the flanks (degrees).
+    pub throat_angle_deg: f64,
+}
+
+/// The parts that turn with the payout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WinchStage {
+    /// A-frame tip B in the ship frame (m).
+    pub b: Vector3<f64>,
+    /// Sheave pitch radius (m).
+    pub sheave_radius_m: f64,
+    /// Drum axle in the ship frame (m).
+    pub drum_position_m: [f64; 3],
+    /// Drum barrel radius (m).
+    pub drum_radius_m: f64,
+}
 
 /// Timeline name.
 pub const TIMELINE: &str = "sim_time";
@@ -29,6 +86,8 @@ pub struct Recorder {
     /// Steps between frames.
     pub every: u64,
     static_tension_n: f64,
+    /// The winch's geometry, for its frames (none for a bare line).
+    winch: Option<WinchStage>,
     /// Running sums for the compensation efficiency (Welford): n, mean and M2 of
     /// B's heave, mean and M2 of the load's displacement.
     comp: (f64, f64, f64, f64, f64),
@@ -60,7 +119,7 @@ impl Recorder {
     /// `segment_lengths` are the rope capsules (empty for the rigid rope).
     pub fn create(
         path: &Path,
-        scene: &Scene,
+        stage: &Stage,
         segment_lengths: &[f64],
         static_tension_n: f64,
         dt: f64,
@@ -91,16 +150,17 @@ impl Recorder {
             path: path.to_path_buf(),
             every: ((1.0 / fps) / dt).round().max(1.0) as u64,
             static_tension_n,
+            winch: stage.ship.as_ref().map(|s| s.winch),
             comp: (0.0, 0.0, 0.0, 0.0, 0.0),
         };
-        r.log_static(scene, segment_lengths)
+        r.log_static(stage, segment_lengths)
             .map_err(|e| err(path, e))?;
         Ok(r)
     }
 
     fn log_static(
         &self,
-        scene: &Scene,
+        stage: &Stage,
         segment_lengths: &[f64],
     ) -> rerun::RecordingStreamResult<()> {
         let rec = &self.rec;
@@ -118,11 +178,7 @@ impl Recorder {
                 rerun::Color::from_rgb(60, 90, 230),
             ]),
         )?;
-        let sea_half = if scene.bare_line.is_some() {
-            30.0
-        } else {
-            80.0
-        };
+        let sea_half = if stage.ship.is_none() { 30.0 } else { 80.0 };
         rec.log_static(
             "world/sea",
             &rerun::Boxes3D::from_centers_and_half_sizes(
@@ -132,7 +188,7 @@ impl Recorder {
             .with_colors([rerun::Color::from_unmultiplied_rgba(40, 110, 190, 90)])
             .with_fill_mode(rerun::FillMode::Solid),
         )?;
-        let radius = (scene.rope.diameter_m / 2.0) as f32;
+        let radius = (stage.rope_diameter_m / 2.0) as f32;
         if !segment_lengths.is_empty() {
             // Capsule length excludes the two hemispherical caps.
             let lengths: Vec<f32> = segment_lengths
@@ -146,16 +202,15 @@ impl Recorder {
                     .with_colors([rerun::Color::from_rgb(90, 90, 90)]),
             )?;
         }
-        let [sx, sy, sz] = scene.load.size_m;
+        let [sx, sy, sz] = stage.load_size_m;
         rec.log_static(
             "world/load",
             &rerun::Boxes3D::from_half_sizes([[sx as f32 / 2.0, sy as f32 / 2.0, sz as f32 / 2.0]])
                 .with_colors([rerun::Color::from_rgb(230, 160, 40)])
                 .with_fill_mode(rerun::FillMode::Solid),
         )?;
-        if scene.bare_line.is_none() {
-            let v = &scene.vessel;
-            let (pa, pb) = a_frame_points(&scene.a_frame);
+        if let Some(v) = &stage.ship {
+            let (pa, pb) = (v.a, v.winch.b);
             // Hull box: from the bow (x = −L/2) to the stern, keel at −draft, 3 m freeboard.
             rec.log_static(
                 "world/ship/hull",
@@ -183,9 +238,9 @@ impl Recorder {
             // and drum are drawn about their own centres (`wheel` below an entity
             // that carries the position and the spin), with a spoke to show rotation.
             let axis_y = rerun::Quaternion::from_xyzw([-(0.5f32.sqrt()), 0.0, 0.0, 0.5f32.sqrt()]);
-            let d_rope = scene.rope.diameter_m;
-            let sh = &scene.sheave;
-            let r_pitch = sh.diameter_m / 2.0;
+            let d_rope = stage.rope_diameter_m;
+            let sh = &v.sheave;
+            let r_pitch = v.winch.sheave_radius_m;
             let depth = sh.groove_depth_ratio * d_rope;
             let groove_r = sh.groove_radius_ratio * d_rope;
             // Groove: bottom cylinder at the pitch radius less the rope radius; the
@@ -221,18 +276,17 @@ impl Recorder {
                     .with_radii([0.03f32])
                     .with_colors([rerun::Color::from_rgb(250, 250, 250)]),
             )?;
-            let d = &scene.drum;
-            let r_drum = d.barrel_diameter_m / 2.0;
+            let r_drum = v.winch.drum_radius_m;
             rec.log_static(
                 "world/ship/drum/wheel",
                 &rerun::Cylinders3D::from_lengths_and_radii(
-                    [d.width_m as f32, 0.05, 0.05],
+                    [v.drum_width_m as f32, 0.05, 0.05],
                     [r_drum as f32, (1.6 * r_drum) as f32, (1.6 * r_drum) as f32],
                 )
                 .with_centers([
                     [0.0f32, 0.0, 0.0],
-                    [0.0, (d.width_m / 2.0) as f32, 0.0],
-                    [0.0, -(d.width_m / 2.0) as f32, 0.0],
+                    [0.0, (v.drum_width_m / 2.0) as f32, 0.0],
+                    [0.0, -(v.drum_width_m / 2.0) as f32, 0.0],
                 ])
                 .with_quaternions([axis_y, axis_y, axis_y])
                 .with_colors([
@@ -257,18 +311,18 @@ impl Recorder {
     /// Sheave and drum poses for a payout: the drum turns as the wire passes
     /// without slip (angle = payout / barrel radius); so does the sheave (payout /
     /// pitch radius) unless the contact model gives its angle `sheave_angle`.
-    pub fn winch(&self, scene: &Scene, payout_m: f64, sheave_angle: Option<f64>) {
-        if scene.bare_line.is_some() {
+    pub fn winch(&self, payout_m: f64, sheave_angle: Option<f64>) {
+        let Some(w) = &self.winch else {
             return;
-        }
-        let (_, pb) = a_frame_points(&scene.a_frame);
+        };
+        let pb = w.b;
         let spin = |angle: f64| {
             let (s, c) = (angle / 2.0).sin_cos();
             rerun::Quaternion::from_xyzw([0.0, s as f32, 0.0, c as f32])
         };
         // The line hangs from B, on the wheel's aft rim: its axle is one pitch
         // radius forward (as in the contact model), the drum's lead comes over the top.
-        let r_s = scene.sheave.diameter_m / 2.0;
+        let r_s = w.sheave_radius_m;
         let _ = self.rec.log(
             "world/ship/sheave",
             &rerun::Transform3D::from_translation_rotation(
@@ -276,12 +330,11 @@ impl Recorder {
                 spin(sheave_angle.unwrap_or(payout_m / r_s)),
             ),
         );
-        let d = &scene.drum;
         let _ = self.rec.log(
             "world/ship/drum",
             &rerun::Transform3D::from_translation_rotation(
-                v3(d.position_m),
-                spin(-payout_m / (d.barrel_diameter_m / 2.0)),
+                v3(w.drum_position_m),
+                spin(-payout_m / w.drum_radius_m),
             ),
         );
     }

@@ -4,8 +4,23 @@
 //! the wire's slack switch.
 
 use rapier3d_f64::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use super::body::substep_s;
+
+/// How the bushings of the line (the rope below the sheave) are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineSolver {
+    /// Each bushing is a rapier joint with six force-based motors, solved by
+    /// rapier's PGS with the other constraints.
+    #[default]
+    Rapier,
+    /// The bushings are force elements, linearised and integrated by backward
+    /// Euler in one block-tridiagonal solve per step (exact and O(N);
+    /// `crate::solver::implicit`); rapier integrates the bodies.
+    Direct,
+}
 
 const AXES: [JointAxis; 6] = [
     JointAxis::LinX,

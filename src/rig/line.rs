@@ -1,4 +1,4 @@
-//! The line in rapier's world built from a scene: a kinematic top (the hoisting
+//! The line in rapier's world built from a [`LineSpec`]: a kinematic top (the hoisting
 //! point B, or a bare line's top), a chain of capsule rope segments joined by 6-DOF
 //! bushing joints (Eq 11–12), and the load.
 //!
@@ -11,9 +11,8 @@ use rapier3d_f64::prelude::*;
 use super::body::q0;
 use super::bushing::{JointAxial, RopeJoint, joint_axial, make_joint};
 use crate::env::hydro::{LoadHydro, RopeDrag, Water, load_force, segment_force};
-use crate::input::{LineSolver, Scene};
 use crate::rope::RopeProps;
-use crate::rope::plan::segment_lengths;
+use crate::rope::plan::{SegmentPlan, segment_lengths};
 
 /// One rope segment.
 #[derive(Debug, Clone, Copy)]
@@ -22,6 +21,60 @@ pub struct Segment {
     pub body: RigidBodyHandle,
     /// Unstretched length.
     pub length_m: f64,
+}
+
+/// A rapier world's integration parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldSpec {
+    /// Gravity (m/s², downwards).
+    pub gravity_m_s2: f64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// rapier substeps per step.
+    pub substeps: usize,
+    /// PGS iterations per substep.
+    pub pgs_iterations: usize,
+    /// Stabilization iterations per substep.
+    pub stabilization_iterations: usize,
+}
+
+/// The load at the line's end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadSpec {
+    /// Box size x, y, z (m).
+    pub size_m: [f64; 3],
+    /// Mass in air (kg).
+    pub mass_kg: f64,
+    /// Weight in water (N).
+    pub submerged_weight_n: f64,
+}
+
+/// What the line is built from: plain parameters, lowered from a scene by
+/// [`crate::model::lower`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineSpec {
+    /// The world's integration parameters (used when the line has a world of its
+    /// own).
+    pub world: WorldSpec,
+    /// The rope's section and material.
+    pub rope: RopeProps,
+    /// How the rope is cut into segments.
+    pub plan: SegmentPlan,
+    /// Rope length from the top to the load (m).
+    pub length_m: f64,
+    /// Whether the line starts stretched to static equilibrium.
+    pub prestretch: bool,
+    /// Whether the bushings are force elements of the implicit solve (rapier
+    /// joints otherwise).
+    pub implicit: bool,
+    /// The water.
+    pub water: Water,
+    /// The rope's drag.
+    pub rope_drag: RopeDrag,
+    /// The load.
+    pub load: LoadSpec,
+    /// The load's hydrodynamics.
+    pub load_hydro: LoadHydro,
 }
 
 /// The assembled world.
@@ -58,17 +111,17 @@ pub struct Rig {
 impl Rig {
     /// Builds the world with the top at `top` (world position at rest) and the rope
     /// hanging straight down from it, pre-stretched to static equilibrium unless the
-    /// scene says otherwise.
-    pub fn build(scene: &Scene, top: Vector) -> Rig {
-        let sim = &scene.simulation;
+    /// spec says otherwise.
+    pub fn build(spec: &LineSpec, top: Vector) -> Rig {
+        let w = &spec.world;
         let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -sim.gravity_m_s2);
-        world.integration_parameters.dt = sim.dt_s;
-        world.integration_parameters.num_solver_iterations = sim.substeps as usize;
-        world.integration_parameters.num_internal_pgs_iterations = sim.pgs_iterations as usize;
+        world.gravity = Vector::new(0.0, 0.0, -w.gravity_m_s2);
+        world.integration_parameters.dt = w.dt_s;
+        world.integration_parameters.num_solver_iterations = w.substeps;
+        world.integration_parameters.num_internal_pgs_iterations = w.pgs_iterations;
         world
             .integration_parameters
-            .num_internal_stabilization_iterations = sim.stabilization_iterations as usize;
+            .num_internal_stabilization_iterations = w.stabilization_iterations;
         // The line has no colliders, so rapier's CCD has nothing to do; its per-body
         // checks cost 3 µs a step on 51 bodies, a third of an empty step
         // (`cargo bench --bench sim -- "rapier floor"`).
@@ -78,40 +131,28 @@ impl Rig {
                 .pose(Pose::from_parts(top, q0()))
                 .build(),
         );
-        Self::build_hanging(scene, world, top_body, top, scene.rope.length_m, false)
+        Self::build_hanging(spec, world, top_body, top, spec.length_m, false)
     }
 
     /// Builds the line into `world` (whose integration parameters it keeps),
-    /// hanging `length_m` of the scene's rope straight down from the dynamic body
+    /// hanging `length_m` of the spec's rope straight down from the dynamic body
     /// `top_body`, whose centre is at `top`: one chain with what holds that body
     /// (the rope over the sheave, [`crate::rig::sheave`]). `above_implicit`: that
     /// rope's joints are force elements of the implicit solve, which then spans
     /// them and the line.
     pub fn build_hanging(
-        scene: &Scene,
+        spec: &LineSpec,
         mut world: PhysicsWorld,
         top_body: RigidBodyHandle,
         top: Vector,
         length_m: f64,
         above_implicit: bool,
     ) -> Rig {
-        let sim = &scene.simulation;
-        let rope = RopeProps::from_scene(scene);
-        let water = Water {
-            rho: sim.water_density_kg_m3,
-            g: sim.gravity_m_s2,
-            surface_z: 0.0,
-        };
-        let load = &scene.load;
-        let load_hydro = LoadHydro {
-            volume_m3: load.volume_m3,
-            drag_x: 0.5 * water.rho * load.drag_coefficient_x * load.drag_area_x_m2,
-            drag_z: 0.5 * water.rho * load.drag_coefficient_z * load.drag_area_z_m2,
-            added_mass_kg: scene.load_added_mass_kg(),
-        };
-        let mut plan = scene.rope.clone();
-        plan.length_m = length_m;
-        let lengths = segment_lengths(&plan);
+        let rope = spec.rope;
+        let water = spec.water;
+        let load = &spec.load;
+        let load_hydro = spec.load_hydro;
+        let lengths = segment_lengths(&spec.plan, length_m);
         let n = lengths.len();
 
         // Elastic length per joint: half of each neighbouring segment.
@@ -122,7 +163,7 @@ impl Rig {
         }
         // Static tension per joint: load plus the submerged rope below it, using
         // the unstretched geometry to decide what is under water.
-        let load_wet = scene.load_submerged_weight_n();
+        let load_wet = load.submerged_weight_n;
         let mut tension = vec![0.0; n + 1];
         tension[n] = load_wet;
         let mut z = top.z;
@@ -143,7 +184,7 @@ impl Rig {
         let stiff: Vec<[f64; 6]> = elastic.iter().map(|&l| rope.bushing_stiffness(l)).collect();
         let stretch: Vec<f64> = (0..=n)
             .map(|j| {
-                if scene.rope.prestretch {
+                if spec.prestretch {
                     tension[j] / stiff[j][0]
                 } else {
                     0.0
@@ -162,7 +203,7 @@ impl Rig {
         // rope above it in the same solve. A line hung from a dynamic body in
         // rapier's solve (the contact model's rope with rapier's joints) keeps
         // rapier's joints.
-        let direct = sim.line_solver == LineSolver::Direct
+        let direct = spec.implicit
             && (above_implicit || !world.bodies[top_body].is_dynamic());
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
@@ -248,11 +289,7 @@ impl Rig {
             rope,
             load_hydro,
             water,
-            rope_drag: RopeDrag {
-                diameter_m: scene.rope.diameter_m,
-                cn: scene.rope.normal_drag_coefficient,
-                ct: scene.rope.tangential_drag_coefficient,
-            },
+            rope_drag: spec.rope_drag,
             implicit: direct,
         }
     }

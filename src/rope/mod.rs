@@ -4,4 +4,4 @@
 pub mod plan;
 pub mod props;
 
-pub use props::{RopeProps, static_top_tension_n};
+pub use props::RopeProps;

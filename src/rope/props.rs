@@ -2,8 +2,6 @@
 
 use std::f64::consts::PI;
 
-use crate::input::Scene;
-
 /// Section and material properties of the rope.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RopeProps {
@@ -24,24 +22,6 @@ pub struct RopeProps {
 }
 
 impl RopeProps {
-    /// From a validated scene.
-    pub fn from_scene(s: &Scene) -> Self {
-        let r = &s.rope;
-        RopeProps {
-            diameter_m: r.diameter_m,
-            area_m2: r.area_m2,
-            e_pa: r.youngs_modulus_pa,
-            g_pa: r.shear_modulus_pa,
-            mass_per_m: r.mass_per_length_kg_m,
-            displaced_per_m: s.simulation.water_density_kg_m3 * PI * r.diameter_m.powi(2) / 4.0,
-            damping: [
-                r.damping.axial_n_s_m,
-                r.damping.shear_n_s_m,
-                r.damping.rotational_n_m_s_rad,
-            ],
-        }
-    }
-
     /// EA.
     pub fn ea(&self) -> f64 {
         self.e_pa * self.area_m2
@@ -74,12 +54,4 @@ impl RopeProps {
     pub fn wet_weight_per_m(&self, g: f64) -> f64 {
         (self.mass_per_m - self.displaced_per_m) * g
     }
-}
-
-/// Static tension at the top of a hanging line: the load's submerged weight plus
-/// the rope's submerged weight (the rope taken as all under water).
-pub fn static_top_tension_n(scene: &Scene) -> f64 {
-    scene.load_submerged_weight_n()
-        + RopeProps::from_scene(scene).wet_weight_per_m(scene.simulation.gravity_m_s2)
-            * scene.rope.length_m
 }

@@ -97,7 +97,7 @@ impl Scene {
             );
         }
         if self.model == Model::Flexible
-            && let Some(n) = crate::rope::plan::segment_count(r)
+            && let Some(n) = crate::rope::plan::segment_count(&r.segments, r.length_m)
         {
             v.check(
                 n <= 20_000,
@@ -113,9 +113,9 @@ impl Scene {
         // implicit terms give the margin).
         if self.model == Model::Flexible
             && self.simulation.line_solver == LineSolver::Direct
-            && crate::rope::plan::segment_count(r).is_some_and(|n| n <= 20_000)
+            && crate::rope::plan::segment_count(&r.segments, r.length_m).is_some_and(|n| n <= 20_000)
         {
-            let shortest = crate::rope::plan::segment_lengths(r)
+            let shortest = crate::rope::plan::segment_lengths(&r.segments, r.length_m)
                 .into_iter()
                 .fold(f64::INFINITY, f64::min);
             let c = self.transverse_wave_speed_m_s(r.mass_per_length_kg_m);

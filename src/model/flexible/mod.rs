@@ -9,25 +9,25 @@ use rapier3d_f64::math::Vector as V3;
 
 use crate::control::Controller;
 use crate::error::Error;
-use crate::env::sea::MotionRecord;
 use crate::env::vessel::MotionStepper;
-use crate::input::{Scene, TopMotion};
+use crate::input::Scene;
 use crate::rig::{Rig, WinchDrum};
 use crate::solver::RopeSolver;
 use crate::solver::implicit::ImplicitLine;
 use crate::solver::rapier::RapierJoints;
-use crate::env::vessel::{ShipMotion, a_frame_points};
+use crate::env::vessel::ShipMotion;
 use drive::{Drive, DriveState};
 use guards::solve_failed;
 use sheave::SheaveContact;
+use spec::{FlexibleSpec, TopSpec};
 
 mod drive;
-mod events;
 mod guards;
 mod run;
 pub mod sheave;
+pub mod spec;
 
-pub use run::{run, run_streamed, run_with};
+pub use run::run;
 
 /// Column names and units of the flexible model's time series.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -121,29 +121,49 @@ pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
 }
 
 impl<'a> FlexibleSim<'a> {
-    /// Builds the rig for a validated scene. `motion` drives the ship (ignored for a
-    /// bare line).
-    pub fn new(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
-        let (mut drive, top_z) = match &scene.bare_line {
-            Some(b) => (
-                match b.top_motion {
-                    TopMotion::Still => Drive::Still,
-                    TopMotion::Sinusoid => Drive::Sinusoid {
-                        amplitude: b.amplitude_m,
-                        omega: 2.0 * std::f64::consts::PI / b.period_s,
-                        ramp: b.ramp_s,
-                    },
-                    TopMotion::Record => Drive::Record(MotionRecord::from_csv(
-                        b.record.as_ref().expect("validated"),
-                    )?),
+    /// Builds the run of a validated scene. `motion` drives the ship (ignored for
+    /// a bare line).
+    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
+        Self::new(super::lower::flexible(scene)?, motion)
+    }
+
+    /// Builds the run of `spec`. `motion` drives the ship (ignored for a bare
+    /// line).
+    pub fn new(spec: FlexibleSpec, motion: &'a ShipMotion) -> Result<Self, Error> {
+        let FlexibleSpec {
+            dt_s,
+            top,
+            ahc,
+            seed,
+            static_top_n: static_top,
+            line,
+            sheave,
+            drum_body,
+            impedance_n_s_m,
+            columns,
+            ..
+        } = spec;
+        let (mut drive, top_z) = match top {
+            TopSpec::Sinusoid {
+                amplitude_m,
+                omega_rad_s,
+                ramp_s,
+                top_z_m,
+            } => (
+                Drive::Sinusoid {
+                    amplitude: amplitude_m,
+                    omega: omega_rad_s,
+                    ramp: ramp_s,
                 },
-                b.top_z_m,
+                top_z_m,
             ),
-            None => (
+            TopSpec::Record { record, top_z_m } => (Drive::Record(record), top_z_m),
+            TopSpec::Still { top_z_m } => (Drive::Still, top_z_m),
+            TopSpec::Ship { b_local } => (
                 Drive::Ship {
                     motion,
-                    b_local: a_frame_points(&scene.a_frame).1,
-                    stepper: MotionStepper::new(scene.simulation.dt_s),
+                    b_local,
+                    stepper: MotionStepper::new(dt_s),
                 },
                 0.0,
             ),
@@ -154,39 +174,27 @@ impl<'a> FlexibleSim<'a> {
             _ => [0.0, 0.0, top_z],
         };
         let mut controller = Controller::new(
-            &scene.ahc,
-            scene.simulation.dt_s,
-            scene.drum.barrel_diameter_m / 2.0,
-            scene.drum.inertia_kg_m2,
-            scene.sea.seed,
+            &ahc.settings,
+            dt_s,
+            ahc.drum_radius_m,
+            ahc.drum_inertia_kg_m2,
+            seed,
         );
         // The rope starts in static equilibrium below where the top is at t = 0, so
         // a run starts without a transient; the load's static height is referred to
         // the rest position.
         let d0 = drive.at(0.0, top_z);
-        let static_top = crate::rope::static_top_tension_n(scene);
-        let ws = controller.update(
-            scene.simulation.dt_s,
-            d0.p[2] - rest[2],
-            d0.v[2],
-            static_top,
-        );
-        let (mut rig, solver, contact) = match (&scene.contact, &drive) {
+        let ws = controller.update(dt_s, d0.p[2] - rest[2], d0.v[2], static_top);
+        let (mut rig, solver, contact) = match (&sheave, &drive) {
             // One world: the rope over the sheave, and the line hanging from it.
-            (Some(c), Drive::Ship { .. }) => {
+            (Some(station), Drive::Ship { .. }) => {
                 let (contact, world) =
-                    SheaveContact::new(scene, c, &d0.ship, ws.payout_m, static_top);
+                    SheaveContact::new(station, &d0.ship, ws.payout_m, static_top);
                 let (junction, p) = contact.junction(&world);
                 let leg = contact.leg_below_b_m(&world);
                 let implicit = contact.rig.implicit;
-                let mut rig = Rig::build_hanging(
-                    scene,
-                    world,
-                    junction,
-                    p,
-                    scene.rope.length_m - leg,
-                    implicit,
-                );
+                let mut rig =
+                    Rig::build_hanging(&line, world, junction, p, line.length_m - leg, implicit);
                 rig.load_static_z -= p.z - (rest[2] - leg);
                 // The direct solve spans the rope over the sheave and the line, and
                 // computes their contacts with the wheel and the drum.
@@ -202,7 +210,7 @@ impl<'a> FlexibleSim<'a> {
                 // long drum-side chain its first steps would run rope over the free
                 // wheel. Wheel braked, drum held, ship at its t = 0 state.
                 let mut contact = contact;
-                if c.drum {
+                if station.rig.drum.is_some() {
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), true);
                     for _ in 0..RELAX_STEPS {
                         contact
@@ -220,7 +228,7 @@ impl<'a> FlexibleSim<'a> {
             }
             _ => {
                 let top0 = V3::new(d0.p[0], d0.p[1], d0.p[2] - ws.payout_m);
-                let mut rig = Rig::build(scene, top0);
+                let mut rig = Rig::build(&line, top0);
                 rig.load_static_z -= top0.z - rest[2];
                 let solver: Box<dyn RopeSolver> = if rig.implicit {
                     Box::new(ImplicitLine::new(&rig, &[]))
@@ -231,15 +239,15 @@ impl<'a> FlexibleSim<'a> {
             }
         };
         let top_tension = rig.static_tension_n[0];
-        let drum = match (&drive, scene.drum.body) {
-            (Drive::Ship { .. }, true) => {
-                let p = scene.drum.position_m;
+        let drum = match (&drive, drum_body) {
+            (Drive::Ship { .. }, Some(d)) => {
+                let p = d.position_m;
                 Some(WinchDrum::build(
                     &mut rig.world,
                     V3::new(p[0], p[1], p[2]),
-                    scene.drum.inertia_kg_m2,
-                    scene.drum.barrel_diameter_m / 2.0,
-                    scene.drum_torque_limit_n_m(),
+                    d.inertia_kg_m2,
+                    d.radius_m,
+                    d.max_torque_n_m,
                     ws.payout_m,
                     ws.speed_m_s,
                 ))
@@ -249,7 +257,7 @@ impl<'a> FlexibleSim<'a> {
         // The start-up check catches rapier's iterations not converging on a long
         // chain; the implicit solve is exact each step, so a departure from statics
         // there is the motion's own transient.
-        let static_check_n = (scene.rope.prestretch && !solver.exact()).then_some(top_tension);
+        let static_check_n = (line.prestretch && !solver.exact()).then_some(top_tension);
         Ok(FlexibleSim {
             rig,
             solver,
@@ -257,23 +265,21 @@ impl<'a> FlexibleSim<'a> {
             controller,
             rest,
             top_z,
-            dt: scene.simulation.dt_s,
+            dt: dt_s,
             steps: 0,
             last_load_vz: 0.0,
             load_az: 0.0,
             top_tension,
             slack: 0,
             static_check_n,
-            impedance: (crate::rope::RopeProps::from_scene(scene).ea()
-                * scene.rope.mass_per_length_kg_m)
-                .sqrt(),
+            impedance: impedance_n_s_m,
             top_speed: 0.0,
             contact,
             drum,
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
             now: d0,
-            columns: columns_for(scene),
+            columns,
         })
     }
 

@@ -12,13 +12,36 @@
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
-use crate::contact::{ImpactLaw, SheaveGeometry};
-use crate::env::vessel::{ShipState, a_frame_points};
-use crate::input::{Contact, OnEscape, Scene};
-use crate::rig::sheave::{DrumSpec, End, SheaveRig, SheaveRigSpec, tangent_angles};
+use crate::env::vessel::ShipState;
+use crate::input::OnEscape;
+use crate::rig::sheave::{SheaveRig, SheaveRigSpec};
 use crate::rig::{Rig, WinchDrum};
-use crate::rope::RopeProps;
 use crate::solver::RopeSolver;
+
+/// The sheave contact model's parameters, lowered from a scene with `[contact]`
+/// ([`crate::model::lower::sheave_station`]): the rope over the sheave as built
+/// at the rest pose, and how it sits on the ship.
+#[derive(Debug, Clone, Copy)]
+pub struct SheaveStation {
+    /// The rope over the sheave (its origin and initial tension are set at build).
+    pub rig: SheaveRigSpec,
+    /// Sheave centre in the ship frame (one pitch radius forward of B).
+    pub b_local: Vector,
+    /// Unit vector, wheel frame, from the drum-side end towards the sheave.
+    pub span_dir: Vector,
+    /// Wrap angle of the rope path for the A-frame and drum geometry (rad).
+    pub geometric_wrap_rad: f64,
+    /// Length of the drum-side leg laid at t = 0 (m).
+    pub drum_side_leg_m: f64,
+    /// Length of the load-side leg (m).
+    pub load_side_length_m: f64,
+    /// Rope wound on a modelled drum at t = 0 (m).
+    pub drum_wound_m: f64,
+    /// Segment length of the rope over the sheave (m).
+    pub segment_length_m: f64,
+    /// What to do on an escape.
+    pub on_escape: OnEscape,
+}
 
 /// Output columns the contact model adds to a flexible run.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -38,10 +61,6 @@ pub const DRUM_COLUMNS: &[(&str, &str)] = &[
     ("drum_motor_torque_n_m", "N*m"),
     ("drum_speed_rad_s", "rad/s"),
 ];
-
-/// Speed-loop gain of the winch motor (N·m per rad/s of speed error): stiff
-/// enough that the line's 40–90 kN·m hold the drum within a few rad/s·1e-2.
-const DRUM_SPEED_GAIN: f64 = 2.0e6;
 
 /// A rope escape from the groove.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,79 +114,21 @@ pub fn ship_rotation(st: &ShipState) -> Rotation {
 }
 
 impl SheaveContact {
-    /// Builds the rope over the sheave for a scene with a `[contact]` section, the
-    /// ship in the state `st0`, the winch payout `payout0_m` and the line's static
-    /// top tension `tension_n`, in a new world with the contact model's integration
-    /// parameters. The line is to hang from [`SheaveContact::junction`] in it.
+    /// Builds the rope over the sheave of `station`, the ship in the state `st0`,
+    /// the winch payout `payout0_m` and the line's static top tension `tension_n`,
+    /// in a new world with the contact model's integration parameters. The line is
+    /// to hang from [`SheaveContact::junction`] in it.
     pub fn new(
-        scene: &Scene,
-        c: &Contact,
+        station: &SheaveStation,
         st0: &ShipState,
         payout0_m: f64,
         tension_n: f64,
     ) -> (SheaveContact, PhysicsWorld) {
-        let g = SheaveGeometry::new(&scene.sheave, scene.rope.diameter_m);
-        let rp = g.pitch_radius_m;
-        // The line hangs from B, so the wheel's centre is one pitch radius forward
-        // of B and the rope leaves its rim at B.
-        let b = a_frame_points(&scene.a_frame).1;
-        let b = nalgebra::Vector3::new(b.x - rp, b.y, b.z);
-        let b_local = Vector::new(b.x, b.y, b.z);
-        // The rope leaves the top of the drum barrel and meets the sheave where the
-        // line from there touches the pitch circle (all in the sheave plane).
-        let d = scene.drum.position_m;
-        let drum = [d[0] - b.x, d[2] + scene.drum.barrel_diameter_m / 2.0 - b.z];
-        let (phi_a, _) = tangent_angles(drum, [rp, -1.0], rp);
-        let ta = [rp * phi_a.cos(), rp * phi_a.sin()];
-        let span = ((ta[0] - drum[0]).powi(2) + (ta[1] - drum[1]).powi(2)).sqrt();
-        let u = [(ta[0] - drum[0]) / span, (ta[1] - drum[1]) / span];
-        let leg = c.drum_side_length_m.min(span);
-        let end_a = [ta[0] - u[0] * leg, ta[1] - u[1] * leg];
-        let rope = RopeProps::from_scene(scene);
-        let drum_spec = c.drum.then(|| DrumSpec {
-            centre: [d[0] - b.x, d[2] - b.z],
-            barrel_radius_m: scene.drum.barrel_diameter_m / 2.0,
-            width_m: scene.drum.width_m,
-            inertia_kg_m2: scene.drum.inertia_kg_m2,
-            wound_m: c.drum_wound_m,
-            span_segment_m: c.span_segment_length_m,
-            max_torque_n_m: scene.drum_torque_limit_n_m(),
-            speed_gain_n_m_s: DRUM_SPEED_GAIN,
-        });
-        let spec = SheaveRigSpec {
-            geometry: g,
-            rope,
-            bending_scale: c.bending_scale,
-            axial_scale: 1.0,
-            mass_scale: c.mass_scale,
-            segment_length_m: c.segment_length_m,
-            end_a: (end_a, End::Kinematic),
-            // The junction with the line: as heavy as one (mass-scaled) segment,
-            // and weightless like them (their weight is carried physically).
-            end_b: (
-                [rp, -c.load_side_length_m],
-                End::Force {
-                    mass_kg: rope.mass_per_m * c.segment_length_m * c.mass_scale,
-                },
-            ),
-            free_wheel: true,
-            friction: c.friction,
-            dt_s: scene.simulation.dt_s,
-            substeps: c.substeps as usize,
-            pgs_iterations: c.pgs_iterations as usize,
-            gravity_m_s2: scene.simulation.gravity_m_s2,
-            initial_tension_n: tension_n,
-            origin: Pose::from_parts(Self::world_point(st0, b_local), ship_rotation(st0)),
-            mount_kinematic: true,
-            drum: drum_spec,
-            solver: scene.simulation.line_solver,
-            law: ImpactLaw::standard(
-                scene.rope.diameter_m,
-                scene.rope.youngs_modulus_pa,
-                rope.mass_per_m * c.segment_length_m * c.mass_scale,
-                c.friction,
-            ),
-        };
+        let mut spec = station.rig;
+        spec.initial_tension_n = tension_n;
+        spec.origin = Pose::from_parts(Self::world_point(st0, station.b_local), ship_rotation(st0));
+        let (b_local, leg) = (station.b_local, station.drum_side_leg_m);
+        let c = station;
         let mut world = SheaveRig::world(&spec);
         let rig = SheaveRig::build(&mut world, &spec);
         // Two segments short of either end reaching the wheel.
@@ -188,7 +149,7 @@ impl SheaveContact {
                 d.joint,
                 rig.mount,
                 d.pitch_radius_m,
-                DRUM_SPEED_GAIN,
+                d.spec.speed_gain_n_m_s,
                 0.0,
                 0.0,
             )
@@ -196,8 +157,8 @@ impl SheaveContact {
         let contact = SheaveContact {
             rig,
             b_local,
-            span_dir: Vector::new(u[0], 0.0, u[1]),
-            geometric_wrap_rad: phi_a.rem_euclid(std::f64::consts::TAU),
+            span_dir: station.span_dir,
+            geometric_wrap_rad: station.geometric_wrap_rad,
             payout0_m,
             stroke_m: [-haul_in.max(0.0), pay_out.max(0.0)],
             drum,

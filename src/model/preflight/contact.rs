@@ -2,7 +2,8 @@
 
 use crate::input::{AhcMode, Scene};
 use crate::contact::SheaveGeometry;
-use crate::env::vessel::{ShipMotion, a_frame_points};
+use crate::env::vessel::ShipMotion;
+use crate::input::a_frame_points;
 
 use super::Problems;
 
@@ -17,7 +18,7 @@ pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
 /// The rope over the sheave, its legs, the drum and the free span between them.
 pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
     let c = s.contact.as_ref().expect("contact scene");
-    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let g = s.sheave_geometry();
     let mut bad = |field: &str, msg: String| p.push((field.into(), msg));
     // The groove is cut into the wheel: there must be wheel under it.
     if g.root_radius_m <= g.depth_m {
@@ -194,7 +195,7 @@ pub(super) fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     }
     // As the contact model keeps them: two segments short of either end.
     let margin = 2.0 * c.segment_length_m;
-    let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+    let g = s.sheave_geometry();
     let (pay_out, pay_field) = if c.drum {
         (c.drum_wound_m - margin, "contact.drum_wound_m")
     } else {

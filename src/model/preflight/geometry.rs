@@ -1,8 +1,7 @@
 //! Geometry and solver limits: the A-frame, the hanging load, rapier's chain.
 
 use crate::input::{Scene, TopMotion};
-use crate::contact::SheaveGeometry;
-use crate::env::vessel::a_frame_points;
+use crate::input::a_frame_points;
 
 use super::Problems;
 
@@ -16,7 +15,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
     if s.model == crate::input::Model::Flexible
         && s.simulation.line_solver == crate::input::LineSolver::Rapier
         && s.contact.is_none()
-        && let Some(n) = crate::rope::plan::segment_count(&s.rope)
+        && let Some(n) = crate::rope::plan::segment_count(&s.rope.segments, s.rope.length_m)
     {
         let it = (s.simulation.substeps * s.simulation.pgs_iterations) as f64;
         if n as f64 > MAX_SEGMENTS_PER_ITERATION * it {
@@ -92,7 +91,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                 ));
             }
             if s.contact.is_some() && b.z > 0.0 {
-                let g = SheaveGeometry::new(&s.sheave, s.rope.diameter_m);
+                let g = s.sheave_geometry();
                 if b.z < g.flange_radius_m() + g.pitch_radius_m {
                     p.push((
                         "a_frame.alpha_deg".into(),

@@ -21,7 +21,7 @@ pub const MIN_BAND_ENERGY: f64 = 0.9;
 /// that do not repeat within the run.
 pub(super) fn spectrum(s: &Scene, p: &mut Problems) {
     let sea = &s.sea;
-    let spec = crate::env::vessel::spectrum_of(s);
+    let spec = crate::model::lower::spectrum_of(s);
     if let crate::env::sea::Spectrum::Jonswap { hs_m, tp_s, .. } = spec {
         let steep = std::f64::consts::TAU * hs_m / (s.simulation.gravity_m_s2 * tp_s * tp_s);
         let limit = limiting_steepness(tp_s);

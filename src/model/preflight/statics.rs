@@ -14,8 +14,8 @@ pub const FIBRE_STRAIN_LIMIT: f64 = 0.02;
 /// The wire must carry its own weight and the load's at rest. `written_g`: the
 /// file sets the shear modulus (the default is steel's).
 pub(super) fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
-    let rope = crate::rope::RopeProps::from_scene(s);
-    let top = crate::rope::static_top_tension_n(s);
+    let rope = s.rope_props();
+    let top = s.static_top_tension_n();
     let strain = top / rope.ea();
     let (limit, kind) = if rope.e_pa >= 5e10 {
         (

@@ -7,7 +7,7 @@ use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
 use super::spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRigSpec};
 use super::SheaveRig;
 use crate::contact::ROPE_COLLIDER;
-use crate::input::LineSolver;
+use crate::rig::bushing::LineSolver;
 use crate::rig::bushing::{make_joint, make_joint_from};
 
 /// The drum body (barrel and two flanges, rope colliding with them), on a

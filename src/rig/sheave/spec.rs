@@ -4,7 +4,7 @@
 use rapier3d_f64::prelude::*;
 
 use crate::contact::{ImpactLaw, SheaveGeometry};
-use crate::input::LineSolver;
+use crate::rig::bushing::LineSolver;
 use crate::rope::RopeProps;
 
 /// How one end of the rope is held.

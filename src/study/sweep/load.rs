@@ -16,7 +16,7 @@ impl Sweep {
     pub fn load(path: &Path) -> Result<Sweep> {
         let bytes = std::fs::read(path)
             .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
-        let text = crate::input::utf8_text(bytes, path, "a sweep file is TOML text")?;
+        let text = crate::text::utf8_text(bytes, path, "a sweep file is TOML text")?;
         if crate::input::file_kind(&text) == crate::input::FileKind::Scene {
             return Err(sweep_err(
                 path,

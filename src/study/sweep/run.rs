@@ -7,7 +7,6 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::input::Model;
 use crate::env::vessel::ShipMotion;
 
 use super::resume::previous_results;
@@ -106,15 +105,12 @@ pub fn run_plans(
 pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
     let scene = sweep.scene(plan)?;
     let motion = ShipMotion::from_scene(&scene)?;
-    let (series, failure) = match scene.model {
-        Model::Rigid => crate::model::rigid::run(&scene, &motion),
-        Model::Flexible => crate::model::flexible::run(&scene, &motion),
-    };
+    let (series, failure) = crate::model::run::run(&scene, &motion, None, None);
     // An interrupted run is no result: it is not written, and `--resume` runs it.
     if let Some(e @ Error::Interrupted { .. }) = failure {
         return Err(e);
     }
-    let summary = crate::observe::summary::summarize(&scene, &series, "", failure.as_ref());
+    let summary = crate::model::summary::summarize(&scene, &series, "", failure.as_ref());
     Ok(RunResult {
         run: plan.index,
         sweep_sha256: sweep.sha256.clone(),

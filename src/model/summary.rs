@@ -12,7 +12,7 @@ pub fn static_tensions(scene: &Scene) -> (f64, f64) {
     let load = scene.load_submerged_weight_n();
     let top = match scene.model {
         Model::Rigid => load,
-        Model::Flexible => crate::rope::static_top_tension_n(scene),
+        Model::Flexible => scene.static_top_tension_n(),
     };
     (load, top)
 }

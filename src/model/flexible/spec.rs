@@ -1,0 +1,98 @@
+//! What a flexible run is built from: plain parameters, lowered from a scene by
+//! [`crate::model::lower::flexible`].
+
+use nalgebra::Vector3;
+
+use super::sheave::SheaveStation;
+use crate::control::Ahc;
+use crate::env::sea::MotionRecord;
+use crate::rig::line::LineSpec;
+
+/// Where the top of the rope is driven from.
+#[derive(Debug, Clone)]
+pub enum TopSpec {
+    /// The ship's point B (ship frame, m), moved by the ship's motion.
+    Ship {
+        /// B in the ship frame.
+        b_local: Vector3<f64>,
+    },
+    /// A bare line's top heaving z = A·g(t)·sin ωt about `top_z_m`, g ramping from
+    /// 0 to 1 over `ramp_s`.
+    Sinusoid {
+        /// Amplitude A (m).
+        amplitude_m: f64,
+        /// Angular frequency ω (rad/s).
+        omega_rad_s: f64,
+        /// Ramp time (s).
+        ramp_s: f64,
+        /// Height of the top at rest (m).
+        top_z_m: f64,
+    },
+    /// A bare line's top following a recorded heave about `top_z_m`.
+    Record {
+        /// The record.
+        record: MotionRecord,
+        /// Height of the top at rest (m).
+        top_z_m: f64,
+    },
+    /// A bare line's top held still at `top_z_m`.
+    Still {
+        /// Height of the top (m).
+        top_z_m: f64,
+    },
+}
+
+/// The AHC controller's parameters.
+#[derive(Debug, Clone)]
+pub struct AhcSpec {
+    /// The controller's settings.
+    pub settings: Ahc,
+    /// Radius the rope runs at on the drum (m).
+    pub drum_radius_m: f64,
+    /// The drum's rotational inertia (kg·m²).
+    pub drum_inertia_kg_m2: f64,
+}
+
+/// The winch drum as a rapier body (`drum.body`, without the contact model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrumBodySpec {
+    /// Axle position in the ship frame (m).
+    pub position_m: [f64; 3],
+    /// Rotational inertia of drum and drive (kg·m²).
+    pub inertia_kg_m2: f64,
+    /// Radius the rope runs at (m).
+    pub radius_m: f64,
+    /// The motor's torque limit (N·m).
+    pub max_torque_n_m: f64,
+}
+
+/// A flexible run.
+#[derive(Debug, Clone)]
+pub struct FlexibleSpec {
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Steps to run.
+    pub steps: u64,
+    /// Steps between output rows.
+    pub output_every: u64,
+    /// Where the top is driven from.
+    pub top: TopSpec,
+    /// The AHC controller.
+    pub ahc: AhcSpec,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// Static tension at the top of the line (N).
+    pub static_top_n: f64,
+    /// The load's weight in water (N).
+    pub load_submerged_weight_n: f64,
+    /// The line.
+    pub line: LineSpec,
+    /// The sheave contact model, if any.
+    pub sheave: Option<SheaveStation>,
+    /// The winch drum as a body, if modelled so.
+    pub drum_body: Option<DrumBodySpec>,
+    /// √(EA·m) of the rope (N·s/m): the line's impedance to a moving top.
+    pub impedance_n_s_m: f64,
+    /// Output columns (name, unit).
+    pub columns: Vec<(&'static str, &'static str)>,
+}
