@@ -28,7 +28,7 @@ fn rigid_model(c: &mut Criterion) {
     let motion = ShipMotion::from_scene(&scene).unwrap();
     c.bench_function(
         "rigid/10 s simulated, RAO ship, 512 components, dt 0.01",
-        |b| b.iter(|| ahcsim::model::rigid::run(black_box(&scene), &motion)),
+        |b| b.iter(|| ahcsim::model::run::run(black_box(&scene), &motion)),
     );
 }
 
@@ -58,7 +58,7 @@ fn flexible_model(c: &mut Criterion) {
         scene.simulation.duration_s = 1.0;
         let motion = ShipMotion::from_scene(&scene).unwrap();
         group.bench_function(name, |b| {
-            b.iter(|| ahcsim::model::flexible::run(black_box(&scene), &motion))
+            b.iter(|| ahcsim::model::run::run(black_box(&scene), &motion))
         });
     }
     // The contact scene with rapier's joints and contacts (the earlier model).
@@ -68,7 +68,7 @@ fn flexible_model(c: &mut Criterion) {
     let motion = ShipMotion::from_scene(&scene).unwrap();
     group.bench_function(
         "55 kN / 1000 m / sea state 3, AHC ideal, sheave contact, rapier joints and contacts, 1 s simulated",
-        |b| b.iter(|| ahcsim::model::flexible::run(black_box(&scene), &motion)),
+        |b| b.iter(|| ahcsim::model::run::run(black_box(&scene), &motion)),
     );
     // The same line with the direct solve at its taut-line step (docs/convergence.md).
     let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
@@ -80,7 +80,7 @@ fn flexible_model(c: &mut Criterion) {
     let motion = ShipMotion::calm();
     group.bench_function(
         "bare 1000 m line, 50 segments, direct solver, dt 20 ms, 1 s simulated",
-        |b| b.iter(|| ahcsim::model::flexible::run(black_box(&scene), &motion)),
+        |b| b.iter(|| ahcsim::model::run::run(black_box(&scene), &motion)),
     );
     group.finish();
 }
@@ -112,7 +112,7 @@ fn segment_count(c: &mut Criterion) {
             format!("{n} segments, {substeps} substeps × {pgs} PGS, 0.1 s simulated"),
             |b| {
                 b.iter(|| {
-                    let (_, err) = ahcsim::model::flexible::run(black_box(&scene), &motion);
+                    let (_, err) = ahcsim::model::run::run(black_box(&scene), &motion);
                     assert!(err.is_none(), "{n} segments: {err:?}");
                 })
             },
@@ -134,7 +134,7 @@ fn segment_count(c: &mut Criterion) {
         let motion = ShipMotion::calm();
         group.bench_function(format!("{n} segments, direct, 0.1 s simulated"), |b| {
             b.iter(|| {
-                let (_, err) = ahcsim::model::flexible::run(black_box(&scene), &motion);
+                let (_, err) = ahcsim::model::run::run(black_box(&scene), &motion);
                 assert!(err.is_none(), "{n} segments: {err:?}");
             })
         });

@@ -2,7 +2,6 @@
 
 use std::f64::consts::PI;
 
-use ahcsim::model::rigid as analytic;
 use ahcsim::env::vessel::ShipMotion;
 
 use crate::common::{CALM_RIGID, rel, scene, scene_from, up_crossings};
@@ -18,7 +17,7 @@ fn with(edits: &[(&str, &str)]) -> ahcsim::Scene {
 }
 
 fn swing_period(s: &ahcsim::Scene) -> f64 {
-    let (series, err) = analytic::run(s, &ShipMotion::calm());
+    let (series, err) = ahcsim::model::run::run(s, &ShipMotion::calm());
     assert!(err.is_none());
     let t = series.column("time_s").unwrap();
     let b = series.column("swing_angle_rad").unwrap();
@@ -66,7 +65,7 @@ fn swing_period_with_buoyancy_and_added_mass() {
 #[test]
 fn static_tension_is_submerged_weight() {
     let s = with(&[]);
-    let (series, _) = analytic::run(&s, &ShipMotion::calm());
+    let (series, _) = ahcsim::model::run::run(&s, &ShipMotion::calm());
     let w = (9071.62 - 1025.0 * 3.375) * 9.81;
     for &f in series.column("rope_tension_n").unwrap() {
         assert!(rel(f, w) < 1e-3, "{f} vs {w}");
@@ -81,7 +80,7 @@ fn drag_dissipates_energy() {
         ("duration_s = 10.0", "duration_s = 300.0"),
         ("dt_s = 0.01", "dt_s = 0.01\ninitial_swing_deg = 10.0"),
     ]);
-    let (series, _) = analytic::run(&s, &ShipMotion::calm());
+    let (series, _) = ahcsim::model::run::run(&s, &ShipMotion::calm());
     let c = |n| series.column(n).unwrap();
     let (vx, vz, z) = (
         c("load_velocity_x_m_s"),
@@ -118,7 +117,7 @@ fn ideal_ahc_cancels_load_heave_in_the_rigid_model() {
     off.simulation.duration_s = 120.0;
     let m = ShipMotion::from_scene(&off).unwrap();
     let range = |s: &ahcsim::Scene| {
-        let (series, err) = analytic::run(s, &m);
+        let (series, err) = ahcsim::model::run::run(s, &m);
         assert!(err.is_none());
         let z = series.column("load_displacement_z_m").unwrap();
         z.iter().cloned().fold(f64::NEG_INFINITY, f64::max)

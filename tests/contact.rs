@@ -442,7 +442,7 @@ fn payout_beyond_the_local_rope_stops_the_run() {
     s.contact.as_mut().unwrap().drum_side_length_m = 0.3;
     s.simulation.duration_s = 20.0;
     let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (_, err) = ahcsim::model::flexible::run(&s, &motion);
+    let (_, err) = ahcsim::model::run::run(&s, &motion);
     let err = err.expect("ran on with 0.3 m of drum-side rope");
     assert_eq!(err.exit_code(), 3);
     let msg = err.to_string();
@@ -464,7 +464,7 @@ fn coupled_ahc(solver: Solver) {
     let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.simulation.duration_s = 20.0;
     let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
+    let (series, err) = ahcsim::model::run::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     assert_eq!(series.events.get("escape_events"), Some(&0.0));
     let lat = series.column("rope_lateral_offset_m").unwrap();
@@ -489,7 +489,7 @@ fn groove_escapes(solver: Solver) {
         let mut s = contact_scene(rel, solver);
         s.simulation.duration_s = 13.0;
         let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
-        let (series, err) = ahcsim::model::flexible::run(&s, &motion);
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
         assert!(err.is_none(), "{rel}: {err:?}");
         let lat = series.column("rope_lateral_offset_m").unwrap();
         let worst = lat.iter().cloned().fold(0.0, f64::max);
@@ -587,7 +587,7 @@ fn drum_winds(solver: Solver) {
     s.ahc.mode = ahcsim::input::AhcMode::Ideal;
     s.contact.as_mut().unwrap().drum = true;
     let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
+    let (series, err) = ahcsim::model::run::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let col = |n: &str| series.column(n).unwrap();
     let (pay, wrap, cmd) = (col("drum_payout_m"), col("drum_wrap_rad"), col("payout_m"));
@@ -761,7 +761,7 @@ fn direct_top_of_sea_state_4_on_the_beam_lifts_the_rope_out_of_the_standard_groo
     assert_eq!(s.simulation.line_solver, LineSolver::Direct);
     assert_eq!(s.sheave.groove_depth_ratio, 1.5, "the standard groove");
     let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = ahcsim::model::flexible::run(&s, &motion);
+    let (series, err) = ahcsim::model::run::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let e = &series.events;
     let lip = s.sheave_geometry().lip_offset_m();

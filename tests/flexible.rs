@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use ahcsim::Scene;
-use ahcsim::model::flexible::{self, FlexibleSim};
+use ahcsim::model::flexible::FlexibleSim;
 use ahcsim::env::vessel::ShipMotion;
 use rapier3d_f64::math::Vector;
 
@@ -52,7 +52,7 @@ fn t0(s: &Scene, length: f64) -> f64 {
 fn statics_1000_and_3000_m() {
     for length in [1000.0, 3000.0] {
         let s = bare(length, |_| {});
-        let (series, err) = flexible::run(&s, &ShipMotion::calm());
+        let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
         assert!(err.is_none(), "{err:?}");
         let expect = s.load_submerged_weight_n() + wet_rope_per_m(&s) * length;
         let top = series.column("rope_tension_n").unwrap();
@@ -190,7 +190,7 @@ fn slack_and_snap_under_violent_heave() {
                 s.simulation.substeps = 1;
             }
         });
-        let (series, err) = flexible::run(&s, &ShipMotion::calm());
+        let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
         assert!(err.is_none(), "direct {direct}: {err:?}");
         let top = series.column("rope_tension_n").unwrap();
         let slack = series.column("slack_joints").unwrap();
@@ -224,8 +224,8 @@ fn ideal_ahc_cuts_load_heave_by_90_percent() {
     let on = paper_55kn("on", 60.0);
     let off = paper_55kn("off", 60.0);
     let motion = ShipMotion::from_scene(&on).unwrap();
-    let (s_on, e1) = flexible::run(&on, &motion);
-    let (s_off, e2) = flexible::run(&off, &motion);
+    let (s_on, e1) = ahcsim::model::run::run(&on, &motion);
+    let (s_off, e2) = ahcsim::model::run::run(&off, &motion);
     assert!(e1.is_none() && e2.is_none());
     let (r_on, r_off) = (
         range(&s_on, "load_displacement_z_m"),
@@ -248,7 +248,7 @@ fn realistic_ahc_respects_winch_limits() {
     s.ahc.max_speed_m_s = 0.8;
     s.ahc.max_accel_m_s2 = 2.0;
     let motion = ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = flexible::run(&s, &motion);
+    let (series, err) = ahcsim::model::run::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     let c = |n| series.column(n).unwrap();
     for i in 0..series.len() {
@@ -279,7 +279,7 @@ fn realistic_ahc_respects_winch_limits() {
 fn drum_body_holds_the_line_with_torque_t_r() {
     let mut s = paper_55kn("off", 10.0);
     s.drum.body = true;
-    let (series, err) = flexible::run(&s, &ShipMotion::calm());
+    let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
     assert!(err.is_none(), "{err:?}");
     let c = |n| series.column(n).unwrap();
     let half = series.len() / 2;
@@ -308,8 +308,8 @@ fn drum_body_follows_ideal_ahc() {
     on.drum.body = true;
     let off = paper_55kn("off", 60.0);
     let motion = ShipMotion::from_scene(&on).unwrap();
-    let (s_on, e1) = flexible::run(&on, &motion);
-    let (s_off, e2) = flexible::run(&off, &motion);
+    let (s_on, e1) = ahcsim::model::run::run(&on, &motion);
+    let (s_off, e2) = ahcsim::model::run::run(&off, &motion);
     assert!(e1.is_none() && e2.is_none(), "{e1:?} {e2:?}");
     let (r_on, r_off) = (
         range(&s_on, "load_displacement_z_m"),
@@ -339,7 +339,7 @@ fn drum_body_renders_beyond_its_torque_limit() {
     s.ahc.mode = ahcsim::input::AhcMode::Realistic;
     let r = s.drum.barrel_diameter_m / 2.0;
     s.ahc.max_torque_n_m = 0.5 * s.static_top_tension_n() * r;
-    let (series, err) = flexible::run(&s, &ShipMotion::calm());
+    let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
     let c = |n| series.column(n).unwrap();
     let paid = *c("payout_m").last().unwrap();
     let worst = c("drum_torque_n_m")
@@ -372,7 +372,7 @@ fn halving_segment_length_changes_tension_extremes_by_under_2_percent() {
         s.rope.segments.fine_length_m = seg;
         s.rope.segments.coarse_length_m = seg;
         let motion = ShipMotion::from_scene(&s).unwrap();
-        let (series, err) = flexible::run(&s, &motion);
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
         assert!(err.is_none(), "{err:?}");
         let t = series.column("rope_tension_n").unwrap();
         (

@@ -4,7 +4,6 @@
 //! displacement.
 
 use ahcsim::Scene;
-use ahcsim::model::flexible;
 use ahcsim::input::AhcMode;
 use ahcsim::env::vessel::ShipMotion;
 
@@ -18,7 +17,7 @@ fn run(level: u8, mass_kg: f64, ahc: AhcMode) -> ahcsim::observe::TimeSeries {
     s.load.mass_kg = mass_kg;
     s.ahc.mode = ahc;
     let motion = ShipMotion::from_scene(&s).unwrap();
-    let (series, err) = flexible::run(&s, &motion);
+    let (series, err) = ahcsim::model::run::run(&s, &motion);
     assert!(err.is_none(), "{err:?}");
     series
 }

@@ -90,7 +90,7 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
     };
     let csv_path = run_dir.path("timeseries.csv");
     let (mut series, failure) =
-        crate::model::run::run(scene, &motion, recorder.as_mut(), Some(&csv_path));
+        crate::model::run::simulate(scene, &motion, recorder.as_mut(), Some(&csv_path));
     if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
         // Nothing ran: leave nothing behind.
         return Err(failure.expect("matched"));

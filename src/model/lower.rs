@@ -15,7 +15,7 @@ use crate::input::{
     Contact, LineSolver, MotionModel, Scene, SeaSource, SpectrumKind, TopMotion, a_frame_points,
 };
 use crate::input::AhcMode;
-use crate::model::flexible::columns_for;
+use crate::model::flexible::{FlexibleSim, columns_for};
 use crate::model::rigid::RigidParams;
 use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
 use crate::model::flexible::sheave::SheaveStation;
@@ -243,6 +243,14 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
     }
 }
 
+impl<'a> FlexibleSim<'a> {
+    /// Builds the run of a validated scene. `motion` drives the ship (ignored for
+    /// a bare line).
+    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
+        FlexibleSim::new(flexible(scene)?, motion)
+    }
+}
+
 /// The flexible run of a validated scene; reads a bare line's record.
 pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
     let s = &scene.simulation;
@@ -341,5 +349,7 @@ pub fn rigid(s: &Scene) -> RigidParams {
         length0_m: s.rope.length_m,
         ideal_ahc: s.ahc.mode == AhcMode::Ideal,
         b_local: a_frame_points(&s.a_frame).1,
+        dt_s: s.simulation.dt_s,
+        initial_swing_rad: s.simulation.initial_swing_deg.to_radians(),
     }
 }

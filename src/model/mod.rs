@@ -6,6 +6,7 @@ pub mod lower;
 pub mod preflight;
 pub mod rigid;
 pub mod run;
+pub mod sim;
 pub mod sheave_model;
 pub mod summary;
 

@@ -17,10 +17,9 @@ use nalgebra::Vector3;
 
 use crate::error::Error;
 use crate::env::vessel::{PointKinematics, ShipMotion, ShipState};
-use crate::input::Scene;
-use crate::model::run::Simulation;
+use crate::model::sim::Simulation;
 use crate::observe::recorder::Recorder;
-use crate::observe::{Drawable, TimeSeries};
+use crate::observe::Drawable;
 
 /// Constant parameters of the rigid model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +46,10 @@ pub struct RigidParams {
     pub ideal_ahc: bool,
     /// B in the ship frame.
     pub b_local: Vector3<f64>,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Swing angle at t = 0 (rad).
+    pub initial_swing_rad: f64,
 }
 
 /// Everything known at one instant.
@@ -184,13 +187,6 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ("rope_tension_n", "N"),
 ];
 
-/// Runs a validated rigid scene (as [`crate::model::run::run`] without a
-/// recorder, the series kept). Returns the series written so far and, if the run
-/// stopped early, the numerical error that stopped it.
-pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
-    crate::model::run::run(scene, motion, None, None)
-}
-
 /// The rigid model being stepped by RK4.
 pub struct RigidSim<'a> {
     model: RigidModel<'a>,
@@ -206,17 +202,17 @@ pub struct RigidSim<'a> {
 }
 
 impl<'a> RigidSim<'a> {
-    /// The run of a validated rigid scene, the ship moved by `motion`.
-    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Self {
-        let sim = &scene.simulation;
-        let model = RigidModel::new(crate::model::lower::rigid(scene), motion);
+    /// The run of `p`, the ship moved by `motion`.
+    pub fn new(p: RigidParams, motion: &'a ShipMotion) -> Self {
+        let (dt, swing) = (p.dt_s, p.initial_swing_rad);
+        let model = RigidModel::new(p, motion);
         RigidSim {
             z_static: model.static_load_z(),
             zb0: model.zb0,
             model,
-            y: [sim.initial_swing_deg.to_radians(), 0.0],
+            y: [swing, 0.0],
             steps: 0,
-            dt: sim.dt_s,
+            dt,
         }
     }
 

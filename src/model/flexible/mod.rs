@@ -27,7 +27,6 @@ mod run;
 pub mod sheave;
 pub mod spec;
 
-pub use run::run;
 
 /// Column names and units of the flexible model's time series.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -121,12 +120,6 @@ pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
 }
 
 impl<'a> FlexibleSim<'a> {
-    /// Builds the run of a validated scene. `motion` drives the ship (ignored for
-    /// a bare line).
-    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
-        Self::new(super::lower::flexible(scene)?, motion)
-    }
-
     /// Builds the run of `spec`. `motion` drives the ship (ignored for a bare
     /// line).
     pub fn new(spec: FlexibleSpec, motion: &'a ShipMotion) -> Result<Self, Error> {

@@ -5,19 +5,10 @@ use rapier3d_f64::math::Vector as V3;
 
 use super::drive::Drive;
 use super::{COLUMNS, FlexibleSim};
-use crate::env::vessel::ShipMotion;
 use crate::error::Error;
-use crate::input::Scene;
-use crate::model::run::Simulation;
+use crate::model::sim::Simulation;
 use crate::observe::recorder::Recorder;
-use crate::observe::{Drawable, Event, TimeSeries};
-
-/// Runs a validated flexible scene (as [`crate::model::run::run`] without a
-/// recorder, the series kept). Returns the series written so far and, if the run
-/// stopped early, the error that stopped it.
-pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
-    crate::model::run::run(scene, motion, None, None)
-}
+use crate::observe::{Drawable, Event};
 
 impl Simulation for FlexibleSim<'_> {
     fn columns(&self) -> &[(&'static str, &'static str)] {

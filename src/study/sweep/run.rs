@@ -105,7 +105,7 @@ pub fn run_plans(
 pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
     let scene = sweep.scene(plan)?;
     let motion = ShipMotion::from_scene(&scene)?;
-    let (series, failure) = crate::model::run::run(&scene, &motion, None, None);
+    let (series, failure) = crate::model::run::run(&scene, &motion);
     // An interrupted run is no result: it is not written, and `--resume` runs it.
     if let Some(e @ Error::Interrupted { .. }) = failure {
         return Err(e);

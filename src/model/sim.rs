@@ -1,0 +1,123 @@
+//! One interface for the models, [`Simulation`], and the one step loop that
+//! drives any of them and hands their state to the observers.
+
+use crate::error::Error;
+use crate::observe::{Drawable, Event, Observer};
+
+/// A dynamic model being stepped: the rigid-rope pendulum or the flexible rig.
+pub trait Simulation: Drawable {
+    /// Output columns (name, unit).
+    fn columns(&self) -> &[(&'static str, &'static str)];
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// Checks the state reached (before it is output); an error stops the run.
+    fn check(&self) -> Result<(), Error> {
+        Ok(())
+    }
+    /// One step.
+    fn step(&mut self) -> Result<(), Error>;
+    /// The output row now.
+    fn row(&self) -> Vec<f64>;
+    /// Whether a run that stops early ends its output with the state it stopped
+    /// in (the flexible rig's is finite up to the failing step; the pendulum's is
+    /// not a number).
+    fn row_on_failure(&self) -> bool;
+    /// Events of the last step (a sheave escape).
+    fn step_events(&self) -> Vec<Event> {
+        vec![]
+    }
+    /// Whether a stopping rule ends the run here (an escape with `on_escape =
+    /// "stop"`).
+    fn stopped(&self) -> bool {
+        false
+    }
+    /// Figures of the whole run so far (escape counts, the first escape).
+    fn figures(&self) -> Vec<(&'static str, f64)> {
+        vec![]
+    }
+}
+
+/// Runs `sim` to `steps` steps, handing its rows to `observers`. Returns the
+/// error that stopped it early, if any (a Ctrl-C is [`Error::Interrupted`]).
+pub fn drive(
+    sim: &mut dyn Simulation,
+    steps: u64,
+    observers: &mut [&mut dyn Observer],
+) -> Option<Error> {
+    let end = |sim: &dyn Simulation, observers: &mut [&mut dyn Observer], row: bool| {
+        if row {
+            let r = sim.row();
+            for o in observers.iter_mut() {
+                o.last_row(&r);
+            }
+        }
+        for (name, value) in sim.figures() {
+            for o in observers.iter_mut() {
+                o.figure(name, value);
+            }
+        }
+    };
+    let fail = |sim: &dyn Simulation, observers: &mut [&mut dyn Observer], e: Error| {
+        end(sim, observers, sim.row_on_failure());
+        let ev = Event {
+            time_s: sim.time(),
+            level: "ERROR",
+            text: e.to_string(),
+        };
+        for o in observers.iter_mut() {
+            o.event(&ev);
+        }
+        Some(e)
+    };
+    if let Err(e) = sim.check() {
+        return fail(sim, observers, e);
+    }
+    sample(sim, observers);
+    while sim.steps() < steps {
+        let result = if crate::error::stop_requested() {
+            Err(Error::Interrupted {
+                time_s: sim.time(),
+            })
+        } else {
+            sim.step().and_then(|()| sim.check())
+        };
+        if let Err(e) = result {
+            return fail(sim, observers, e);
+        }
+        for ev in sim.step_events() {
+            for o in observers.iter_mut() {
+                o.event(&ev);
+            }
+        }
+        if sim.stopped() {
+            end(sim, observers, true);
+            return None;
+        }
+        sample(sim, observers);
+    }
+    end(sim, observers, false);
+    None
+}
+
+/// Hands the state after this step to the observers that want it (the row is
+/// built only then), and their events to all.
+fn sample(sim: &dyn Simulation, observers: &mut [&mut dyn Observer]) {
+    let step = sim.steps();
+    if !observers.iter().any(|o| o.wants(step)) {
+        return;
+    }
+    let row = sim.row();
+    let mut events = vec![];
+    for o in observers.iter_mut() {
+        if o.wants(step) {
+            events.extend(o.sample(step, &row, sim));
+        }
+    }
+    for ev in &events {
+        for o in observers.iter_mut() {
+            o.event(ev);
+        }
+    }
+}
