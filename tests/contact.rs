@@ -146,7 +146,7 @@ fn capstan(solver: Solver) {
     let w = &rig.world;
     match &rig.chain {
         Some(chain) => {
-            let wheel = chain.wheel.as_ref().unwrap();
+            let wheel = chain.sheave().unwrap();
             for (body, n, f) in wheel.forces() {
                 let k = rig
                     .rig

@@ -21,6 +21,7 @@ use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
 use crate::model::flexible::sheave::SheaveStation;
 use crate::model::flexible::spec::{AhcSpec, DrumBodySpec, FlexibleSpec, TopSpec};
 use crate::rig::sheave::{DrumSpec, End, SheaveRigSpec, tangent_angles};
+use crate::rig::drum::SPEED_GAIN_N_M_S_RAD;
 use crate::rig::line::{LineSpec, LoadSpec, WorldSpec};
 
 impl ShipMotion {
@@ -159,11 +160,6 @@ pub fn line(scene: &Scene) -> LineSpec {
     }
 }
 
-/// Speed-loop gain of the winch motor of the contact model's drum (N·m per rad/s
-/// of speed error): stiff enough that the line's 40–90 kN·m hold the drum within
-/// a few rad/s·1e-2.
-const CONTACT_DRUM_SPEED_GAIN: f64 = 2.0e6;
-
 /// The sheave contact model of a validated scene with a ship and `c` =
 /// `[contact]`.
 pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
@@ -193,7 +189,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
         wound_m: c.drum_wound_m,
         span_segment_m: c.span_segment_length_m,
         max_torque_n_m: scene.drum_torque_limit_n_m(),
-        speed_gain_n_m_s: CONTACT_DRUM_SPEED_GAIN,
+        speed_gain_n_m_s: SPEED_GAIN_N_M_S_RAD,
     });
     let spec = SheaveRigSpec {
         geometry: g,

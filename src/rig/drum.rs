@@ -10,11 +10,17 @@ use rapier3d_f64::prelude::*;
 use super::body::{axle_angle_rad, axle_speed_rad_s, substep_s};
 use crate::control::WinchState;
 
-/// Torque per unit speed error of the motor's speed loop (N·m·s/rad).
-const SPEED_GAIN: f64 = 2.0e7;
+/// Torque per unit speed error of the winch motor's speed loop, G (N·m·s/rad),
+/// for the drum as a body and for the contact model's drum. The line's pull T·r
+/// (40–90 kN·m for the paper's 55 kN load) holds the drum T·r/G ≈ 0.02–0.05
+/// rad/s off the command, which the payout loop ([`POSITION_GAIN`]) takes to a
+/// steady payout error of T·r²/(G·K_p), about 0.2 mm. The loop is implicit in
+/// both solvers (rapier's motor, the implicit solve's spin), so it sets no time
+/// step limit.
+pub const SPEED_GAIN_N_M_S_RAD: f64 = 2.0e6;
 
-/// Payout-error gain of the outer loop (1/s).
-const POSITION_GAIN: f64 = 50.0;
+/// Payout-error gain of the outer loop, K_p (1/s).
+pub const POSITION_GAIN: f64 = 50.0;
 
 /// The drum in a rig's world.
 #[derive(Debug, Clone)]
@@ -69,14 +75,20 @@ impl WinchDrum {
             body,
             RevoluteJointBuilder::new(Vector::Y)
                 .motor_model(MotorModel::ForceBased)
-                .motor_velocity(0.0, SPEED_GAIN)
+                .motor_velocity(0.0, SPEED_GAIN_N_M_S_RAD)
                 .motor_max_force(max_torque_n_m)
                 .contacts_enabled(false)
                 .build(),
             true,
         );
         Self::attach(
-            body, joint, mount, radius_m, SPEED_GAIN, payout0_m, speed0_m_s,
+            body,
+            joint,
+            mount,
+            radius_m,
+            SPEED_GAIN_N_M_S_RAD,
+            payout0_m,
+            speed0_m_s,
         )
     }
 
@@ -194,4 +206,34 @@ pub fn body_builder(pose: Pose, inertia_kg_m2: f64) -> RigidBodyBuilder {
             1000.0,
             Vector::new(0.5 * inertia_kg_m2, inertia_kg_m2, 0.5 * inertia_kg_m2),
         ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The speed loop against its closed form: a drum of 2000 kg·m² and radius
+    /// 0.5 m pulled by T = 80 kN and commanded to hold its payout settles where
+    /// the motor's torque is T·r, at the payout error T·r²/(G·K_p) (within 2 %:
+    /// rapier's motor is solved per substep, the closed form is continuous).
+    #[test]
+    fn speed_loop_holds_the_pull_at_its_closed_form_error() {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = 0.002;
+        let (r, t) = (0.5, 80.0e3);
+        let mut drum = WinchDrum::build(&mut world, Vector::ZERO, 2000.0, r, f64::MAX, 0.0, 0.0);
+        for _ in 0..2000 {
+            drum.command(&mut world, 0.0, 0.0);
+            drum.pull(&mut world, t);
+            world.step();
+            drum.after_step(&world, 0.002);
+        }
+        let want = t * r * r / (SPEED_GAIN_N_M_S_RAD * POSITION_GAIN);
+        let err = drum.payout_m();
+        assert!((err / want - 1.0).abs() < 0.02, "payout error {err} m, closed form {want} m");
+        let torque = drum.motor_torque_n_m(&world);
+        assert!((-torque / (t * r) - 1.0).abs() < 0.02, "motor torque {torque} N·m, T·r {}", t * r);
+        assert!(drum.speed_m_s(&world).abs() < 1e-4 * t * r / SPEED_GAIN_N_M_S_RAD);
+    }
 }

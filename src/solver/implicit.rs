@@ -80,24 +80,24 @@ impl RopeSolver for ImplicitLine {
     }
 
     fn set_drum_command(&mut self, target_rad_s: f64) {
-        if let Some(d) = &mut self.chain.drive {
+        if let Some(d) = self.chain.drive_mut() {
             d.target_rad_s = target_rad_s;
         }
     }
 
     fn drum_torque_n_m(&self) -> Option<f64> {
-        self.chain.drive.as_ref().map(|d| d.torque_n_m)
+        self.chain.drive().map(|d| d.torque_n_m)
     }
 
     fn contact_reports(&self) -> [Option<ContactReport>; 2] {
         [
-            self.chain.wheel.as_ref().map(|w| w.report),
-            self.chain.barrel.as_ref().map(|w| w.report),
+            self.chain.sheave().map(|w| w.report),
+            self.chain.barrel().map(|w| w.report),
         ]
     }
 
     fn brake_wheel(&mut self, on: bool) {
-        if let Some(w) = self.chain.wheel.as_mut() {
+        if let Some(w) = self.chain.sheave_mut() {
             w.brake(on);
         }
     }

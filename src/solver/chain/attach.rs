@@ -3,7 +3,7 @@
 
 use rapier3d_f64::prelude::*;
 
-use super::{DirectChain, SpinDrive, WheelContact};
+use super::{DirectChain, SpinDrive, Term, WheelContact};
 use crate::contact::GrooveProfile;
 use crate::rig::sheave::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, SheaveRig};
 
@@ -32,10 +32,14 @@ impl SheaveRig {
     /// Puts the rope's contacts with the wheel and the drum, and the drum's drive,
     /// into the direct solve `chain` that holds the rope.
     pub fn attach_direct(&self, chain: &mut DirectChain) {
-        chain.wheel = self.direct_wheel(chain);
-        chain.barrel = self.direct_barrel(chain);
+        if let Some(w) = self.direct_wheel(chain) {
+            chain.add(Term::Sheave(w));
+        }
+        if let Some(w) = self.direct_barrel(chain) {
+            chain.add(Term::Barrel(w));
+        }
         if let Some(d) = self.direct_drive() {
-            chain.set_drive(d);
+            chain.add(Term::Drive(d));
         }
     }
 
@@ -102,8 +106,8 @@ impl SheaveRig {
     /// After a step of the direct solve `chain`: its contact reports.
     pub fn read_direct(&mut self, chain: &DirectChain) {
         self.solved_reports = [
-            chain.wheel.as_ref().map(|w| w.report),
-            chain.barrel.as_ref().map(|w| w.report),
+            chain.sheave().map(|w| w.report),
+            chain.barrel().map(|w| w.report),
         ];
     }
 }

@@ -78,6 +78,22 @@ struct JointState {
     theta: Vector3<f64>,
 }
 
+/// A term of the implicit solve beside the chain's bushings: what else the
+/// chain's bodies touch or turn. A new kind of term (a second sheave, with a
+/// border row of its own) is one more variant.
+#[derive(Debug, Clone)]
+pub enum Term {
+    /// The rope's contacts with the sheave; its spin, while the wheel turns
+    /// freely, is one more unknown (a border row and column: an arrowhead).
+    Sheave(WheelContact),
+    /// The rope's contacts with a drum's barrel and flanges (frictionless: no
+    /// coupling to the drum's spin).
+    Barrel(WheelContact),
+    /// The drum as the chain's first body, its spin an unknown driven by the
+    /// winch motor and coupled to the first segment through the anchor.
+    Drive(SpinDrive),
+}
+
 /// Most solves per step: a pass re-solves the chain with the axial spring of
 /// every slack joint that the last solve left stretched at the end of the step.
 const MAX_PASSES: usize = 4;
@@ -98,22 +114,15 @@ pub struct DirectChain {
     vel: Vec<Vector6<f64>>,
     gain: Vec<Matrix6<f64>>,
     schur: Vec<Matrix6<f64>>,
-    /// The rope's contact with a sheave, if any: its wheel's spin is one more
-    /// unknown, coupled to the touching bodies.
-    pub wheel: Option<WheelContact>,
-    /// The rope's contact with a drum's barrel and flanges, if any (frictionless:
-    /// no coupling to the drum's spin).
-    pub barrel: Option<WheelContact>,
-    /// The drum, if the chain's first body is one: its spin is an unknown,
-    /// coupled to the first segment through the anchor.
-    pub drive: Option<SpinDrive>,
-    /// The wheel's border column (per body), its eliminated copy and A⁻¹
+    /// The solve's terms beside the bushings, in the order they are gathered.
+    terms: Vec<Term>,
+    /// Each term's spin (rad/s): solved for a free wheel and a drive, else 0.
+    spins: Vec<f64>,
+    /// The free wheel's border column (per body), its eliminated copy and A⁻¹
     /// times it.
     border: Vec<Vector6<f64>>,
     col: Vec<Vector6<f64>>,
     z: Vec<Vector6<f64>>,
-    /// The wheel's and the drum's solved spins.
-    spins: [f64; 2],
     /// Velocities at the start of the step.
     v0: Vec<Vector6<f64>>,
     /// Slack joints of the line (below the rope over the sheave) at the start of
@@ -154,27 +163,75 @@ impl DirectChain {
             vel: vec![Vector6::zeros(); n],
             gain: vec![Matrix6::zeros(); n],
             schur: vec![Matrix6::zeros(); n],
-            wheel: None,
-            barrel: None,
-            drive: None,
+            terms: vec![],
+            spins: vec![],
             border: vec![Vector6::zeros(); n],
             col: vec![Vector6::zeros(); n],
             z: vec![Vector6::zeros(); n],
-            spins: [0.0; 2],
             v0: vec![Vector6::zeros(); n],
             line_slack: 0,
         }
     }
 
-    /// Makes the first body (a drum on its axle) turn by `drive`: its spin
-    /// becomes an unknown of the solve.
-    pub fn set_drive(&mut self, drive: SpinDrive) {
-        assert_eq!(
-            self.bodies[0].handle, drive.body,
-            "the drum is the first body"
+    /// Adds a term to the solve. A drive must turn the chain's first body (its
+    /// spin becomes an unknown eliminated into the next body's row); the solve
+    /// takes one sheave (one border row), one barrel and one drive.
+    pub fn add(&mut self, term: Term) {
+        if let Term::Drive(d) = &term {
+            assert_eq!(self.bodies[0].handle, d.body, "the drum is the first body");
+            self.bodies[0].free = false;
+        }
+        assert!(
+            !self.terms.iter().any(|t| std::mem::discriminant(t) == std::mem::discriminant(&term)),
+            "one term of each kind: a second sheave needs a border row of its own"
         );
-        self.bodies[0].free = false;
-        self.drive = Some(drive);
+        self.terms.push(term);
+        self.spins.push(0.0);
+    }
+
+    /// The solve's terms.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+
+    /// The rope's contact with the sheave, if it is a term.
+    pub fn sheave(&self) -> Option<&WheelContact> {
+        self.terms.iter().find_map(|t| match t {
+            Term::Sheave(w) => Some(w),
+            _ => None,
+        })
+    }
+
+    /// The rope's contact with a drum's barrel, if it is a term.
+    pub fn barrel(&self) -> Option<&WheelContact> {
+        self.terms.iter().find_map(|t| match t {
+            Term::Barrel(w) => Some(w),
+            _ => None,
+        })
+    }
+
+    /// The drum's drive, if it is a term.
+    pub fn drive(&self) -> Option<&SpinDrive> {
+        self.terms.iter().find_map(|t| match t {
+            Term::Drive(d) => Some(d),
+            _ => None,
+        })
+    }
+
+    /// The sheave's contact and the drum's drive, to change between steps.
+    pub fn sheave_mut(&mut self) -> Option<&mut WheelContact> {
+        self.terms.iter_mut().find_map(|t| match t {
+            Term::Sheave(w) => Some(w),
+            _ => None,
+        })
+    }
+
+    /// The drum's drive, to change between steps.
+    pub fn drive_mut(&mut self) -> Option<&mut SpinDrive> {
+        self.terms.iter_mut().find_map(|t| match t {
+            Term::Drive(d) => Some(d),
+            _ => None,
+        })
     }
 
     /// The chain index of the body `h`, if it is in the chain.
@@ -253,13 +310,15 @@ impl DirectChain {
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };
         }
-        for w in self.wheel.iter_mut().chain(&mut self.barrel) {
-            w.gather(world, h);
-        }
-        if let Some(d) = &mut self.drive {
-            d.gather(world, h);
-            self.base[0] = d.known();
-            self.v0[0] = d.known() + d.axis() * d.spin();
+        for t in &mut self.terms {
+            match t {
+                Term::Sheave(w) | Term::Barrel(w) => w.gather(world, h),
+                Term::Drive(d) => {
+                    d.gather(world, h);
+                    self.base[0] = d.known();
+                    self.v0[0] = d.known() + d.axis() * d.spin();
+                }
+            }
         }
         // The wire cannot push: a joint's axial spring is in the solve when its
         // stretch predicted at the end of the step (at the start's velocities) is
@@ -292,28 +351,27 @@ impl DirectChain {
                     changed = true;
                 }
             }
-            if let Some(w) = &mut self.wheel {
-                changed |= w.update(h, &self.vel, self.spins[0]);
-            }
-            if let Some(w) = &mut self.barrel {
-                changed |= w.update(h, &self.vel, 0.0);
-            }
-            if let Some(d) = &mut self.drive {
-                changed |= d.update(self.spins[1]);
+            for (t, &spin) in self.terms.iter_mut().zip(&self.spins) {
+                changed |= match t {
+                    Term::Sheave(w) => w.update(h, &self.vel, spin),
+                    // The barrel turns with the drum's body, not as an unknown.
+                    Term::Barrel(w) => w.update(h, &self.vel, 0.0),
+                    Term::Drive(d) => d.update(spin),
+                };
             }
             if !changed {
                 break;
             }
         }
-        if let Some(w) = &mut self.wheel {
-            w.finish(&self.vel, self.spins[0], world);
-            w.set_wheel_velocity(world);
-        }
-        if let Some(w) = &mut self.barrel {
-            w.finish(&self.vel, 0.0, world);
-        }
-        if let Some(d) = &mut self.drive {
-            d.finish(self.spins[1], world);
+        for (t, &spin) in self.terms.iter_mut().zip(&self.spins) {
+            match t {
+                Term::Sheave(w) => {
+                    w.finish(&self.vel, spin, world);
+                    w.set_wheel_velocity(world);
+                }
+                Term::Barrel(w) => w.finish(&self.vel, 0.0, world),
+                Term::Drive(d) => d.finish(spin, world),
+            }
         }
         // Each dynamic body takes its implicit velocity now, and rapier's own
         // force increment is cancelled: the solve already holds gravity and the
@@ -346,6 +404,10 @@ impl DirectChain {
         // The drum's spin equation: coefficient, right-hand side, coupling to
         // the first segment.
         let (mut d_d, mut s_d, mut drum_c) = (0.0, 0.0, Vector6::zeros());
+        let kind = |want: fn(&Term) -> bool| self.terms.iter().position(want);
+        let drive_at = kind(|t| matches!(t, Term::Drive(_)));
+        let sheave_at = kind(|t| matches!(t, Term::Sheave(_)));
+        let drive_axis = self.drive().map(SpinDrive::axis);
         for (k, st) in self.state.iter().enumerate() {
             let jt = joints.get(k);
             let [kx, ks, _, kt, kb, _] = jt.stiffness;
@@ -386,9 +448,8 @@ impl DirectChain {
             // (Uᵀ·e)·s.
             if a == 0
                 && free_b
-                && let Some(d) = &self.drive
+                && let Some(e) = drive_axis
             {
-                let e = d.axis();
                 drum_c += off.transpose() * e;
                 d_d += e.dot(&(caa * e));
                 s_d -= e.dot(&(lever(&f, &t, &st.ra) + caa * self.base[0]));
@@ -396,8 +457,7 @@ impl DirectChain {
         }
         // The drum's spin couples only to the first segment: eliminated at once
         // (D₁ −= c·cᵀ/d, r₁ −= c·s/d), it costs nothing more in the sweep.
-        if let Some(d) = &self.drive {
-            let (dd, sd) = d.own(h);
+        if let Some((dd, sd)) = self.drive().map(|d| d.own(h)) {
             d_d += dd;
             s_d += sd;
             if d_d <= 0.0 {
@@ -407,13 +467,18 @@ impl DirectChain {
             self.rhs[1] -= drum_c * (s_d / d_d);
         }
         // The wheel's spin: a border row and column (an arrowhead matrix).
-        let free_wheel = self.wheel.as_ref().is_some_and(|w| w.free());
+        let free_wheel = self.sheave().is_some_and(WheelContact::free);
         let (mut d_w, mut s_w) = (0.0, 0.0);
-        if let Some(w) = &self.wheel {
-            (d_w, s_w) = w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
-        }
-        if let Some(w) = &self.barrel {
-            w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+        for t in &self.terms {
+            match t {
+                Term::Sheave(w) => {
+                    (d_w, s_w) = w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+                }
+                Term::Barrel(w) => {
+                    w.assemble(h, &mut self.diag, &mut self.rhs, &mut self.border);
+                }
+                Term::Drive(_) => {}
+            }
         }
         if free_wheel {
             self.col.copy_from_slice(&self.border);
@@ -467,16 +532,17 @@ impl DirectChain {
             if den <= 0.0 {
                 return Err(0);
             }
-            self.spins[0] = num / den;
+            let spin = num / den;
+            self.spins[sheave_at.expect("a free wheel is the sheave")] = spin;
             for k in 0..n {
                 let zk = self.z[k];
-                self.vel[k] -= zk * self.spins[0];
+                self.vel[k] -= zk * spin;
             }
         }
         // The drum's spin back from the first segment's velocity.
-        if let Some(d) = &self.drive {
-            self.spins[1] = (s_d - drum_c.dot(&self.vel[1])) / d_d;
-            self.vel[0] = self.base[0] + d.axis() * self.spins[1];
+        if let (Some(i), Some(e)) = (drive_at, drive_axis) {
+            self.spins[i] = (s_d - drum_c.dot(&self.vel[1])) / d_d;
+            self.vel[0] = self.base[0] + e * self.spins[i];
         }
         Ok(())
     }
