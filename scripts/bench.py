@@ -8,6 +8,10 @@ Each ahcsim figure is the wall time of one `ahcsim run` process (start-up and
 output included) on a copy of the scene with its duration set here.
 
 usage: bench.py AHCSIM_BINARY [SECONDS]
+       bench.py --compare OLD_BINARY NEW_BINARY [SECONDS] [REPEATS]
+
+--compare times two binaries in one run, alternating them scene by scene (REPEATS
+times each, default 5, median kept), for a before/after of a change.
 """
 
 import os
@@ -44,7 +48,29 @@ def run_scene(binary, rel, seconds, workdir):
         os.remove(copy)
 
 
+def compare(old, new, seconds, repeats):
+    print(f"ahcsim before / after, {seconds:g} s simulated per scene, median of {repeats} "
+          f"alternating runs (wall time of `ahcsim run`):\n")
+    print("| Scene | Before | After | After / before |")
+    print("|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as work:
+        for name, rel in SCENES:
+            walls = {old: [], new: []}
+            for _ in range(repeats):
+                for b in (old, new):
+                    walls[b].append(run_scene(b, rel, seconds, work))
+            med = {b: sorted(w)[len(w) // 2] for b, w in walls.items()}
+            print(f"| {name} | {1000 * med[old] / seconds:.1f} ms/s | "
+                  f"{1000 * med[new] / seconds:.1f} ms/s | {med[new] / med[old]:.3f} |")
+
+
 def main():
+    if sys.argv[1] == "--compare":
+        old, new = sys.argv[2], sys.argv[3]
+        seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 20.0
+        repeats = int(sys.argv[5]) if len(sys.argv) > 5 else 5
+        compare(old, new, seconds, repeats)
+        return
     binary = sys.argv[1]
     seconds = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
     print(f"ahcsim, {seconds:g} s simulated per scene (wall time of `ahcsim run`):\n")

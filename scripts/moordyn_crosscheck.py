@@ -323,7 +323,7 @@ def main():
         f.write(
             "\n## The direct line solver\n\n"
             "`simulation.line_solver = \"direct\"`: the bushings solved by backward Euler in "
-            "one block-tridiagonal solve per step (`src/bushing.rs`). MoorDyn's figures as "
+            "one block-tridiagonal solve per step (`src/solver/chain/`). MoorDyn's figures as "
             "above; each cell is max / min tension, load heave range, and the worst error. "
             f"Gated at {100 * DIRECT_TOL:.0f} % where the wire stays taut; reported where it "
             "goes slack: backward Euler damps the snap wave, so its peaks are low at these "

@@ -5,11 +5,17 @@
 //! Heave Compensation System for Marine Winch under the Impact of Irregular Waves",
 //! J. Mar. Sci. Eng. 2023, 11, 240.
 //!
-//! Data flows one way: a [`scene::Scene`] (plain, validated data) → the ship motion
-//! ([`sea`] → [`vessel`]) → a dynamic model ([`analytic`] for the paper's rigid
-//! rope; [`rig`] + [`flexible`] for the rapier multibody rope with [`rope`],
-//! [`hydro`] and [`control`]) → observers ([`output`]). Equations are named after
-//! the paper's numbers.
+//! Data flows one way (docs/architecture.md): a [`Scene`] (validated data,
+//! [`input`]) is lowered to plain specs ([`model::lower`], the one place the
+//! physics is built from the scene), the specs build the rapier world ([`rig`]),
+//! a [`model::sim::Simulation`] steps it through a rope solver
+//! ([`solver::RopeSolver`]), and observers ([`observe::Observer`]) take the
+//! series, the events and the recording. Below [`input`], nothing knows the scene
+//! file: [`env`](mod@env) (sea, ship), [`rope`], [`control`] (AHC), [`contact`] (groove,
+//! contact law, escape), [`rig`] and [`solver`] take plain parameters.
+//! Equations are named after the paper's numbers.
+
+#![warn(missing_docs)]
 
 pub mod app;
 pub mod contact;
@@ -17,14 +23,14 @@ pub mod control;
 pub mod env;
 pub mod error;
 pub mod input;
-pub mod math;
+pub(crate) mod math;
 pub mod model;
 pub mod observe;
 pub mod rig;
 pub mod rope;
 pub mod solver;
 pub mod study;
-pub mod text;
+pub(crate) mod text;
 
 pub use error::{Error, InputError, InputErrors, Result};
 pub use input::Scene;

@@ -4,8 +4,8 @@
 
 use ahcsim::contact::{GrooveProfile, ImpactLaw, hertz_stiffness};
 use ahcsim::input::LineSolver;
-use ahcsim::model::SheaveModel;
-use ahcsim::rig::sheave::{End, SheaveRigSpec};
+use ahcsim::model::IsolatedSheave;
+use ahcsim::rig::sheave::{End, SheaveRopeSpec};
 use rapier3d_f64::math::Vector;
 
 use crate::common::{range, root};
@@ -39,7 +39,7 @@ enum Solver {
 /// 0.1 m segments (the paper's length) of the 32 mm wire over the default
 /// D/d = 40 sheave; 200 kg hangs on end A, end B is held kinematically at
 /// `end_b` = [x beyond the rim, z] from the wheel's centre.
-fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRigSpec {
+fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) -> SheaveRopeSpec {
     let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
     let g = scene.sheave_geometry();
     let rp = g.pitch_radius_m;
@@ -50,7 +50,7 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
         rope.mass_per_m * 0.1,
         friction,
     );
-    SheaveRigSpec {
+    SheaveRopeSpec {
         geometry: g,
         rope: scene.rope_props(),
         // The capstan law is for a perfectly flexible rope: bending stiffness off.
@@ -81,11 +81,11 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
 /// Runs `steps`, moving end B from its start by `path(t)`, and returns the means
 /// of `probe` over the last `window` steps.
 fn run<const N: usize>(
-    rig: &mut SheaveModel,
+    rig: &mut IsolatedSheave,
     steps: usize,
     window: usize,
     path: impl Fn(f64) -> [f64; 3],
-    probe: impl Fn(&SheaveModel) -> [f64; N],
+    probe: impl Fn(&IsolatedSheave) -> [f64; N],
 ) -> [f64; N] {
     let b0 = rig.end_position(1);
     let mut acc = [0.0; N];
@@ -118,7 +118,7 @@ both_solvers!(
 fn capstan(solver: Solver) {
     let mu = 0.2;
     let s = spec_for(solver, mu, false, [0.0, -1.5]);
-    let mut rig = SheaveModel::build(&s);
+    let mut rig = IsolatedSheave::build(&s);
     let theta = rig.rig.initial_wrap_rad;
     assert!((theta - std::f64::consts::PI).abs() < 1e-6);
     let [ka, kb] = rig.rig.tangent_joints;
@@ -229,7 +229,7 @@ fn wrap_balance(solver: Solver) {
     // Near-zero bending stiffness: a bent rope's shear force at the tangent points
     // (dM/ds with M = EI/r) would otherwise add to the leg pulls.
     s.bending_scale = 1e-5;
-    let mut rig = SheaveModel::build(&s);
+    let mut rig = IsolatedSheave::build(&s);
     let theta = rig.rig.initial_wrap_rad;
     assert!(theta > 2.0 && theta < 3.2, "wrap {theta}");
     // Cut the rope five joints (0.5 m) down each leg from the tangent points, so
@@ -281,7 +281,7 @@ both_solvers!(
 fn free_sheave(solver: Solver) {
     let s = spec_for(solver, 0.3, true, [0.0, -1.5]);
     let rp = s.geometry.pitch_radius_m;
-    let mut rig = SheaveModel::build(&s);
+    let mut rig = IsolatedSheave::build(&s);
     let v = 0.2;
     let [rim, slip] = run(
         &mut rig,
@@ -311,7 +311,7 @@ both_solvers!(
 fn forced_escape(solver: Solver) {
     let s = spec_for(solver, 0.2, true, [0.0, -1.5]);
     // Held still: the rope stays in the groove.
-    let mut rig = SheaveModel::build(&s);
+    let mut rig = IsolatedSheave::build(&s);
     let mut worst: f64 = 0.0;
     for _ in 0..1000 {
         rig.step();
@@ -324,7 +324,7 @@ fn forced_escape(solver: Solver) {
     );
     // End B pulled sideways along the axle by 1 m over 2 s: the leg leans 34°,
     // far past what the throat holds, and the rope climbs out over the flange.
-    let mut rig = SheaveModel::build(&s);
+    let mut rig = IsolatedSheave::build(&s);
     let b0 = rig.end_position(1);
     let mut first = None;
     for k in 0..2000 {
@@ -379,7 +379,7 @@ fn coupled_still(solver: Solver) {
     {
         let c = sim.contact.as_ref().unwrap();
         assert_eq!(
-            sim.rig.joints[0].upper, c.rig.ends[1],
+            sim.rig.joints[0].bushing.upper, c.rig.ends[1],
             "the line does not hang from the rope over the sheave"
         );
     }

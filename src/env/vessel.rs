@@ -118,7 +118,7 @@ fn add_harmonic(out: &mut [[f64; 3]; 3], c: &Harmonic, (s, co): (f64, f64)) {
 
 /// Evaluates a ship motion at times one step apart without a sin_cos per wave
 /// component: each component's phasor e^{i(ωt + φ)} is turned by e^{iωh} per
-/// step, and recomputed exactly every [`RESYNC_STEPS`] steps or whenever the time
+/// step, and recomputed exactly every `RESYNC_STEPS` steps or whenever the time
 /// is not the next step. Over 60 s at 2 ms it stays within 2e-14 of the exact
 /// sums (test `phasor_stepped_motion_equals_the_exact_sums`).
 #[derive(Debug, Clone)]

@@ -18,9 +18,9 @@ use crate::input::AhcMode;
 use crate::model::flexible::{FlexibleSim, columns_for};
 use crate::model::rigid::RigidParams;
 use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
-use crate::model::flexible::sheave::SheaveStation;
+use crate::model::flexible::sheave::SheaveStationSpec;
 use crate::model::flexible::spec::{AhcSpec, DrumBodySpec, FlexibleSpec, TopSpec};
-use crate::rig::sheave::{DrumSpec, End, SheaveRigSpec, tangent_angles};
+use crate::rig::sheave::{DrumSpec, End, SheaveRopeSpec, tangent_angles};
 use crate::rig::drum::SPEED_GAIN_N_M_S_RAD;
 use crate::rig::line::{LineSpec, LoadSpec, WorldSpec};
 
@@ -162,7 +162,7 @@ pub fn line(scene: &Scene) -> LineSpec {
 
 /// The sheave contact model of a validated scene with a ship and `c` =
 /// `[contact]`.
-pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
+pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
     let g = scene.sheave_geometry();
     let rp = g.pitch_radius_m;
     // The line hangs from B, so the wheel's centre is one pitch radius forward
@@ -191,7 +191,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
         max_torque_n_m: scene.drum_torque_limit_n_m(),
         speed_gain_n_m_s: SPEED_GAIN_N_M_S_RAD,
     });
-    let spec = SheaveRigSpec {
+    let spec = SheaveRopeSpec {
         geometry: g,
         rope,
         bending_scale: c.bending_scale,
@@ -213,7 +213,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
         substeps: c.substeps as usize,
         pgs_iterations: c.pgs_iterations as usize,
         gravity_m_s2: scene.simulation.gravity_m_s2,
-        // Set when the rope is laid ([`SheaveContact::new`]).
+        // Set when the rope is laid ([`SheaveStation::new`]).
         initial_tension_n: 0.0,
         origin: Pose::IDENTITY,
         mount_kinematic: true,
@@ -226,7 +226,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStation {
             c.friction,
         ),
     };
-    SheaveStation {
+    SheaveStationSpec {
         rig: spec,
         b_local,
         span_dir: Vector::new(u[0], 0.0, u[1]),

@@ -7,7 +7,7 @@ pub mod preflight;
 pub mod rigid;
 pub mod run;
 pub mod sim;
-pub mod sheave_model;
+pub mod isolated_sheave;
 pub mod summary;
 
-pub use sheave_model::SheaveModel;
+pub use isolated_sheave::IsolatedSheave;

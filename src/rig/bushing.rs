@@ -31,19 +31,17 @@ const AXES: [JointAxis; 6] = [
     JointAxis::AngZ,
 ];
 
-/// One bushing joint between two consecutive bodies of the chain.
-#[derive(Debug, Clone, Copy)]
-pub struct RopeJoint {
-    /// rapier joint (none when the bushing is a force element of a
-    /// [`DirectChain`]).
-    pub handle: Option<ImpulseJointHandle>,
+/// A bushing's parameters (Eq 11–12): the two bodies it joins, where, and its
+/// stiffness and damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bushing {
     /// Upper body.
     pub upper: RigidBodyHandle,
     /// Lower body.
     pub lower: RigidBodyHandle,
-    /// Anchor on the upper body (local).
+    /// Anchor on the upper body (local, m).
     pub anchor_upper: Vector,
-    /// Anchor on the lower body (local).
+    /// Anchor on the lower body (local, m).
     pub anchor_lower: Vector,
     /// The rope's direction at rest in the upper body's frame (local −Y, except
     /// where the rope leaves a drum).
@@ -51,13 +49,24 @@ pub struct RopeJoint {
     /// The lower body's rotation in the upper body's frame at rest (identity,
     /// except where the rope leaves a drum).
     pub rest_rotation: Rotation,
-    /// Rope length whose elasticity this joint carries.
+    /// Rope length whose elasticity this joint carries (m).
     pub elastic_length_m: f64,
-    /// Eq 12 stiffness, rapier axis order.
+    /// Eq 12 stiffness, rapier axis order (N/m, N·m/rad).
     pub stiffness: [f64; 6],
-    /// Damping, rapier axis order.
+    /// Damping, rapier axis order (N·s/m, N·m·s/rad).
     pub damping: [f64; 6],
-    /// Whether the axial spring is engaged (false while slack).
+}
+
+/// One bushing joint between two consecutive bodies of the chain: its
+/// parameters, the rapier joint that holds it (if any), and its slack state.
+#[derive(Debug, Clone, Copy)]
+pub struct RopeJoint {
+    /// The bushing's parameters.
+    pub bushing: Bushing,
+    /// rapier joint (none when the bushing is a force element of the implicit
+    /// solve, [`crate::solver::chain::DirectChain`]).
+    pub handle: Option<ImpulseJointHandle>,
+    /// Whether the axial spring is engaged (false while slack): the state.
     pub taut: bool,
 }
 
@@ -74,17 +83,17 @@ pub struct JointAxial {
 
 /// Axial stretch, its rate and the tension of a rope joint.
 pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
-    let b1 = &world.bodies[jt.upper];
-    let b2 = &world.bodies[jt.lower];
-    let p1 = b1.position().transform_point(jt.anchor_upper);
-    let p2 = b2.position().transform_point(jt.anchor_lower);
-    let axis = b1.rotation() * jt.axis_upper;
+    let b1 = &world.bodies[jt.bushing.upper];
+    let b2 = &world.bodies[jt.bushing.lower];
+    let p1 = b1.position().transform_point(jt.bushing.anchor_upper);
+    let p2 = b2.position().transform_point(jt.bushing.anchor_lower);
+    let axis = b1.rotation() * jt.bushing.axis_upper;
     let v1 = b1.velocity_at_point(p1);
     let v2 = b2.velocity_at_point(p2);
     let stretch = (p2 - p1).dot(axis);
     let rate = (v2 - v1).dot(axis);
     let tension = if stretch > 0.0 {
-        (jt.stiffness[0] * stretch + jt.damping[0] * rate).max(0.0)
+        (jt.bushing.stiffness[0] * stretch + jt.bushing.damping[0] * rate).max(0.0)
     } else {
         0.0
     };
@@ -99,7 +108,7 @@ pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
 /// (its motor impulse ÷ the substep length; positive in tension). On short stiff
 /// joints this is the reliable tension: their stretch is below the solver's
 /// convergence error, so K·stretch is not.
-/// A force element of a [`DirectChain`] (no rapier joint) gives K·s + C·ṡ: the
+/// A force element of a [`DirectChain`](crate::solver::chain::DirectChain) (no rapier joint) gives K·s + C·ṡ: the
 /// direct solve is exact, so its stretch is.
 pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
     match jt.handle.and_then(|h| world.impulse_joints.get(h)) {
@@ -131,8 +140,8 @@ pub(crate) fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) {
                     joint.data.set_motor_position(
                         JointAxis::LinX,
                         0.0,
-                        jt.stiffness[0],
-                        jt.damping[0],
+                        jt.bushing.stiffness[0],
+                        jt.bushing.damping[0],
                     );
                 } else {
                     // Take the axis off the motor mask: a motor with zero stiffness
@@ -147,7 +156,7 @@ pub(crate) fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) {
 }
 
 /// A 6-DOF bushing (Eq 11) between two bodies, inserted in `world` as a rapier
-/// joint if given (else a force element for [`DirectChain`]); the joint's x
+/// joint if given (else a force element for [`DirectChain`](crate::solver::chain::DirectChain)); the joint's x
 /// axis is local −Y of both, so its axial coordinate is the stretch.
 #[allow(clippy::too_many_arguments)]
 pub fn make_joint(
@@ -218,15 +227,17 @@ fn bushing(
     };
     RopeJoint {
         handle: insert_bushing(world, upper, lower, b, stiffness, damping),
-        upper,
-        lower,
-        anchor_upper,
-        anchor_lower,
-        axis_upper,
-        rest_rotation,
-        elastic_length_m,
-        stiffness,
-        damping,
+        bushing: Bushing {
+            upper,
+            lower,
+            anchor_upper,
+            anchor_lower,
+            axis_upper,
+            rest_rotation,
+            elastic_length_m,
+            stiffness,
+            damping,
+        },
         taut: true,
     }
 }

@@ -43,7 +43,7 @@ pub struct WinchDrum {
     /// Line acceleration over the last step (m/s²).
     pub accel_m_s2: f64,
     /// The motor's torque over the last step when the direct solve drives the
-    /// drum ([`SpinDrive`]), along the axle; rapier's motor is not used then.
+    /// drum ([`SpinDrive`](crate::solver::chain::SpinDrive)), along the axle; rapier's motor is not used then.
     pub direct_torque_n_m: Option<f64>,
 }
 

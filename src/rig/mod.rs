@@ -16,4 +16,4 @@ pub use bushing::{
 };
 pub use drum::WinchDrum;
 pub use line::{Rig, Segment};
-pub use sheave::{SheaveRig, SheaveRigSpec};
+pub use sheave::{SheaveRope, SheaveRopeSpec};

@@ -5,7 +5,7 @@
 use super::RopeSolver;
 use super::chain::DirectChain;
 use crate::contact::ContactReport;
-use crate::rig::{Rig, RopeJoint, SheaveRig};
+use crate::rig::{Rig, RopeJoint, SheaveRope};
 
 /// The line (and the rope over the sheave, when it is in the same solve) as one
 /// implicitly integrated chain.
@@ -29,7 +29,7 @@ impl ImplicitLine {
 
     /// Puts the rope over the sheave's contacts with the wheel and the drum, and
     /// the drum's drive, into the solve (the chain holds that rope).
-    pub fn attach_sheave(&mut self, sheave: &SheaveRig) {
+    pub fn attach_sheave(&mut self, sheave: &SheaveRope) {
         sheave.attach_direct(&mut self.chain);
         self.sheave = true;
     }

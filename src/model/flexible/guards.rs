@@ -46,10 +46,10 @@ impl FlexibleSim<'_> {
     /// or on a stretch no steel wire survives (2 % strain).
     pub(super) fn check(&self) -> Result<(), Error> {
         let t = self.time();
-        if let Some(t0) = self.static_check_n
+        if let Some(t0) = self.p.static_check_n
             && self.steps <= CONVERGENCE_STEPS
             && (self.top_tension - t0).abs()
-                > CONVERGENCE_TOLERANCE * t0 + 2.0 * self.impedance * self.top_speed
+                > CONVERGENCE_TOLERANCE * t0 + 2.0 * self.p.impedance * self.top_speed
         {
             return Err(Error::Numerical {
                 time_s: t,
@@ -103,7 +103,7 @@ impl FlexibleSim<'_> {
             });
         }
         for (j, jt) in self.rig.joints.iter().enumerate() {
-            let strain = self.rig.axial(j).stretch_m / jt.elastic_length_m;
+            let strain = self.rig.axial(j).stretch_m / jt.bushing.elastic_length_m;
             if strain > 0.02 {
                 return Err(Error::Numerical {
                     time_s: t,

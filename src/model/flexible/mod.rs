@@ -18,7 +18,7 @@ use crate::solver::rapier::RapierJoints;
 use crate::env::vessel::ShipMotion;
 use drive::{Drive, DriveState};
 use guards::solve_failed;
-use sheave::SheaveContact;
+use sheave::SheaveStation;
 use spec::{FlexibleSpec, TopSpec};
 
 mod drive;
@@ -53,6 +53,8 @@ pub const COLUMNS: &[(&str, &str)] = &[
 
 /// A flexible-rope run in progress.
 pub struct FlexibleSim<'a> {
+    /// What does not change over the run.
+    p: RunParams,
     /// The rapier rig.
     pub rig: Rig,
     /// What steps the rope's bodies.
@@ -60,31 +62,44 @@ pub struct FlexibleSim<'a> {
     drive: Drive<'a>,
     /// The AHC controller.
     pub controller: Controller,
-    rest: [f64; 3],
-    top_z: f64,
-    dt: f64,
-    /// Steps taken.
-    pub steps: u64,
-    last_load_vz: f64,
-    load_az: f64,
-    top_tension: f64,
-    slack: usize,
-    /// Static top tension to hold over the first steps (None: the rope does not
-    /// start in equilibrium, or the implicit solve moves it).
-    static_check_n: Option<f64>,
-    /// √(EA·m) of the rope and the top's speed on the last step.
-    impedance: f64,
-    top_speed: f64,
     /// The rope–sheave contact model, when the scene has `[contact]`.
-    pub contact: Option<SheaveContact>,
+    pub contact: Option<SheaveStation>,
     /// The winch drum as a rapier body, when the scene has `drum.body`.
     pub drum: Option<WinchDrum>,
+    /// Steps taken.
+    pub steps: u64,
+    /// The load's vertical speed on the last step (m/s) and its change rate
+    /// (m/s²).
+    last_load_vz: f64,
+    load_az: f64,
+    /// Top tension on the last step (N).
+    top_tension: f64,
+    /// Slack joints of the line on the last step.
+    slack: usize,
+    /// The top's speed on the last step (m/s).
+    top_speed: f64,
     /// An escape that began on the last step.
     pub new_escape: Option<sheave::EscapeEvent>,
-    /// Last time a joint of the line was slack.
+    /// Last time a joint of the line was slack (s).
     last_slack_s: f64,
     /// The driven point now.
     now: DriveState,
+}
+
+/// A flexible run's parameters, fixed when it is built.
+struct RunParams {
+    /// Rest position of the driven point (m): B with the ship at rest, or a bare
+    /// line's top.
+    rest: [f64; 3],
+    /// A bare line's top height at rest (m).
+    top_z: f64,
+    /// Time step (s).
+    dt: f64,
+    /// Static top tension to hold over the first steps (None: the rope does not
+    /// start in equilibrium, or the implicit solve moves it).
+    static_check_n: Option<f64>,
+    /// √(EA·m) of the rope (N·s/m).
+    impedance: f64,
     /// Output columns.
     columns: Vec<(&'static str, &'static str)>,
 }
@@ -94,7 +109,7 @@ pub struct FlexibleSim<'a> {
 fn step_rig(
     rig: &mut Rig,
     solver: &mut dyn RopeSolver,
-    contact: Option<&mut SheaveContact>,
+    contact: Option<&mut SheaveStation>,
 ) -> Result<(), String> {
     match contact {
         Some(c) if solver.holds_sheave() => c.step_in(rig, solver),
@@ -182,7 +197,7 @@ impl<'a> FlexibleSim<'a> {
             // One world: the rope over the sheave, and the line hanging from it.
             (Some(station), Drive::Ship { .. }) => {
                 let (contact, world) =
-                    SheaveContact::new(station, &d0.ship, ws.payout_m, static_top);
+                    SheaveStation::new(station, &d0.ship, ws.payout_m, static_top);
                 let (junction, p) = contact.junction(&world);
                 let leg = contact.leg_below_b_m(&world);
                 let implicit = contact.rig.implicit;
@@ -252,45 +267,47 @@ impl<'a> FlexibleSim<'a> {
         // there is the motion's own transient.
         let static_check_n = (line.prestretch && !solver.exact()).then_some(top_tension);
         Ok(FlexibleSim {
+            p: RunParams {
+                rest,
+                top_z,
+                dt: dt_s,
+                static_check_n,
+                impedance: impedance_n_s_m,
+                columns,
+            },
             rig,
             solver,
             drive,
             controller,
-            rest,
-            top_z,
-            dt: dt_s,
             steps: 0,
             last_load_vz: 0.0,
             load_az: 0.0,
             top_tension,
             slack: 0,
-            static_check_n,
-            impedance: impedance_n_s_m,
             top_speed: 0.0,
             contact,
             drum,
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
             now: d0,
-            columns,
         })
     }
 
     /// The output columns of this run.
     pub fn columns(&self) -> &[(&'static str, &'static str)] {
-        &self.columns
+        &self.p.columns
     }
 
     /// Simulated time.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.dt
+        self.steps as f64 * self.p.dt
     }
 
     /// One step: drive → controller → slack → hydrodynamics → rapier.
     pub fn step(&mut self) -> Result<(), Error> {
         self.new_escape = None;
-        let t_next = (self.steps + 1) as f64 * self.dt;
-        let d = self.drive.at(t_next, self.top_z);
+        let t_next = (self.steps + 1) as f64 * self.p.dt;
+        let d = self.drive.at(t_next, self.p.top_z);
         self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt()
             + self
                 .drum
@@ -298,14 +315,14 @@ impl<'a> FlexibleSim<'a> {
                 .map_or(0.0, |dr| dr.speed_m_s(&self.rig.world).abs());
         let ws = self
             .controller
-            .update(self.dt, d.p[2] - self.rest[2], d.v[2], self.top_tension);
+            .update(self.p.dt, d.p[2] - self.p.rest[2], d.v[2], self.top_tension);
         // With a drum body the controller's payout is a command to its motor, and
         // the rope moves with the drum.
         let payout = match &self.drum {
             Some(dr) => {
                 dr.command(&mut self.rig.world, ws.payout_m, ws.speed_m_s);
                 dr.pull(&mut self.rig.world, self.top_tension);
-                dr.payout_next_m(&self.rig.world, self.dt)
+                dr.payout_next_m(&self.rig.world, self.p.dt)
             }
             None => ws.payout_m,
         };
@@ -335,11 +352,11 @@ impl<'a> FlexibleSim<'a> {
             .map_err(|body| solve_failed(t_next, body))?;
         self.slack = self.solver.slack_joints(&self.rig);
         if let Some(dr) = &mut self.drum {
-            dr.after_step(&self.rig.world, self.dt);
+            dr.after_step(&self.rig.world, self.p.dt);
         }
         self.steps += 1;
         let vz = self.rig.world.bodies[self.rig.load].linvel().z;
-        self.load_az = (vz - self.last_load_vz) / self.dt;
+        self.load_az = (vz - self.last_load_vz) / self.p.dt;
         self.last_load_vz = vz;
         self.top_tension = self.rig.axial(0).tension_n;
         if let Some(c) = &mut self.contact {
@@ -381,7 +398,7 @@ impl<'a> FlexibleSim<'a> {
             d.ship.heave[0],
             d.ship.pitch[0],
             d.ship.roll[0],
-            d.p[2] - self.rest[2],
+            d.p[2] - self.p.rest[2],
             d.v[2],
             ws.payout_m,
             ws.speed_m_s,

@@ -150,6 +150,6 @@ impl Drawable for FlexibleSim<'_> {
                 .expect("known column")]
         };
         r.compensation(col("b_heave_m"), col("load_displacement_z_m"));
-        r.scalars(&self.columns, row);
+        r.scalars(&self.p.columns, row);
     }
 }

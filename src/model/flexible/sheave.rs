@@ -14,7 +14,7 @@ use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use crate::env::vessel::ShipState;
 use crate::input::OnEscape;
-use crate::rig::sheave::{SheaveRig, SheaveRigSpec};
+use crate::rig::sheave::{SheaveRope, SheaveRopeSpec};
 use crate::rig::{Rig, WinchDrum};
 use crate::solver::RopeSolver;
 
@@ -22,9 +22,9 @@ use crate::solver::RopeSolver;
 /// ([`crate::model::lower::sheave_station`]): the rope over the sheave as built
 /// at the rest pose, and how it sits on the ship.
 #[derive(Debug, Clone, Copy)]
-pub struct SheaveStation {
+pub struct SheaveStationSpec {
     /// The rope over the sheave (its origin and initial tension are set at build).
-    pub rig: SheaveRigSpec,
+    pub rig: SheaveRopeSpec,
     /// Sheave centre in the ship frame (one pitch radius forward of B).
     pub b_local: Vector,
     /// Unit vector, wheel frame, from the drum-side end towards the sheave.
@@ -82,9 +82,9 @@ pub struct EscapeEvent {
 
 /// The contact model of a run: its bodies live in the run's one world
 /// ([`crate::rig::Rig::world`]).
-pub struct SheaveContact {
+pub struct SheaveStation {
     /// The rope over the sheave.
-    pub rig: SheaveRig,
+    pub rig: SheaveRope,
     /// Sheave centre in the ship frame (one pitch radius forward of B).
     b_local: Vector,
     /// Unit vector, wheel frame, from the drum-side end towards the sheave.
@@ -113,24 +113,24 @@ pub fn ship_rotation(st: &ShipState) -> Rotation {
     Rotation::from_rotation_y(st.pitch[0]) * Rotation::from_rotation_x(st.roll[0])
 }
 
-impl SheaveContact {
+impl SheaveStation {
     /// Builds the rope over the sheave of `station`, the ship in the state `st0`,
     /// the winch payout `payout0_m` and the line's static top tension `tension_n`,
     /// in a new world with the contact model's integration parameters. The line is
-    /// to hang from [`SheaveContact::junction`] in it.
+    /// to hang from [`SheaveStation::junction`] in it.
     pub fn new(
-        station: &SheaveStation,
+        station: &SheaveStationSpec,
         st0: &ShipState,
         payout0_m: f64,
         tension_n: f64,
-    ) -> (SheaveContact, PhysicsWorld) {
+    ) -> (SheaveStation, PhysicsWorld) {
         let mut spec = station.rig;
         spec.initial_tension_n = tension_n;
         spec.origin = Pose::from_parts(Self::world_point(st0, station.b_local), ship_rotation(st0));
         let (b_local, leg) = (station.b_local, station.drum_side_leg_m);
         let c = station;
-        let mut world = SheaveRig::world(&spec);
-        let rig = SheaveRig::build(&mut world, &spec);
+        let mut world = SheaveRope::world(&spec);
+        let rig = SheaveRope::build(&mut world, &spec);
         // Two segments short of either end reaching the wheel.
         let margin = 2.0 * c.segment_length_m;
         let pay_out = match &rig.drum {
@@ -154,7 +154,7 @@ impl SheaveContact {
                 0.0,
             )
         });
-        let contact = SheaveContact {
+        let contact = SheaveStation {
             rig,
             b_local,
             span_dir: station.span_dir,

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::sheave::SheaveStation;
+use super::sheave::SheaveStationSpec;
 use crate::control::Ahc;
 use crate::env::sea::MotionRecord;
 use crate::rig::line::LineSpec;
@@ -88,7 +88,7 @@ pub struct FlexibleSpec {
     /// The line.
     pub line: LineSpec,
     /// The sheave contact model, if any.
-    pub sheave: Option<SheaveStation>,
+    pub sheave: Option<SheaveStationSpec>,
     /// The winch drum as a body, if modelled so.
     pub drum_body: Option<DrumBodySpec>,
     /// √(EA·m) of the rope (N·s/m): the line's impedance to a moving top.

@@ -4,8 +4,8 @@
 use rapier3d_f64::prelude::*;
 
 use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
-use super::spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRigSpec};
-use super::SheaveRig;
+use super::spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec};
+use super::SheaveRope;
 use crate::contact::ROPE_COLLIDER;
 use crate::rig::bushing::LineSolver;
 use crate::rig::bushing::{make_joint, make_joint_from};
@@ -80,11 +80,11 @@ fn build_drum(
     }
 }
 
-impl SheaveRig {
+impl SheaveRope {
     /// An empty world with the integration parameters this model needs: the
     /// spec's dt, substeps and PGS iterations, no stabilization pass, Coulomb
     /// friction, and the contact slop of Table 4.
-    pub fn world(spec: &SheaveRigSpec) -> PhysicsWorld {
+    pub fn world(spec: &SheaveRopeSpec) -> PhysicsWorld {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -spec.gravity_m_s2);
         let ip = &mut world.integration_parameters;
@@ -124,7 +124,7 @@ impl SheaveRig {
 
     /// Builds the wheel into `world` and lays the rope from end A over the top to
     /// end B, each joint pre-stretched for the spec's initial tension.
-    pub fn build(world: &mut PhysicsWorld, spec: &SheaveRigSpec) -> SheaveRig {
+    pub fn build(world: &mut PhysicsWorld, spec: &SheaveRopeSpec) -> SheaveRope {
         let g = spec.geometry;
         let rp = g.pitch_radius_m;
         let pitch = spec.segment_length_m;
@@ -425,7 +425,7 @@ impl SheaveRig {
             }
         }
         let tangent_joints = [arc_start, arc_end];
-        SheaveRig {
+        SheaveRope {
             geometry: g,
             wheel,
             wheel_collider,

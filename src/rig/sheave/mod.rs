@@ -8,9 +8,9 @@
 //! World frame: z up, the wheel's axle along world y through the origin, so the
 //! rope runs in the x–z plane and a lateral offset is along y.
 //!
-//! [`SheaveRig`] is a set of bodies and joints in a world it does not own: the
+//! [`SheaveRope`] is a set of bodies and joints in a world it does not own: the
 //! flexible rig ([`crate::rig::Rig`]) hangs its line from end B in the same world.
-//! [`SheaveModel`] is the sheave model alone, in a world of its own.
+//! [`IsolatedSheave`](crate::model::IsolatedSheave) is the sheave model alone, in a world of its own.
 
 use rapier3d_f64::prelude::*;
 
@@ -26,11 +26,11 @@ mod path;
 mod spec;
 
 pub use path::tangent_angles;
-pub use spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRigSpec};
+pub use spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec};
 
 /// The bodies and joints of the local model, in a world owned elsewhere.
 #[derive(Debug, Clone)]
-pub struct SheaveRig {
+pub struct SheaveRope {
     /// Wheel geometry.
     pub geometry: SheaveGeometry,
     /// The wheel body.
@@ -70,7 +70,7 @@ pub struct SheaveRig {
     pub half_core_m: Vec<f64>,
 }
 
-impl SheaveRig {
+impl SheaveRope {
     /// Clears the forces on the rope's bodies before a step of the direct solve
     /// (which adds its own each step).
     pub fn clear_forces(&self, world: &mut PhysicsWorld) {

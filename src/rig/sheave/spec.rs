@@ -18,7 +18,7 @@ pub enum End {
         mass_kg: f64,
     },
     /// A weightless body of this mass that the caller pulls with a force
-    /// ([`SheaveRig::set_end_force`]): the line's tension below the model.
+    /// ([`SheaveRope::set_end_force`](super::SheaveRope::set_end_force)): the line's tension below the model.
     Force {
         /// Mass of the end body.
         mass_kg: f64,
@@ -52,7 +52,7 @@ pub struct DrumSpec {
 
 /// What to build.
 #[derive(Debug, Clone, Copy)]
-pub struct SheaveRigSpec {
+pub struct SheaveRopeSpec {
     /// Wheel geometry.
     pub geometry: SheaveGeometry,
     /// Rope properties.
@@ -87,7 +87,7 @@ pub struct SheaveRigSpec {
     /// World pose of the wheel centre at t = 0 (its local y is the axle).
     pub origin: Pose,
     /// Whether the wheel's mount is kinematic (moved with the ship by
-    /// [`SheaveRig::set_mount_target`]) or fixed.
+    /// [`SheaveRope::set_mount_target`](super::SheaveRope::set_mount_target)) or fixed.
     pub mount_kinematic: bool,
     /// A winch drum in place of end A (whose point is then ignored), if any.
     pub drum: Option<DrumSpec>,

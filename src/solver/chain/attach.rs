@@ -5,9 +5,9 @@ use rapier3d_f64::prelude::*;
 
 use super::{DirectChain, SpinDrive, Term, WheelContact};
 use crate::contact::GrooveProfile;
-use crate::rig::sheave::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, SheaveRig};
+use crate::rig::sheave::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, SheaveRope};
 
-impl SheaveRig {
+impl SheaveRope {
     /// The rope-on-wheel contact of the direct solve `chain` (which holds this
     /// rope), when the rig was built for it.
     fn direct_wheel(&self, chain: &DirectChain) -> Option<WheelContact> {

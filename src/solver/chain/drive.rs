@@ -5,7 +5,7 @@ use rapier3d_f64::prelude::*;
 
 
 /// A drum's spin as an unknown of the direct solve
-/// ([`crate::solver::chain::DirectChain::set_drive`]): the body turns on its axle
+/// ([`Term::Drive`](super::Term::Drive)): the body turns on its axle
 /// (local Y) relative to its mount, driven by the winch motor, a speed loop of
 /// gain `gain` towards `target_rad_s` whose torque is limited to
 /// `max_torque_n_m`. The loop is implicit in the solve (as rapier's motor is in

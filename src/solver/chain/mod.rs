@@ -126,7 +126,7 @@ pub struct DirectChain {
     /// Velocities at the start of the step.
     v0: Vec<Vector6<f64>>,
     /// Slack joints of the line (below the rope over the sheave) at the start of
-    /// the last step ([`crate::rig::Rig::slack_joints`]).
+    /// the last step ([`crate::solver::RopeSolver::slack_joints`]).
     pub line_slack: usize,
 }
 
@@ -138,9 +138,9 @@ impl DirectChain {
             handle: h,
             free: world.bodies[h].is_dynamic(),
         };
-        let first = above.first().unwrap_or(&joints[0]).upper;
+        let first = above.first().unwrap_or(&joints[0]).bushing.upper;
         let bodies: Vec<ChainBody> = std::iter::once(body(first))
-            .chain(above.iter().chain(joints).map(|jt| body(jt.lower)))
+            .chain(above.iter().chain(joints).map(|jt| body(jt.bushing.lower)))
             .collect();
         let n = bodies.len();
         let zero_state = JointState {
@@ -243,10 +243,10 @@ impl DirectChain {
     /// on its dynamic bodies (hydrodynamics), and gives each body its implicit
     /// velocity; rapier then moves them with it (and solves whatever else acts on
     /// them). The wire cannot push: the joints' `taut` flags (set here from the
-    /// stretch predicted at the start, as [`crate::rig::Rig::update_slack`] does
+    /// stretch predicted at the start, as [`crate::solver::rapier::RapierJoints`] does
     /// for rapier's joints) say which axial springs are in the solve, and a slack
     /// joint that ends the step stretched is re-engaged and the chain solved
-    /// again (at most [`MAX_PASSES`] solves).
+    /// again (at most `MAX_PASSES` solves).
     /// Only slack → taut, so the passes end: without them a joint that stretches
     /// within a long step snaps back a step late (that ran away at dt 10 ms in
     /// snap loading). Call once per step, after the
@@ -290,13 +290,13 @@ impl DirectChain {
         }
         for (k, st) in self.state.iter_mut().enumerate() {
             let jt = joints.get(k);
-            let ba = &world.bodies[jt.upper];
-            let bb = &world.bodies[jt.lower];
-            let pa = ba.position().transform_point(jt.anchor_upper);
-            let pb = bb.position().transform_point(jt.anchor_lower);
+            let ba = &world.bodies[jt.bushing.upper];
+            let bb = &world.bodies[jt.bushing.lower];
+            let pa = ba.position().transform_point(jt.bushing.anchor_upper);
+            let pb = bb.position().transform_point(jt.bushing.anchor_lower);
             // The rotation away from rest, in the upper body's frame:
             // lower = upper · rel · rest.
-            let rel = ba.rotation().inverse() * *bb.rotation() * jt.rest_rotation.inverse();
+            let rel = ba.rotation().inverse() * *bb.rotation() * jt.bushing.rest_rotation.inverse();
             // The shorter way round: q and −q are the same rotation.
             let rel = if rel.w < 0.0 { -rel } else { rel };
             let (ra_v, rb_v) = (v3(pa - ba.center_of_mass()), v3(pb - bb.center_of_mass()));
@@ -305,7 +305,7 @@ impl DirectChain {
                 rb: skew(&rb_v),
                 ra_v,
                 rb_v,
-                x: v3(ba.rotation() * jt.axis_upper),
+                x: v3(ba.rotation() * jt.bushing.axis_upper),
                 delta: v3(pb - pa),
                 theta: v3(ba.rotation() * rel.to_scaled_axis()),
             };
@@ -410,8 +410,8 @@ impl DirectChain {
         let drive_axis = self.drive().map(SpinDrive::axis);
         for (k, st) in self.state.iter().enumerate() {
             let jt = joints.get(k);
-            let [kx, ks, _, kt, kb, _] = jt.stiffness;
-            let [cx, cs, _, ct, cb, _] = jt.damping;
+            let [kx, ks, _, kt, kb, _] = jt.bushing.stiffness;
+            let [cx, cs, _, ct, cb, _] = jt.bushing.damping;
             let (kx, cx) = if jt.taut { (kx, cx) } else { (0.0, 0.0) };
             let kl = axial_matrix(&st.x, kx, ks);
             let kr = axial_matrix(&st.x, kt, kb);

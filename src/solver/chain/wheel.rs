@@ -29,7 +29,7 @@ use crate::rig::{BodyMotion, body_motion};
 
 /// A contact of the step, linearised at its start.
 #[derive(Debug, Clone, Copy)]
-struct Contact {
+struct WheelTouch {
     /// Chain index of the segment, and its body.
     body: usize,
     handle: RigidBodyHandle,
@@ -78,7 +78,7 @@ pub struct WheelContact {
     pub law: ImpactLaw,
     /// Chain index, body and half core length of each rope capsule.
     candidates: Vec<(usize, RigidBodyHandle, f64)>,
-    contacts: Vec<Contact>,
+    contacts: Vec<WheelTouch>,
     /// Wheel spin about the axle (absolute) at the start of the step and solved.
     spin: f64,
     /// Solved spin.
@@ -212,7 +212,7 @@ impl WheelContact {
                     // The contact point: on the rope's surface, along the normal.
                     let p = v3(pose.transform_point(q)) - n * radius;
                     let w = axle.cross(&(p - centre));
-                    let mut c = Contact {
+                    let mut c = WheelTouch {
                         body: k,
                         handle: h_body,
                         lever: skew(&(p - com)),
@@ -366,7 +366,7 @@ impl WheelContact {
     }
 }
 
-impl Contact {
+impl WheelTouch {
     /// Eq 13 linearised about `x_lin`: f = F(x_lin) + k·(x₁ − x_lin) + c·ẋ with
     /// x₁ = x₀ − h·v_n, k the tangent stiffness (floored, since it vanishes at
     /// first touch), c the STEP damping; friction μ·F(x_lin)/max(|v_t|, v_s).
@@ -383,6 +383,6 @@ impl Contact {
 }
 
 /// Rope velocity relative to the wheel at the contact.
-fn rel_velocity(c: &Contact, v: &Vector6<f64>, spin: f64) -> Vector3<f64> {
+fn rel_velocity(c: &WheelTouch, v: &Vector6<f64>, spin: f64) -> Vector3<f64> {
     anchor_velocity(v, &c.lever) - c.v_known - c.w * spin
 }

@@ -4,30 +4,30 @@
 use rapier3d_f64::prelude::*;
 
 use crate::contact::{ContactReport, EscapeState};
-use crate::rig::sheave::{SheaveRig, SheaveRigSpec};
+use crate::rig::sheave::{SheaveRope, SheaveRopeSpec};
 use crate::solver::chain::DirectChain;
 
 /// The local model alone, in a world of its own (the contact tests use it).
-pub struct SheaveModel {
+pub struct IsolatedSheave {
     /// rapier's world, holding only the model.
     pub world: PhysicsWorld,
     /// The model's bodies and joints.
-    pub rig: SheaveRig,
+    pub rig: SheaveRope,
     /// The direct solve, when the spec asks for it.
     pub chain: Option<DirectChain>,
 }
 
-impl SheaveModel {
+impl IsolatedSheave {
     /// Builds the model of `spec` in a new world.
-    pub fn build(spec: &SheaveRigSpec) -> SheaveModel {
-        let mut world = SheaveRig::world(spec);
-        let rig = SheaveRig::build(&mut world, spec);
+    pub fn build(spec: &SheaveRopeSpec) -> IsolatedSheave {
+        let mut world = SheaveRope::world(spec);
+        let rig = SheaveRope::build(&mut world, spec);
         let chain = rig.implicit.then(|| {
             let mut chain = DirectChain::new(&world, &[], &rig.joints);
             rig.attach_direct(&mut chain);
             chain
         });
-        SheaveModel { world, rig, chain }
+        IsolatedSheave { world, rig, chain }
     }
 
     /// One step: the direct solve, if used, then rapier. Panics if the direct
