@@ -5,9 +5,9 @@ use std::hint::black_box;
 use std::path::Path;
 
 use ahcsim::Scene;
-use ahcsim::input::LineSolver;
 use ahcsim::env::sea::{IrregularSea, Spectrum};
 use ahcsim::env::vessel::ShipMotion;
+use ahcsim::input::LineSolver;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn sea_synthesis(c: &mut Criterion) {

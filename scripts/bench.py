@@ -10,8 +10,12 @@ output included) on a copy of the scene with its duration set here.
 usage: bench.py AHCSIM_BINARY [SECONDS]
        bench.py --compare OLD_BINARY NEW_BINARY [SECONDS] [REPEATS]
 
+       bench.py --instructions OLD_BINARY NEW_BINARY [SECONDS]
+
 --compare times two binaries in one run, alternating them scene by scene (REPEATS
-times each, default 5, median kept), for a before/after of a change.
+times each, default 5, median kept), for a before/after of a change. On a shared
+machine the runs spread by tens of per cent; --instructions counts the instructions
+each binary executes on the same scenes (valgrind, exact from run to run).
 """
 
 import os
@@ -48,23 +52,70 @@ def run_scene(binary, rel, seconds, workdir):
         os.remove(copy)
 
 
+def cpu_seconds(binary, rel, seconds, workdir):
+    """CPU time (user + system) of one `ahcsim run`: less disturbed than wall time by
+    other work on a shared machine."""
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    run_scene(binary, rel, seconds, workdir)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
 def compare(old, new, seconds, repeats):
     print(f"ahcsim before / after, {seconds:g} s simulated per scene, median of {repeats} "
-          f"alternating runs (wall time of `ahcsim run`):\n")
+          f"alternating runs (CPU time of `ahcsim run` per simulated second):\n")
+    print("| Scene | Before | After | After / before | Spread of the runs (before, after) |")
+    print("|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as work:
+        for name, rel in SCENES:
+            cpu = {old: [], new: []}
+            for _ in range(repeats):
+                for b in (old, new):
+                    cpu[b].append(cpu_seconds(b, rel, seconds, work))
+            med = {b: sorted(c)[len(c) // 2] for b, c in cpu.items()}
+            spread = {b: (max(c) - min(c)) / med[b] for b, c in cpu.items()}
+            print(f"| {name} | {1000 * med[old] / seconds:.1f} ms | {1000 * med[new] / seconds:.1f} ms "
+                  f"| {med[new] / med[old]:.3f} | {100 * spread[old]:.0f} %, {100 * spread[new]:.0f} % |")
+
+
+def instructions(binary, rel, seconds, workdir):
+    """Instructions one `ahcsim run` executes (valgrind's callgrind): unlike times,
+    the same from run to run and undisturbed by other work on the machine."""
+    src = os.path.join(ROOT, rel)
+    with open(src) as f:
+        text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", f.read(), count=1)
+    copy = os.path.join(os.path.dirname(src), f".bench-{os.getpid()}.toml")
+    with open(copy, "w") as f:
+        f.write(text)
+    try:
+        out = os.path.join(workdir, os.path.basename(rel))
+        p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                            binary, "run", copy, "--out", out], capture_output=True, text=True)
+        m = re.search(r"Collected : (\d+)", p.stderr)
+        if p.returncode != 0 or not m:
+            raise RuntimeError(f"callgrind failed on {rel}: {p.stderr[-500:]}")
+        return int(m.group(1))
+    finally:
+        os.remove(copy)
+
+
+def compare_instructions(old, new, seconds):
+    print(f"ahcsim before / after, {seconds:g} s simulated per scene: instructions executed by "
+          f"`ahcsim run` (valgrind callgrind; start-up and output included):\n")
     print("| Scene | Before | After | After / before |")
     print("|---|---|---|---|")
     with tempfile.TemporaryDirectory() as work:
         for name, rel in SCENES:
-            walls = {old: [], new: []}
-            for _ in range(repeats):
-                for b in (old, new):
-                    walls[b].append(run_scene(b, rel, seconds, work))
-            med = {b: sorted(w)[len(w) // 2] for b, w in walls.items()}
-            print(f"| {name} | {1000 * med[old] / seconds:.1f} ms/s | "
-                  f"{1000 * med[new] / seconds:.1f} ms/s | {med[new] / med[old]:.3f} |")
+            a, b = (instructions(x, rel, seconds, work) for x in (old, new))
+            print(f"| {name} | {a / 1e9:.3f} G | {b / 1e9:.3f} G | {b / a:.4f} |")
 
 
 def main():
+    if sys.argv[1] == "--instructions":
+        seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 2.0
+        compare_instructions(sys.argv[2], sys.argv[3], seconds)
+        return
     if sys.argv[1] == "--compare":
         old, new = sys.argv[2], sys.argv[3]
         seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 20.0

@@ -26,7 +26,10 @@ struct Batch {
 
 impl Batch {
     /// Sets the thread count and loads the sweep file; returns it and its folder.
-    fn start(&self, file: &std::path::Path) -> ahcsim::Result<(ahcsim::study::sweep::Sweep, PathBuf)> {
+    fn start(
+        &self,
+        file: &std::path::Path,
+    ) -> ahcsim::Result<(ahcsim::study::sweep::Sweep, PathBuf)> {
         if self.threads == Some(0) {
             return Err(ahcsim::InputErrors::single(
                 file,

@@ -170,7 +170,11 @@ fn imports_run_down_the_layers() {
             }
         }
     }
-    assert!(bad.is_empty(), "imports against the layer order:\n{}", bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "imports against the layer order:\n{}",
+        bad.join("\n")
+    );
 }
 
 /// The file-level import graph has no circle. A module's `mod.rs` declaring and
@@ -226,9 +230,19 @@ fn the_layer_check_sees_an_upward_import() {
     let src = root().join("src");
     let m = vec!["rig".to_string(), "line".to_string()];
     let deps = imports(&src, &m, &code("use crate::solver::chain::DirectChain;\n"));
-    assert!(deps.contains(&vec!["solver".to_string(), "chain".to_string()]), "{deps:?}");
-    let deps = imports(&src, &m, &code("/// [`crate::solver`]\nlet s = \"crate::model\";\n"));
-    assert!(deps.is_empty(), "comments and strings are not imports: {deps:?}");
+    assert!(
+        deps.contains(&vec!["solver".to_string(), "chain".to_string()]),
+        "{deps:?}"
+    );
+    let deps = imports(
+        &src,
+        &m,
+        &code("/// [`crate::solver`]\nlet s = \"crate::model\";\n"),
+    );
+    assert!(
+        deps.is_empty(),
+        "comments and strings are not imports: {deps:?}"
+    );
 }
 
 /// No source file is longer than [`MAX_LINES`].

@@ -550,7 +550,8 @@ fn escape_study_stops_on_the_interval_width() {
             .filter(|r| r.metrics["escape_events"] > 0.0)
             .count();
         assert_eq!(k, c.escaped);
-        let (lo, hi) = ahcsim::study::sweep::wilson_interval(k as u64, c.runs as u64, 1.959963984540054);
+        let (lo, hi) =
+            ahcsim::study::sweep::wilson_interval(k as u64, c.runs as u64, 1.959963984540054);
         assert!((c.interval.0 - lo).abs() < 1e-12 && (c.interval.1 - hi).abs() < 1e-12);
         // One run never settles it (n = 1 gives a width of 0.79); all three seeds
         // run only if the first two disagree.

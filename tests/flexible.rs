@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use ahcsim::Scene;
-use ahcsim::model::flexible::FlexibleSim;
 use ahcsim::env::vessel::ShipMotion;
+use ahcsim::model::flexible::FlexibleSim;
 use rapier3d_f64::math::Vector;
 
 use crate::common::{range, rel, root, scene, up_crossings};

@@ -4,8 +4,8 @@
 //! displacement.
 
 use ahcsim::Scene;
-use ahcsim::input::AhcMode;
 use ahcsim::env::vessel::ShipMotion;
+use ahcsim::input::AhcMode;
 
 use crate::common::{range, scene};
 

@@ -5,8 +5,8 @@
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use ahcsim::model::flexible::FlexibleSim;
 use ahcsim::env::vessel::ShipMotion;
+use ahcsim::model::flexible::FlexibleSim;
 use rapier3d_f64::math::Vector;
 
 use crate::common::{bin, root, scene};

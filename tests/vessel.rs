@@ -1,9 +1,9 @@
 //! Vessel: Eq 3–5 kinematics written out by hand, finite differences, RAO limits.
 
-use ahcsim::input::{AFrame, a_frame_points};
-use ahcsim::env::sea::{IrregularSea, WaveComponent};
 use ahcsim::env::rao::*;
+use ahcsim::env::sea::{IrregularSea, WaveComponent};
 use ahcsim::env::vessel::*;
+use ahcsim::input::{AFrame, a_frame_points};
 use nalgebra::Vector3;
 
 use crate::common::rel;

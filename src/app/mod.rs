@@ -10,7 +10,3 @@ pub use check::{check, check_file};
 pub use record::{RecordParams, search_seed, write_record};
 pub use replay::{RERUN_VERSION, rao_csv, replay};
 pub use run::{RunReport, run, run_scene};
-
-// Moved to `crate::scene` and `crate::summary`; still reachable here.
-pub use crate::input::{FileKind, file_kind, files_read, scene_hash};
-pub use crate::model::summary::{static_tensions, summarize};

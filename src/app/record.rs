@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
+use crate::env::sea::{IrregularSea, Spectrum, elevation_range, record_csv};
 use crate::error::{Error, InputErrors, Result};
 use crate::input::SpectrumKind;
-use crate::env::sea::{IrregularSea, Spectrum, elevation_range, record_csv};
 
 /// Parameters of a synthesized elevation record.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

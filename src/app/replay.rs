@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
+use crate::env::rao::RaoTable;
 use crate::error::{Error, InputErrors, Result};
 use crate::input::Scene;
-use crate::env::rao::RaoTable;
 use crate::model::lower::hull_of;
 
 /// Opens a recording in the rerun viewer (`rerun FILE`), which must be on PATH:

@@ -2,11 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::env::vessel::ShipMotion;
 use crate::error::{Error, InputErrors, Result};
-use crate::observe::{RunDir, Summary, table2_markdown};
 use crate::input::{Model, Scene, scene_hash};
 use crate::model::summary::{static_tensions, summarize};
-use crate::env::vessel::ShipMotion;
+use crate::observe::{RunDir, Summary, table2_markdown};
 
 use super::check;
 
@@ -80,7 +80,9 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
             &crate::model::lower::stage(scene),
             &match scene.model {
                 Model::Rigid => vec![],
-                Model::Flexible => crate::rope::plan::segment_lengths(&scene.rope.segments, scene.rope.length_m),
+                Model::Flexible => {
+                    crate::rope::plan::segment_lengths(&scene.rope.segments, scene.rope.length_m)
+                }
             },
             static_tensions(scene).1,
             scene.simulation.dt_s,

@@ -6,7 +6,6 @@
 
 use rapier3d_f64::prelude::*;
 
-
 /// Points per circle in the polyhedral flanks (chord sag 0.05 % of the radius).
 const CIRCLE_POINTS: usize = 96;
 

@@ -5,7 +5,6 @@
 //! Wave heading β: 180° = head seas (waves travel aft, +x), 90° = beam seas
 //! (waves travel along −y); the propagation direction is d = (−cos β, −sin β).
 
-
 use nalgebra::{Complex, Matrix3, Vector3};
 
 use super::rao::RaoTable;

@@ -30,7 +30,10 @@ impl Scene {
     /// weight plus the rope's (the rope taken as all under water).
     pub fn static_top_tension_n(&self) -> f64 {
         self.load_submerged_weight_n()
-            + self.rope_props().wet_weight_per_m(self.simulation.gravity_m_s2) * self.rope.length_m
+            + self
+                .rope_props()
+                .wet_weight_per_m(self.simulation.gravity_m_s2)
+                * self.rope.length_m
     }
 
     /// The hoisting sheave's groove and flanges for this rope.

@@ -6,8 +6,8 @@ use crate::error::InputErrors;
 use crate::input::source::SourceMap;
 
 use super::text::locate;
-use crate::text::utf8_text;
 use super::{Scene, SeaSource, SpectrumKind, sea_state_preset};
+use crate::text::utf8_text;
 
 impl Scene {
     /// Reads, parses and validates a scene file. Paths inside are resolved

@@ -24,17 +24,18 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::control::{Ahc, AhcMode};
 pub use bare_line::{BareLine, TopMotion};
 pub use contact::{Contact, OnEscape};
 pub use files::{FileKind, file_kind, files_read, scene_hash};
 pub use output::Output;
 pub use rope::{BushingDamping, Load, Rope, SegmentPlan};
 pub use ship::{
-    AFrame, MotionModel, a_frame_points, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, sea_state_preset,
+    AFrame, MotionModel, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, a_frame_points,
+    sea_state_preset,
 };
 pub use simulation::{LineSolver, Simulation};
 pub(crate) use text::locate;
-pub use crate::control::{Ahc, AhcMode};
 pub use winch::{Drum, Sheave};
 
 /// Which dynamic model a scene runs.

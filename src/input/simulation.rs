@@ -40,7 +40,6 @@ pub struct Simulation {
     pub line_solver: LineSolver,
 }
 
-
 fn default_output_interval() -> f64 {
     0.05
 }

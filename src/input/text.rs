@@ -36,7 +36,6 @@ pub(crate) fn locate(map: &SourceMap, path: &Path, problems: Vec<(String, String
     InputErrors(errs.into_iter().map(|(_, e)| e).collect())
 }
 
-
 /// Why a file a scene names cannot be read as one.
 pub(super) fn missing_file(p: &Path) -> String {
     if p.is_dir() {

@@ -3,26 +3,26 @@
 
 use std::path::Path;
 
+use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::env::rao::{HullParticulars, RaoTable};
 use crate::env::sea::{IrregularSea, MotionRecord, Spectrum};
 use crate::env::vessel::ShipMotion;
 use crate::error::{Error, InputErrors};
-use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use rapier3d_f64::math::{Pose, Vector};
 
 use crate::contact::ImpactLaw;
+use crate::input::AhcMode;
 use crate::input::{
     Contact, LineSolver, MotionModel, Scene, SeaSource, SpectrumKind, TopMotion, a_frame_points,
 };
-use crate::input::AhcMode;
+use crate::model::flexible::sheave::SheaveStationSpec;
+use crate::model::flexible::spec::{AhcSpec, DrumBodySpec, FlexibleSpec, TopSpec};
 use crate::model::flexible::{FlexibleSim, columns_for};
 use crate::model::rigid::RigidParams;
 use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
-use crate::model::flexible::sheave::SheaveStationSpec;
-use crate::model::flexible::spec::{AhcSpec, DrumBodySpec, FlexibleSpec, TopSpec};
-use crate::rig::sheave::{DrumSpec, End, SheaveRopeSpec, tangent_angles};
 use crate::rig::drum::SPEED_GAIN_N_M_S_RAD;
 use crate::rig::line::{LineSpec, LoadSpec, WorldSpec};
+use crate::rig::sheave::{DrumSpec, End, SheaveRopeSpec, tangent_angles};
 
 impl ShipMotion {
     /// Builds the motion a validated scene asks for.

@@ -15,11 +15,11 @@
 
 use nalgebra::Vector3;
 
-use crate::error::Error;
 use crate::env::vessel::{PointKinematics, ShipMotion, ShipState};
+use crate::error::Error;
 use crate::model::sim::Simulation;
-use crate::observe::recorder::Recorder;
 use crate::observe::Drawable;
+use crate::observe::recorder::Recorder;
 
 /// Constant parameters of the rigid model.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -37,10 +37,12 @@ pub fn simulate(
     }
     let mut sim: Box<dyn Simulation + '_> = match scene.model {
         Model::Rigid => Box::new(RigidSim::new(super::lower::rigid(scene), motion)),
-        Model::Flexible => match super::lower::flexible(scene).and_then(|s| FlexibleSim::new(s, motion)) {
-            Ok(sim) => Box::new(sim),
-            Err(e) => return (series, Some(e)),
-        },
+        Model::Flexible => {
+            match super::lower::flexible(scene).and_then(|s| FlexibleSim::new(s, motion)) {
+                Ok(sim) => Box::new(sim),
+                Err(e) => return (series, Some(e)),
+            }
+        }
     };
     let mut log = rec
         .is_some()

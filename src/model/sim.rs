@@ -77,9 +77,7 @@ pub fn drive(
     sample(sim, observers);
     while sim.steps() < steps {
         let result = if crate::error::stop_requested() {
-            Err(Error::Interrupted {
-                time_s: sim.time(),
-            })
+            Err(Error::Interrupted { time_s: sim.time() })
         } else {
             sim.step().and_then(|()| sim.check())
         };

@@ -3,8 +3,8 @@
 use std::collections::BTreeMap;
 
 use crate::error::Error;
-use crate::observe::{Summary, TimeSeries};
 use crate::input::{Model, Scene};
+use crate::observe::{Summary, TimeSeries};
 
 /// Static tension at the load and at the top of the wire (with its submerged
 /// weight for the flexible rope).

@@ -41,10 +41,7 @@ impl EventLog {
         if slack && !self.slack {
             out.push((
                 "WARN",
-                format!(
-                    "slack: {} joints slack at t = {t:.2} s",
-                    row[self.at[1]]
-                ),
+                format!("slack: {} joints slack at t = {t:.2} s", row[self.at[1]]),
             ));
         }
         if !slack && self.slack {

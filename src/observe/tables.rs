@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use crate::error::{Error, Result};
 use super::series::{Stats, Summary};
+use crate::error::{Error, Result};
 
 /// A range "a to b" with a sign on each end, as the paper's tables print them.
 pub fn range_text(s: &Stats, scale: f64, decimals: usize) -> String {

@@ -3,13 +3,13 @@
 
 use rapier3d_f64::prelude::*;
 
-
 /// Rotation mapping local +Y to world +Z.
 pub fn q0() -> Rotation {
     Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2)
 }
 
 /// Length of one rapier substep (a motor's impulse is per substep).
+#[inline]
 pub fn substep_s(world: &PhysicsWorld) -> f64 {
     let ip = &world.integration_parameters;
     ip.dt / ip.num_solver_iterations.max(1) as f64
@@ -36,6 +36,7 @@ impl BodyMotion {
 
 /// The motion of `body` over the next step of length `h`: a kinematic body's
 /// from its target pose (as rapier will move it), another's its velocity now.
+#[inline]
 pub fn body_motion(world: &PhysicsWorld, body: RigidBodyHandle, h: f64) -> BodyMotion {
     let v3 = crate::math::v3;
     let b = &world.bodies[body];
@@ -57,12 +58,14 @@ pub fn body_motion(world: &PhysicsWorld, body: RigidBodyHandle, h: f64) -> BodyM
 
 /// Angle of `body` about its local Y axis (an axle) relative to `mount`, in
 /// (−2π, 2π] (the half-angle of the relative quaternion, doubled).
+#[inline]
 pub fn axle_angle_rad(world: &PhysicsWorld, mount: RigidBodyHandle, body: RigidBodyHandle) -> f64 {
     let q = world.bodies[mount].rotation().inverse() * *world.bodies[body].rotation();
     2.0 * q.y.atan2(q.w)
 }
 
 /// Angular speed of `body` about its local Y axis relative to `mount` (rad/s).
+#[inline]
 pub fn axle_speed_rad_s(
     world: &PhysicsWorld,
     mount: RigidBodyHandle,

@@ -231,9 +231,16 @@ mod tests {
         }
         let want = t * r * r / (SPEED_GAIN_N_M_S_RAD * POSITION_GAIN);
         let err = drum.payout_m();
-        assert!((err / want - 1.0).abs() < 0.02, "payout error {err} m, closed form {want} m");
+        assert!(
+            (err / want - 1.0).abs() < 0.02,
+            "payout error {err} m, closed form {want} m"
+        );
         let torque = drum.motor_torque_n_m(&world);
-        assert!((-torque / (t * r) - 1.0).abs() < 0.02, "motor torque {torque} N·m, T·r {}", t * r);
+        assert!(
+            (-torque / (t * r) - 1.0).abs() < 0.02,
+            "motor torque {torque} N·m, T·r {}",
+            t * r
+        );
         assert!(drum.speed_m_s(&world).abs() < 1e-4 * t * r / SPEED_GAIN_N_M_S_RAD);
     }
 }

@@ -203,8 +203,7 @@ impl Rig {
         // rope above it in the same solve. A line hung from a dynamic body in
         // rapier's solve (the contact model's rope with rapier's joints) keeps
         // rapier's joints.
-        let direct = spec.implicit
-            && (above_implicit || !world.bodies[top_body].is_dynamic());
+        let direct = spec.implicit && (above_implicit || !world.bodies[top_body].is_dynamic());
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;

@@ -23,8 +23,7 @@ impl RopeSolver for RapierJoints {
 
     fn remedy(&self, rig: &Rig) -> String {
         if self.sheave {
-            "increase contact.substeps or contact.pgs_iterations, or reduce simulation.dt_s"
-                .into()
+            "increase contact.substeps or contact.pgs_iterations, or reduce simulation.dt_s".into()
         } else {
             format!(
                 "increase simulation.substeps (about in proportion to the {} segments) or \

@@ -113,7 +113,8 @@ impl Scene {
         // implicit terms give the margin).
         if self.model == Model::Flexible
             && self.simulation.line_solver == LineSolver::Direct
-            && crate::rope::plan::segment_count(&r.segments, r.length_m).is_some_and(|n| n <= 20_000)
+            && crate::rope::plan::segment_count(&r.segments, r.length_m)
+                .is_some_and(|n| n <= 20_000)
         {
             let shortest = crate::rope::plan::segment_lengths(&r.segments, r.length_m)
                 .into_iter()

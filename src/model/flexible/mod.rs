@@ -8,14 +8,14 @@
 use rapier3d_f64::math::Vector as V3;
 
 use crate::control::Controller;
-use crate::error::Error;
 use crate::env::vessel::MotionStepper;
+use crate::env::vessel::ShipMotion;
+use crate::error::Error;
 use crate::input::Scene;
 use crate::rig::{Rig, WinchDrum};
 use crate::solver::RopeSolver;
 use crate::solver::implicit::ImplicitLine;
 use crate::solver::rapier::RapierJoints;
-use crate::env::vessel::ShipMotion;
 use drive::{Drive, DriveState};
 use guards::solve_failed;
 use sheave::SheaveStation;
@@ -26,7 +26,6 @@ mod guards;
 mod run;
 pub mod sheave;
 pub mod spec;
-
 
 /// Column names and units of the flexible model's time series.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -313,9 +312,9 @@ impl<'a> FlexibleSim<'a> {
                 .drum
                 .as_ref()
                 .map_or(0.0, |dr| dr.speed_m_s(&self.rig.world).abs());
-        let ws = self
-            .controller
-            .update(self.p.dt, d.p[2] - self.p.rest[2], d.v[2], self.top_tension);
+        let ws =
+            self.controller
+                .update(self.p.dt, d.p[2] - self.p.rest[2], d.v[2], self.top_tension);
         // With a drum body the controller's payout is a command to its motor, and
         // the rope moves with the drum.
         let payout = match &self.drum {

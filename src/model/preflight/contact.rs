@@ -1,9 +1,9 @@
 //! The contact model: the rope over the sheave, the drum, the winch stroke.
 
-use crate::input::{AhcMode, Scene};
 use crate::contact::SheaveGeometry;
 use crate::env::vessel::ShipMotion;
 use crate::input::a_frame_points;
+use crate::input::{AhcMode, Scene};
 
 use super::Problems;
 

@@ -1,7 +1,7 @@
 //! Geometry and solver limits: the A-frame, the hanging load, rapier's chain.
 
-use crate::input::{Scene, TopMotion};
 use crate::input::a_frame_points;
+use crate::input::{Scene, TopMotion};
 
 use super::Problems;
 

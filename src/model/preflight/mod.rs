@@ -14,11 +14,11 @@ mod statics;
 
 use std::path::Path;
 
-use crate::error::{InputErrors, Result};
-use crate::input::{Scene, SeaSource, TopMotion, locate};
 use crate::env::sea::MotionRecord;
-use crate::input::source::SourceMap;
 use crate::env::vessel::ShipMotion;
+use crate::error::{InputErrors, Result};
+use crate::input::source::SourceMap;
+use crate::input::{Scene, SeaSource, TopMotion, locate};
 
 use contact::{contact_geometry, stroke};
 use geometry::geometry;

@@ -1,8 +1,8 @@
 //! Ship and top motion: start-up ramp shocks and the ship's bounds.
 
-use crate::input::{Scene, SeaSource, TopMotion};
 use crate::env::vessel::ShipMotion;
 use crate::input::a_frame_points;
+use crate::input::{Scene, SeaSource, TopMotion};
 
 use super::Problems;
 

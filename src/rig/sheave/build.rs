@@ -3,9 +3,11 @@
 
 use rapier3d_f64::prelude::*;
 
-use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
-use super::spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec};
 use super::SheaveRope;
+use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
+use super::spec::{
+    DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec,
+};
 use crate::contact::ROPE_COLLIDER;
 use crate::rig::bushing::LineSolver;
 use crate::rig::bushing::{make_joint, make_joint_from};
@@ -91,8 +93,8 @@ impl SheaveRope {
         ip.dt = spec.dt_s;
         ip.num_solver_iterations = spec.substeps;
         ip.num_internal_pgs_iterations = spec.pgs_iterations;
-        // The stabilization pass made fine stiff chains blow up (measured); contacts
-        // are corrected in the main pass instead.
+        // No stabilization pass: it made fine stiff chains blow up; contacts are
+        // corrected in the main pass (docs/contact.md).
         ip.num_internal_stabilization_iterations = 0;
         ip.friction_model = FrictionModel::Coulomb;
         // Table 4's penetration depth (0.1 mm) as the contact slop; rapier's default
@@ -100,16 +102,14 @@ impl SheaveRope {
         ip.normalized_allowed_linear_error = 1e-4;
         ip.normalized_prediction_distance = 0.005;
         // Fresh manifolds every step: a turning wheel under a sliding rope is
-        // exactly what recycled (world-frozen) contact points get wrong.
-        // (Clustering merges per-point friction: measured, it moved the capstan
-        // ratio from 1.85 to 2.03.)
+        // exactly what recycled (world-frozen) contact points get wrong; no
+        // clustering, which merges per-point friction (docs/contact.md).
         ip.contact_recycling = false;
         ip.contact_clustering = false;
         // Stiff, critically damped contact correction (Table 4: 0.1 mm). rapier's
         // default (30 Hz, ζ = 10) lets a mass-scaled segment sink millimetres under
-        // the wrap's load: onto the groove's flanks, where it wedges (measured,
-        // 5.5 % of spurious friction in the capstan ratio), and into a drum's
-        // barrel, where the wound rope lost two thirds of its tension.
+        // the wrap's load, onto the groove's flanks and into a drum's barrel
+        // (docs/contact.md).
         ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
         ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
         if spec.solver == LineSolver::Direct {

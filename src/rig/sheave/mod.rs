@@ -14,8 +14,8 @@
 
 use rapier3d_f64::prelude::*;
 
-use super::bushing::{JointAxial, RopeJoint, joint_axial, joint_solver_tension};
 use super::body::axle_speed_rad_s;
+use super::bushing::{JointAxial, RopeJoint, joint_axial, joint_solver_tension};
 use crate::contact::{
     ContactReport, EscapeState, ImpactLaw, SheaveGeometry, contact_report, escaped,
     groove_coordinates,
@@ -26,7 +26,9 @@ mod path;
 mod spec;
 
 pub use path::tangent_angles;
-pub use spec::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec};
+pub use spec::{
+    DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec,
+};
 
 /// The bodies and joints of the local model, in a world owned elsewhere.
 #[derive(Debug, Clone)]

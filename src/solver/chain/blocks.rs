@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 /// K·I + (k_axis − K)·x·xᵀ: a diagonal bushing matrix in world axes.
+#[inline]
 pub(super) fn axial_matrix(x: &Vector3<f64>, k_axis: f64, k_other: f64) -> Matrix3<f64> {
     Matrix3::identity() * k_other + x * x.transpose() * (k_axis - k_other)
 }
@@ -15,6 +16,7 @@ pub(super) fn axial_matrix(x: &Vector3<f64>, k_axis: f64, k_other: f64) -> Matri
 /// P = [[I, X], [0, I]], X = −[r]× (the map from a body's velocity to its
 /// anchor's). They share the products Sl·Xₐ and Sl·X_b (Sl is symmetric, so
 /// Xᵀ·Sl = (Sl·X)ᵀ).
+#[inline]
 pub(super) fn bushing_blocks(
     sl: &Matrix3<f64>,
     sr: &Matrix3<f64>,
@@ -36,6 +38,7 @@ pub(super) fn bushing_blocks(
 }
 
 /// [[Sl, R], [Lᵀ, Xᵀ·R]]: Pₐᵀ·diag(Sl, 0)·P_b with R = Sl·X_b, L = Sl·Xₐ, X = Xₐ.
+#[inline]
 fn block(
     sl: &Matrix3<f64>,
     right: &Matrix3<f64>,
@@ -53,6 +56,7 @@ fn block(
 
 /// Pᵀ·S·P for a point spring-damper S (3×3, symmetric) at the lever with
 /// cross-matrix `r`: a contact's block on its body.
+#[inline]
 pub(crate) fn point_block(s: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix6<f64> {
     let x = -r;
     let a = s * x;
@@ -61,6 +65,7 @@ pub(crate) fn point_block(s: &Matrix3<f64>, r: &Matrix3<f64>) -> Matrix6<f64> {
 
 /// Pᵀ·(f, t) for P as in [`bushing_blocks`]: the generalized force of a force f at the
 /// anchor and a torque t on a body whose anchor lever is p: (f, p × f + t).
+#[inline]
 pub(crate) fn lever(f: &Vector3<f64>, t: &Vector3<f64>, p: &Matrix3<f64>) -> Vector6<f64> {
     let ang = p * f + t;
     Vector6::new(f.x, f.y, f.z, ang.x, ang.y, ang.z)
@@ -79,6 +84,7 @@ pub(super) struct Chol6 {
 // Index loops read as the triangular formulas they are.
 #[allow(clippy::needless_range_loop)]
 impl Chol6 {
+    #[inline]
     pub(super) fn new(m: &Matrix6<f64>) -> Option<Chol6> {
         let a = m.as_slice(); // column-major; symmetric, so also row-major
         let mut l = [[0.0; 6]; 6];
@@ -106,6 +112,7 @@ impl Chol6 {
         Some(Chol6 { l, inv })
     }
 
+    #[inline]
     fn solve_in_place(&self, x: &mut [f64]) {
         for i in 1..6 {
             let mut s = x[i];
@@ -126,6 +133,7 @@ impl Chol6 {
         }
     }
 
+    #[inline]
     pub(super) fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         let mut x = *b;
         self.solve_in_place(x.as_mut_slice());
@@ -135,6 +143,7 @@ impl Chol6 {
     /// For the block U below this one: D′⁻¹·U (the sweep's gain) and Uᵀ·D′⁻¹·U
     /// (what the next block loses), the latter as Wᵀ·D⁻¹·W with W = L⁻¹·U, which
     /// is symmetric and so costs half a product.
+    #[inline]
     pub(super) fn gain_and_schur(&self, u: &Matrix6<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
         let mut w = *u;
         for col in w.as_mut_slice().chunks_exact_mut(6) {
@@ -183,6 +192,7 @@ impl Chol6 {
 /// it a short, light segment's rotation under the line's tension is integrated
 /// explicitly (ω·h about 1 for the 0.1 m rope over the sheave) and runs away.
 /// A pushing lever (r·f < 0) adds nothing.
+#[inline]
 pub(super) fn add_geometric(diag: &mut Matrix6<f64>, r: &Vector3<f64>, f: &Vector3<f64>, h: f64) {
     let rf = r.dot(f);
     let r2 = r.norm_squared();
@@ -196,10 +206,12 @@ pub(super) fn add_geometric(diag: &mut Matrix6<f64>, r: &Vector3<f64>, f: &Vecto
 
 /// Velocity of the anchor with lever cross-matrix `r` of a body moving with `v`
 /// (linear, angular).
+#[inline]
 pub(crate) fn anchor_velocity(v: &Vector6<f64>, r: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2]) - r * Vector3::new(v[3], v[4], v[5])
 }
 
+#[inline]
 pub(crate) fn velocity(b: &RigidBody) -> Vector6<f64> {
     let (v, w) = (b.linvel(), b.angvel());
     Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)

@@ -3,7 +3,6 @@
 
 use rapier3d_f64::prelude::*;
 
-
 /// A drum's spin as an unknown of the direct solve
 /// ([`Term::Drive`](super::Term::Drive)): the body turns on its axle
 /// (local Y) relative to its mount, driven by the winch motor, a speed loop of

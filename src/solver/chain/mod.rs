@@ -19,7 +19,9 @@ use rapier3d_f64::prelude::*;
 
 use crate::math::{skew, to_vector, v3};
 use crate::rig::{RopeJoint, body_motion};
-use blocks::{Chol6, add_geometric, anchor_velocity, axial_matrix, bushing_blocks, lever, velocity};
+use blocks::{
+    Chol6, add_geometric, anchor_velocity, axial_matrix, bushing_blocks, lever, velocity,
+};
 
 mod attach;
 mod blocks;
@@ -182,7 +184,10 @@ impl DirectChain {
             self.bodies[0].free = false;
         }
         assert!(
-            !self.terms.iter().any(|t| std::mem::discriminant(t) == std::mem::discriminant(&term)),
+            !self
+                .terms
+                .iter()
+                .any(|t| std::mem::discriminant(t) == std::mem::discriminant(&term)),
             "one term of each kind: a second sheave needs a border row of its own"
         );
         self.terms.push(term);

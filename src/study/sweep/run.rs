@@ -6,8 +6,8 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
-use crate::error::{Error, Result};
 use crate::env::vessel::ShipMotion;
+use crate::error::{Error, Result};
 
 use super::resume::previous_results;
 use super::tables::write_tables;
