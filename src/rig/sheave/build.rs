@@ -4,13 +4,77 @@
 use rapier3d_f64::prelude::*;
 
 use super::SheaveRope;
-use super::path::{DrumPath, drum_path, pitch_along, tangent_angles};
+use super::path::{DrumPath, RopePath, rope_path};
 use super::spec::{
     DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, DrumParts, DrumSpec, End, SheaveRopeSpec,
 };
 use crate::contact::ROPE_COLLIDER;
 use crate::rig::bushing::LineSolver;
 use crate::rig::bushing::{make_joint, make_joint_from};
+
+/// The wheel on its mount at the spec's origin: the mount (kinematic or fixed),
+/// the wheel body with its inertia, its grooved collider, and the revolute joint
+/// if it turns.
+fn build_wheel(
+    world: &mut PhysicsWorld,
+    spec: &SheaveRopeSpec,
+    wheel_groups: InteractionGroups,
+) -> (
+    RigidBodyHandle,
+    RigidBodyHandle,
+    ColliderHandle,
+    Option<ImpulseJointHandle>,
+) {
+    let g = spec.geometry;
+    let o = spec.origin;
+    let mount = world.bodies.insert(
+        if spec.mount_kinematic {
+            RigidBodyBuilder::kinematic_position_based()
+        } else {
+            RigidBodyBuilder::fixed()
+        }
+        .pose(o)
+        .build(),
+    );
+    let wheel_builder = if spec.free_wheel {
+        RigidBodyBuilder::dynamic()
+    } else {
+        RigidBodyBuilder::fixed()
+    };
+    let i_axle = g.inertia_kg_m2();
+    let wheel = world.bodies.insert(
+        wheel_builder
+            .pose(o)
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                g.mass_kg,
+                Vector::new(0.5 * i_axle, i_axle, 0.5 * i_axle),
+            ))
+            .build(),
+    );
+    let wheel_collider = world.colliders.insert_with_parent(
+        ColliderBuilder::new(g.shape())
+            .density(0.0)
+            .friction(spec.friction)
+            .collision_groups(wheel_groups)
+            .build(),
+        wheel,
+        &mut world.bodies,
+    );
+    let wheel_joint = spec.free_wheel.then(|| {
+        world.impulse_joints.insert(
+            mount,
+            wheel,
+            RevoluteJointBuilder::new(Vector::Y)
+                .motor_model(MotorModel::ForceBased)
+                .contacts_enabled(false)
+                .build(),
+            true,
+        )
+    });
+    (mount, wheel, wheel_collider, wheel_joint)
+}
 
 /// The drum body (barrel and two flanges, rope colliding with them), on a
 /// revolute joint to `mount` with a speed-controlled motor (none when the
@@ -126,70 +190,17 @@ impl SheaveRope {
     /// end B, each joint pre-stretched for the spec's initial tension.
     pub fn build(world: &mut PhysicsWorld, spec: &SheaveRopeSpec) -> SheaveRope {
         let g = spec.geometry;
-        let rp = g.pitch_radius_m;
         let pitch = spec.segment_length_m;
-        // With a drum, leg 1 is the rope wound on it and the free span, which
-        // leaves the drum and meets the sheave on their common upper tangent.
-        let drum_path = spec.drum.map(|d| drum_path(&d, rp, pitch, g.rope_radius_m));
-        let (mut phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
-        if let Some(dp) = &drum_path {
-            phi_a = dp.phi_sheave;
-        }
-        let tau = std::f64::consts::TAU;
-        let wrap = (phi_a - phi_b).rem_euclid(tau);
-        let ta = [rp * phi_a.cos(), rp * phi_a.sin()];
-        let tb = [rp * phi_b.cos(), rp * phi_b.sin()];
-        let a = drum_path.as_ref().map_or(spec.end_a.0, |dp| dp.verts[0]);
-        let b = spec.end_b.0;
-        let dist =
-            |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
-        let (l1, l3) = (dist(a, ta), dist(tb, b));
+        let RopePath {
+            verts,
+            arc_start,
+            arc_end,
+            wrap_rad: wrap,
+            drum: drum_path,
+        } = rope_path(spec);
         // Axial strain of the initial tension: every segment is laid that much
         // shorter than its chord, so each joint starts stretched by T/K.
         let strain = spec.initial_tension_n.max(0.0) / (spec.axial_scale * spec.rope.ea());
-        // Lay the joints (vertices) one pitch apart: up leg 1, round the wheel on
-        // the circle whose chords' midpoints lie on the pitch circle, down leg 2.
-        // End B lands on the last vertex, within a pitch of where asked.
-        let mut verts: Vec<[f64; 2]> = match &drum_path {
-            Some(dp) => dp.verts.clone(),
-            None => {
-                let mut v = vec![a];
-                let d1 = [(ta[0] - a[0]) / l1, (ta[1] - a[1]) / l1];
-                let mut u = pitch;
-                while u <= l1 {
-                    v.push([a[0] + d1[0] * u, a[1] + d1[1] * u]);
-                    u += pitch;
-                }
-                v
-            }
-        };
-        let arc_start = verts.len() - 1;
-        let dphi = 2.0 * (pitch / (2.0 * rp)).atan();
-        let rv = rp / (dphi / 2.0).cos();
-        let v = verts[arc_start];
-        let nv = (v[0] * v[0] + v[1] * v[1]).sqrt();
-        let c = ((rv * rv + nv * nv - pitch * pitch) / (2.0 * rv * nv)).clamp(-1.0, 1.0);
-        let mut phi = v[1].atan2(v[0]);
-        // Unwrap so that the travel (clockwise) decreases the angle from phi_a.
-        while phi < phi_a - std::f64::consts::PI {
-            phi += tau;
-        }
-        while phi > phi_a + std::f64::consts::PI {
-            phi -= tau;
-        }
-        phi -= c.acos();
-        let phi_end = phi_a - wrap;
-        while phi >= phi_end {
-            verts.push([rv * phi.cos(), rv * phi.sin()]);
-            phi -= dphi;
-        }
-        let arc_end = verts.len() - 1;
-        let d2 = [(b[0] - tb[0]) / l3, (b[1] - tb[1]) / l3];
-        let mut u = pitch_along(verts[arc_end], tb, d2, pitch);
-        while u <= l3 + 0.5 * pitch {
-            verts.push([tb[0] + d2[0] * u, tb[1] + d2[1] * u]);
-            u += pitch;
-        }
         let n = verts.len() - 1;
         let vec3 = |p: [f64; 2]| Vector::new(p[0], 0.0, p[1]);
         let seg_ends: Vec<(Vector, Vector)> = (0..n)
@@ -209,52 +220,7 @@ impl SheaveRope {
             InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
 
         let o = spec.origin;
-        let mount = world.bodies.insert(
-            if spec.mount_kinematic {
-                RigidBodyBuilder::kinematic_position_based()
-            } else {
-                RigidBodyBuilder::fixed()
-            }
-            .pose(o)
-            .build(),
-        );
-        let wheel_builder = if spec.free_wheel {
-            RigidBodyBuilder::dynamic()
-        } else {
-            RigidBodyBuilder::fixed()
-        };
-        let i_axle = g.inertia_kg_m2();
-        let wheel = world.bodies.insert(
-            wheel_builder
-                .pose(o)
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(
-                    Vector::ZERO,
-                    g.mass_kg,
-                    Vector::new(0.5 * i_axle, i_axle, 0.5 * i_axle),
-                ))
-                .build(),
-        );
-        let wheel_collider = world.colliders.insert_with_parent(
-            ColliderBuilder::new(g.shape())
-                .density(0.0)
-                .friction(spec.friction)
-                .collision_groups(wheel_groups)
-                .build(),
-            wheel,
-            &mut world.bodies,
-        );
-        let wheel_joint = spec.free_wheel.then(|| {
-            world.impulse_joints.insert(
-                mount,
-                wheel,
-                RevoluteJointBuilder::new(Vector::Y)
-                    .motor_model(MotorModel::ForceBased)
-                    .contacts_enabled(false)
-                    .build(),
-                true,
-            )
-        });
+        let (mount, wheel, wheel_collider, wheel_joint) = build_wheel(world, spec, wheel_groups);
 
         let radius = g.rope_radius_m;
         let chord: Vec<f64> = seg_ends.iter().map(|(a, b)| (*b - *a).length()).collect();

@@ -1,7 +1,7 @@
 //! The rope's path laid at t = 0: over the top of the wheel, and from a drum's
 //! anchor round its barrel to the sheave.
 
-use super::spec::DrumSpec;
+use super::spec::{DrumSpec, SheaveRopeSpec};
 
 /// The rope path from a drum's anchor to the sheave: the vertices of the rope
 /// wound on the barrel and of the graded free span, and where the span meets the
@@ -105,4 +105,92 @@ pub fn tangent_angles(a: [f64; 2], b: [f64; 2], r: f64) -> (f64, f64) {
         alpha
     };
     (pick(a, true), pick(b, false))
+}
+
+/// The rope's vertices (joint positions, wheel frame x–z) as laid at t = 0.
+pub(super) struct RopePath {
+    /// From end A (or the drum's anchor) over the wheel to end B.
+    pub(super) verts: Vec<[f64; 2]>,
+    /// Vertices where the arc on the wheel starts and ends.
+    pub(super) arc_start: usize,
+    pub(super) arc_end: usize,
+    /// Wrap angle of the path on the wheel (rad).
+    pub(super) wrap_rad: f64,
+    /// The drum's part of it, when the drum is modelled.
+    pub(super) drum: Option<DrumPath>,
+}
+
+/// Lays the joints (vertices) one pitch apart: up leg 1 (or round the drum and
+/// along its free span), round the wheel on the circle whose chords' midpoints
+/// lie on the pitch circle, down leg 2. End B lands on the last vertex, within a
+/// pitch of where asked.
+pub(super) fn rope_path(spec: &SheaveRopeSpec) -> RopePath {
+    let g = spec.geometry;
+    let rp = g.pitch_radius_m;
+    let pitch = spec.segment_length_m;
+    // With a drum, leg 1 is the rope wound on it and the free span, which
+    // leaves the drum and meets the sheave on their common upper tangent.
+    let drum_path = spec.drum.map(|d| drum_path(&d, rp, pitch, g.rope_radius_m));
+    let (mut phi_a, phi_b) = tangent_angles(spec.end_a.0, spec.end_b.0, rp);
+    if let Some(dp) = &drum_path {
+        phi_a = dp.phi_sheave;
+    }
+    let tau = std::f64::consts::TAU;
+    let wrap = (phi_a - phi_b).rem_euclid(tau);
+    let ta = [rp * phi_a.cos(), rp * phi_a.sin()];
+    let tb = [rp * phi_b.cos(), rp * phi_b.sin()];
+    let a = drum_path.as_ref().map_or(spec.end_a.0, |dp| dp.verts[0]);
+    let b = spec.end_b.0;
+    let dist = |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+    let (l1, l3) = (dist(a, ta), dist(tb, b));
+    // Lay the joints (vertices) one pitch apart: up leg 1, round the wheel on
+    // the circle whose chords' midpoints lie on the pitch circle, down leg 2.
+    // End B lands on the last vertex, within a pitch of where asked.
+    let mut verts: Vec<[f64; 2]> = match &drum_path {
+        Some(dp) => dp.verts.clone(),
+        None => {
+            let mut v = vec![a];
+            let d1 = [(ta[0] - a[0]) / l1, (ta[1] - a[1]) / l1];
+            let mut u = pitch;
+            while u <= l1 {
+                v.push([a[0] + d1[0] * u, a[1] + d1[1] * u]);
+                u += pitch;
+            }
+            v
+        }
+    };
+    let arc_start = verts.len() - 1;
+    let dphi = 2.0 * (pitch / (2.0 * rp)).atan();
+    let rv = rp / (dphi / 2.0).cos();
+    let v = verts[arc_start];
+    let nv = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    let c = ((rv * rv + nv * nv - pitch * pitch) / (2.0 * rv * nv)).clamp(-1.0, 1.0);
+    let mut phi = v[1].atan2(v[0]);
+    // Unwrap so that the travel (clockwise) decreases the angle from phi_a.
+    while phi < phi_a - std::f64::consts::PI {
+        phi += tau;
+    }
+    while phi > phi_a + std::f64::consts::PI {
+        phi -= tau;
+    }
+    phi -= c.acos();
+    let phi_end = phi_a - wrap;
+    while phi >= phi_end {
+        verts.push([rv * phi.cos(), rv * phi.sin()]);
+        phi -= dphi;
+    }
+    let arc_end = verts.len() - 1;
+    let d2 = [(b[0] - tb[0]) / l3, (b[1] - tb[1]) / l3];
+    let mut u = pitch_along(verts[arc_end], tb, d2, pitch);
+    while u <= l3 + 0.5 * pitch {
+        verts.push([tb[0] + d2[0] * u, tb[1] + d2[1] * u]);
+        u += pitch;
+    }
+    RopePath {
+        verts,
+        arc_start,
+        arc_end,
+        wrap_rad: wrap,
+        drum: drum_path,
+    }
 }
