@@ -94,32 +94,55 @@ fn imports(src: &Path, module: &[String], text: &str) -> BTreeSet<Vec<String>> {
                 base.pop();
                 rest = r;
             }
-            let path: Vec<String> = rest
-                .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
-                .next()
-                .unwrap_or("")
-                .split("::")
-                .filter(|s| !s.is_empty())
-                .map(String::from)
-                .collect();
-            let mut target = base.clone();
-            let mut found = base;
-            for seg in path {
-                target.push(seg);
-                let f = src.join(target.join("/")).with_extension("rs");
-                let d = src.join(target.join("/")).join("mod.rs");
-                if f.is_file() || d.is_file() {
-                    found = target.clone();
-                } else {
-                    break;
-                }
-            }
-            if !found.is_empty() {
-                out.insert(found);
-            }
+            resolve(src, base, rest, &mut out);
         }
     }
     out
+}
+
+/// Adds to `out` the deepest module file that the path at the start of `rest`
+/// names below `base`; a `{…}` group adds each of its paths.
+fn resolve(src: &Path, base: Vec<String>, rest: &str, out: &mut BTreeSet<Vec<String>>) {
+    let head: &str = rest
+        .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+        .next()
+        .unwrap_or("");
+    let mut target = base.clone();
+    let mut found = base;
+    for seg in head.split("::").filter(|s| !s.is_empty()) {
+        target.push(seg.to_string());
+        let f = src.join(target.join("/")).with_extension("rs");
+        let d = src.join(target.join("/")).join("mod.rs");
+        if f.is_file() || d.is_file() {
+            found = target.clone();
+        } else {
+            break;
+        }
+    }
+    // `a::{b, c::d}`: each item of the group, from where the path reached.
+    if found == target
+        && let Some(group) = rest[head.len()..].strip_prefix('{')
+    {
+        let (mut depth, mut start) = (0usize, 0usize);
+        for (i, c) in group.char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' if depth == 0 => {
+                    resolve(src, found.clone(), group[start..i].trim(), out);
+                    break;
+                }
+                '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    resolve(src, found.clone(), group[start..i].trim(), out);
+                    start = i + 1;
+                }
+                _ => {}
+            }
+        }
+    }
+    if !found.is_empty() {
+        out.insert(found);
+    }
 }
 
 struct Tree {
