@@ -10,8 +10,8 @@
 //! physics is built from the scene), the specs build the rapier world ([`rig`]),
 //! a [`model::sim::Simulation`] steps it through a rope solver
 //! ([`solver::RopeSolver`]), and observers ([`observe::Observer`]) take the
-//! series, the events and the recording. Below [`input`], nothing knows the scene
-//! file: [`env`](mod@env) (sea, ship), [`rope`], [`control`] (AHC), [`contact`] (groove,
+//! series, the events and the recording. Below [`input`], nothing reads a
+//! [`Scene`]: [`env`](mod@env) (sea, ship), [`rope`], [`control`] (AHC), [`contact`] (groove,
 //! contact law, escape), [`rig`] and [`solver`] take plain parameters.
 //! Equations are named after the paper's numbers.
 

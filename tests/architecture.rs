@@ -1,6 +1,11 @@
 //! The source tree keeps its shape (docs/architecture.md): imports run one way
 //! down the layers, no two files of one layer import each other in a circle, and
 //! no source file grows past 600 lines.
+//!
+//! Imports are read from the code's `crate::` and `super::` paths (grouped ones
+//! too, and the crate root's re-exports), comments and string literals left out
+//! line by line, up to a file's `#[cfg(test)]` tests. A `mod.rs` declaring and
+//! re-exporting its children is not counted as importing them.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -94,7 +99,40 @@ fn imports(src: &Path, module: &[String], text: &str) -> BTreeSet<Vec<String>> {
                 base.pop();
                 rest = r;
             }
+            // `crate::Scene`: an item the crate root re-exports names its module.
+            if start == "crate::" {
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                if let Some(m) = root_exports(src).get(&name) {
+                    out.insert(vec![m.clone()]);
+                    continue;
+                }
+            }
             resolve(src, base, rest, &mut out);
+        }
+    }
+    out
+}
+
+/// The items `src/lib.rs` re-exports (`pub use module::{A, B};`), each with the
+/// top-level module it comes from.
+fn root_exports(src: &Path) -> BTreeMap<String, String> {
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    let mut out = BTreeMap::new();
+    for line in lib.lines() {
+        let Some(rest) = line.trim().strip_prefix("pub use ") else {
+            continue;
+        };
+        let Some((module, items)) = rest.trim_end_matches(';').split_once("::") else {
+            continue;
+        };
+        for item in items.trim_matches(|c| c == '{' || c == '}').split(',') {
+            let item = item.trim().rsplit("::").next().unwrap_or("").to_string();
+            if !item.is_empty() {
+                out.insert(item, module.to_string());
+            }
         }
     }
     out

@@ -1,4 +1,5 @@
-//! The hoisting sheave's groove and flanges, from the scene and the rope: the
+//! The hoisting sheave's groove and flanges, from the sheave's and the rope's
+//! dimensions: the
 //! dimensions both contact paths read, and the parry shape of rapier's.
 //!
 //! Frame: the sheave body's local Y is its axle; the groove's mid-plane is local
@@ -9,7 +10,8 @@ use rapier3d_f64::prelude::*;
 /// Points per circle in the polyhedral flanks (chord sag 0.05 % of the radius).
 const CIRCLE_POINTS: usize = 96;
 
-/// Groove and flange dimensions of a sheave, derived from the scene and rope.
+/// Groove and flange dimensions of a sheave, derived from its and the rope's
+/// dimensions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SheaveGeometry {
     /// Rope-centre (pitch) radius with the rope on the groove bottom.

@@ -38,7 +38,7 @@ impl IsolatedSheave {
             chain
                 .apply(&mut self.world, &mut [], &mut self.rig.joints)
                 .expect("the direct solve of the sheave model");
-            self.rig.read_direct(chain);
+            self.rig.solved_reports = chain.contact_reports();
         }
         self.world.step();
     }

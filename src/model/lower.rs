@@ -1,5 +1,5 @@
 //! The one step from a validated [`Scene`] to the plain parameters the physics is
-//! built from: below `input`, nothing knows the scene file.
+//! built from: below `input`, nothing reads a [`Scene`].
 
 use std::path::Path;
 
@@ -13,14 +13,14 @@ use rapier3d_f64::math::{Pose, Vector};
 use crate::contact::ImpactLaw;
 use crate::input::AhcMode;
 use crate::input::{
-    Contact, LineSolver, MotionModel, Scene, SeaSource, SpectrumKind, TopMotion, a_frame_points,
+    Contact, Model, MotionModel, Scene, SeaSource, SpectrumKind, TopMotion, a_frame_points,
 };
 use crate::model::flexible::sheave::SheaveStationSpec;
-use crate::model::flexible::spec::{AhcSpec, DrumBodySpec, FlexibleSpec, TopSpec};
-use crate::model::flexible::{FlexibleSim, columns_for};
+use crate::model::flexible::spec::{AhcSpec, FlexibleSpec, TopSpec};
+use crate::model::flexible::{self, FlexibleSim};
 use crate::model::rigid::RigidParams;
 use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
-use crate::rig::drum::SPEED_GAIN_N_M_S_RAD;
+use crate::rig::drum::{DrumBodySpec, SPEED_GAIN_N_M_S_RAD};
 use crate::rig::line::{LineSpec, LoadSpec, WorldSpec};
 use crate::rig::sheave::{DrumSpec, End, SheaveRopeSpec, tangent_angles};
 
@@ -139,7 +139,7 @@ pub fn line(scene: &Scene) -> LineSpec {
         plan: scene.rope.segments.clone(),
         length_m: scene.rope.length_m,
         prestretch: scene.rope.prestretch,
-        implicit: sim.line_solver == LineSolver::Direct,
+        solver: sim.line_solver,
         water,
         rope_drag: RopeDrag {
             diameter_m: scene.rope.diameter_m,
@@ -271,8 +271,6 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
     let ship = scene.bare_line.is_none();
     Ok(FlexibleSpec {
         dt_s: s.dt_s,
-        steps: (s.duration_s / s.dt_s).round() as u64,
-        output_every: (s.output_interval_s / s.dt_s).round().max(1.0) as u64,
         top,
         ahc: AhcSpec {
             settings: scene.ahc.clone(),
@@ -281,7 +279,6 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
         },
         seed: scene.sea.seed,
         static_top_n: scene.static_top_tension_n(),
-        load_submerged_weight_n: scene.load_submerged_weight_n(),
         line: line(scene),
         sheave: match (&scene.contact, ship) {
             (Some(c), true) => Some(sheave_station(scene, c)),
@@ -294,7 +291,7 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
             max_torque_n_m: scene.drum_torque_limit_n_m(),
         }),
         impedance_n_s_m: (scene.rope_props().ea() * scene.rope.mass_per_length_kg_m).sqrt(),
-        columns: columns_for(scene),
+        columns: flexible_columns(scene),
     })
 }
 
@@ -348,4 +345,44 @@ pub fn rigid(s: &Scene) -> RigidParams {
         dt_s: s.simulation.dt_s,
         initial_swing_rad: s.simulation.initial_swing_deg.to_radians(),
     }
+}
+
+/// How a run of a scene is stepped and what it outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunShape {
+    /// Steps to run.
+    pub steps: u64,
+    /// Steps between output rows.
+    pub output_every: u64,
+    /// Output columns (name, unit).
+    pub columns: Vec<(&'static str, &'static str)>,
+    /// The load's weight in water (N), for the event log.
+    pub load_submerged_weight_n: f64,
+}
+
+/// The run shape of a validated scene.
+pub fn run_shape(scene: &Scene) -> RunShape {
+    let s = &scene.simulation;
+    RunShape {
+        steps: (s.duration_s / s.dt_s).round() as u64,
+        output_every: (s.output_interval_s / s.dt_s).round().max(1.0) as u64,
+        columns: match scene.model {
+            Model::Rigid => crate::model::rigid::COLUMNS.to_vec(),
+            Model::Flexible => flexible_columns(scene),
+        },
+        load_submerged_weight_n: scene.load_submerged_weight_n(),
+    }
+}
+
+/// The output columns of a flexible run of `scene`: [`COLUMNS`](crate::model::flexible::COLUMNS), and the contact
+/// model's when it has a ship and `[contact]`.
+fn flexible_columns(scene: &Scene) -> Vec<(&'static str, &'static str)> {
+    let mut c = flexible::COLUMNS.to_vec();
+    if let (Some(k), None) = (&scene.contact, &scene.bare_line) {
+        c.extend_from_slice(flexible::sheave::COLUMNS);
+        if k.drum {
+            c.extend_from_slice(flexible::sheave::DRUM_COLUMNS);
+        }
+    }
+    c
 }

@@ -1,11 +1,11 @@
-//! Running a scene: the model it names, stepped by [`drive`] with the observers
+//! Running a scene: the model it names, stepped by [`run_steps`] with the observers
 //! the run asks for.
 
 use std::path::Path;
 
 use super::flexible::FlexibleSim;
 use super::rigid::RigidSim;
-use super::sim::{Simulation, drive};
+use super::sim::{Simulation, run_steps};
 use crate::env::vessel::ShipMotion;
 use crate::error::Error;
 use crate::input::{Model, Scene};
@@ -23,13 +23,8 @@ pub fn simulate(
     rec: Option<&mut Recorder>,
     csv: Option<&Path>,
 ) -> (TimeSeries, Option<Error>) {
-    let s = &scene.simulation;
-    let steps = (s.duration_s / s.dt_s).round() as u64;
-    let every = (s.output_interval_s / s.dt_s).round().max(1.0) as u64;
-    let mut series = match scene.model {
-        Model::Rigid => TimeSeries::new(super::rigid::COLUMNS),
-        Model::Flexible => TimeSeries::new(&super::flexible::columns_for(scene)),
-    };
+    let shape = super::lower::run_shape(scene);
+    let mut series = TimeSeries::new(&shape.columns);
     if let Some(p) = csv
         && let Err(e) = series.stream_to(p)
     {
@@ -46,11 +41,11 @@ pub fn simulate(
     };
     let mut log = rec
         .is_some()
-        .then(|| EventLog::new(sim.columns(), scene.load_submerged_weight_n()))
+        .then(|| EventLog::new(&shape.columns, shape.load_submerged_weight_n))
         .flatten();
     let mut out = SeriesObserver {
         series: &mut series,
-        every,
+        every: shape.output_every,
     };
     let mut observers: Vec<&mut dyn Observer> = vec![&mut out];
     if let Some(r) = rec {
@@ -59,7 +54,7 @@ pub fn simulate(
     if let Some(l) = &mut log {
         observers.push(l);
     }
-    let err = drive(sim.as_mut(), steps, &mut observers);
+    let err = run_steps(sim.as_mut(), shape.steps, &mut observers);
     (series, err)
 }
 

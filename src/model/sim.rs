@@ -41,7 +41,7 @@ pub trait Simulation: Drawable {
 
 /// Runs `sim` to `steps` steps, handing its rows to `observers`. Returns the
 /// error that stopped it early, if any (a Ctrl-C is [`Error::Interrupted`]).
-pub fn drive(
+pub fn run_steps(
     sim: &mut dyn Simulation,
     steps: u64,
     observers: &mut [&mut dyn Observer],

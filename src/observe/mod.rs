@@ -33,7 +33,7 @@ pub trait Drawable {
 }
 
 /// Something that watches a run step by step. The step loop
-/// ([`crate::model::run`]) hands every observer the rows it asks for, the run's
+/// ([`crate::model::sim::run_steps`]) hands every observer the rows it asks for, the run's
 /// events, its last row when it stops early, and its figures at the end.
 pub trait Observer {
     /// Whether it samples the state after `step` steps.

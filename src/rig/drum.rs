@@ -22,6 +22,19 @@ pub const SPEED_GAIN_N_M_S_RAD: f64 = 2.0e6;
 /// Payout-error gain of the outer loop, K_p (1/s).
 pub const POSITION_GAIN: f64 = 50.0;
 
+/// The winch drum as a body of its own (without the rope wound on it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrumBodySpec {
+    /// Axle position (world, at rest; m).
+    pub position_m: [f64; 3],
+    /// Rotational inertia of drum and drive (kg·m²).
+    pub inertia_kg_m2: f64,
+    /// Radius the rope runs at (m).
+    pub radius_m: f64,
+    /// The motor's torque limit (N·m).
+    pub max_torque_n_m: f64,
+}
+
 /// The drum in a rig's world.
 #[derive(Debug, Clone)]
 pub struct WinchDrum {
@@ -48,19 +61,18 @@ pub struct WinchDrum {
 }
 
 impl WinchDrum {
-    /// Adds the drum to `world` at `position` (its axle along world y), with
-    /// rotational inertia `inertia_kg_m2`, barrel radius `radius_m` and motor torque
-    /// limit `max_torque_n_m`, turning at the line speed `speed0_m_s` with
-    /// `payout0_m` paid out at t = 0.
+    /// Adds the drum of `spec` to `world` (its axle along world y), turning at
+    /// the line speed `speed0_m_s` with `payout0_m` paid out at t = 0.
     pub fn build(
         world: &mut PhysicsWorld,
-        position: Vector,
-        inertia_kg_m2: f64,
-        radius_m: f64,
-        max_torque_n_m: f64,
+        spec: &DrumBodySpec,
         payout0_m: f64,
         speed0_m_s: f64,
     ) -> WinchDrum {
+        let [x, y, z] = spec.position_m;
+        let position = Vector::new(x, y, z);
+        let (inertia_kg_m2, radius_m, max_torque_n_m) =
+            (spec.inertia_kg_m2, spec.radius_m, spec.max_torque_n_m);
         let mount = world
             .bodies
             .insert(RigidBodyBuilder::fixed().translation(position).build());
@@ -222,7 +234,13 @@ mod tests {
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = 0.002;
         let (r, t) = (0.5, 80.0e3);
-        let mut drum = WinchDrum::build(&mut world, Vector::ZERO, 2000.0, r, f64::MAX, 0.0, 0.0);
+        let spec = DrumBodySpec {
+            position_m: [0.0; 3],
+            inertia_kg_m2: 2000.0,
+            radius_m: r,
+            max_torque_n_m: f64::MAX,
+        };
+        let mut drum = WinchDrum::build(&mut world, &spec, 0.0, 0.0);
         for _ in 0..2000 {
             drum.command(&mut world, 0.0, 0.0);
             drum.pull(&mut world, t);

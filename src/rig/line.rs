@@ -9,6 +9,7 @@
 use rapier3d_f64::prelude::*;
 
 use super::body::q0;
+use super::bushing::LineSolver;
 use super::bushing::{JointAxial, RopeJoint, joint_axial, make_joint};
 use crate::env::hydro::{LoadHydro, RopeDrag, Water, load_force, segment_force};
 use crate::rope::RopeProps;
@@ -64,9 +65,9 @@ pub struct LineSpec {
     pub length_m: f64,
     /// Whether the line starts stretched to static equilibrium.
     pub prestretch: bool,
-    /// Whether the bushings are force elements of the implicit solve (rapier
-    /// joints otherwise).
-    pub implicit: bool,
+    /// Who solves the bushings: rapier's joints, or the implicit solve (then they
+    /// are force elements).
+    pub solver: LineSolver,
     /// The water.
     pub water: Water,
     /// The rope's drag.
@@ -203,7 +204,8 @@ impl Rig {
         // rope above it in the same solve. A line hung from a dynamic body in
         // rapier's solve (the contact model's rope with rapier's joints) keeps
         // rapier's joints.
-        let direct = spec.implicit && (above_implicit || !world.bodies[top_body].is_dynamic());
+        let direct = spec.solver == LineSolver::Direct
+            && (above_implicit || !world.bodies[top_body].is_dynamic());
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;

@@ -90,10 +90,7 @@ impl RopeSolver for ImplicitLine {
     }
 
     fn contact_reports(&self) -> [Option<ContactReport>; 2] {
-        [
-            self.chain.sheave().map(|w| w.report),
-            self.chain.barrel().map(|w| w.report),
-        ]
+        self.chain.contact_reports()
     }
 
     fn brake_wheel(&mut self, on: bool) {

@@ -17,7 +17,8 @@ const CONVERGENCE_STEPS: u64 = 25;
 /// (2.1·10⁴ N·s/m for the paper's wire) times the top's speed, counted twice.
 const CONVERGENCE_TOLERANCE: f64 = 0.05;
 
-/// The line's direct solve broke down at `body` ([`Rig::step`]).
+/// The line's implicit solve broke down at `body`
+/// ([`RopeSolver::step`](crate::solver::RopeSolver::step)).
 pub(super) fn solve_failed(time_s: f64, body: String) -> Error {
     Error::Numerical {
         time_s,
@@ -44,7 +45,7 @@ impl FlexibleSim<'_> {
 
     /// Stops on NaN, on a speed no part of a LARS reaches (energy growth: 100 m/s),
     /// or on a stretch no steel wire survives (2 % strain).
-    pub(super) fn check(&self) -> Result<(), Error> {
+    pub(crate) fn check(&self) -> Result<(), Error> {
         let t = self.time();
         if let Some(t0) = self.p.static_check_n
             && self.steps <= CONVERGENCE_STEPS

@@ -1,5 +1,6 @@
 //! The flexible-rope simulation: each step runs sea → ship → controller →
-//! hydrodynamic forces → rapier step, then samples the observers' quantities.
+//! hydrodynamic forces → the rope solver and rapier's step; the step loop
+//! ([`crate::model::sim::run_steps`]) samples it.
 //!
 //! The rope hangs from the hoisting point B (or a bare line's top). AHC payout is
 //! applied by lowering the rope's attachment below B by the payout, which equals
@@ -11,21 +12,20 @@ use crate::control::Controller;
 use crate::env::vessel::MotionStepper;
 use crate::env::vessel::ShipMotion;
 use crate::error::Error;
-use crate::input::Scene;
 use crate::rig::{Rig, WinchDrum};
 use crate::solver::RopeSolver;
 use crate::solver::implicit::ImplicitLine;
 use crate::solver::rapier::RapierJoints;
-use drive::{Drive, DriveState};
 use guards::solve_failed;
 use sheave::SheaveStation;
 use spec::{FlexibleSpec, TopSpec};
+use top::{TopDrive, TopState};
 
-mod drive;
 mod guards;
-mod run;
 pub mod sheave;
+mod sim;
 pub mod spec;
+mod top;
 
 /// Column names and units of the flexible model's time series.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -58,7 +58,7 @@ pub struct FlexibleSim<'a> {
     pub rig: Rig,
     /// What steps the rope's bodies.
     solver: Box<dyn RopeSolver>,
-    drive: Drive<'a>,
+    top: TopDrive<'a>,
     /// The AHC controller.
     pub controller: Controller,
     /// The rope–sheave contact model, when the scene has `[contact]`.
@@ -82,7 +82,7 @@ pub struct FlexibleSim<'a> {
     /// Last time a joint of the line was slack (s).
     last_slack_s: f64,
     /// The driven point now.
-    now: DriveState,
+    now: TopState,
 }
 
 /// A flexible run's parameters, fixed when it is built.
@@ -120,19 +120,6 @@ fn step_rig(
 /// default 2 ms).
 const RELAX_STEPS: usize = 100;
 
-/// The output columns of a flexible run of `scene`: [`COLUMNS`], and the contact
-/// model's when it has a ship and `[contact]`.
-pub fn columns_for(scene: &Scene) -> Vec<(&'static str, &'static str)> {
-    let mut c = COLUMNS.to_vec();
-    if let (Some(k), None) = (&scene.contact, &scene.bare_line) {
-        c.extend_from_slice(sheave::COLUMNS);
-        if k.drum {
-            c.extend_from_slice(sheave::DRUM_COLUMNS);
-        }
-    }
-    c
-}
-
 impl<'a> FlexibleSim<'a> {
     /// Builds the run of `spec`. `motion` drives the ship (ignored for a bare
     /// line).
@@ -150,24 +137,24 @@ impl<'a> FlexibleSim<'a> {
             columns,
             ..
         } = spec;
-        let (mut drive, top_z) = match top {
+        let (mut top, top_z) = match top {
             TopSpec::Sinusoid {
                 amplitude_m,
                 omega_rad_s,
                 ramp_s,
                 top_z_m,
             } => (
-                Drive::Sinusoid {
+                TopDrive::Sinusoid {
                     amplitude: amplitude_m,
                     omega: omega_rad_s,
                     ramp: ramp_s,
                 },
                 top_z_m,
             ),
-            TopSpec::Record { record, top_z_m } => (Drive::Record(record), top_z_m),
-            TopSpec::Still { top_z_m } => (Drive::Still, top_z_m),
+            TopSpec::Record { record, top_z_m } => (TopDrive::Record(record), top_z_m),
+            TopSpec::Still { top_z_m } => (TopDrive::Still, top_z_m),
             TopSpec::Ship { b_local } => (
-                Drive::Ship {
+                TopDrive::Ship {
                     motion,
                     b_local,
                     stepper: MotionStepper::new(dt_s),
@@ -176,8 +163,8 @@ impl<'a> FlexibleSim<'a> {
             ),
         };
         // Rest position of the driven point: ship at rest / top at rest.
-        let rest = match &drive {
-            Drive::Ship { b_local, .. } => [b_local.x, b_local.y, b_local.z],
+        let rest = match &top {
+            TopDrive::Ship { b_local, .. } => [b_local.x, b_local.y, b_local.z],
             _ => [0.0, 0.0, top_z],
         };
         let mut controller = Controller::new(
@@ -190,11 +177,11 @@ impl<'a> FlexibleSim<'a> {
         // The rope starts in static equilibrium below where the top is at t = 0, so
         // a run starts without a transient; the load's static height is referred to
         // the rest position.
-        let d0 = drive.at(0.0, top_z);
+        let d0 = top.at(0.0, top_z);
         let ws = controller.update(dt_s, d0.p[2] - rest[2], d0.v[2], static_top);
-        let (mut rig, solver, contact) = match (&sheave, &drive) {
+        let (mut rig, solver, contact) = match (&sheave, &top) {
             // One world: the rope over the sheave, and the line hanging from it.
-            (Some(station), Drive::Ship { .. }) => {
+            (Some(station), TopDrive::Ship { .. }) => {
                 let (contact, world) =
                     SheaveStation::new(station, &d0.ship, ws.payout_m, static_top);
                 let (junction, p) = contact.junction(&world);
@@ -246,19 +233,13 @@ impl<'a> FlexibleSim<'a> {
             }
         };
         let top_tension = rig.static_tension_n[0];
-        let drum = match (&drive, drum_body) {
-            (Drive::Ship { .. }, Some(d)) => {
-                let p = d.position_m;
-                Some(WinchDrum::build(
-                    &mut rig.world,
-                    V3::new(p[0], p[1], p[2]),
-                    d.inertia_kg_m2,
-                    d.radius_m,
-                    d.max_torque_n_m,
-                    ws.payout_m,
-                    ws.speed_m_s,
-                ))
-            }
+        let drum = match (&top, drum_body) {
+            (TopDrive::Ship { .. }, Some(d)) => Some(WinchDrum::build(
+                &mut rig.world,
+                &d,
+                ws.payout_m,
+                ws.speed_m_s,
+            )),
             _ => None,
         };
         // The start-up check catches rapier's iterations not converging on a long
@@ -276,7 +257,7 @@ impl<'a> FlexibleSim<'a> {
             },
             rig,
             solver,
-            drive,
+            top,
             controller,
             steps: 0,
             last_load_vz: 0.0,
@@ -302,11 +283,17 @@ impl<'a> FlexibleSim<'a> {
         self.steps as f64 * self.p.dt
     }
 
-    /// One step: drive → controller → slack → hydrodynamics → rapier.
+    /// One step: the top's motion → controller → slack → hydrodynamics → rapier.
     pub fn step(&mut self) -> Result<(), Error> {
+        self.advance()?;
+        self.check()
+    }
+
+    /// One step without the guards ([`FlexibleSim::step`] runs them after).
+    pub(super) fn advance(&mut self) -> Result<(), Error> {
         self.new_escape = None;
         let t_next = (self.steps + 1) as f64 * self.p.dt;
-        let d = self.drive.at(t_next, self.p.top_z);
+        let d = self.top.at(t_next, self.p.top_z);
         self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt()
             + self
                 .drum
@@ -377,7 +364,7 @@ impl<'a> FlexibleSim<'a> {
             }
         }
         self.now = d;
-        self.check()
+        Ok(())
     }
 
     /// The output row at the current time.
@@ -393,7 +380,7 @@ impl<'a> FlexibleSim<'a> {
             .map_or(self.controller.state, |dr| dr.state(&self.rig.world));
         let mut row = vec![
             t,
-            self.drive.wave(t),
+            self.top.wave(t),
             d.ship.heave[0],
             d.ship.pitch[0],
             d.ship.roll[0],

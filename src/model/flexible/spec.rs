@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 use super::sheave::SheaveStationSpec;
 use crate::control::Ahc;
 use crate::env::sea::MotionRecord;
+use crate::rig::drum::DrumBodySpec;
 use crate::rig::line::LineSpec;
 
 /// Where the top of the rope is driven from.
@@ -53,28 +54,11 @@ pub struct AhcSpec {
     pub drum_inertia_kg_m2: f64,
 }
 
-/// The winch drum as a rapier body (`drum.body`, without the contact model).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DrumBodySpec {
-    /// Axle position in the ship frame (m).
-    pub position_m: [f64; 3],
-    /// Rotational inertia of drum and drive (kg·m²).
-    pub inertia_kg_m2: f64,
-    /// Radius the rope runs at (m).
-    pub radius_m: f64,
-    /// The motor's torque limit (N·m).
-    pub max_torque_n_m: f64,
-}
-
 /// A flexible run.
 #[derive(Debug, Clone)]
 pub struct FlexibleSpec {
     /// Time step (s).
     pub dt_s: f64,
-    /// Steps to run.
-    pub steps: u64,
-    /// Steps between output rows.
-    pub output_every: u64,
     /// Where the top is driven from.
     pub top: TopSpec,
     /// The AHC controller.
@@ -83,8 +67,6 @@ pub struct FlexibleSpec {
     pub seed: u64,
     /// Static tension at the top of the line (N).
     pub static_top_n: f64,
-    /// The load's weight in water (N).
-    pub load_submerged_weight_n: f64,
     /// The line.
     pub line: LineSpec,
     /// The sheave contact model, if any.

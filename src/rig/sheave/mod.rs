@@ -1,9 +1,11 @@
 //! A local model of the rope on the sheave: a grooved wheel (fixed, or free on a
 //! revolute joint with its inertia), and a rope of short capsule segments joined
 //! by the Eq 11–12 bushings, laid over the top of the wheel between two ends.
-//! Rope and wheel touch through rapier's contacts with Coulomb friction. The
-//! joints are bilateral: per-step slack switching on this stiff short chain blew
-//! it up (measured), so a slack local rope can carry compression (docs/contact.md).
+//! With rapier's solve, rope and wheel touch through rapier's contacts with
+//! Coulomb friction and the joints are bilateral (per-step slack switching on
+//! this stiff short chain blew it up, so a slack local rope can carry
+//! compression); the implicit solve computes the contacts itself
+//! ([`crate::solver::chain`]) and lets these joints go slack (docs/contact.md).
 //!
 //! World frame: z up, the wheel's axle along world y through the origin, so the
 //! rope runs in the x–z plane and a lateral offset is along y.

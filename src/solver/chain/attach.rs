@@ -102,12 +102,4 @@ impl SheaveRope {
             })
             .collect()
     }
-
-    /// After a step of the direct solve `chain`: its contact reports.
-    pub fn read_direct(&mut self, chain: &DirectChain) {
-        self.solved_reports = [
-            chain.sheave().map(|w| w.report),
-            chain.barrel().map(|w| w.report),
-        ];
-    }
 }

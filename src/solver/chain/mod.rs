@@ -1,5 +1,6 @@
 //! The line's bushings (Eq 11–12) as force elements solved implicitly and
-//! directly: `simulation.line_solver = "direct"`.
+//! directly (`simulation.line_solver = "direct"`), and the terms beside them
+//! ([`Term`]: the sheave, a drum's barrel, the drum's drive).
 //!
 //! A bushing is what Adams calls it, a force element: f = −K·e − C·ė on the six
 //! relative DOFs of two consecutive bodies. With `line_solver = "rapier"` each one
@@ -17,6 +18,7 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
+use crate::contact::ContactReport;
 use crate::math::{skew, to_vector, v3};
 use crate::rig::{RopeJoint, body_motion};
 use blocks::{
@@ -215,6 +217,15 @@ impl DirectChain {
         })
     }
 
+    /// The solve's rope contact after the last step: on the sheave, and on a
+    /// drum's barrel.
+    pub fn contact_reports(&self) -> [Option<ContactReport>; 2] {
+        [
+            self.sheave().map(|w| w.report),
+            self.barrel().map(|w| w.report),
+        ]
+    }
+
     /// The drum's drive, if it is a term.
     pub fn drive(&self) -> Option<&SpinDrive> {
         self.terms.iter().find_map(|t| match t {
@@ -223,7 +234,7 @@ impl DirectChain {
         })
     }
 
-    /// The sheave's contact and the drum's drive, to change between steps.
+    /// The rope's contact with the sheave, to change between steps (its brake).
     pub fn sheave_mut(&mut self) -> Option<&mut WheelContact> {
         self.terms.iter_mut().find_map(|t| match t {
             Term::Sheave(w) => Some(w),

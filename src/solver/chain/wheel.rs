@@ -1,15 +1,10 @@
-//! The rope–sheave contact force computed by this program (Eq 13–15), for the
-//! direct solve of the whole rope ([`super::DirectChain`] with
-//! `simulation.line_solver = "direct"` and `[contact]`).
-//!
-//! The narrow phase is exact for this wheel: the groove is a surface of
-//! revolution, so the distance from a point to it is the distance, in the
-//! meridional plane (lateral y, radius ρ), from (y, ρ) to the groove's profile,
-//! the same polyline whose revolution the parry compound of
-//! [`crate::contact::SheaveGeometry::shape`] approximates with 96-gons. Each rope capsule is
-//! tested at the point of its core nearest the axle (where a chord of the wrap
-//! touches), against every edge of the profile, so a rope wedged between the
-//! groove bottom and a flank gets both contacts.
+//! The rope's contact force on a wheel (the sheave, or a drum's barrel and
+//! flanges), computed by this program (Eq 13–15) for the implicit solve of the
+//! whole rope ([`super::DirectChain`] with `simulation.line_solver = "direct"`
+//! and `[contact]`). Each rope capsule is tested at the point of its core nearest
+//! the axle (where a chord of the wrap touches) against every edge of the
+//! groove's profile ([`crate::contact::GrooveProfile`], the exact narrow phase),
+//! so a rope wedged between the groove bottom and a flank gets both contacts.
 //!
 //! The force on a contact (Eq 13, the Adams IMPACT function) is K_c·x^e plus a
 //! STEP-ramped damping, along the surface normal, with regularised Coulomb

@@ -3,7 +3,7 @@
 
 use rapier3d_f64::math::Vector as V3;
 
-use super::drive::Drive;
+use super::top::TopDrive;
 use super::{COLUMNS, FlexibleSim};
 use crate::error::Error;
 use crate::model::sim::Simulation;
@@ -23,8 +23,12 @@ impl Simulation for FlexibleSim<'_> {
         FlexibleSim::time(self)
     }
 
+    fn check(&self) -> Result<(), Error> {
+        FlexibleSim::check(self)
+    }
+
     fn step(&mut self) -> Result<(), Error> {
-        FlexibleSim::step(self)
+        self.advance()
     }
 
     fn row(&self) -> Vec<f64> {
@@ -99,7 +103,7 @@ impl Drawable for FlexibleSim<'_> {
     fn draw(&self, r: &mut Recorder, row: &[f64]) {
         let t = self.time();
         r.time(t);
-        if let Drive::Ship { motion, .. } = &self.drive {
+        if let TopDrive::Ship { motion, .. } = &self.top {
             r.ship(&motion.state(t));
             r.winch(
                 self.drum

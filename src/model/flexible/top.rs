@@ -5,7 +5,7 @@ use crate::env::sea::MotionRecord;
 use crate::env::vessel::{MotionStepper, ShipMotion, ShipState};
 
 /// Where the top of the rope is driven from.
-pub(super) enum Drive<'a> {
+pub(super) enum TopDrive<'a> {
     Ship {
         motion: &'a ShipMotion,
         b_local: nalgebra::Vector3<f64>,
@@ -22,7 +22,7 @@ pub(super) enum Drive<'a> {
 
 /// One state of the driven point: position, velocity (inertial frame), and the
 /// ship's state (for a bare line: its top's heave as the ship's).
-pub(super) struct DriveState {
+pub(super) struct TopState {
     pub(super) p: [f64; 3],
     pub(super) v: [f64; 3],
     pub(super) ship: ShipState,
@@ -36,23 +36,23 @@ fn heaving(z: f64, zd: f64) -> ShipState {
     }
 }
 
-impl Drive<'_> {
-    pub(super) fn at(&mut self, t: f64, top_z: f64) -> DriveState {
+impl TopDrive<'_> {
+    pub(super) fn at(&mut self, t: f64, top_z: f64) -> TopState {
         match self {
-            Drive::Ship {
+            TopDrive::Ship {
                 motion,
                 b_local,
                 stepper,
             } => {
                 let st = motion.state_stepped(stepper, t);
                 let k = st.point(b_local);
-                DriveState {
+                TopState {
                     p: [k.p.x, k.p.y, k.p.z],
                     v: [k.v.x, k.v.y, k.v.z],
                     ship: st,
                 }
             }
-            &mut Drive::Sinusoid {
+            &mut TopDrive::Sinusoid {
                 amplitude,
                 omega,
                 ramp,
@@ -70,21 +70,21 @@ impl Drive<'_> {
                 let (s, c) = (omega * t).sin_cos();
                 let z = amplitude * g * s;
                 let zd = amplitude * (gd * s + g * omega * c);
-                DriveState {
+                TopState {
                     p: [0.0, 0.0, top_z + z],
                     v: [0.0, 0.0, zd],
                     ship: heaving(z, zd),
                 }
             }
-            Drive::Record(r) => {
+            TopDrive::Record(r) => {
                 let [z, zd, _] = r.heave.eval(t);
-                DriveState {
+                TopState {
                     p: [0.0, 0.0, top_z + z],
                     v: [0.0, 0.0, zd],
                     ship: heaving(z, zd),
                 }
             }
-            Drive::Still => DriveState {
+            TopDrive::Still => TopState {
                 p: [0.0, 0.0, top_z],
                 v: [0.0; 3],
                 ship: ShipState::default(),
@@ -95,9 +95,9 @@ impl Drive<'_> {
     /// Wave elevation for the outputs (a bare line's record: its heave).
     pub(super) fn wave(&self, t: f64) -> f64 {
         match self {
-            Drive::Ship { motion, .. } => motion.wave_elevation(t),
-            Drive::Record(r) => r.heave.eval(t)[0],
-            Drive::Sinusoid { .. } | Drive::Still => 0.0,
+            TopDrive::Ship { motion, .. } => motion.wave_elevation(t),
+            TopDrive::Record(r) => r.heave.eval(t)[0],
+            TopDrive::Sinusoid { .. } | TopDrive::Still => 0.0,
         }
     }
 }
