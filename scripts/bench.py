@@ -34,7 +34,9 @@ SCENES = [
 ]
 
 
-def run_scene(binary, rel, seconds, workdir):
+def run_scene(binary, rel, seconds, workdir, prefix=()):
+    """Wall time of `ahcsim run` on a copy of scene `rel` lasting `seconds`, run
+    under the command `prefix` (e.g. valgrind) if given; and the finished process."""
     src = os.path.join(ROOT, rel)
     with open(src) as f:
         text = f.read()
@@ -46,8 +48,9 @@ def run_scene(binary, rel, seconds, workdir):
     try:
         out = os.path.join(workdir, os.path.basename(rel))
         start = time.perf_counter()
-        subprocess.run([binary, "run", copy, "--out", out], check=True, capture_output=True)
-        return time.perf_counter() - start
+        p = subprocess.run([*prefix, binary, "run", copy, "--out", out], check=True,
+                           capture_output=True, text=True)
+        return time.perf_counter() - start, p
     finally:
         os.remove(copy)
 
@@ -82,22 +85,12 @@ def compare(old, new, seconds, repeats):
 def instructions(binary, rel, seconds, workdir):
     """Instructions one `ahcsim run` executes (valgrind's callgrind): unlike times,
     the same from run to run and undisturbed by other work on the machine."""
-    src = os.path.join(ROOT, rel)
-    with open(src) as f:
-        text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", f.read(), count=1)
-    copy = os.path.join(os.path.dirname(src), f".bench-{os.getpid()}.toml")
-    with open(copy, "w") as f:
-        f.write(text)
-    try:
-        out = os.path.join(workdir, os.path.basename(rel))
-        p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
-                            binary, "run", copy, "--out", out], capture_output=True, text=True)
-        m = re.search(r"Collected : (\d+)", p.stderr)
-        if p.returncode != 0 or not m:
-            raise RuntimeError(f"callgrind failed on {rel}: {p.stderr[-500:]}")
-        return int(m.group(1))
-    finally:
-        os.remove(copy)
+    _, p = run_scene(binary, rel, seconds, workdir,
+                     ("valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null"))
+    m = re.search(r"Collected : (\d+)", p.stderr)
+    if not m:
+        raise RuntimeError(f"callgrind gave no count on {rel}: {p.stderr[-500:]}")
+    return int(m.group(1))
 
 
 def compare_instructions(old, new, seconds):
@@ -129,7 +122,7 @@ def main():
     print("|---|---|---|")
     with tempfile.TemporaryDirectory() as work:
         for name, rel in SCENES:
-            wall = run_scene(binary, rel, seconds, work)
+            wall, _ = run_scene(binary, rel, seconds, work)
             print(f"| {name} | {1000 * wall / seconds:.1f} ms | {seconds / wall:.1f}× |")
     # Escape-study throughput: two contact runs side by side, as a study runs them.
     rel = "scenes/contact/ss4-55kN-no-ahc-contact.toml"
