@@ -44,8 +44,8 @@ RAMP = 10.0  # amplitude ramp (smoothstep) at the start of the forcing
 WINDOW = 20.0  # compare t in [WINDOW, DURATION]
 SETTLE = 40.0
 
-# (amplitude m, period s, tolerance on each compared figure or None: reported
-# only, for the reasons in NOTES below)
+# (amplitude m, period s, tolerance on each compared figure or None: an open
+# defect, not gated, NOTES below)
 CASES = [
     (0.5, 8.0, 0.05),
     (0.5, 5.0, 0.05),
@@ -58,22 +58,22 @@ CASES = [
 ]
 
 NOTES = """
-Cases without a tolerance are reported, not gated:
+Both codes use MoorDyn's slack convention here: a segment's spring carries no
+compression but its dashpot acts in compression too (MoorDyn's Line.cpp applies
+Td = BA·l̇/l to every segment; ahcsim `rope.damping.in_slack = true`). Without it,
+ahcsim's slack joints carry no force at all, and the 0.5 m / 1.5 s case, driven 22 %
+below the line's axial resonance (T0 = 1.918 s), gave 389 kN against MoorDyn's
+213 kN: the slack spells, undamped, let the near-resonant response build up.
 
-- **Violent slack and snap** (1.5 m at 1.5 s, where the top's acceleration is 2.6 g).
-  Once the wire goes slack the load falls freely, and the snap on re-tension is set by
-  the velocity at the instant the first segments re-engage. That depends on how each code
-  discretises the wire: ahcsim's rigid capsules with joint springs against MoorDyn's
-  lumped node masses, and on the step. Snap peaks also grow with refinement
-  (docs/convergence.md). The milder slack case (1.5 m at 3 s) is gated and agrees
-  within a few per cent.
-- **Near the axial resonance** (0.5 m at 1.5 s). The load on the wire resonates at
-  T0 = 1.918 s (exact for a uniform bar with a tip mass; ahcsim's free decay gives
-  1.917 s). Its damping ratio is about 0.4 % (ahcsim's free decay), so the
-  settling time 1/(ζω0) is about 85 s, longer than the run. Within 20 % of T0 the
-  extremes are beats of the transient and depend on the last fraction of a percent
-  of damping and frequency in each code. A 2 cm sweep (both linear) agrees within
-  2 % at 1.7, 1.8, 2.0 and 2.1 s.
+Cases without a tolerance are **open defects**, not agreements: the two codes still
+disagree beyond 5 % and the cause is not found yet (issue 17):
+
+- 0.5 m at 1.5 s: rapier's joints (dt 2 ms × 8 substeps) are 19 % off MoorDyn, while
+  the direct solver at dt 2 ms agrees within 2.4 % (table below). rapier's slack dashpot
+  is a velocity motor solved per substep; whether it damps as MoorDyn's does is not
+  yet checked.
+- 1.5 m at 1.5 s (the top's acceleration 2.6 g, violent slack and snap): 9 % with
+  rapier's joints, 11 % with the direct solver at dt 2 ms.
 """
 
 W_LOAD = (MASS - RHO * VOLUME) * G
@@ -137,6 +137,9 @@ coarse_length_m = {seg}
 axial_n_s_m = {c}
 shear_n_s_m = 1000.0
 rotational_n_m_s_rad = 10.0
+# MoorDyn's segment dashpot acts in compression too (Line.cpp: Td = BA·l̇/l on every
+# segment, T = 0 only for the spring): the same convention here.
+in_slack = true
 [load]
 mass_kg = {mass}
 volume_m3 = {volume}
@@ -270,7 +273,7 @@ def main():
         e_rng = rel(a[2], m[2], m[2])
         worst = max(e_max, e_min, e_rng)
         if tol is None:
-            verdict, tol_text = "reported", "—"
+            verdict, tol_text = "open defect", "—"
         else:
             ok = worst <= tol
             failures += 0 if ok else 1
@@ -284,7 +287,7 @@ def main():
         print(rows[-1], flush=True)
         # The direct line solver (docs/convergence.md) on the same case: gated at 3 %
         # where the wire stays taut (the accuracy of the speed comparison with
-        # MoorDyn), reported where it goes slack.
+        # MoorDyn), open (not gated) where it goes slack.
         cells = []
         for setting in DIRECT:
             with tempfile.TemporaryDirectory() as wd:
@@ -294,7 +297,7 @@ def main():
                     cells.append("stopped: " + e.stderr.strip().split(". Likely")[0].split(": ", 1)[-1])
                     continue
             err = max(rel(d[0], m[0], m[0]), rel(d[1], m[1], m[0]), rel(d[2], m[2], m[2]))
-            verdict = "reported"
+            verdict = "open"
             if slack == "no":
                 ok = err <= DIRECT_TOL
                 failures += 0 if ok else 1
@@ -325,9 +328,9 @@ def main():
             "`simulation.line_solver = \"direct\"`: the bushings solved by backward Euler in "
             "one block-tridiagonal solve per step (`src/solver/chain/`). MoorDyn's figures as "
             "above; each cell is max / min tension, load heave range, and the worst error. "
-            f"Gated at {100 * DIRECT_TOL:.0f} % where the wire stays taut; reported where it "
-            "goes slack: backward Euler damps the snap wave, so its peaks are low at these "
-            "steps (docs/convergence.md).\n\n"
+            f"Gated at {100 * DIRECT_TOL:.0f} % where the wire stays taut. Where it goes slack "
+            "the cells are open (not gated, issue 17): backward Euler damps the snap wave, so "
+            "its peaks run low at the larger step; that is the suspected cause, not yet shown.\n\n"
             "| A (m) | T (s) | slack | " + " | ".join(f"direct, dt {1000 * d[0]:g} ms" for d in DIRECT) + " |\n"
             "|---|---|---|" + "---|" * len(DIRECT) + "\n"
         )

@@ -61,6 +61,11 @@ pub struct BushingDamping {
     pub shear_n_s_m: f64,
     /// C44–C66 (Table 3: "10", unit garbled; read as N·m·s/rad).
     pub rotational_n_m_s_rad: f64,
+    /// Keep the axial dashpot of a slack joint of the line (MoorDyn's convention:
+    /// its segment damping acts in compression too). Default false: a slack wire
+    /// carries no axial force, spring or dashpot.
+    #[serde(default)]
+    pub in_slack: bool,
 }
 
 impl Default for BushingDamping {
@@ -69,6 +74,7 @@ impl Default for BushingDamping {
             axial_n_s_m: 1000.0,
             shear_n_s_m: 1000.0,
             rotational_n_m_s_rad: 10.0,
+            in_slack: false,
         }
     }
 }

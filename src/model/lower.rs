@@ -139,6 +139,7 @@ pub fn line(scene: &Scene) -> LineSpec {
         plan: scene.rope.segments.clone(),
         length_m: scene.rope.length_m,
         prestretch: scene.rope.prestretch,
+        slack_damping: scene.rope.damping.in_slack,
         solver: sim.line_solver,
         water,
         rope_drag: RopeDrag {

@@ -55,6 +55,9 @@ pub struct Bushing {
     pub stiffness: [f64; 6],
     /// Damping, rapier axis order (N·s/m, N·m·s/rad).
     pub damping: [f64; 6],
+    /// Axial damping while slack (N·s/m): 0 (a slack wire carries no force), or
+    /// the axial damping to keep MoorDyn's convention.
+    pub slack_damping_n_s_m: f64,
 }
 
 /// One bushing joint between two consecutive bodies of the chain: its
@@ -142,6 +145,14 @@ pub(crate) fn update_slack(world: &mut PhysicsWorld, joints: &mut [RopeJoint]) {
                         0.0,
                         jt.bushing.stiffness[0],
                         jt.bushing.damping[0],
+                    );
+                } else if jt.bushing.slack_damping_n_s_m > 0.0 {
+                    // The dashpot alone: a velocity motor towards zero stretch rate.
+                    joint.data.set_motor_position(
+                        JointAxis::LinX,
+                        0.0,
+                        0.0,
+                        jt.bushing.slack_damping_n_s_m,
                     );
                 } else {
                     // Take the axis off the motor mask: a motor with zero stiffness
@@ -237,6 +248,7 @@ fn bushing(
             elastic_length_m,
             stiffness,
             damping,
+            slack_damping_n_s_m: 0.0,
         },
         taut: true,
     }

@@ -65,6 +65,8 @@ pub struct LineSpec {
     pub length_m: f64,
     /// Whether the line starts stretched to static equilibrium.
     pub prestretch: bool,
+    /// Whether a slack joint keeps its axial dashpot (MoorDyn's convention).
+    pub slack_damping: bool,
     /// Who solves the bushings: rapier's joints, or the implicit solve (then they
     /// are force elements).
     pub solver: LineSolver,
@@ -274,6 +276,11 @@ impl Rig {
             stiff[n],
             damping,
         ));
+        if spec.slack_damping {
+            for jt in &mut joints {
+                jt.bushing.slack_damping_n_s_m = damping[0];
+            }
+        }
         // rapier fills in mass properties at the first step; the direct solve
         // needs them before it.
         for h in segments.iter().map(|s| s.body).chain([load_body]) {

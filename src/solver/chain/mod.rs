@@ -428,7 +428,11 @@ impl DirectChain {
             let jt = joints.get(k);
             let [kx, ks, _, kt, kb, _] = jt.bushing.stiffness;
             let [cx, cs, _, ct, cb, _] = jt.bushing.damping;
-            let (kx, cx) = if jt.taut { (kx, cx) } else { (0.0, 0.0) };
+            let (kx, cx) = if jt.taut {
+                (kx, cx)
+            } else {
+                (0.0, jt.bushing.slack_damping_n_s_m)
+            };
             let kl = axial_matrix(&st.x, kx, ks);
             let kr = axial_matrix(&st.x, kt, kb);
             let sl = axial_matrix(&st.x, h * cx + h * h * kx, h * cs + h * h * ks);
