@@ -65,23 +65,6 @@ def cpu_seconds(binary, rel, seconds, workdir):
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def compare(old, new, seconds, repeats):
-    print(f"ahcsim before / after, {seconds:g} s simulated per scene, median of {repeats} "
-          f"alternating runs (CPU time of `ahcsim run` per simulated second):\n")
-    print("| Scene | Before | After | After / before | Spread of the runs (before, after) |")
-    print("|---|---|---|---|---|")
-    with tempfile.TemporaryDirectory() as work:
-        for name, rel in SCENES:
-            cpu = {old: [], new: []}
-            for _ in range(repeats):
-                for b in (old, new):
-                    cpu[b].append(cpu_seconds(b, rel, seconds, work))
-            med = {b: sorted(c)[len(c) // 2] for b, c in cpu.items()}
-            spread = {b: (max(c) - min(c)) / med[b] for b, c in cpu.items()}
-            print(f"| {name} | {1000 * med[old] / seconds:.1f} ms | {1000 * med[new] / seconds:.1f} ms "
-                  f"| {med[new] / med[old]:.3f} | {100 * spread[old]:.0f} %, {100 * spread[new]:.0f} % |")
-
-
 def instructions(binary, rel, seconds, workdir):
     """Instructions one `ahcsim run` executes (valgrind's callgrind): unlike times,
     the same from run to run and undisturbed by other work on the machine."""
@@ -93,27 +76,38 @@ def instructions(binary, rel, seconds, workdir):
     return int(m.group(1))
 
 
-def compare_instructions(old, new, seconds):
-    print(f"ahcsim before / after, {seconds:g} s simulated per scene: instructions executed by "
-          f"`ahcsim run` (valgrind callgrind; start-up and output included):\n")
-    print("| Scene | Before | After | After / before |")
-    print("|---|---|---|---|")
+def compare(old, new, seconds, repeats, measure, what, fmt):
+    """A before / after table: `measure(binary, scene, seconds, workdir)` of each
+    scene, the two binaries alternating, median of `repeats`."""
+    print(f"ahcsim before / after, {seconds:g} s simulated per scene, median of {repeats} "
+          f"alternating runs: {what}\n")
+    print("| Scene | Before | After | After / before | Spread of the runs (before, after) |")
+    print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as work:
         for name, rel in SCENES:
-            a, b = (instructions(x, rel, seconds, work) for x in (old, new))
-            print(f"| {name} | {a / 1e9:.3f} G | {b / 1e9:.3f} G | {b / a:.4f} |")
+            vals = {old: [], new: []}
+            for _ in range(repeats):
+                for b in (old, new):
+                    vals[b].append(measure(b, rel, seconds, work))
+            med = {b: sorted(v)[len(v) // 2] for b, v in vals.items()}
+            spread = {b: (max(v) - min(v)) / med[b] for b, v in vals.items()}
+            print(f"| {name} | {fmt(med[old])} | {fmt(med[new])} | {med[new] / med[old]:.4f} "
+                  f"| {100 * spread[old]:.0f} %, {100 * spread[new]:.0f} % |")
 
 
 def main():
     if sys.argv[1] == "--instructions":
         seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 2.0
-        compare_instructions(sys.argv[2], sys.argv[3], seconds)
+        compare(sys.argv[2], sys.argv[3], seconds, 1, instructions,
+                "instructions executed by `ahcsim run` (valgrind callgrind; start-up and "
+                "output included)", lambda n: f"{n / 1e9:.3f} G")
         return
     if sys.argv[1] == "--compare":
-        old, new = sys.argv[2], sys.argv[3]
         seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 20.0
         repeats = int(sys.argv[5]) if len(sys.argv) > 5 else 5
-        compare(old, new, seconds, repeats)
+        compare(sys.argv[2], sys.argv[3], seconds, repeats, cpu_seconds,
+                "CPU time of `ahcsim run` per simulated second",
+                lambda c: f"{1000 * c / seconds:.1f} ms")
         return
     binary = sys.argv[1]
     seconds = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
