@@ -25,6 +25,11 @@ pub struct BareLine {
     /// Sinusoid amplitude.
     #[serde(default)]
     pub amplitude_m: f64,
+    /// Sinusoid amplitude across the line (world x, m), with the same period and
+    /// ramp: a small lateral seed such as line-dynamics cross-checks give both
+    /// codes (a vertical line's lateral modes otherwise grow from round-off).
+    #[serde(default)]
+    pub lateral_amplitude_m: f64,
     /// Sinusoid period.
     #[serde(default = "default_period")]
     pub period_s: f64,

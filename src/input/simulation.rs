@@ -38,6 +38,21 @@ pub struct Simulation {
     /// How the line's bushings are solved (flexible model).
     #[serde(default)]
     pub line_solver: LineSolver,
+    /// Spectral radius at infinite frequency ρ∞ of the generalized-α solve
+    /// (`line_solver = "generalized-alpha"`), in [0, 1]: 1 dissipates nothing
+    /// (the trapezoidal rule), lower values damp the modes that the step does
+    /// not resolve (ωh ≫ 1) and leave the resolved ones (dissipation of order
+    /// (ωh)³).
+    #[serde(default = "default_rho_infinity")]
+    pub rho_infinity: f64,
+}
+
+/// ρ∞ = 0.8: the rope's resolved modes (the load's axial mode, ωh ≈ 0.007 at
+/// 2 ms) lose under 1e-7 per cycle, the 20 m segments' unresolved axial and
+/// bending modes are damped within a few steps (as Chrono's HHT default α = −0.2
+/// ≈ ρ∞ 0.67, and Chung & Hulbert's examples at 0.8).
+fn default_rho_infinity() -> f64 {
+    0.8
 }
 
 fn default_output_interval() -> f64 {

@@ -139,6 +139,7 @@ pub fn line(scene: &Scene) -> LineSpec {
         plan: scene.rope.segments.clone(),
         length_m: scene.rope.length_m,
         prestretch: scene.rope.prestretch,
+        rho_infinity: sim.rho_infinity,
         slack_damping: scene.rope.damping.in_slack,
         solver: sim.line_solver,
         water,
@@ -256,6 +257,7 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
             TopMotion::Still => TopSpec::Still { top_z_m: b.top_z_m },
             TopMotion::Sinusoid => TopSpec::Sinusoid {
                 amplitude_m: b.amplitude_m,
+                lateral_amplitude_m: b.lateral_amplitude_m,
                 omega_rad_s: 2.0 * std::f64::consts::PI / b.period_s,
                 ramp_s: b.ramp_s,
                 top_z_m: b.top_z_m,

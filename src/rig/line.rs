@@ -65,6 +65,9 @@ pub struct LineSpec {
     pub length_m: f64,
     /// Whether the line starts stretched to static equilibrium.
     pub prestretch: bool,
+    /// The generalized-α solve's spectral radius at infinite frequency ρ∞
+    /// (used with [`LineSolver::GeneralizedAlpha`]).
+    pub rho_infinity: f64,
     /// Whether a slack joint keeps its axial dashpot (MoorDyn's convention).
     pub slack_damping: bool,
     /// Who solves the bushings: rapier's joints, or the implicit solve (then they
@@ -109,6 +112,14 @@ pub struct Rig {
     /// Whether the bushings are force elements of an implicit solve
     /// ([`crate::solver::implicit`]) rather than rapier joints.
     pub implicit: bool,
+    /// Who solves the line.
+    pub solver: LineSolver,
+    /// The generalized-α solve's ρ∞.
+    pub rho_infinity: f64,
+    /// The top's velocity at the end of the next step (m/s), when the driver
+    /// knows it ([`Rig::set_top_motion`]); else the solve takes the mean over
+    /// the step from the target pose.
+    pub top_velocity: Option<Vector>,
 }
 
 impl Rig {
@@ -206,8 +217,9 @@ impl Rig {
         // rope above it in the same solve. A line hung from a dynamic body in
         // rapier's solve (the contact model's rope with rapier's joints) keeps
         // rapier's joints.
-        let direct = spec.solver == LineSolver::Direct
-            && (above_implicit || !world.bodies[top_body].is_dynamic());
+        let kinematic_top = !world.bodies[top_body].is_dynamic();
+        let direct = (spec.solver == LineSolver::Direct && (above_implicit || kinematic_top))
+            || (spec.solver == LineSolver::GeneralizedAlpha && kinematic_top);
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;
@@ -298,7 +310,14 @@ impl Rig {
             load_hydro,
             water,
             rope_drag: spec.rope_drag,
-            implicit: direct,
+            implicit: direct && spec.solver == LineSolver::Direct,
+            solver: if direct {
+                spec.solver
+            } else {
+                LineSolver::Rapier
+            },
+            rho_infinity: spec.rho_infinity,
+            top_velocity: None,
         }
     }
 
@@ -327,6 +346,13 @@ impl Rig {
         b.reset_forces(false);
         let f = load_force(&self.water, &self.load_hydro, b.linvel());
         b.add_force(f, false);
+    }
+
+    /// Moves the kinematic top to `p`, at velocity `v`, by the end of the next
+    /// step.
+    pub fn set_top_motion(&mut self, p: Vector, v: Vector) {
+        self.set_top_target(p);
+        self.top_velocity = Some(v);
     }
 
     /// Moves the kinematic top to `p` by the end of the next step.

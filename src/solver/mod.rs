@@ -1,10 +1,12 @@
 //! How the rope's bodies are stepped, behind one seam, [`RopeSolver`]:
 //! rapier's iterative joints ([`rapier::RapierJoints`]) or the implicit solve of
-//! the whole chain ([`implicit::ImplicitLine`], on [`chain::DirectChain`]). A new
+//! the whole chain ([`implicit::ImplicitLine`], on [`chain::DirectChain`]), or the
+//! line's second-order generalized-α solve ([`galpha::GenAlphaLine`]). A new
 //! solver is one more implementation; a new term of the implicit solve (a second
 //! sheave) goes in `chain/`.
 
 pub mod chain;
+pub mod galpha;
 pub mod implicit;
 pub mod rapier;
 

@@ -14,6 +14,13 @@ impl Scene {
                 "a bare line needs model = \"flexible\"",
             );
             v.range("bare_line.amplitude_m", b.amplitude_m, 0.0, 20.0, "m");
+            v.range(
+                "bare_line.lateral_amplitude_m",
+                b.lateral_amplitude_m,
+                0.0,
+                20.0,
+                "m",
+            );
             v.range("bare_line.period_s", b.period_s, 0.1, 100.0, "s");
             v.range("bare_line.top_z_m", b.top_z_m, -1000.0, 100.0, "m");
             v.range("bare_line.ramp_s", b.ramp_s, 0.0, 3600.0, "s");

@@ -94,5 +94,12 @@ impl Scene {
             "simulation.stabilization_iterations",
             format!("must be 0..=100 (got {})", s.stabilization_iterations),
         );
+        v.range("simulation.rho_infinity", s.rho_infinity, 0.0, 1.0, "");
+        v.check(
+            s.line_solver != crate::input::LineSolver::GeneralizedAlpha || self.contact.is_none(),
+            "simulation.line_solver",
+            "\"generalized-alpha\" solves a line below a given top and does not yet hold the \
+             rope over the sheave: with [contact] use \"direct\" or \"rapier\"",
+        );
     }
 }

@@ -12,8 +12,10 @@ use crate::control::Controller;
 use crate::env::vessel::MotionStepper;
 use crate::env::vessel::ShipMotion;
 use crate::error::Error;
+use crate::rig::LineSolver;
 use crate::rig::{Rig, WinchDrum};
 use crate::solver::RopeSolver;
+use crate::solver::galpha::GenAlphaLine;
 use crate::solver::implicit::ImplicitLine;
 use crate::solver::rapier::RapierJoints;
 use guards::solve_failed;
@@ -140,12 +142,14 @@ impl<'a> FlexibleSim<'a> {
         let (mut top, top_z) = match top {
             TopSpec::Sinusoid {
                 amplitude_m,
+                lateral_amplitude_m,
                 omega_rad_s,
                 ramp_s,
                 top_z_m,
             } => (
                 TopDrive::Sinusoid {
                     amplitude: amplitude_m,
+                    lateral: lateral_amplitude_m,
                     omega: omega_rad_s,
                     ramp: ramp_s,
                 },
@@ -224,10 +228,12 @@ impl<'a> FlexibleSim<'a> {
                 let top0 = V3::new(d0.p[0], d0.p[1], d0.p[2] - ws.payout_m);
                 let mut rig = Rig::build(&line, top0);
                 rig.load_static_z -= top0.z - rest[2];
-                let solver: Box<dyn RopeSolver> = if rig.implicit {
-                    Box::new(ImplicitLine::new(&rig, &[]))
-                } else {
-                    Box::new(RapierJoints { sheave: false })
+                let solver: Box<dyn RopeSolver> = match rig.solver {
+                    LineSolver::Direct => Box::new(ImplicitLine::new(&rig, &[])),
+                    LineSolver::GeneralizedAlpha => {
+                        Box::new(GenAlphaLine::new(&rig, rig.rho_infinity))
+                    }
+                    LineSolver::Rapier => Box::new(RapierJoints { sheave: false }),
                 };
                 (rig, solver, None)
             }
@@ -328,9 +334,16 @@ impl<'a> FlexibleSim<'a> {
                         hint: hint.into(),
                     })?
             }
-            None => self
-                .rig
-                .set_top_target(V3::new(d.p[0], d.p[1], d.p[2] - payout)),
+            None => {
+                let speed = match &self.drum {
+                    Some(dr) => dr.speed_m_s(&self.rig.world),
+                    None => ws.speed_m_s,
+                };
+                self.rig.set_top_motion(
+                    V3::new(d.p[0], d.p[1], d.p[2] - payout),
+                    V3::new(d.v[0], d.v[1], d.v[2] - speed),
+                )
+            }
         }
         self.solver.before_forces(&mut self.rig);
         self.rig.apply_hydro();

@@ -22,6 +22,8 @@ pub enum TopSpec {
     Sinusoid {
         /// Amplitude A (m).
         amplitude_m: f64,
+        /// Lateral (world x) amplitude with the same g(t)·sin ωt (m).
+        lateral_amplitude_m: f64,
         /// Angular frequency ω (rad/s).
         omega_rad_s: f64,
         /// Ramp time (s).

@@ -13,6 +13,8 @@ pub(super) enum TopDrive<'a> {
     },
     Sinusoid {
         amplitude: f64,
+        /// Across the line (world x).
+        lateral: f64,
         omega: f64,
         ramp: f64,
     },
@@ -54,6 +56,7 @@ impl TopDrive<'_> {
             }
             &mut TopDrive::Sinusoid {
                 amplitude,
+                lateral,
                 omega,
                 ramp,
             } => {
@@ -70,9 +73,10 @@ impl TopDrive<'_> {
                 let (s, c) = (omega * t).sin_cos();
                 let z = amplitude * g * s;
                 let zd = amplitude * (gd * s + g * omega * c);
+                let (x, xd) = (lateral * g * s, lateral * (gd * s + g * omega * c));
                 TopState {
-                    p: [0.0, 0.0, top_z + z],
-                    v: [0.0, 0.0, zd],
+                    p: [x, 0.0, top_z + z],
+                    v: [xd, 0.0, zd],
                     ship: heaving(z, zd),
                 }
             }

@@ -63,6 +63,12 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             );
         }
     }
+    if s.simulation.line_solver != crate::input::LineSolver::GeneralizedAlpha {
+        refuse(
+            "simulation.rho_infinity",
+            "only line_solver = \"generalized-alpha\" uses it",
+        );
+    }
     if s.model == crate::input::Model::Flexible {
         let direct = s.simulation.line_solver == crate::input::LineSolver::Direct;
         if s.contact.is_some() && s.bare_line.is_none() {
@@ -121,6 +127,7 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
     {
         for f in [
             "bare_line.amplitude_m",
+            "bare_line.lateral_amplitude_m",
             "bare_line.period_s",
             "bare_line.ramp_s",
         ] {

@@ -1,0 +1,510 @@
+//! The rope stepped by its own second-order implicit scheme
+//! (`simulation.line_solver = "generalized-alpha"`): generalized-α in its
+//! Lie-group form ([`scheme`]) on the bodies of the line (segments and load),
+//! Newton iterations on the full nonlinear residual, the bushings' slack as an
+//! active set inside the loop, and the water's drag implicit. rapier keeps the
+//! world: the top's kinematic motion, and the bodies' poses and velocities,
+//! which this solve writes back after each step.
+//!
+//! The tangent is consistent: each element's forces differentiated at the
+//! iterate (every geometric-stiffness term, the axis turning with the upper
+//! body) by forward differences of its force function, times the tangent map of
+//! the rotation update. Modified Newton keeps the factored tangent while the
+//! iterations contract fast, across steps, and refreshes it when they do not or
+//! when the active set changed. The matrix is block tridiagonal (one 6×6 block
+//! row per body), factored in O(N).
+//!
+//! References: Chung & Hulbert (1993), J. Appl. Mech. 60:371; Arnold & Brüls
+//! (2007), Multibody Syst. Dyn. 18:185; Brüls & Cardona (2010), J. Comput.
+//! Nonlinear Dyn. 5:031002 (the Lie-group update); Chrono's HHT and OrcaFlex's
+//! implicit integrator are of the same family.
+
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use rapier3d_f64::prelude::*;
+
+use super::RopeSolver;
+use crate::math::{skew, to_vector, v3};
+use crate::rig::{Rig, RopeJoint};
+use element::{BushingLaw, Hydro, State};
+use scheme::{Scheme, dexp, exp_so3};
+use tridiag::BlockTridiag;
+
+mod element;
+pub(crate) mod scheme;
+mod tridiag;
+
+/// Newton iterations of a step before it is given up.
+const MAX_ITERATIONS: usize = 60;
+/// After this many iterations the active set is frozen (a joint hovering at
+/// its rest length cannot make the loop cycle).
+const FREEZE_ACTIVE_SET: usize = 12;
+/// Converged when the last correction moved every body by less than this (m,
+/// and rad for rotations).
+const TOLERANCE: f64 = 1e-10;
+/// The tangent is refreshed when a correction shrinks by less than this factor.
+const SLOW_CONTRACTION: f64 = 0.25;
+/// Forward-difference steps (m, rad, m/s, rad/s).
+const FD_STEP: f64 = 1e-7;
+
+/// One body of the solve.
+#[derive(Debug, Clone, Copy)]
+struct Body {
+    handle: RigidBodyHandle,
+    /// Whether its motion is an unknown (dynamic), else given (the kinematic top).
+    free: bool,
+    mass_kg: f64,
+    /// Inertia about the centre of mass in the body's frame (kg·m²).
+    inertia_local: Matrix3<f64>,
+    hydro: Hydro,
+}
+
+/// The line as one generalized-α system.
+pub struct GenAlphaLine {
+    scheme: Scheme,
+    /// Top to bottom: the top, the segments, the load; joint k joins bodies k
+    /// and k + 1.
+    bodies: Vec<Body>,
+    laws: Vec<BushingLaw>,
+    gravity: Vector3<f64>,
+    /// The state at t_n, its true acceleration v̇_n and pseudo-acceleration a_n.
+    s0: Vec<State>,
+    vd0: Vec<Vector6<f64>>,
+    a0: Vec<Vector6<f64>>,
+    /// The iterate: v̇_{n+1}, the state it gives, each body's rotation increment.
+    vd1: Vec<Vector6<f64>>,
+    s1: Vec<State>,
+    theta: Vec<Vector3<f64>>,
+    taut: Vec<bool>,
+    /// The active set the factored tangent was built with.
+    tangent_taut: Vec<bool>,
+    tangent: BlockTridiag,
+    tangent_ok: bool,
+    work: Vec<Vector6<f64>>,
+    /// The step (s).
+    h: f64,
+    started: bool,
+    /// Slack joints of the line in the last step.
+    pub line_slack: usize,
+    /// Counts over the run: steps, Newton iterations, tangent factorisations.
+    pub stats: [u64; 3],
+}
+
+fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z))
+}
+
+fn rq(q: &UnitQuaternion<f64>) -> rapier3d_f64::math::Rotation {
+    rapier3d_f64::math::Rotation::from_xyzw(q.i, q.j, q.k, q.w)
+}
+
+fn lin(v: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(v[0], v[1], v[2])
+}
+
+fn ang(v: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(v[3], v[4], v[5])
+}
+
+impl GenAlphaLine {
+    /// The solve of `rig`'s line (a kinematic top, the segments, the load) with
+    /// spectral radius `rho_inf` at infinite frequency.
+    pub fn new(rig: &Rig, rho_inf: f64) -> GenAlphaLine {
+        let world = &rig.world;
+        let handles: Vec<RigidBodyHandle> = std::iter::once(rig.top)
+            .chain(rig.segments.iter().map(|s| s.body))
+            .chain([rig.load])
+            .collect();
+        assert_eq!(
+            handles.len(),
+            rig.joints.len() + 1,
+            "one joint between bodies"
+        );
+        let bodies: Vec<Body> = handles
+            .iter()
+            .enumerate()
+            .map(|(k, &h)| {
+                let b = &world.bodies[h];
+                let mp = &b.mass_properties().local_mprops;
+                let free = b.is_dynamic();
+                if free {
+                    assert!(
+                        mp.local_com.length() < 1e-12,
+                        "centre of mass at the origin"
+                    );
+                }
+                let p = mp.principal_inertia();
+                let f = Matrix3::from(nq(mp.principal_inertia_local_frame).to_rotation_matrix());
+                let hydro = if k == handles.len() - 1 {
+                    Hydro::Load {
+                        water: rig.water,
+                        hydro: rig.load_hydro,
+                    }
+                } else if k > 0 {
+                    Hydro::Segment {
+                        water: rig.water,
+                        drag: rig.rope_drag,
+                        length_m: rig.segments[k - 1].length_m,
+                    }
+                } else {
+                    Hydro::None
+                };
+                Body {
+                    handle: h,
+                    free,
+                    mass_kg: b.mass(),
+                    inertia_local: f
+                        * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z))
+                        * f.transpose(),
+                    hydro,
+                }
+            })
+            .collect();
+        assert!(
+            !bodies[0].free && bodies[1..].iter().all(|b| b.free),
+            "a given top, free bodies below"
+        );
+        let n = bodies.len();
+        let zero = State {
+            x: Vector3::zeros(),
+            q: UnitQuaternion::identity(),
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+        };
+        GenAlphaLine {
+            scheme: Scheme::new(rho_inf),
+            laws: rig
+                .joints
+                .iter()
+                .map(|j| BushingLaw::new(&j.bushing))
+                .collect(),
+            gravity: v3(world.gravity),
+            s0: vec![zero; n],
+            vd0: vec![Vector6::zeros(); n],
+            a0: vec![Vector6::zeros(); n],
+            vd1: vec![Vector6::zeros(); n],
+            s1: vec![zero; n],
+            theta: vec![Vector3::zeros(); n],
+            taut: vec![true; n - 1],
+            tangent_taut: vec![true; n - 1],
+            tangent: BlockTridiag::new(n - 1),
+            tangent_ok: false,
+            work: vec![Vector6::zeros(); n - 1],
+            h: 0.0,
+            started: false,
+            line_slack: 0,
+            stats: [0; 3],
+            bodies,
+        }
+    }
+
+    fn read(world: &PhysicsWorld, h: RigidBodyHandle) -> State {
+        let b = &world.bodies[h];
+        State {
+            x: v3(b.translation()),
+            q: nq(*b.rotation()),
+            v: v3(b.linvel()),
+            w: v3(b.angvel()),
+        }
+    }
+
+    /// The inertia in world axes at rotation q.
+    fn inertia(&self, i: usize, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+        let r = q.to_rotation_matrix();
+        r.matrix() * self.bodies[i].inertia_local * r.matrix().transpose()
+    }
+
+    /// Gravity and the water on body i at state s.
+    fn own_force(&self, i: usize, s: &State) -> Vector6<f64> {
+        let g = self.gravity * self.bodies[i].mass_kg;
+        self.bodies[i].hydro.force(s) + Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0)
+    }
+
+    /// The residual M·v̇ + ω × Iω − F of every free body at the iterate, into
+    /// `work` (unknown i − 1 for body i); its largest force component.
+    fn residual(&mut self) {
+        let n = self.bodies.len();
+        for i in 1..n {
+            let s = self.s1[i];
+            let iw = self.inertia(i, &s.q);
+            let vd = self.vd1[i];
+            let m = self.bodies[i].mass_kg;
+            let l = lin(&vd) * m;
+            let a = iw * ang(&vd) + s.w.cross(&(iw * s.w));
+            self.work[i - 1] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z) - self.own_force(i, &s);
+        }
+        for k in 0..n - 1 {
+            let (fa, fb) = self.laws[k].forces(&self.s1[k], &self.s1[k + 1], self.taut[k]);
+            if k > 0 {
+                self.work[k - 1] -= fa;
+            }
+            self.work[k] -= fb;
+        }
+    }
+
+    /// The state of body i from v̇_{n+1}.
+    fn advance(&mut self, i: usize) {
+        let (sc, h) = (self.scheme, self.h);
+        let (s0, vd0, a0, vd1) = (self.s0[i], self.vd0[i], self.a0[i], self.vd1[i]);
+        let a1 = Vector6::from_fn(|r, _| sc.pseudo(vd1[r], vd0[r], a0[r]));
+        let v0 = Vector6::new(s0.v.x, s0.v.y, s0.v.z, s0.w.x, s0.w.y, s0.w.z);
+        let v1 = Vector6::from_fn(|r, _| sc.velocity(h, v0[r], a0[r], a1[r]));
+        let d = Vector6::from_fn(|r, _| sc.increment(h, v0[r], a0[r], a1[r]));
+        self.theta[i] = ang(&d);
+        self.s1[i] = State {
+            x: s0.x + lin(&d),
+            q: exp_so3(&ang(&d)) * s0.q,
+            v: lin(&v1),
+            w: ang(&v1),
+        };
+    }
+}
+
+/// `s` moved along coordinate `j` of its motion by `eps`: position (j < 3) or
+/// rotation exp(eps·T·e)·q (j ≥ 3, T the rotation update's tangent map), or
+/// with `velocity` the linear or angular velocity.
+fn perturbed(s: &State, j: usize, eps: f64, t: &Matrix3<f64>, velocity: bool) -> State {
+    let mut p = *s;
+    let e = |i: usize| Vector3::from_fn(|r, _| if r == i { eps } else { 0.0 });
+    match (j < 3, velocity) {
+        (true, false) => p.x += e(j),
+        (false, false) => p.q = exp_so3(&(t * e(j - 3))) * p.q,
+        (true, true) => p.v += e(j),
+        (false, true) => p.w += e(j - 3),
+    }
+    p
+}
+
+impl GenAlphaLine {
+    /// The tangent of the residual with respect to v̇_{n+1} at the iterate:
+    /// M + ∂(ω × Iω)/∂v̇ − ∂F/∂v̇, with ∂x/∂v̇ = β′h², ∂v/∂v̇ = γ′h
+    /// (β′ = β·∂a/∂v̇, γ′ = γ·∂a/∂v̇) and rotations through dexp.
+    fn assemble(&mut self) {
+        let (sc, h) = (self.scheme, self.h);
+        let (bq, gv) = (sc.beta * sc.da() * h * h, sc.gamma * sc.da() * h);
+        let n = self.bodies.len();
+        self.tangent.clear();
+        let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
+        // ∂F/∂v̇ along unknown j of a body at `s`, for a force function `f`.
+        let column = |f: &dyn Fn(&State) -> (Vector6<f64>, Vector6<f64>),
+                      s: &State,
+                      t: &Matrix3<f64>,
+                      j: usize,
+                      base: &(Vector6<f64>, Vector6<f64>)| {
+            let fq = f(&perturbed(s, j, FD_STEP, t, false));
+            let fv = f(&perturbed(s, j, FD_STEP, t, true));
+            let c = |q: Vector6<f64>, v: Vector6<f64>, b: Vector6<f64>| {
+                (q - b) * (bq / FD_STEP) + (v - b) * (gv / FD_STEP)
+            };
+            (c(fq.0, fv.0, base.0), c(fq.1, fv.1, base.1))
+        };
+        for i in 1..n {
+            let s = self.s1[i];
+            let iw = self.inertia(i, &s.q);
+            let mut m = Matrix6::zeros();
+            m.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(Matrix3::identity() * self.bodies[i].mass_kg));
+            let gyro = skew(&s.w) * iw - skew(&(iw * s.w));
+            m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(iw + gyro * gv));
+            let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
+            let base = own(&s);
+            for j in 0..6 {
+                let (d, _) = column(&own, &s, &tmaps[i], j, &base);
+                let mut col = m.column_mut(j);
+                col -= d;
+            }
+            self.tangent.diag[i - 1] += m;
+        }
+        for k in 0..n - 1 {
+            let (law, taut) = (self.laws[k], self.taut[k]);
+            let (sa, sb) = (self.s1[k], self.s1[k + 1]);
+            let base = law.forces(&sa, &sb, taut);
+            // Unknowns of the upper body (if free), then of the lower.
+            if k > 0 {
+                let f = |st: &State| law.forces(st, &sb, taut);
+                for j in 0..6 {
+                    let (da, db) = column(&f, &sa, &tmaps[k], j, &base);
+                    let mut c = self.tangent.diag[k - 1].column_mut(j);
+                    c -= da;
+                    let mut c = self.tangent.lower[k - 1].column_mut(j);
+                    c -= db;
+                }
+            }
+            let f = |st: &State| law.forces(&sa, st, taut);
+            for j in 0..6 {
+                let (da, db) = column(&f, &sb, &tmaps[k + 1], j, &base);
+                if k > 0 {
+                    let mut c = self.tangent.upper[k - 1].column_mut(j);
+                    c -= da;
+                }
+                let mut c = self.tangent.diag[k].column_mut(j);
+                c -= db;
+            }
+        }
+    }
+
+    /// Starts from the world's state: v̇₀ = a₀ = M⁻¹·F at t = 0.
+    fn start(&mut self, rig: &Rig) {
+        let n = self.bodies.len();
+        for i in 0..n {
+            self.s0[i] = Self::read(&rig.world, self.bodies[i].handle);
+        }
+        if let Some(v) = rig.top_velocity {
+            self.s0[0].v = v3(v);
+        }
+        self.s1.copy_from_slice(&self.s0);
+        self.vd1.fill(Vector6::zeros());
+        self.residual();
+        for i in 1..n {
+            let iw = self.inertia(i, &self.s0[i].q);
+            let r = -self.work[i - 1];
+            let l = lin(&r) / self.bodies[i].mass_kg;
+            let a = iw.try_inverse().unwrap_or_else(Matrix3::zeros) * ang(&r);
+            self.vd0[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z);
+        }
+        self.a0.copy_from_slice(&self.vd0);
+        self.started = true;
+    }
+
+    /// Sets the active set from the iterate; whether it changed.
+    fn update_active_set(&mut self) -> bool {
+        let mut changed = false;
+        for k in 0..self.laws.len() {
+            // A joint laid exactly at its rest length counts as taut.
+            let taut = self.laws[k].stretch(&self.s1[k], &self.s1[k + 1]) > -1e-12;
+            changed |= taut != self.taut[k];
+            self.taut[k] = taut;
+        }
+        changed
+    }
+
+    /// One step of the line: Newton on the residual at t_{n+1}. An error names
+    /// the body where it broke down and how.
+    fn solve_step(&mut self, rig: &Rig) -> Result<(), String> {
+        let n = self.bodies.len();
+        let (sc, h) = (self.scheme, self.h);
+        let bq = sc.beta * sc.da() * h * h;
+        // The top at t_{n+1}: its target pose and velocity.
+        let top = &rig.world.bodies[rig.top];
+        let (p0, p1) = (top.position(), top.next_position());
+        self.s1[0] = State {
+            x: v3(p1.translation),
+            q: nq(p1.rotation),
+            v: rig
+                .top_velocity
+                .map_or(v3(p1.translation - p0.translation) / h, v3),
+            w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+        };
+        // Predictor: the acceleration stays.
+        for i in 1..n {
+            self.vd1[i] = self.vd0[i];
+            self.advance(i);
+        }
+        self.update_active_set();
+        let mut last = f64::INFINITY;
+        let mut fresh = false;
+        for it in 0..MAX_ITERATIONS {
+            self.residual();
+            if !self.tangent_ok || self.taut != self.tangent_taut {
+                self.assemble();
+                self.tangent
+                    .factor()
+                    .map_err(|k| format!("body {} (the Newton tangent is singular)", k + 1))?;
+                self.tangent_taut.copy_from_slice(&self.taut);
+                self.tangent_ok = true;
+                fresh = true;
+                self.stats[2] += 1;
+            }
+            for r in &mut self.work {
+                *r = -*r;
+            }
+            self.tangent.solve(&mut self.work);
+            let mut size: f64 = 0.0;
+            for i in 1..n {
+                let d = self.work[i - 1];
+                if d.iter().any(|x| !x.is_finite()) {
+                    return Err(format!("body {i} (Newton correction not finite)"));
+                }
+                self.vd1[i] += d;
+                size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
+                self.advance(i);
+            }
+            self.stats[1] += 1;
+            let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
+            if size < TOLERANCE && !changed {
+                return Ok(());
+            }
+            if !fresh && size > SLOW_CONTRACTION * last {
+                self.tangent_ok = false;
+            }
+            last = size;
+            fresh = false;
+        }
+        Err(format!(
+            "the line (Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
+             {last:.1e} m)"
+        ))
+    }
+}
+
+impl RopeSolver for GenAlphaLine {
+    fn name(&self) -> &'static str {
+        "the generalized-α line solve (line_solver = \"generalized-alpha\")"
+    }
+
+    fn remedy(&self, _rig: &Rig) -> String {
+        "reduce simulation.dt_s; check the load, the wire and the segment plan \
+         (rope.segments) for values far from a LARS"
+            .into()
+    }
+
+    fn exact(&self) -> bool {
+        true
+    }
+
+    fn before_forces(&mut self, _rig: &mut Rig) {}
+
+    fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
+        assert!(
+            above.is_empty(),
+            "the generalized-α solve holds a line below a given top"
+        );
+        self.h = rig.world.integration_parameters.dt;
+        if !self.started {
+            self.start(rig);
+        }
+        self.solve_step(rig)?;
+        let n = self.bodies.len();
+        let sc = self.scheme;
+        for i in 1..n {
+            let a1 =
+                Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
+            self.a0[i] = a1;
+            self.vd0[i] = self.vd1[i];
+        }
+        self.s0.copy_from_slice(&self.s1);
+        self.stats[0] += 1;
+        let mut slack = 0;
+        for (jt, &t) in rig.joints.iter_mut().zip(&self.taut) {
+            jt.taut = t;
+            slack += usize::from(!t);
+        }
+        self.line_slack = slack;
+        // rapier moves the top (and anything else in its world); the line's
+        // bodies then take this solve's state.
+        for b in &self.bodies[1..] {
+            rig.world.bodies[b.handle].reset_forces(false);
+        }
+        rig.world.step();
+        for (b, s) in self.bodies.iter().zip(&self.s1).skip(1) {
+            let body = &mut rig.world.bodies[b.handle];
+            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
+            body.set_linvel(to_vector(&s.v), false);
+            body.set_angvel(to_vector(&s.w), false);
+        }
+        Ok(())
+    }
+
+    fn slack_joints(&self, _rig: &Rig) -> usize {
+        self.line_slack
+    }
+}
