@@ -140,6 +140,30 @@ fn segment_count(c: &mut Criterion) {
         });
     }
     group.finish();
+    // The generalized-α solve (second order, Newton): a heaving line at dt 20 ms
+    // (its speed setting), 1 s simulated, from 50 to 10 000 segments.
+    let mut group = c.benchmark_group("segments-generalized-alpha");
+    group.sample_size(10);
+    for n in [50usize, 200, 1000, 10_000] {
+        let mut scene =
+            Scene::load(&root.join("scenes/bare/line-1000m-heave-direct.toml")).unwrap();
+        scene.simulation.duration_s = 1.0;
+        scene.simulation.line_solver = LineSolver::GeneralizedAlpha;
+        let seg = scene.rope.length_m / n as f64;
+        scene.rope.segments.fine_length_m = seg;
+        scene.rope.segments.coarse_length_m = seg;
+        let motion = ShipMotion::calm();
+        group.bench_function(
+            format!("{n} segments, generalized-alpha, dt 20 ms, 1 s simulated"),
+            |b| {
+                b.iter(|| {
+                    let (_, err) = ahcsim::model::run::run(black_box(&scene), &motion);
+                    assert!(err.is_none(), "{n} segments: {err:?}");
+                })
+            },
+        );
+    }
+    group.finish();
 }
 
 /// The floor under any line solver: one rapier step of the bare line's 51 bodies

@@ -17,15 +17,15 @@ use rapier3d_f64::math::Vector;
 
 use crate::common::{fit_slope, mean_period, rel, scene_from, setting, static_top_n};
 
-const G: f64 = 9.81;
-const RHO: f64 = 1025.0;
+pub(crate) const G: f64 = 9.81;
+pub(crate) const RHO: f64 = 1025.0;
 /// The paper's load: 9 071.62 kg, 3.375 m³ (55 kN submerged at g = 9.81).
-const M: f64 = 9071.62;
-const V: f64 = 3.375;
+pub(crate) const M: f64 = 9071.62;
+pub(crate) const V: f64 = 3.375;
 
 /// A bare vertical line of `length_m` in `segments` equal segments, top at the
 /// surface; `top` is the `[bare_line]` body.
-fn line(dir: &Path, length_m: f64, segments: usize, top: &str) -> Scene {
+pub(crate) fn line(dir: &Path, length_m: f64, segments: usize, top: &str) -> Scene {
     let seg = length_m / segments as f64;
     let text = format!(
         r#"name = "case"
@@ -82,9 +82,13 @@ fn record(dir: &Path, duration_s: f64, dt: f64, heave: impl Fn(f64) -> f64) {
 
 const RECORD_TOP: &str = "top_motion = \"record\"\nrecord = \"top.csv\"";
 
-fn solvers() -> [(&'static str, ahcsim::input::LineSolver); 2] {
-    use ahcsim::input::LineSolver::{Direct, Rapier};
-    [("rapier", Rapier), ("direct", Direct)]
+fn solvers() -> [(&'static str, ahcsim::input::LineSolver); 3] {
+    use ahcsim::input::LineSolver::{Direct, GeneralizedAlpha, Rapier};
+    [
+        ("rapier", Rapier),
+        ("direct", Direct),
+        ("generalized-alpha", GeneralizedAlpha),
+    ]
 }
 
 /// A wire cannot push. The top is dropped faster than anything can fall
@@ -144,13 +148,22 @@ fn slack_wire_cannot_push_and_the_load_falls_freely() {
 /// its wet weight W peaks at F = W + √(W² + K·(M + A33)·v²) (energy balance;
 /// DNV-RP-H103's F_snap = v·√(K·(M + A33)) is its increment when W is small).
 ///
+/// The formula is for the load's mode alone. The impact also sets the line's
+/// own axial waves ringing (its 10 m segments' modes near 100 Hz), which
+/// without structural damping the second-order solve keeps (measured +8 % on
+/// the peak at 2 ms and +32 % at 0.5 ms with no axial damping, the load's
+/// excursion within 0.3 % of the others'): the wire here has a dashpot of
+/// c = 1e4 N·s/m per joint (0.47·√(EA·m)), which damps them and costs the
+/// load's mode ζ ≈ 0.25 %.
+///
 /// Catches: snap peaks too small or too large (the stiffness on re-tension, a
 /// dashpot or the solver eating the impact, a slack wire that pushes and so
 /// brakes the fall, buoyancy on the falling load wrong). Tolerance 2 % for
-/// rapier's joints: the line's own mass (1.4 % of M + A33) takes part in the
-/// impact and the formula leaves it out (measured +0.3 %); 3 % for the
-/// first-order direct solve, whose numerical damping takes a little of the
-/// impact (measured −1.7 % at 2 ms).
+/// rapier's joints and the generalized-α solve: the line's own mass (1.4 % of
+/// M + A33) takes part in the impact and the formula leaves it out, and so does
+/// the dashpot (measured −0.8 % and −1.0 % at 2 ms; generalized-α at 0.5 ms
+/// within 0.02 % of 2 ms); 3 % for the first-order direct solve, whose
+/// numerical damping takes a little more of the impact (measured −2.0 %).
 #[test]
 fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
     let (length, delta, tau, mass_kg) = (100.0, 0.6, 0.3, 30_000.0);
@@ -159,6 +172,11 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
     for (name, solver, tol) in [
         ("rapier", ahcsim::input::LineSolver::Rapier, 0.02),
         ("direct", ahcsim::input::LineSolver::Direct, 0.03),
+        (
+            "generalized-alpha",
+            ahcsim::input::LineSolver::GeneralizedAlpha,
+            0.02,
+        ),
     ] {
         let dir = tempfile::tempdir().unwrap();
         record(dir.path(), 4.0, 0.002, |t| {
@@ -170,6 +188,7 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
         s.simulation.line_solver = solver;
         s.load.added_mass_coefficient = ca;
         s.load.mass_kg = mass_kg;
+        s.rope.damping.axial_n_s_m = 1.0e4;
         let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
         if let Some(e) = err {
             bad.push(format!("{name}: {e}"));
@@ -198,7 +217,7 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
 }
 
 /// Positive peaks of `x` (local maxima above zero).
-fn peaks(x: &[f64]) -> Vec<f64> {
+pub(crate) fn peaks(x: &[f64]) -> Vec<f64> {
     (1..x.len() - 1)
         .filter(|&i| x[i] > 0.0 && x[i] >= x[i - 1] && x[i] > x[i + 1])
         .map(|i| x[i])
@@ -232,7 +251,7 @@ fn kick_sideways(sim: &mut FlexibleSim, shape: impl Fn(f64) -> (f64, f64)) {
 }
 
 /// Runs a line kicked at t = 0 and returns (time, series of `what(sim)`).
-fn kicked(
+pub(crate) fn kicked(
     s: &Scene,
     secs: f64,
     kick: impl FnOnce(&mut FlexibleSim),
@@ -553,7 +572,7 @@ fn hanging_cantilever_rings_at_its_beam_frequency() {
     let with_rapier = setting("AHCSIM_TEST_CANTILEVER_RAPIER", 0.0) != 0.0;
     for (name, solver) in solvers()
         .into_iter()
-        .filter(|(n, _)| with_rapier || *n == "direct")
+        .filter(|(n, _)| with_rapier || *n != "rapier")
     {
         let dir = tempfile::tempdir().unwrap();
         let mut s = line(dir.path(), length, n, "top_motion = \"still\"");

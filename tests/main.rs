@@ -9,6 +9,7 @@ mod common;
 mod contact;
 mod control;
 mod flexible;
+mod galpha;
 mod line_cases;
 mod paper_trends;
 mod properties;

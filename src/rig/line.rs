@@ -323,7 +323,26 @@ impl Rig {
 
     /// Axial stretch, its rate and the tension of joint `j`.
     pub fn axial(&self, j: usize) -> JointAxial {
-        joint_axial(&self.world, &self.joints[j])
+        let jt = &self.joints[j];
+        let mut a = joint_axial(&self.world, jt);
+        // rapier gives the kinematic top the mean velocity over the step; the
+        // generalized-α solve holds the top's velocity at the step's end, and its
+        // dashpot read with the mean would be first order in dt.
+        let top = &self.world.bodies[self.top];
+        if let (LineSolver::GeneralizedAlpha, Some(v), true) =
+            (self.solver, self.top_velocity, jt.bushing.upper == self.top)
+            && !top.is_dynamic()
+        {
+            let axis = top.rotation() * jt.bushing.axis_upper;
+            a.rate_m_s += (top.linvel() - v).dot(axis);
+            a.tension_n = if a.stretch_m > 0.0 {
+                (jt.bushing.stiffness[0] * a.stretch_m + jt.bushing.damping[0] * a.rate_m_s)
+                    .max(0.0)
+            } else {
+                0.0
+            };
+        }
+        a
     }
 
     /// Resets and re-applies buoyancy and drag on every segment and the load.

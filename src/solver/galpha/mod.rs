@@ -471,6 +471,12 @@ impl RopeSolver for GenAlphaLine {
         self.h = rig.world.integration_parameters.dt;
         if !self.started {
             self.start(rig);
+        } else {
+            // The world's state, which is this solve's own unless something
+            // set it between steps (a test's kick).
+            for i in 1..self.bodies.len() {
+                self.s0[i] = Self::read(&rig.world, self.bodies[i].handle);
+            }
         }
         self.solve_step(rig)?;
         let n = self.bodies.len();

@@ -121,8 +121,8 @@ mod tests {
         for (rho, wh, want) in [
             (1.0, 0.5, 1.0),
             (1.0, 50.0, 1.0),
-            (0.5, 1e4, 0.5),
-            (0.0, 1e4, 0.0),
+            (0.5, 1e6, 0.5),
+            (0.0, 1e6, 0.0),
         ] {
             let s = Scheme::new(rho);
             // The amplification matrix, column by column, and its spectral radius.

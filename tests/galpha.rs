@@ -1,0 +1,221 @@
+//! The generalized-α line solve (`line_solver = "generalized-alpha"`) against
+//! what a second-order, passive scheme must do, each with an independent
+//! reference: an undamped taut line rings at the period of the continuous rod
+//! with its tip mass (the frequency equation βL·tan βL = m·L/M) and keeps its
+//! amplitude at dt 20 ms; a still line kicked sideways never gains energy (the
+//! energy summed here from the bodies' states and the bushings' springs, not
+//! from the solver).
+
+use std::f64::consts::PI;
+
+use ahcsim::Scene;
+use ahcsim::env::vessel::ShipMotion;
+use ahcsim::input::LineSolver;
+use ahcsim::model::flexible::FlexibleSim;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use rapier3d_f64::math::Vector;
+
+use crate::common::{mean_period, rel};
+use crate::line_cases::{G, M, RHO, V, kicked, line, peaks};
+
+/// The first root of βL·tan(βL) = r on (0, π/2), by bisection.
+fn first_root(r: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, PI / 2.0 - 1e-12);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid * mid.tan() < r {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// A line with no drag and no damping of any kind.
+fn undamped(s: &mut Scene) {
+    s.simulation.line_solver = LineSolver::GeneralizedAlpha;
+    s.rope.damping.axial_n_s_m = 0.0;
+    s.rope.damping.shear_n_s_m = 0.0;
+    s.rope.damping.rotational_n_m_s_rad = 0.0;
+    s.rope.normal_drag_coefficient = 0.0;
+    s.rope.tangential_drag_coefficient = 0.0;
+    s.load.drag_coefficient_x = 0.0;
+    s.load.drag_coefficient_z = 0.0;
+}
+
+/// An undamped taut 1000 m line (50 segments; no drag, no dashpots), ρ∞ = 1
+/// (no numerical dissipation), dt 20 ms, set ringing in its first axial mode
+/// (every body's velocity in the continuous rod's mode shape sin βx, 5 cm/s at
+/// the load). Reference: the fixed-top rod with a tip mass M + A33,
+/// βL·tan βL = μL/(M + A33), ω = β·√(EA/μ) (the 20 m segments stand for the rod
+/// within 1e-5 of the frequency at βL ≈ 0.6; the load's box is rigid).
+/// Tolerances (issue 18): period within 0.5 % and the amplitude down by less
+/// than 1 % over 50 periods (mean of the first 5 peaks against the last 5).
+///
+/// Catches: a first-order or dissipative scheme (backward Euler loses 0.05 per
+/// cycle here), a period error of the scheme or of the mass and stiffness the
+/// solve sees, and an update of positions inconsistent with the velocities.
+#[test]
+fn undamped_taut_line_keeps_period_and_amplitude_at_20_ms() {
+    let dir = tempfile::tempdir().unwrap();
+    let (length, n) = (1000.0, 50usize);
+    let mut s = line(dir.path(), length, n, "top_motion = \"still\"");
+    undamped(&mut s);
+    s.simulation.rho_infinity = 1.0;
+    s.simulation.dt_s = 0.02;
+    s.simulation.output_interval_s = 0.02;
+    let mu = s.rope.mass_per_length_kg_m;
+    let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
+    let tip = M + s.load.added_mass_coefficient * RHO * V;
+    let beta = first_root(mu * length / tip) / length;
+    let period = 2.0 * PI / (beta * (ea / mu).sqrt());
+    let v0 = 0.05;
+    let kick = |sim: &mut FlexibleSim| {
+        let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
+        let bodies: Vec<_> = sim
+            .rig
+            .segments
+            .iter()
+            .map(|s| s.body)
+            .chain([sim.rig.load])
+            .collect();
+        for h in bodies {
+            let b = &mut sim.rig.world.bodies[h];
+            let x = (top_z - b.translation().z).min(length);
+            let v = -v0 * (beta * x).sin() / (beta * length).sin();
+            b.set_linvel(Vector::new(0.0, 0.0, v), true);
+        }
+    };
+    let heave = |sim: &FlexibleSim| {
+        sim.rig.world.bodies[sim.rig.load].translation().z - sim.rig.load_static_z
+    };
+    let (t, z) = kicked(&s, 51.0 * period, kick, heave);
+    let (measured, crossings) = mean_period(&t, &z);
+    let p: Vec<f64> = peaks(&z.iter().map(|x| -x).collect::<Vec<_>>());
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let (first, last) = (mean(&p[..5]), mean(&p[p.len() - 5..]));
+    let decay = 1.0 - last / first;
+    eprintln!(
+        "undamped taut line, ρ∞ 1, dt 20 ms: period {measured:.4} s vs {period:.4} s ({:+.3} %), \
+         amplitude {first:.5} → {last:.5} m over {} peaks ({:.3} % down; {crossings} crossings)",
+        100.0 * (measured / period - 1.0),
+        p.len(),
+        100.0 * decay
+    );
+    assert!(p.len() >= 50, "{} peaks", p.len());
+    assert!(
+        rel(measured, period) < 0.005,
+        "period {measured} vs {period}"
+    );
+    assert!(decay.abs() < 0.01, "amplitude {first} → {last}");
+}
+
+/// Mechanical energy of the line (J): kinetic (with the load's added mass),
+/// the potential of gravity, buoyancy and the added mass's weight given back
+/// (constant forces), and the bushings' springs ½·Σk·e² (the axial one only
+/// while stretched), each from the world's state and the scene's numbers.
+fn energy(sim: &FlexibleSim, s: &Scene) -> f64 {
+    let w = &sim.rig.world;
+    let d = s.rope.diameter_m;
+    let mut e = 0.0;
+    for (k, h) in sim
+        .rig
+        .segments
+        .iter()
+        .map(|x| x.body)
+        .chain([sim.rig.load])
+        .enumerate()
+    {
+        let b = &w.bodies[h];
+        let (v, om) = (b.linvel(), b.angvel());
+        let ii = b.mass_properties().effective_world_inv_inertia;
+        let inv = Matrix3::new(
+            ii.m11, ii.m12, ii.m13, ii.m12, ii.m22, ii.m23, ii.m13, ii.m23, ii.m33,
+        );
+        let om = Vector3::new(om.x, om.y, om.z);
+        let m = b.mass();
+        e += 0.5 * m * v.dot(v) + 0.5 * om.dot(&(inv.try_inverse().unwrap() * om));
+        let up = if k < sim.rig.segments.len() {
+            let l = sim.rig.segments[k].length_m;
+            -m * G + RHO * G * PI * d * d / 4.0 * l
+        } else {
+            let a = s.load.added_mass_coefficient * RHO * V;
+            -m * G + RHO * G * V + a * G
+        };
+        e -= up * b.translation().z;
+    }
+    for jt in &sim.rig.joints {
+        let bu = &jt.bushing;
+        let (a, b) = (&w.bodies[bu.upper], &w.bodies[bu.lower]);
+        let delta = b.position().transform_point(bu.anchor_lower)
+            - a.position().transform_point(bu.anchor_upper);
+        let x = a.rotation() * bu.axis_upper;
+        let s_ax = delta.dot(x);
+        let shear = (delta - x * s_ax).length_squared();
+        let rel = a.rotation().inverse() * *b.rotation() * bu.rest_rotation.inverse();
+        let q =
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::new(rel.w, rel.x, rel.y, rel.z));
+        let th = q.scaled_axis();
+        let th = Vector3::new(th.x, th.y, th.z);
+        // In the upper body's frame the axis is axis_upper.
+        let ax = Vector3::new(bu.axis_upper.x, bu.axis_upper.y, bu.axis_upper.z);
+        let twist = th.dot(&ax);
+        let bend = (th - ax * twist).norm_squared();
+        let [kx, ks, _, kt, kb, _] = bu.stiffness;
+        e += 0.5
+            * (if s_ax > 0.0 { kx * s_ax * s_ax } else { 0.0 }
+                + ks * shear
+                + kt * twist * twist
+                + kb * bend);
+    }
+    e
+}
+
+/// A still 1000 m line (50 segments, no drag and no dashpots: nothing physical
+/// dissipates) with one segment halfway down pushed 1 mm sideways, for
+/// 3600 s at dt 2 and 20 ms at the default ρ∞ = 0.8: the energy must never rise
+/// above its value after the kick. An A-stable scheme on a passive system
+/// cannot amplify; growth is a non-passive linearisation (the instability that
+/// grew a lateral mode from round-off in the first-order chain, issue 18).
+/// Tolerance 1e-3 J on a kick of about 3 J (the shear springs' energy): the
+/// Newton tolerance (1e-10 m) times the line's tensions over its 51 joints is
+/// 5e-4 J.
+///
+/// Catches: a tangent or update that feeds energy into the lateral or bending
+/// modes, and a position update on the rotation group that is not consistent
+/// with the angular velocities.
+#[test]
+fn still_line_kicked_sideways_never_gains_energy() {
+    for dt in [0.02, 0.002] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = line(dir.path(), 1000.0, 50, "top_motion = \"still\"");
+        undamped(&mut s);
+        s.simulation.dt_s = dt;
+        s.simulation.output_interval_s = dt;
+        let motion = ShipMotion::calm();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
+        sim.step().unwrap();
+        let mid = sim.rig.segments[25].body;
+        let p = sim.rig.world.bodies[mid].translation();
+        sim.rig.world.bodies[mid].set_translation(p + Vector::new(0.001, 0.0, 0.0), true);
+        let e0 = energy(&sim, &s);
+        let steps = (3600.0 / dt).round() as usize;
+        let (mut worst, mut at) = (f64::NEG_INFINITY, 0.0);
+        let mut lateral: f64 = 0.0;
+        for _ in 0..steps {
+            sim.step().unwrap();
+            let rise = energy(&sim, &s) - e0;
+            if rise > worst {
+                (worst, at) = (rise, sim.time());
+            }
+            lateral = lateral.max(sim.rig.world.bodies[sim.rig.load].translation().x.abs());
+        }
+        let e_end = energy(&sim, &s) - e0;
+        eprintln!(
+            "still line, 1 mm kick, dt {dt} s: largest rise {worst:.2e} J at {at:.1} s, \
+             at 3600 s {e_end:.3} J; load lateral offset up to {lateral:.2e} m"
+        );
+        assert!(worst < 1e-3, "dt {dt}: energy rose {worst} J at {at} s");
+    }
+}
