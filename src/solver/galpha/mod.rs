@@ -46,6 +46,9 @@ const SLOW_CONTRACTION: f64 = 0.25;
 /// Forward-difference steps (m, rad, m/s, rad/s).
 const FD_STEP: f64 = 1e-7;
 
+/// The generalized forces of an element on its two bodies.
+type ForcePair = (Vector6<f64>, Vector6<f64>);
+
 /// One body of the solve.
 #[derive(Debug, Clone, Copy)]
 struct Body {
@@ -220,7 +223,7 @@ impl GenAlphaLine {
     }
 
     /// The residual M·v̇ + ω × Iω − F of every free body at the iterate, into
-    /// `work` (unknown i − 1 for body i); its largest force component.
+    /// `work` (unknown i − 1 for body i).
     fn residual(&mut self) {
         let n = self.bodies.len();
         for i in 1..n {
@@ -285,11 +288,11 @@ impl GenAlphaLine {
         self.tangent.clear();
         let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
         // ∂F/∂v̇ along unknown j of a body at `s`, for a force function `f`.
-        let column = |f: &dyn Fn(&State) -> (Vector6<f64>, Vector6<f64>),
+        let column = |f: &dyn Fn(&State) -> ForcePair,
                       s: &State,
                       t: &Matrix3<f64>,
                       j: usize,
-                      base: &(Vector6<f64>, Vector6<f64>)| {
+                      base: &ForcePair| {
             let fq = f(&perturbed(s, j, FD_STEP, t, false));
             let fv = f(&perturbed(s, j, FD_STEP, t, true));
             let c = |q: Vector6<f64>, v: Vector6<f64>, b: Vector6<f64>| {
