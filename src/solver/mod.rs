@@ -32,6 +32,11 @@ pub trait RopeSolver {
     fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String>;
     /// Slack joints of the line in the last step.
     fn slack_joints(&self, rig: &Rig) -> usize;
+    /// Whether the solve computes the water's forces on the line itself (then
+    /// [`Rig::apply_hydro`] is not needed before its step).
+    fn owns_hydro(&self) -> bool {
+        false
+    }
     /// Whether the rope over the sheave, its wheel and drum are in this solve
     /// (else rapier's contacts and motors hold them).
     fn holds_sheave(&self) -> bool {

@@ -346,7 +346,9 @@ impl<'a> FlexibleSim<'a> {
             }
         }
         self.solver.before_forces(&mut self.rig);
-        self.rig.apply_hydro();
+        if !self.solver.owns_hydro() {
+            self.rig.apply_hydro();
+        }
         step_rig(&mut self.rig, self.solver.as_mut(), self.contact.as_mut())
             .map_err(|body| solve_failed(t_next, body))?;
         self.slack = self.solver.slack_joints(&self.rig);

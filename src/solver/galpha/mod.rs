@@ -72,6 +72,8 @@ pub struct GenAlphaLine {
     /// The state at t_n, its true acceleration v̇_n and pseudo-acceleration a_n.
     s0: Vec<State>,
     vd0: Vec<Vector6<f64>>,
+    /// v̇_{n−1}, for the predictor.
+    vd_prev: Vec<Vector6<f64>>,
     a0: Vec<Vector6<f64>>,
     /// The iterate: v̇_{n+1}, the state it gives, each body's rotation increment.
     vd1: Vec<Vector6<f64>>,
@@ -183,6 +185,7 @@ impl GenAlphaLine {
             gravity: v3(world.gravity),
             s0: vec![zero; n],
             vd0: vec![Vector6::zeros(); n],
+            vd_prev: vec![Vector6::zeros(); n],
             a0: vec![Vector6::zeros(); n],
             vd1: vec![Vector6::zeros(); n],
             s1: vec![zero; n],
@@ -365,6 +368,7 @@ impl GenAlphaLine {
             self.vd0[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z);
         }
         self.a0.copy_from_slice(&self.vd0);
+        self.vd_prev.copy_from_slice(&self.vd0);
         self.started = true;
     }
 
@@ -397,9 +401,10 @@ impl GenAlphaLine {
                 .map_or(v3(p1.translation - p0.translation) / h, v3),
             w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
         };
-        // Predictor: the acceleration stays.
+        // Predictor: the acceleration extrapolated linearly from the last two
+        // steps (after a step's start, constant).
         for i in 1..n {
-            self.vd1[i] = self.vd0[i];
+            self.vd1[i] = self.vd0[i] * 2.0 - self.vd_prev[i];
             self.advance(i);
         }
         self.update_active_set();
@@ -466,6 +471,10 @@ impl RopeSolver for GenAlphaLine {
 
     fn before_forces(&mut self, _rig: &mut Rig) {}
 
+    fn owns_hydro(&self) -> bool {
+        true
+    }
+
     fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
         assert!(
             above.is_empty(),
@@ -488,10 +497,14 @@ impl RopeSolver for GenAlphaLine {
             let a1 =
                 Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
             self.a0[i] = a1;
+            self.vd_prev[i] = self.vd0[i];
             self.vd0[i] = self.vd1[i];
         }
         self.s0.copy_from_slice(&self.s1);
         self.stats[0] += 1;
+        if std::env::var("GA_STATS").is_ok() && self.stats[0] % 1000 == 0 {
+            eprintln!("GA stats {:?}", self.stats);
+        }
         let mut slack = 0;
         for (jt, &t) in rig.joints.iter_mut().zip(&self.taut) {
             jt.taut = t;

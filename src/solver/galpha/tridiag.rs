@@ -3,7 +3,7 @@
 //! once by block LU (the Thomas algorithm) and solved for many right-hand sides:
 //! modified Newton reuses the factors.
 
-use nalgebra::{Matrix6, U6, Vector6, linalg::LU};
+use nalgebra::{Matrix6, Vector6};
 
 /// The blocks: `diag[k]`, `upper[k]` (row k, column k + 1) and `lower[k]`
 /// (row k + 1, column k).
@@ -12,8 +12,9 @@ pub(crate) struct BlockTridiag {
     pub(crate) diag: Vec<Matrix6<f64>>,
     pub(crate) upper: Vec<Matrix6<f64>>,
     pub(crate) lower: Vec<Matrix6<f64>>,
-    /// Factors: LU of each eliminated pivot block and D′⁻¹·U.
-    pivots: Vec<LU<f64, U6, U6>>,
+    /// Factors: the inverse of each eliminated pivot block (by LU with partial
+    /// pivoting; a solve is then one product) and D′⁻¹·U.
+    pivots: Vec<Matrix6<f64>>,
     gain: Vec<Matrix6<f64>>,
 }
 
@@ -45,14 +46,14 @@ impl BlockTridiag {
             if k > 0 {
                 d -= self.lower[k - 1] * self.gain[k - 1];
             }
-            let lu = d.lu();
-            if !lu.is_invertible() || d.iter().any(|x| !x.is_finite()) {
+            if d.iter().any(|x| !x.is_finite()) {
                 return Err(k);
             }
+            let inv = d.lu().try_inverse().ok_or(k)?;
             if k + 1 < n {
-                self.gain[k] = lu.solve(&self.upper[k]).ok_or(k)?;
+                self.gain[k] = inv * self.upper[k];
             }
-            self.pivots.push(lu);
+            self.pivots.push(inv);
         }
         Ok(())
     }
@@ -65,7 +66,7 @@ impl BlockTridiag {
                 let prev = rhs[k - 1];
                 rhs[k] -= self.lower[k - 1] * prev;
             }
-            rhs[k] = self.pivots[k].solve(&rhs[k]).expect("factored");
+            rhs[k] = self.pivots[k] * rhs[k];
         }
         for k in (0..n.saturating_sub(1)).rev() {
             let next = rhs[k + 1];
