@@ -24,7 +24,7 @@ impl BlockTridiag {
             diag: vec![Matrix6::zeros(); n],
             upper: vec![Matrix6::zeros(); n.saturating_sub(1)],
             lower: vec![Matrix6::zeros(); n.saturating_sub(1)],
-            pivots: Vec::with_capacity(n),
+            pivots: vec![Matrix6::zeros(); n],
             gain: vec![Matrix6::zeros(); n.saturating_sub(1)],
         }
     }
@@ -36,12 +36,12 @@ impl BlockTridiag {
         self.lower.fill(Matrix6::zeros());
     }
 
-    /// Factors the blocks (D′ₖ = Dₖ − Lₖ₋₁·D′ₖ₋₁⁻¹·Uₖ₋₁). An error is the
-    /// index of a singular pivot.
-    pub(crate) fn factor(&mut self) -> Result<(), usize> {
-        self.pivots.clear();
+    /// Factors the blocks (D′ₖ = Dₖ − Lₖ₋₁·D′ₖ₋₁⁻¹·Uₖ₋₁) from block row
+    /// `start` on, the rows above it (blocks and factors) unchanged since the
+    /// last factorisation (0: all). An error is the index of a singular pivot.
+    pub(crate) fn factor_from(&mut self, start: usize) -> Result<(), usize> {
         let n = self.diag.len();
-        for k in 0..n {
+        for k in start..n {
             let mut d = self.diag[k];
             if k > 0 {
                 d -= self.lower[k - 1] * self.gain[k - 1];
@@ -53,7 +53,7 @@ impl BlockTridiag {
             if k + 1 < n {
                 self.gain[k] = inv * self.upper[k];
             }
-            self.pivots.push(inv);
+            self.pivots[k] = inv;
         }
         Ok(())
     }
@@ -115,7 +115,7 @@ mod tests {
             db.rows_mut(6 * k, 6).copy_from(&b[k]);
         }
         let want = dense.lu().solve(&db).expect("invertible");
-        t.factor().expect("invertible");
+        t.factor_from(0).expect("invertible");
         let mut got = b.clone();
         t.solve(&mut got);
         for k in 0..n {
