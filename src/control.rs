@@ -27,10 +27,32 @@ pub struct WinchState {
     pub torque_n_m: f64,
 }
 
+/// The realistic controller run at its own sample period (`ahc.sample_period_s`
+/// > 0): the sensor, PID and limits act at the sample instants, whatever the
+/// simulation's step; between them the winch ramps its line speed at constant
+/// acceleration to the speed asked for at the next instant (a first-order hold
+/// of the command, the acceleration held as a PLC's drive reference is), and the
+/// payout is its exact integral. The delay is read between samples by linear
+/// interpolation. The run's step must divide the sample period.
+#[derive(Debug, Clone)]
+struct Sampled {
+    /// Steps per sample.
+    steps: u64,
+    /// Steps taken since the first sample (the call at t = 0).
+    taken: u64,
+    /// Whether the first sample (t = 0) was taken.
+    started: bool,
+    /// Sample period (s).
+    period_s: f64,
+    /// The winch's acceleration until the next sample (m/s²).
+    accel_m_s2: f64,
+}
+
 /// Settings of the realistic controller.
 #[derive(Debug, Clone)]
 struct Realistic {
     cfg: Ahc,
+    sampled: Option<Sampled>,
     drum_radius_m: f64,
     drum_inertia: f64,
     delay_steps: usize,
@@ -53,11 +75,25 @@ pub struct Controller {
 impl Controller {
     /// A controller for `cfg`; `seed` drives the sensor noise.
     pub fn new(cfg: &Ahc, dt: f64, drum_radius_m: f64, drum_inertia: f64, seed: u64) -> Self {
+        let sampled = (cfg.sample_period_s > 0.0).then(|| Sampled {
+            steps: ((cfg.sample_period_s / dt).round() as u64).max(1),
+            taken: 0,
+            started: false,
+            period_s: cfg.sample_period_s,
+            accel_m_s2: 0.0,
+        });
+        let period = sampled.as_ref().map_or(dt, |s| s.period_s);
         let realistic = (cfg.mode == AhcMode::Realistic).then(|| Realistic {
             cfg: cfg.clone(),
+            sampled,
             drum_radius_m,
             drum_inertia,
-            delay_steps: (cfg.sensor_delay_s / dt).round() as usize,
+            // Sampled: samples spanning the delay, read between by interpolation.
+            delay_steps: if cfg.sample_period_s > 0.0 {
+                (cfg.sensor_delay_s / period).ceil() as usize
+            } else {
+                (cfg.sensor_delay_s / dt).round() as usize
+            },
             history: VecDeque::new(),
             noise: (cfg.sensor_noise_m > 0.0)
                 .then(|| Normal::new(0.0, cfg.sensor_noise_m).expect("validated σ ≥ 0")),
@@ -114,7 +150,81 @@ impl Controller {
 }
 
 impl Realistic {
+    /// One step of the controller run at its own sample period: a sample (the
+    /// sensor, PID and limits) when one falls at the end of this step, else the
+    /// winch's ramp towards the last command.
+    fn step_sampled(
+        &mut self,
+        dt: f64,
+        z: f64,
+        zd: f64,
+        tension: f64,
+        prev: WinchState,
+    ) -> WinchState {
+        let s = self.sampled.as_mut().expect("sampled");
+        // The first call is the sample at t = 0; each later one steps the ramp
+        // by dt, then samples if a sample instant t = k·T ends the step.
+        let state = if s.started {
+            let a = s.accel_m_s2;
+            let c = &self.cfg;
+            let v = (prev.speed_m_s + a * dt).clamp(-c.max_speed_m_s, c.max_speed_m_s);
+            s.taken += 1;
+            WinchState {
+                payout_m: prev.payout_m + 0.5 * (prev.speed_m_s + v) * dt,
+                speed_m_s: v,
+                accel_m_s2: (v - prev.speed_m_s) / dt,
+                torque_n_m: self.drum_inertia * (v - prev.speed_m_s) / dt / self.drum_radius_m
+                    - tension * self.drum_radius_m,
+            }
+        } else {
+            s.started = true;
+            prev
+        };
+        if s.taken % s.steps != 0 {
+            return state;
+        }
+        let period = s.period_s;
+        // Sensor: the heave τ ago, between the samples that hold it.
+        self.history.push_back((z, zd));
+        while self.history.len() > self.delay_steps + 2 {
+            self.history.pop_front();
+        }
+        let lag = self.cfg.sensor_delay_s / period;
+        let newest = self.history.len() - 1;
+        let back = lag.min(newest as f64);
+        let i0 = newest - back.ceil() as usize;
+        let frac = back.ceil() - back;
+        let (z0, zd0) = self.history[i0];
+        let (z1, zd1) = self.history[(i0 + 1).min(newest)];
+        let (zm, zdm) = (z0 + (z1 - z0) * frac, zd0 + (zd1 - zd0) * frac);
+        let noise = self.noise.map_or(0.0, |n| n.sample(&mut self.rng));
+        let zm = zm + self.cfg.sensor_bias_m + noise;
+        let error = zm - state.payout_m;
+        self.integral += error * period;
+        let deriv = (error - self.last_error) / period;
+        self.last_error = error;
+        let c = &self.cfg;
+        let v_cmd = (c.feedforward_gain * zdm
+            + c.kp_per_s * error
+            + c.ki_per_s2 * self.integral
+            + c.kd * deriv)
+            .clamp(-c.max_speed_m_s, c.max_speed_m_s);
+        // The ramp to the command over one period, within the acceleration and
+        // torque limits (τ = J·a/r − T·r within ±τ_max).
+        let r = self.drum_radius_m;
+        let a_lo = (-c.max_torque_n_m + tension * r) * r / self.drum_inertia;
+        let a_hi = (c.max_torque_n_m + tension * r) * r / self.drum_inertia;
+        let a = ((v_cmd - state.speed_m_s) / period)
+            .clamp(-c.max_accel_m_s2, c.max_accel_m_s2)
+            .clamp(a_lo.min(a_hi), a_hi.max(a_lo));
+        self.sampled.as_mut().expect("sampled").accel_m_s2 = a;
+        state
+    }
+
     fn step(&mut self, dt: f64, z: f64, zd: f64, tension: f64, prev: WinchState) -> WinchState {
+        if self.sampled.is_some() {
+            return self.step_sampled(dt, z, zd, tension, prev);
+        }
         // Sensor: delayed, biased, noisy heave; delayed heave rate.
         self.history.push_back((z, zd));
         while self.history.len() > self.delay_steps + 1 {
@@ -208,6 +318,12 @@ pub struct Ahc {
     /// Drum torque limit.
     #[serde(default = "default_tmax")]
     pub max_torque_n_m: f64,
+    /// The realistic controller's own sample period (s): the sensor, PID and
+    /// limits act every this often, whatever `simulation.dt_s` (a whole multiple
+    /// of it), and the winch ramps between samples. 0: at every simulation step
+    /// (its behaviour then depends on dt).
+    #[serde(default)]
+    pub sample_period_s: f64,
 }
 
 fn default_ahc_mode() -> AhcMode {
@@ -246,6 +362,7 @@ impl Default for Ahc {
             max_speed_m_s: default_vmax(),
             max_accel_m_s2: default_amax(),
             max_torque_n_m: default_tmax(),
+            sample_period_s: 0.0,
         }
     }
 }

@@ -46,6 +46,7 @@ fn linear(delay_s: f64, kp: f64, ki: f64, kd: f64, ff: f64) -> Ahc {
         max_speed_m_s: 1e3,
         max_accel_m_s2: 1e6,
         max_torque_n_m: 1e12,
+        sample_period_s: 0.0,
     }
 }
 
@@ -256,4 +257,72 @@ fn sensor_bias_offsets_the_payout_by_the_bias() {
             assert!((p / cont - 1.0).abs() < 0.02, "{p} vs {cont}");
         }
     }
+}
+
+/// The payout of `cfg` at every `period`-th step of `dt` over `secs` of a
+/// two-component heave (exact rates), tension 50 kN.
+fn payouts(cfg: &Ahc, dt: f64, secs: f64, period: f64) -> Vec<f64> {
+    let mut c = Controller::new(cfg, dt, 1.0, 1000.0, 7);
+    let n = (secs / dt).round() as usize;
+    let every = (period / dt).round() as usize;
+    let (w1, w2) = (2.0 * PI / 8.0, 2.0 * PI / 5.3);
+    let mut out = vec![];
+    for i in 0..=n {
+        let t = i as f64 * dt;
+        let z = 0.8 * (w1 * t).sin() + 0.3 * (w2 * t + 1.0).sin();
+        let zd = 0.8 * w1 * (w1 * t).cos() + 0.3 * w2 * (w2 * t + 1.0).cos();
+        let st = c.update(dt, z, zd, 5.0e4);
+        if i % every == 0 {
+            out.push(st.payout_m);
+        }
+    }
+    out
+}
+
+/// A controller run at its own sample period (`ahc.sample_period_s` = 4 ms)
+/// does the same whatever the simulation's step that divides it: at dt 4, 2
+/// and 1 ms the payout at every sample instant agrees to round-off (1e-9 m over
+/// 60 s), with a sensor delay that is not a whole number of samples (50 ms =
+/// 12.5 samples, read between them), the PID, feed-forward and the acceleration
+/// limit active (2 m/s² against a heave acceleration up to 0.9 m/s²: the ramps
+/// between samples stay within it). The legacy per-step controller
+/// (sample_period_s = 0) differs by O(dt) between the same steps (measured
+/// here too: it must, or the test would not tell them apart).
+///
+/// Catches: a sample instant tied to the step count rather than the time, a
+/// ramp or payout integral that depends on dt, a delay rounded to whole steps.
+#[test]
+fn sampled_controller_does_the_same_at_every_step_that_divides_its_period() {
+    let mut cfg = linear(0.05, 2.0, 0.5, 0.05, 1.0);
+    cfg.max_accel_m_s2 = 2.0;
+    cfg.sample_period_s = 0.004;
+    let runs: Vec<Vec<f64>> = [0.004, 0.002, 0.001]
+        .iter()
+        .map(|&dt| payouts(&cfg, dt, 60.0, 0.004))
+        .collect();
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let (d42, d21) = (diff(&runs[0], &runs[1]), diff(&runs[1], &runs[2]));
+    let range = runs[2].iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - runs[2].iter().cloned().fold(f64::INFINITY, f64::min);
+    cfg.sample_period_s = 0.0;
+    let legacy: Vec<Vec<f64>> = [0.004, 0.002]
+        .iter()
+        .map(|&dt| payouts(&cfg, dt, 60.0, 0.004))
+        .collect();
+    let dl = diff(&legacy[0], &legacy[1]);
+    eprintln!(
+        "sampled controller, payout range {range:.3} m: 4 vs 2 ms {d42:.1e} m, 2 vs 1 ms \
+         {d21:.1e} m; per-step controller 4 vs 2 ms {dl:.1e} m"
+    );
+    assert!(runs.iter().all(|r| r.len() == runs[0].len()));
+    assert!(d42 < 1e-9 && d21 < 1e-9, "{d42} {d21}");
+    assert!(
+        dl > 1e-4,
+        "the per-step controller should depend on dt: {dl}"
+    );
 }

@@ -219,3 +219,85 @@ fn still_line_kicked_sideways_never_gains_energy() {
         assert!(worst < 1e-3, "dt {dt}: energy rose {worst} J at {at} s");
     }
 }
+
+/// The paper baseline (55 kN, 1000 m, sea state 3) with realistic AHC run at
+/// its own sample period (4 ms) on the generalized-α solve, 60 s at dt 4, 2
+/// and 1 ms. A second-order solve of a loop that does not depend on dt
+/// converges at second order: the load heave's standard deviation's successive
+/// differences shrink 4× (observed order ≥ 1.8, issue 18), and the 2 ms figures
+/// (load heave std, top tension extremes, compensation efficiency
+/// 1 − std(load)/std(B)) are within 1 % of the 1 ms ones.
+///
+/// Catches: any first-order part left in the loop (the solve, the top's
+/// velocity, the controller's timing, the payout's integral).
+#[test]
+fn realistic_ahc_baseline_converges_at_second_order() {
+    let figures = |dt: f64| {
+        let mut s = crate::common::scene("scenes/paper/table5-level3-55kN-1000m-ahc-on.toml");
+        s.simulation.duration_s = 60.0;
+        s.simulation.dt_s = dt;
+        s.simulation.output_interval_s = 0.02;
+        s.simulation.line_solver = LineSolver::GeneralizedAlpha;
+        s.ahc.mode = ahcsim::control::AhcMode::Realistic;
+        s.ahc.sample_period_s = 0.004;
+        let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::from_scene(&s).unwrap());
+        assert!(err.is_none(), "dt {dt}: {err:?}");
+        let col = |n| series.column(n).unwrap();
+        let std = |x: &[f64]| {
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+        };
+        let (z, b, t) = (
+            col("load_displacement_z_m"),
+            col("b_heave_m"),
+            col("rope_tension_n"),
+        );
+        let (lo, hi) = t
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        [std(z), lo, hi, 1.0 - std(z) / std(b)]
+    };
+    let f: Vec<[f64; 4]> = [0.004, 0.002, 0.001]
+        .iter()
+        .map(|&dt| figures(dt))
+        .collect();
+    let order = ((f[0][0] - f[1][0]) / (f[1][0] - f[2][0])).abs().log2();
+    eprintln!(
+        "realistic AHC baseline, dt 4/2/1 ms: load heave std {:.6} / {:.6} / {:.6} m (order {order:.2}); \
+         tension {:.1}–{:.1} / {:.1}–{:.1} / {:.1}–{:.1} kN; efficiency {:.4} / {:.4} / {:.4}",
+        f[0][0],
+        f[1][0],
+        f[2][0],
+        f[0][1] / 1e3,
+        f[0][2] / 1e3,
+        f[1][1] / 1e3,
+        f[1][2] / 1e3,
+        f[2][1] / 1e3,
+        f[2][2] / 1e3,
+        f[0][3],
+        f[1][3],
+        f[2][3]
+    );
+    assert!(order >= 1.8, "observed order {order}");
+    for (i, name) in ["load heave std", "min tension", "max tension"]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            rel(f[1][i], f[2][i]) < 0.01,
+            "{name}: {} vs {}",
+            f[1][i],
+            f[2][i]
+        );
+    }
+    // The efficiency is near 0 here (the load's axial resonance): held on the
+    // scale of the ratio it is made from.
+    assert!(
+        (f[1][3] - f[2][3]).abs() < 0.01,
+        "efficiency {} vs {}",
+        f[1][3],
+        f[2][3]
+    );
+}

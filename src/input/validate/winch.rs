@@ -83,6 +83,18 @@ impl Scene {
         v.range("ahc.max_speed_m_s", h.max_speed_m_s, 1e-3, 20.0, "m/s");
         v.range("ahc.max_accel_m_s2", h.max_accel_m_s2, 1e-3, 50.0, "m/s²");
         v.range("ahc.max_torque_n_m", h.max_torque_n_m, 1.0, 1e8, "N·m");
+        v.range("ahc.sample_period_s", h.sample_period_s, 0.0, 1.0, "s");
+        if h.sample_period_s > 0.0 && self.simulation.dt_s > 0.0 {
+            let ratio = h.sample_period_s / self.simulation.dt_s;
+            v.check(
+                (ratio - ratio.round()).abs() < 1e-6 && ratio.round() >= 1.0,
+                "ahc.sample_period_s",
+                format!(
+                    "must be a whole multiple of simulation.dt_s = {} s (got {} s, ratio {ratio:.4})",
+                    self.simulation.dt_s, h.sample_period_s
+                ),
+            );
+        }
         if self.model == Model::Rigid {
             v.check(
                 h.mode != AhcMode::Realistic,

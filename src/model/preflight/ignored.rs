@@ -55,6 +55,7 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             "ahc.max_speed_m_s",
             "ahc.max_accel_m_s2",
             "ahc.max_torque_n_m",
+            "ahc.sample_period_s",
         ] {
             refuse(
                 f,
