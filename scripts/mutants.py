@@ -117,8 +117,8 @@ MUTANTS = [
      ["hanging_cantilever_rings"]),
     # The realistic controller (src/control.rs), against its transfer function.
     ("ahc-delay-ignored", "the motion sensor's delay ignored",
-     "src/control.rs", "delay_steps: (cfg.sensor_delay_s / dt).round() as usize,",
-     "delay_steps: 0,",
+     "src/control.rs", "(cfg.sensor_delay_s / dt).round() as usize",
+     "0",
      ["controller_residual_matches", "sensor_delay_sets"]),
     ("ahc-bias-dropped", "the motion sensor's bias dropped",
      "src/control.rs", "let zm = zm + self.cfg.sensor_bias_m + noise;", "let zm = zm + noise;",
@@ -130,8 +130,25 @@ MUTANTS = [
      "src/control.rs", "+ c.kd * deriv)", "- c.kd * deriv)",
      ["controller_residual_matches"]),
     ("ahc-feedforward-undelayed", "feed-forward of the undelayed heave rate",
-     "src/control.rs", "let v_cmd = (c.feedforward_gain * zdm", "let v_cmd = (c.feedforward_gain * zd",
+     "src/control.rs", "let v_cmd = self.command(dt, zm, zdm, prev.payout_m);",
+     "let v_cmd = self.command(dt, zm, zd, prev.payout_m);",
      ["controller_residual_matches"]),
+    # The generalized-α solve (src/solver/galpha/), against the continuous rod
+    # and the loop's convergence order.
+    ("galpha-gamma-damped", "generalized-α with γ 0.05 above its second-order value "
+     "(numerical damping, first order)",
+     "src/solver/galpha/scheme.rs", "let gamma = 0.5 + alpha_f - alpha_m;",
+     "let gamma = 0.55 + alpha_f - alpha_m;",
+     ["undamped_taut_line_keeps", "realistic_ahc_baseline_converges"]),
+    ("galpha-beta-trapezoid", "generalized-α with β = ¼ whatever ρ∞ (β out of step "
+     "with γ)",
+     "src/solver/galpha/scheme.rs", "let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);",
+     "let beta = 0.25;",
+     ["undamped_taut_line_keeps", "realistic_ahc_baseline_converges"]),
+    ("galpha-top-mean-velocity", "the top's velocity in the solve the mean over the step",
+     "src/solver/galpha/mod.rs", ".map_or(v3(p1.translation - p0.translation) / h, v3),",
+     ".map_or(v3(p1.translation - p0.translation) / h, |_| v3(p1.translation - p0.translation) / h),",
+     ["realistic_ahc_baseline_converges"]),
     # Ship motion (src/env/rao.rs) and the sea (src/env/sea.rs).
     ("rao-heave-damping-sign", "heave/pitch radiation damping with its sign flipped",
      "src/env/rao.rs", "let denom = Complex::new(1.0 - 2.0 * k * t, damp);",

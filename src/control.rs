@@ -150,6 +150,22 @@ impl Controller {
 }
 
 impl Realistic {
+    /// The line speed asked for after an interval `dt` (a step, or a sample
+    /// period), from the delayed heave `zm` and rate `zdm` and the payout now:
+    /// the sensor's bias and noise, PID on the payout error plus feed-forward of
+    /// the measured heave rate, within the speed limit.
+    fn command(&mut self, dt: f64, zm: f64, zdm: f64, payout_m: f64) -> f64 {
+        let noise = self.noise.map_or(0.0, |n| n.sample(&mut self.rng));
+        let zm = zm + self.cfg.sensor_bias_m + noise;
+        let error = zm - payout_m;
+        self.integral += error * dt;
+        let deriv = (error - self.last_error) / dt;
+        self.last_error = error;
+        let c = &self.cfg;
+        (c.feedforward_gain * zdm + c.kp_per_s * error + c.ki_per_s2 * self.integral + c.kd * deriv)
+            .clamp(-c.max_speed_m_s, c.max_speed_m_s)
+    }
+
     /// One step of the controller run at its own sample period: a sample (the
     /// sensor, PID and limits) when one falls at the end of this step, else the
     /// winch's ramp towards the last command.
@@ -197,18 +213,8 @@ impl Realistic {
         let (z0, zd0) = self.history[i0];
         let (z1, zd1) = self.history[(i0 + 1).min(newest)];
         let (zm, zdm) = (z0 + (z1 - z0) * frac, zd0 + (zd1 - zd0) * frac);
-        let noise = self.noise.map_or(0.0, |n| n.sample(&mut self.rng));
-        let zm = zm + self.cfg.sensor_bias_m + noise;
-        let error = zm - state.payout_m;
-        self.integral += error * period;
-        let deriv = (error - self.last_error) / period;
-        self.last_error = error;
+        let v_cmd = self.command(period, zm, zdm, state.payout_m);
         let c = &self.cfg;
-        let v_cmd = (c.feedforward_gain * zdm
-            + c.kp_per_s * error
-            + c.ki_per_s2 * self.integral
-            + c.kd * deriv)
-            .clamp(-c.max_speed_m_s, c.max_speed_m_s);
         // The ramp to the command over one period, within the acceleration and
         // torque limits (τ = J·a/r − T·r within ±τ_max).
         let r = self.drum_radius_m;
@@ -231,19 +237,8 @@ impl Realistic {
             self.history.pop_front();
         }
         let (zm, zdm) = *self.history.front().expect("just pushed");
-        let noise = self.noise.map_or(0.0, |n| n.sample(&mut self.rng));
-        let zm = zm + self.cfg.sensor_bias_m + noise;
-        // PID on payout error + feed-forward of measured heave rate.
-        let error = zm - prev.payout_m;
-        self.integral += error * dt;
-        let deriv = (error - self.last_error) / dt;
-        self.last_error = error;
+        let v_cmd = self.command(dt, zm, zdm, prev.payout_m);
         let c = &self.cfg;
-        let v_cmd = (c.feedforward_gain * zdm
-            + c.kp_per_s * error
-            + c.ki_per_s2 * self.integral
-            + c.kd * deriv)
-            .clamp(-c.max_speed_m_s, c.max_speed_m_s);
         // Acceleration limit, then the torque limit: motor torque
         // τ = J·a/r − T·r must stay within ±τ_max (the wire pulls to pay out).
         let r = self.drum_radius_m;
