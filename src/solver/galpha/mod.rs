@@ -562,12 +562,24 @@ impl RopeSolver for GenAlphaLine {
             slack += usize::from(!t);
         }
         self.line_slack = slack;
-        // rapier moves the top (and anything else in its world); the line's
-        // bodies then take this solve's state.
-        for b in &self.bodies[1..] {
-            rig.world.bodies[b.handle].reset_forces(false);
+        // rapier moves the top and anything else in its world; the line's
+        // bodies then take this solve's state. A world of the line alone (no
+        // other body, joint or collider) has nothing for rapier's pipeline to
+        // do: the top is moved to its target here (a fifth of the step's cost).
+        let w = &mut rig.world;
+        let alone = w.bodies.len() == self.bodies.len()
+            && w.colliders.len() == 0
+            && w.impulse_joints.len() == 0;
+        if alone {
+            let top = &mut w.bodies[rig.top];
+            let next = *top.next_position();
+            top.set_position(next, false);
+        } else {
+            for b in &self.bodies[1..] {
+                w.bodies[b.handle].reset_forces(false);
+            }
+            w.step();
         }
-        rig.world.step();
         for (b, s) in self.bodies.iter().zip(&self.s1).skip(1) {
             let body = &mut rig.world.bodies[b.handle];
             body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
