@@ -17,18 +17,23 @@ const CONVERGENCE_STEPS: u64 = 25;
 /// (2.1·10⁴ N·s/m for the paper's wire) times the top's speed, counted twice.
 const CONVERGENCE_TOLERANCE: f64 = 0.05;
 
-/// The line's implicit solve broke down at `body`
-/// ([`RopeSolver::step`](crate::solver::RopeSolver::step)).
-pub(super) fn solve_failed(time_s: f64, body: String) -> Error {
+/// The line's implicit solve `solver` broke down at `body`
+/// ([`RopeSolver::step`](crate::solver::RopeSolver::step)) in `rig`.
+pub(super) fn solve_failed(
+    time_s: f64,
+    body: String,
+    solver: &dyn crate::solver::RopeSolver,
+    rig: &crate::rig::Rig,
+) -> Error {
     Error::Numerical {
         time_s,
         body,
-        quantity: "the implicit line solve's bushing matrix is not positive definite \
-                   (line_solver = \"direct\")"
-            .into(),
-        hint: "the linearised step lost its stiffness: a state is not a number or a segment \
-               turned through more than the step can follow; reduce simulation.dt_s"
-            .into(),
+        quantity: format!("{} broke down", solver.name()),
+        hint: format!(
+            "a state is not a number or a segment turned through more than the step can \
+             follow: {}",
+            solver.remedy(rig)
+        ),
     }
 }
 

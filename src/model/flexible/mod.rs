@@ -217,7 +217,7 @@ impl<'a> FlexibleSim<'a> {
                         solver.before_forces(&mut rig);
                         rig.apply_hydro();
                         step_rig(&mut rig, solver.as_mut(), Some(&mut contact))
-                            .map_err(|body| solve_failed(0.0, body))?;
+                            .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
                     }
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), false);
@@ -350,7 +350,7 @@ impl<'a> FlexibleSim<'a> {
             self.rig.apply_hydro();
         }
         step_rig(&mut self.rig, self.solver.as_mut(), self.contact.as_mut())
-            .map_err(|body| solve_failed(t_next, body))?;
+            .map_err(|body| solve_failed(t_next, body, self.solver.as_ref(), &self.rig))?;
         self.slack = self.solver.slack_joints(&self.rig);
         if let Some(dr) = &mut self.drum {
             dr.after_step(&self.rig.world, self.p.dt);

@@ -93,8 +93,11 @@ pub struct GenAlphaLine {
     started: bool,
     /// Slack joints of the line in the last step.
     pub line_slack: usize,
-    /// Counts over the run: steps, Newton iterations, tangent factorisations.
-    pub stats: [u64; 3],
+    /// Counts over the run: steps, Newton iterations, tangent factorisations,
+    /// halved steps.
+    pub stats: [u64; 4],
+    /// The step the factored tangent was built for (s).
+    tangent_h: f64,
 }
 
 fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
@@ -202,7 +205,8 @@ impl GenAlphaLine {
             h: 0.0,
             started: false,
             line_slack: 0,
-            stats: [0; 3],
+            stats: [0; 4],
+            tangent_h: 0.0,
             bodies,
         }
     }
@@ -432,21 +436,15 @@ impl GenAlphaLine {
 
     /// One step of the line: Newton on the residual at t_{n+1}. An error names
     /// the body where it broke down and how.
-    fn solve_step(&mut self, rig: &Rig) -> Result<(), String> {
+    fn solve_step(&mut self, top1: State) -> Result<(), String> {
         let n = self.bodies.len();
         let (sc, h) = (self.scheme, self.h);
         let bq = sc.beta * sc.da() * h * h;
-        // The top at t_{n+1}: its target pose and velocity.
-        let top = &rig.world.bodies[rig.top];
-        let (p0, p1) = (top.position(), top.next_position());
-        self.s1[0] = State {
-            x: v3(p1.translation),
-            q: nq(p1.rotation),
-            v: rig
-                .top_velocity
-                .map_or(v3(p1.translation - p0.translation) / h, v3),
-            w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
-        };
+        if self.tangent_h != h {
+            self.tangent_ok = false;
+            self.tangent_h = h;
+        }
+        self.s1[0] = top1;
         // Predictor: the acceleration extrapolated linearly from the last two
         // steps (after a step's start, constant).
         for i in 1..n {
@@ -505,6 +503,58 @@ impl GenAlphaLine {
     }
 }
 
+/// Halvings of a step whose Newton iterations fail, at most (1/64 of it).
+const MAX_HALVINGS: u32 = 6;
+
+impl GenAlphaLine {
+    /// Takes the state from the top at `top0` to `top1` over `h`: one step, or,
+    /// where Newton fails (a snap within a long step), two halves with the top
+    /// between them on the cubic through its ends' positions and velocities.
+    fn span(&mut self, top0: State, top1: State, h: f64, depth: u32) -> Result<(), String> {
+        self.h = h;
+        let saved = (
+            self.s0.clone(),
+            self.vd0.clone(),
+            self.a0.clone(),
+            self.vd_prev.clone(),
+        );
+        let taut = self.taut.clone();
+        match self.solve_step(top1) {
+            Ok(()) => {
+                self.commit();
+                Ok(())
+            }
+            Err(_) if depth < MAX_HALVINGS => {
+                (self.s0, self.vd0, self.a0, self.vd_prev) = saved;
+                self.taut = taut;
+                self.stats[3] += 1;
+                let mid = State {
+                    x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
+                    q: top0.q.slerp(&top1.q, 0.5),
+                    v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
+                    w: (top0.w + top1.w) * 0.5,
+                };
+                self.span(top0, mid, h / 2.0, depth + 1)?;
+                self.span(mid, top1, h / 2.0, depth + 1)
+            }
+            Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
+        }
+    }
+
+    /// The converged iterate becomes the state at the step's start.
+    fn commit(&mut self) {
+        let sc = self.scheme;
+        for i in 1..self.bodies.len() {
+            let a1 =
+                Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
+            self.a0[i] = a1;
+            self.vd_prev[i] = self.vd0[i];
+            self.vd0[i] = self.vd1[i];
+        }
+        self.s0.copy_from_slice(&self.s1);
+    }
+}
+
 impl RopeSolver for GenAlphaLine {
     fn name(&self) -> &'static str {
         "the generalized-α line solve (line_solver = \"generalized-alpha\")"
@@ -541,21 +591,22 @@ impl RopeSolver for GenAlphaLine {
                 self.s0[i] = Self::read(&rig.world, self.bodies[i].handle);
             }
         }
-        self.solve_step(rig)?;
-        let n = self.bodies.len();
-        let sc = self.scheme;
-        for i in 1..n {
-            let a1 =
-                Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
-            self.a0[i] = a1;
-            self.vd_prev[i] = self.vd0[i];
-            self.vd0[i] = self.vd1[i];
-        }
-        self.s0.copy_from_slice(&self.s1);
+        // The top at t_{n+1}: its target pose and velocity.
+        let h = self.h;
+        let top = &rig.world.bodies[rig.top];
+        let (p0, p1) = (top.position(), top.next_position());
+        let top1 = State {
+            x: v3(p1.translation),
+            q: nq(p1.rotation),
+            v: rig
+                .top_velocity
+                .map_or(v3(p1.translation - p0.translation) / h, v3),
+            w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+        };
+        let top0 = self.s0[0];
+        self.span(top0, top1, h, 0)?;
+        self.h = h;
         self.stats[0] += 1;
-        if std::env::var("GA_STATS").is_ok() && self.stats[0] % 1000 == 0 {
-            eprintln!("GA stats {:?}", self.stats);
-        }
         let mut slack = 0;
         for (jt, &t) in rig.joints.iter_mut().zip(&self.taut) {
             jt.taut = t;
