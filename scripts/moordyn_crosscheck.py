@@ -1,26 +1,42 @@
 #!/usr/bin/env python3
 """Cross-check of ahcsim's flexible rope against MoorDyn v2 (PyPI `moordyn`).
 
-A vertical 1000 m line of 32 mm wire with a 55 kN (submerged) load hangs from a
-top point driven in heave, z = A sin(2 pi t / T). Both codes use the same line:
-50 segments of 20 m, EA, mass, drag, and axial damping (ahcsim: c per joint;
-MoorDyn: BA = c * segment length). MoorDyn starts with the line uniformly stretched
-to the static stretch and settles with the top still before the forcing starts;
-ahcsim starts in exact static equilibrium.
+Vertical lines of 32 mm wire with a load hang from a top point driven in heave,
+z = A g(t) sin(2 pi t / T) (g a smoothstep ramp, or none), and by the same small
+lateral seed in both codes, x = A_lat g(t) sin(2 pi t / T) with A_lat = 1 mm
+(ahcsim: `bare_line.lateral_amplitude_m`; MoorDyn: the same x motion of its coupled
+top point). Two sets of cases:
 
-Compared over the last 40 s of a 60 s forcing: maximum and minimum top tension
-and the load heave range, each on its own scale (the minimum: relative to MoorDyn's
-minimum, or within an absolute slack band where MoorDyn goes slack). Every run of
+- the original eight: 1000 m, a 9.07 t load with no added mass, A = 0.5 and 1.5 m,
+  T = 1.5-8 s, 60 s of forcing;
+- issue 18's held-out set: lines of 1000-3000 m, loads of 5.6-8.7 t with added mass
+  C_A = 1 and drag C_D S = 7.07 m^2, A = 0.35-1.2 m, T = 1.8-7 s, near the load's
+  axial resonance T0 or going slack, among them the issue's public case; 120 s.
+
+Both codes use the same line (20 m segments, EA, mass, drag, axial damping: ahcsim
+c per joint, MoorDyn BA = c * segment length; no rope added mass in either) and the
+same load (mass, buoyancy of its volume, added mass C_A rho V, the same quadratic
+drag C_D S on every axis). MoorDyn starts from its static solve (stationary initial
+conditions), ahcsim in exact static equilibrium.
+
+Compared over a whole number of forcing periods ending at the end of the run (at
+least the last 40 s, 60 s for the held-out set): maximum, minimum and mean top
+tension and the load heave range. Each case is classified from MoorDyn's run: slack
+(a segment shorter than its unstretched length in the window), near resonance
+(T/T0 in [0.5, 1.5]) or taut; the classification sets the tolerances. Every run of
 every solver is gated: it passes, fails, or is expected to fail (EXPECTED_FAIL,
 strict: an expected failure that passes fails the check). A run that stops fails.
 Writes a Markdown table; exits 1 on any failure or unexpected pass.
 
 usage: moordyn_crosscheck.py AHCSIM_BINARY OUTPUT.md
+environment: CROSSCHECK_JOBS   runs at once (default 2, at most the cores)
 """
 
 import collections
+import concurrent.futures
 import csv
 import importlib.metadata
+import math
 import os
 import resource
 import subprocess
@@ -30,191 +46,133 @@ import time
 
 import moordyn
 
-LENGTH = 1000.0
-SEGMENTS = 50
+# ---------------------------------------------------------------------- the models
+
 D = 0.032
 AREA = 8.0425e-4
-EA = 1.4e11 * AREA
-MU = 4.1
-MASS = 9071.62
-VOLUME = 3.375
-CDA_Z = 0.02 * 7.07
+E = 1.4e11
+EA = E * AREA  # 1.126e8 N
+SEG = 20.0  # segment length (m), both codes
 RHO, G = 1025.0, 9.81
-C_JOINT = 1.0e4  # N s/m per joint (20 m of rope)
-BA = C_JOINT * LENGTH / SEGMENTS
-DT = 0.002
-DURATION = 60.0
-RAMP = 10.0  # amplitude ramp (smoothstep) at the start of the forcing
-WINDOW = 20.0  # compare t in [WINDOW, DURATION]
-SETTLE = 40.0
+DT = 0.002  # MoorDyn's coupling step, and the sampling of both codes' histories
+DTM = 0.0005  # MoorDyn's internal step
+LATERAL = 0.001  # lateral seed amplitude (m), both codes
+DRAG_AREA = 7.07  # the load's reference area S (m^2); C_D = C_D S / S
 
-# The forced cases: (amplitude m, period s).
+# A rope: mass per metre, normal and tangential drag coefficients (MoorDyn Cd,
+# CdAx: normal on d l, tangential on pi d l, as ahcsim's), axial dashpot per
+# 20 m joint (N s/m).
+Rope = collections.namedtuple("Rope", "mu cn ct c_joint")
+# The original cross-check's wire (its damping and drag as the paper's scenes).
+PAPER_WIRE = Rope(4.1, 0.4, 0.01, 1.0e4)
+# Issue 18's wire: 4.0 kg/m, C_n 1.2, C_t 0.008, c = 0.05 sqrt(EA m') per segment.
+WIRE_32 = Rope(4.0, 1.2, 0.008, 0.05 * math.sqrt(EA * 4.0))
+
+# A load: mass in air, displaced volume (buoyancy; 1.5 m box), added-mass
+# coefficient on rho V, and C_D S on every axis (MoorDyn's point drag is
+# 1/2 rho C_D S |v| v; ahcsim's the same coefficient along x, y and z).
+Load = collections.namedtuple("Load", "mass volume ca cds")
+
+# A case: key, set ("original" / "held-out"), length, rope, load, amplitude,
+# period, ramp (s; 0: the forcing starts at full amplitude at t = 0), duration.
+Case = collections.namedtuple("Case", "key group length rope load amp period ramp duration")
+
+
+def original(amp, period):
+    return Case(f"{amp} m / {period} s", "original", 1000.0, PAPER_WIRE,
+                Load(9071.62, 3.375, 0.0, 0.02 * DRAG_AREA), amp, period, 10.0, 60.0)
+
+
+def held_out(key, length, mass, amp, period, ramp=10.0):
+    return Case(key, "held-out", length, WIRE_32, Load(mass, 3.375, 1.0, 1.0 * DRAG_AREA),
+                amp, period, ramp, 120.0)
+
+
 CASES = [
-    (0.5, 8.0),
-    (0.5, 5.0),
-    (0.5, 3.0),
-    (0.5, 1.5),
-    (1.5, 8.0),
-    (1.5, 5.0),
-    (1.5, 3.0),
-    (1.5, 1.5),
+    original(0.5, 8.0),
+    original(0.5, 5.0),
+    original(0.5, 3.0),
+    original(0.5, 1.5),
+    original(1.5, 8.0),
+    original(1.5, 5.0),
+    original(1.5, 3.0),
+    original(1.5, 1.5),
+    # Issue 18's held-out ranges: 1000-3000 m, 5.6-8.7 t, C_A = 1, C_D S = 7.07 m^2,
+    # A 0.6-1.2 m, T 1.8-7 s; near resonance and slack (T0 in the doc).
+    held_out("H1", 3000.0, 8700.0, 0.6, 4.5),  # taut, near resonance (T/T0 1.08)
+    held_out("H2", 2500.0, 8700.0, 0.6, 4.5),  # taut, near resonance (1.22)
+    held_out("H3", 3000.0, 8700.0, 1.2, 7.0),  # taut, off resonance (1.69)
+    held_out("H4", 1000.0, 5600.0, 1.2, 1.8),  # slack, at resonance (0.94)
+    held_out("H5", 2500.0, 6500.0, 1.2, 3.0),  # slack below resonance (0.87)
+    held_out("H6", 1500.0, 8700.0, 0.6, 3.2),  # slack above resonance (1.17)
+    held_out("H7", 1000.0, 8700.0, 1.2, 3.0),  # slack above resonance (1.38)
+    # The issue's public case: 1500 m, 6.5 t, 0.35 m at 2.1 s from t = 0.
+    held_out("public", 1500.0, 6500.0, 0.35, 2.1, ramp=0.0),
 ]
+CASE = {c.key: c for c in CASES}
+# The window: a whole number of periods ending at the end of the run, at least
+# this long.
+WINDOW = {"original": 40.0, "held-out": 60.0}
 
-# ahcsim's solvers, each run on every case: (key, label, setting for ahcsim_case:
-# None for rapier's joints at DT × 8 substeps, or (dt, substeps, PGS, line solver)).
-SOLVERS = [
-    ("rapier", "rapier's joints, dt 2 ms × 8 substeps", None),
-    ("direct-2ms", "direct, dt 2 ms", (0.002, 1, 1, "direct")),
-    ("direct-20ms", "direct, dt 20 ms", (0.02, 1, 1, "direct")),
-]
 
-# Tolerances on each compared figure, relative to MoorDyn's figure on its own scale
-# (reasons in the NOTES written to the doc).
-TOL = 0.05  # rapier's joints on every case; the direct solver where the wire goes slack
-DIRECT_TOL = 0.03  # the direct solver where the wire stays taut
+def submerged_weights(case):
+    w_load = (case.load.mass - RHO * case.load.volume) * G
+    w_rope = (case.rope.mu - RHO * math.pi * D * D / 4) * G
+    return w_load, w_rope
 
-# Runs expected to fail their tolerance until issue 18 (a second-order rope solver):
-# (solver key, amplitude, period) -> why. Strict: one that passes is reported as
-# "unexpected pass — remove the expectation" and fails the check, so this list stays
-# true. The expectation covers accuracy only: a run that stops is a failure.
-ISSUE = "issue 18"
-BE_SNAP = ("slack and snap; the direct solver's peaks run low, more so at the larger "
-           "step: backward Euler damping the snap wave is the suspected cause, not shown")
-EXPECTED_FAIL = {
-    ("rapier", 0.5, 1.5): "slack 22 % below the axial resonance; cause not shown: "
-    "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
-    "as MoorDyn's does (the direct solver at dt 2 ms passes this case)",
-    ("rapier", 1.5, 1.5): "violent slack and snap (the top's acceleration 2.6 g); "
-    "cause not shown",
-    ("direct-2ms", 1.5, 3.0): BE_SNAP,
-    ("direct-2ms", 1.5, 1.5): BE_SNAP,
-    ("direct-20ms", 0.5, 1.5): BE_SNAP,
-    ("direct-20ms", 1.5, 3.0): BE_SNAP,
-    ("direct-20ms", 1.5, 1.5): BE_SNAP,
-    # Found when the minimum was first measured on its own scale (it had been divided
-    # by the maximum): taut, but the minimum is first-order in dt (NOTES).
-    ("direct-20ms", 0.5, 3.0): "taut; the minimum tension is off by an error linear in "
-    "the step (first-order backward Euler; the dt sweep in the notes)",
-}
 
-NOTES = """
-## How the figures are compared, and why these tolerances
+def static_top(case):
+    w_load, w_rope = submerged_weights(case)
+    return w_load + w_rope * case.length
 
-**The minimum tension on its own scale.** Where the wire stays taut, MoorDyn's minimum
-(37.6–82.4 kN here) is a figure like the maximum and is held to the same relative
-tolerance, relative to itself (it was divided by the maximum tension before: on the
-0.5 m / 3 s case, 138 / 37.6 kN, a minimum up to 18 % off passed at 5 %). Where MoorDyn's minimum falls below the slack band (2 % of the static top
-tension, 1.74 kN) the wire has gone slack: a relative error on a minimum near zero
-means nothing, and a fraction of the dynamic range (5 % of the 210–710 kN ranges of
-the slack cases is 11–36 kN) would pass a code that never goes slack. What matters
-there is that ahcsim goes slack too, so the test is the difference Δ within the slack
-band itself, 1.74 kN: ahcsim's minimum must be slack by the same criterion.
 
-**5 %** (rapier's joints on every case, and the direct solver where the wire goes
-slack): the tolerance the cross-check held before this change, kept; it is for the
-modelling that the two codes do not share: ahcsim's segments are rigid capsules with
-rotational inertia on 6-DOF bushings, MoorDyn's are lumped point masses with no
-bending; MoorDyn integrates at dtM = 0.5 ms, ahcsim at 2 ms; the compared figures are
-single extremes, which in the slack cases are snap peaks set by the instant a
-segment re-tensions. Where the wire stays taut the two codes agree within 0.3 %, so
-5 % is there for the slack and snap cases.
+def t0(case):
+    """Period of the load's axial mode on the line fixed at the top: the line's
+    distributed mass exactly, beta tan beta = m' L / (M + A), omega0 = beta c / L
+    with c = sqrt(EA / m')."""
+    ratio = case.rope.mu * case.length / (case.load.mass + case.load.ca * RHO * case.load.volume)
+    lo, hi = 0.0, math.pi / 2
+    for _ in range(100):
+        b = 0.5 * (lo + hi)
+        lo, hi = (b, hi) if b * math.tan(b) < ratio else (lo, b)
+    return 2 * math.pi * case.length / (b * math.sqrt(EA / case.rope.mu))
 
-**3 %** (the direct solver where the wire stays taut), kept: the accuracy at which
-the README states the direct solver's speed against MoorDyn (taut cases within 2.8 %
-at dt 20 ms, at a third of MoorDyn's wall time); a speed claim holds only at the
-accuracy it is made at. With the minimum on its own scale, one taut case at dt 20 ms
-is beyond it (next paragraph).
-Where the wire goes slack the direct solver is held to the cross-check's 5 %.
 
-**The direct solver's first-order error.** On the taut 0.5 m / 3 s case (the
-largest dynamic amplification of the taut cases) the direct solver's errors against
-MoorDyn grow linearly with the step (measured 2026-12-16, issue 17): minimum tension +1.1,
-+2.5, +4.1, +5.9 % and heave range −0.7, −1.3, −2.0, −2.8 % at dt 2, 5, 10, 20 ms,
-about 0.27 % per ms on the minimum: a first-order time error (backward Euler's
-numerical damping of the load's axial response), not a modelling difference. At
-dt 20 ms the minimum is beyond 3 %, so that run is expected to fail until the solver is
-second order. (Before the minimum was measured on its own scale, this 2.2 kN error was
-divided by the 138 kN maximum and read 1.6 %.)
+def window(case):
+    n = math.ceil(WINDOW[case.group] / case.period - 1e-9)
+    return case.duration - n * case.period, case.duration
 
-**The slack convention.** Both codes use MoorDyn's slack convention here: a segment's
-spring carries no compression but its dashpot acts in compression too (MoorDyn's
-Line.cpp applies Td = BA·l̇/l to every segment; ahcsim `rope.damping.in_slack = true`).
-Without it, ahcsim's slack joints carry no force at all, and the 0.5 m / 1.5 s case,
-driven 22 % below the line's axial resonance (T0 = 1.918 s), gave 389 kN against
-MoorDyn's 213 kN: the slack spells, undamped, let the near-resonant response build up.
-"""
 
-W_LOAD = (MASS - RHO * VOLUME) * G
-W_ROPE = (MU - RHO * 3.141592653589793 * D * D / 4) * G
-STATIC_TOP = W_LOAD + W_ROPE * LENGTH
-# Static stretch: load tension at the bottom, plus the rope's weight above.
-STRETCH = (W_LOAD * LENGTH + 0.5 * W_ROPE * LENGTH**2) / EA
+def slack_band(case):
+    """Below this (2 % of the static top tension) a minimum tension is slack."""
+    return 0.02 * static_top(case)
 
-MD_INPUT = f"""--------------------- MoorDyn Input File ------------------------------------
+
+# ---------------------------------------------------------------------- MoorDyn
+
+MD_INPUT = """--------------------- MoorDyn Input File ------------------------------------
 ahcsim cross-check: vertical wire with a load
 ---------------------- LINE TYPES -----------------------------------
 TypeName   Diam    Mass/m     EA        BA/-zeta    EI    Cd     Ca    CdAx    CaAx
 (name)     (m)     (kg/m)     (N)       (N-s/-)     (-)   (-)    (-)   (-)     (-)
-wire       {D}   {MU}        {EA:.6e}  {BA:.6e}    0     0.4    0.0   0.01    0.0
+wire       {d}   {mu}        {ea:.6e}  {ba:.6e}    0     {cn}    0.0   {ct}     0.0
 ---------------------- POINTS --------------------------------
 ID   Attachment  X     Y     Z       Mass      Volume   CdA     Ca
 (#)  (-)         (m)   (m)   (m)     (kg)      (m^3)    (m^2)   (-)
 1    Coupled     0     0     0       0         0        0       0
-2    Free        0     0    {-(LENGTH + STRETCH):.6f}    {MASS}   {VOLUME}    {CDA_Z:.6f}  0
+2    Free        0     0    {z_load:.6f}    {mass}   {volume}    {cds:.6f}  {ca}
 ---------------------- LINES --------------------------------------
 ID   LineType  AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
 (#)  (name)    (#)      (#)      (m)       (-)      (-)
-1    wire      1        2        {LENGTH}    {SEGMENTS}       -
+1    wire      1        2        {length}    {segments}       -
 ---------------------- OPTIONS -----------------------------------------
-0.0005   dtM       time step (s)
+{dtm}   dtM       time step (s)
 5000     WtrDpth   water depth (m)
-{RHO}     rho       water density
-{G}     g         gravity
-0.0      TmaxIC    no dynamic relaxation: start from the stretched line
+{rho}     rho       water density
+{g}     g         gravity
+100      TmaxIC    stationary solve for the static initial conditions (at most 100 s)
+1e-9     ThreshIC  its convergence threshold
 ------------------------- need this line --------------------------------------
-"""
-
-SCENE = """name = "crosscheck"
-model = "flexible"
-[simulation]
-duration_s = {duration}
-dt_s = {dt}
-output_interval_s = {dt}
-gravity_m_s2 = {g}
-water_density_kg_m3 = {rho}
-substeps = 8
-[bare_line]
-top_motion = "sinusoid"
-amplitude_m = {amp}
-period_s = {period}
-ramp_s = {ramp}
-[rope]
-diameter_m = {d}
-youngs_modulus_pa = 1.4e11
-area_m2 = {area}
-mass_per_length_kg_m = {mu}
-length_m = {length}
-normal_drag_coefficient = 0.4
-tangential_drag_coefficient = 0.01
-[rope.segments]
-fine_length_m = {seg}
-fine_span_m = 0.0
-growth_ratio = 1.0
-coarse_length_m = {seg}
-[rope.damping]
-axial_n_s_m = {c}
-shear_n_s_m = 1000.0
-rotational_n_m_s_rad = 10.0
-# MoorDyn's segment dashpot acts in compression too (Line.cpp: Td = BA·l̇/l on every
-# segment, T = 0 only for the spring): the same convention here.
-in_slack = true
-[load]
-mass_kg = {mass}
-volume_m3 = {volume}
-drag_coefficient_x = 1.53
-drag_area_x_m2 = 7.07
-drag_coefficient_z = 0.02
-drag_area_z_m2 = 7.07
 """
 
 
@@ -234,170 +192,389 @@ class Quiet:
         os.close(self.saved)
 
 
-def moordyn_case(workdir, amp, period, dtm="0.0005"):
-    """The line in MoorDyn, with internal time step `dtm` (s, as written in its input)."""
-    path = os.path.join(workdir, "line.txt")
-    with open(path, "w") as f:
-        f.write(MD_INPUT.replace("0.0005   dtM", f"{dtm}   dtM"))
-    import math
+def forcing(case, tau):
+    """The top's heave, its rate, and the lateral seed's x and rate at time tau."""
+    w = 2 * math.pi / case.period
+    if case.ramp > 0 and tau < case.ramp:
+        u = tau / case.ramp
+        g, gd = 3 * u * u - 2 * u**3, (6 * u - 6 * u * u) / case.ramp
+    else:
+        g, gd = 1.0, 0.0
+    s, c = math.sin(w * tau), math.cos(w * tau)
+    shape, rate = g * s, gd * s + g * w * c
+    return case.amp * shape, case.amp * rate, LATERAL * shape, LATERAL * rate
 
-    w = 2 * math.pi / period
-    t_out, top, load_z = [], [], []
-    with Quiet():
+
+def moordyn_run(key, dtm=DTM):
+    """The case in MoorDyn at internal step `dtm`: (figures, wall s, CPU s)."""
+    case = CASE[key]
+    n_seg = round(case.length / SEG)
+    w_load, w_rope = submerged_weights(case)
+    stretch = (w_load * case.length + 0.5 * w_rope * case.length**2) / EA
+    text = MD_INPUT.format(
+        d=D, mu=case.rope.mu, ea=EA, ba=case.rope.c_joint * SEG, cn=case.rope.cn,
+        ct=case.rope.ct, z_load=-(case.length + stretch), mass=case.load.mass,
+        volume=case.load.volume, cds=case.load.cds, ca=case.load.ca, length=case.length,
+        segments=n_seg, dtm=f"{dtm:g}", rho=RHO, g=G,
+    )
+    t_from, _ = window(case)
+    hist = History()
+    with tempfile.TemporaryDirectory() as wd, Quiet():
+        path = os.path.join(wd, "line.txt")
+        with open(path, "w") as f:
+            f.write(text)
+        start, cpu = time.perf_counter(), time.process_time()
         s = moordyn.Create(path)
         moordyn.Init(s, [0, 0, 0], [0, 0, 0])
         load = moordyn.GetPoint(s, 2)
-        t = 0.0
-        n_settle = int(round(SETTLE / DT))
-        for _ in range(n_settle):
-            moordyn.Step(s, [0, 0, 0], [0, 0, 0], t, DT)
-            t += DT
+        line = moordyn.GetLine(s, 1)
         z_static = moordyn.GetPointPos(load)[2]
-        start, cpu = time.perf_counter(), time.process_time()
-        for i in range(int(round(DURATION / DT))):
+        t = 0.0
+        min_strain = math.inf
+        for i in range(round(case.duration / DT)):
             tau = (i + 1) * DT
-            u = min(tau / RAMP, 1.0)
-            g, gd = 3 * u * u - 2 * u**3, (6 * u - 6 * u * u) / RAMP if u < 1 else 0.0
-            z = amp * g * math.sin(w * tau)
-            v = amp * (gd * math.sin(w * tau) + g * w * math.cos(w * tau))
-            f = moordyn.Step(s, [0, 0, z], [0, 0, v], t, DT)
+            z, v, x, vx = forcing(case, tau)
+            f = moordyn.Step(s, [x, 0, z], [vx, 0, v], t, DT)
             t += DT
-            t_out.append(tau)
-            top.append(math.sqrt(f[0] ** 2 + f[1] ** 2 + f[2] ** 2))
-            load_z.append(moordyn.GetPointPos(load)[2] - z_static)
-        TIMES["moordyn"] += time.perf_counter() - start
-        CPU["moordyn"] += time.process_time() - cpu
+            p = moordyn.GetPointPos(load)
+            # The top tension as ahcsim reports it: the line's force on the top
+            # point along the top segment, positive in tension, 0 in compression
+            # (a slack segment's dashpot can push).
+            r0, r1 = moordyn.GetLineNodePos(line, 0), moordyn.GetLineNodePos(line, 1)
+            axis = [r1[k] - r0[k] for k in range(3)]
+            top = sum(f[k] * axis[k] for k in range(3)) / math.sqrt(sum(a * a for a in axis))
+            hist.add(tau, max(top, 0.0), p[2] - z_static, p[0])
+            # Slack: a segment shorter than its unstretched length (every 10 ms).
+            if tau >= t_from - 1e-9 and i % 5 == 4:
+                r = [moordyn.GetLineNodePos(line, k) for k in range(n_seg + 1)]
+                min_strain = min(min_strain,
+                                 min(math.dist(r[k], r[k + 1]) for k in range(n_seg)) / SEG - 1)
         moordyn.Close(s)
-    return t_out, top, load_z
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    out = hist.figures(case)
+    out["min_strain"] = min_strain
+    return out, wall, cpu
 
 
-def ahcsim_case(binary, workdir, amp, period, rapier=None, timer="ahcsim"):
-    """The line in ahcsim. `rapier`: optional (dt, substeps, PGS iterations[,
-    line solver]) instead of DT, 8, 1 (and the default "rapier" solver); then rows
-    are written every 10 ms where dt divides it. The process's wall time, up to its
-    stop if it stops, adds to TIMES[timer]. A run that stops raises
-    subprocess.CalledProcessError (its stderr is the reason)."""
-    dt, ss, pgs, *solver = rapier or (DT, 8, 1)
-    scene = os.path.join(workdir, "scene.toml")
-    text = SCENE.format(
-        duration=DURATION, dt=dt, ramp=RAMP, g=G, rho=RHO, amp=amp, period=period, d=D,
-        area=AREA, mu=MU, length=LENGTH, seg=LENGTH / SEGMENTS, c=C_JOINT,
-        mass=MASS, volume=VOLUME,
-    )
-    # The implicit solve has no PGS iterations (a scene that sets them is refused).
-    if solver and solver[0] == "direct":
-        text = text.replace("substeps = 8", f"substeps = {ss}")
-    else:
-        text = text.replace("substeps = 8", f"substeps = {ss}\npgs_iterations = {pgs}")
-    if solver:
-        text = text.replace("substeps = ", f'line_solver = "{solver[0]}"\nsubsteps = ', 1)
-    if rapier and abs(round(0.01 / dt) - 0.01 / dt) < 1e-9:
-        text = text.replace(f"output_interval_s = {dt}", "output_interval_s = 0.01")
-    with open(scene, "w") as f:
-        f.write(text)
-    out = os.path.join(workdir, "run")
-    start, cpu = time.perf_counter(), children_cpu()
-    try:
-        subprocess.run([binary, "run", scene, "--out", out], check=True,
-                       capture_output=True, text=True)
-    finally:
-        TIMES[timer] += time.perf_counter() - start
-        CPU[timer] += children_cpu() - cpu
-    t, top, z = [], [], []
-    with open(os.path.join(out, "timeseries.csv")) as f:
-        for row in csv.DictReader(f):
-            t.append(float(row["time_s"]))
-            top.append(float(row["rope_tension_n"]))
-            z.append(float(row["load_displacement_z_m"]))
-    return t, top, z
+class History:
+    def __init__(self):
+        self.t, self.top, self.z, self.x = [], [], [], []
+
+    def add(self, t, top, z, x):
+        self.t.append(t)
+        self.top.append(top)
+        self.z.append(z)
+        self.x.append(x)
+
+    def figures(self, case):
+        """Max, min, mean top tension, heave range, largest lateral offset of the
+        load, over the case's window."""
+        a, b = window(case)
+        sel = [i for i, ti in enumerate(self.t) if a - 1e-9 <= ti <= b + 1e-9]
+        tt = [self.top[i] for i in sel]
+        zz = [self.z[i] for i in sel]
+        return {
+            "max": max(tt), "min": min(tt), "mean": sum(tt) / len(tt),
+            "range": max(zz) - min(zz), "lateral": max(abs(self.x[i]) for i in sel),
+        }
 
 
-TIMES = collections.defaultdict(float)  # wall time (s)
-CPU = collections.defaultdict(float)  # CPU time (s), user + system
+# ---------------------------------------------------------------------- ahcsim
+
+SCENE = """name = "crosscheck"
+model = "flexible"
+[simulation]
+duration_s = {duration}
+dt_s = {dt}
+output_interval_s = {out_dt}
+gravity_m_s2 = {g}
+water_density_kg_m3 = {rho}
+{solver}
+[bare_line]
+top_motion = "sinusoid"
+amplitude_m = {amp}
+lateral_amplitude_m = {lateral}
+period_s = {period}
+ramp_s = {ramp}
+[rope]
+diameter_m = {d}
+youngs_modulus_pa = {e}
+area_m2 = {area}
+mass_per_length_kg_m = {mu}
+length_m = {length}
+normal_drag_coefficient = {cn}
+tangential_drag_coefficient = {ct}
+[rope.segments]
+fine_length_m = {seg}
+fine_span_m = 0.0
+growth_ratio = 1.0
+coarse_length_m = {seg}
+[rope.damping]
+axial_n_s_m = {c}
+shear_n_s_m = 1000.0
+rotational_n_m_s_rad = 10.0
+# MoorDyn's segment dashpot acts in compression too (Line.cpp: Td = BA·l̇/l on every
+# segment, T = 0 only for the spring): the same convention here.
+in_slack = true
+[load]
+mass_kg = {mass}
+volume_m3 = {volume}
+drag_coefficient_x = {cd}
+drag_area_x_m2 = {s}
+drag_coefficient_z = {cd}
+drag_area_z_m2 = {s}
+added_mass_coefficient = {ca}
+"""
+
+# ahcsim's solvers: (key, label, dt, line solver or None for rapier's joints at
+# 8 substeps and 1 PGS iteration, the cases it runs).
+ALL = [c.key for c in CASES]
+ORIGINAL = [c.key for c in CASES if c.group == "original"]
+SOLVERS = [
+    ("galpha-2ms", "generalized-alpha, dt 2 ms", 0.002, "generalized-alpha", ALL),
+    ("galpha-20ms", "generalized-alpha, dt 20 ms", 0.02, "generalized-alpha", ALL),
+    ("rapier", "rapier's joints, dt 2 ms × 8 substeps", DT, None, ORIGINAL),
+    ("direct-2ms", "direct, dt 2 ms", 0.002, "direct", ALL),
+    ("direct-20ms", "direct, dt 20 ms", 0.02, "direct", ALL),
+]
+SOLVER = {s[0]: s for s in SOLVERS}
+# The step sweep behind the notes' statement on the order of the implicit solvers:
+# both at dt 5 and 10 ms as well, on two taut cases (2 and 20 ms are in the tables).
+SWEEP_CASES = ["0.5 m / 3.0 s", "H1"]
+SWEEP_DT = [0.002, 0.005, 0.01, 0.02]
+for _name, _solver in (("galpha", "generalized-alpha"), ("direct", "direct")):
+    for _dt in (0.005, 0.01):
+        _key = f"{_name}-{_dt * 1e3:g}ms"
+        SOLVER[_key] = (_key, f"{_solver}, dt {_dt * 1e3:g} ms", _dt, _solver, SWEEP_CASES)
 
 
 def children_cpu():
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
-# Below this, MoorDyn's minimum top tension is slack (2 % of the static top tension).
-SLACK_BAND = 0.02 * STATIC_TOP
 
 
-def figures(t, top, z):
-    sel = [i for i, ti in enumerate(t) if ti >= WINDOW]
-    tt = [top[i] for i in sel]
-    zz = [z[i] for i in sel]
-    return max(tt), min(tt), max(zz) - min(zz)
-
-
-def tolerance(key, slack):
-    return DIRECT_TOL if key.startswith("direct") and not slack else TOL
-
-
-def compare(a, m, tol):
-    """ahcsim's figures `a` against MoorDyn's `m` (max, min tension, heave range):
-    one (cell text, within tolerance) per figure. The maximum and the heave range
-    are relative to MoorDyn's own; the minimum too, unless MoorDyn's minimum is
-    slack (below SLACK_BAND), where the difference must be within SLACK_BAND."""
-    def relative(x, y, scale, fmt):
-        e = abs(x - y) / abs(y)
-        return f"{y / scale:{fmt}} / {x / scale:{fmt}} ({100 * e:.1f} %)", e <= tol
-
-    out = [relative(a[0], m[0], 1e3, ".1f")]
-    if m[1] >= SLACK_BAND:
-        out.append(relative(a[1], m[1], 1e3, ".1f"))
+def ahcsim_run(binary, solver_key, key):
+    """The case in ahcsim with one solver: (figures or None, stop reason, wall s,
+    CPU s). Every step is written (every 2 ms, as MoorDyn is sampled, at dt 2 ms)."""
+    case = CASE[key]
+    _, _, dt, line_solver, _ = SOLVER[solver_key]
+    if line_solver is None:
+        solver = "substeps = 8\npgs_iterations = 1"
     else:
-        d = abs(a[1] - m[1])
-        out.append((f"{m[1] / 1e3:.2f} / {a[1] / 1e3:.2f} (Δ {d / 1e3:.2f} kN)", d <= SLACK_BAND))
-    out.append(relative(a[2], m[2], 1.0, ".3f"))
-    return out
+        # The implicit solves have no PGS iterations (a scene that sets them is
+        # refused); ρ∞ is the default (0.8).
+        solver = f'line_solver = "{line_solver}"\nsubsteps = 1'
+    text = SCENE.format(
+        duration=case.duration, dt=dt, out_dt=dt, g=G, rho=RHO, solver=solver,
+        amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
+        area=AREA, mu=case.rope.mu, length=case.length, cn=case.rope.cn, ct=case.rope.ct,
+        seg=SEG, c=case.rope.c_joint, mass=case.load.mass, volume=case.load.volume,
+        cd=case.load.cds / DRAG_AREA, s=DRAG_AREA, ca=case.load.ca,
+    )
+    with tempfile.TemporaryDirectory() as wd:
+        scene = os.path.join(wd, "scene.toml")
+        with open(scene, "w") as f:
+            f.write(text)
+        out = os.path.join(wd, "run")
+        start, cpu = time.perf_counter(), children_cpu()
+        p = subprocess.run([binary, "run", scene, "--out", out], capture_output=True, text=True)
+        wall, cpu = time.perf_counter() - start, children_cpu() - cpu
+        if p.returncode != 0:
+            return None, stop_reason(p), wall, cpu
+        hist = History()
+        with open(os.path.join(out, "timeseries.csv")) as f:
+            for row in csv.DictReader(f):
+                hist.add(float(row["time_s"]), float(row["rope_tension_n"]),
+                         float(row["load_displacement_z_m"]), float(row["load_x_m"]))
+    return hist.figures(case), None, wall, cpu
 
 
-def stop_reason(e):
+def stop_reason(p):
     """The diagnostic of an ahcsim run that exited non-zero, on one line."""
-    lines = [ln.strip() for ln in (e.stderr or "").splitlines() if ln.strip()]
+    lines = [ln.strip() for ln in (p.stderr or "").splitlines() if ln.strip()]
     hit = [ln for ln in lines if "numerical trouble" in ln or "model limit" in ln]
     text = (hit or lines or ["no message"])[-1]
     text = text.split(". Likely cause")[0].split(". Remedy")[0]
+    text = text.split(": the implicit line solve")[0]
     if text.startswith("error: "):
         text = text[len("error: "):]
-    what = "stopped" if e.returncode == 3 else f"exit {e.returncode}"
+    what = "stopped" if p.returncode == 3 else f"exit {p.returncode}"
     return f"{what}: {text}".replace("|", "\\|")
 
 
+# ---------------------------------------------------------------------- gating
+
+FIGURES = ("max", "min", "mean", "range")
+
+# Tolerances: per figure, relative to MoorDyn's figure, except the minimum of a
+# slack case (the difference, within the case's slack band). Reasons in NOTES.
+GALPHA_TOL = {  # issue 18's, for the generalized-alpha solver at dt 2 and 20 ms
+    "taut": dict.fromkeys(FIGURES, 0.01),
+    "near resonance": dict.fromkeys(FIGURES, 0.05),
+    "slack": {"max": 0.10, "mean": 0.01, "range": 0.05},
+}
+TOL = 0.05  # rapier's joints on every case; the direct solver where the wire goes slack
+DIRECT_TOL = 0.03  # the direct solver where the wire stays taut
+
+
+def tolerances(solver_key, kind):
+    if solver_key.startswith("galpha"):
+        return GALPHA_TOL[kind]
+    t = DIRECT_TOL if solver_key.startswith("direct") and kind != "slack" else TOL
+    return {f: t for f in FIGURES if not (kind == "slack" and f == "min")}
+
+
+def classify(case, md):
+    if md["min_strain"] < 0:
+        return "slack"
+    return "near resonance" if 0.5 <= case.period / t0(case) <= 1.5 else "taut"
+
+
+# Runs expected to fail their tolerance until issue 18 is closed:
+# (solver key, case key) -> why. Strict: one that passes is reported as
+# "unexpected pass — remove the expectation" and fails the check, so this list stays
+# true. The expectation covers accuracy only: a run that stops is a failure. None
+# for the generalized-alpha solver: its rows are held to issue 18's tolerances.
+ISSUE = "issue 18"
+BE_SNAP = ("slack and snap; the direct solver's peaks run low, more so at the larger "
+           "step: backward Euler damping the snap wave is the suspected cause, not shown")
+FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range low, within 3 % "
+               "at dt 2 ms: backward Euler's first-order damping of the load's axial mode, as "
+               "on 0.5 m / 3.0 s (the step sweep in the notes)")
+AXIAL_SLACK = ("slack; fails as well with no lateral seed, when nothing moves sideways (run by "
+               "hand with lateral_amplitude_m = 0), so in the axial slack response itself, as "
+               "the generalized-α solver does on these cases (notes); cause not shown")
+EXPECTED_FAIL = {
+    ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
+    "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
+    "as MoorDyn's does",
+    ("rapier", "1.5 m / 1.5 s"): "violent slack and snap (the top's acceleration 2.6 g); "
+    "cause not shown",
+    ("direct-2ms", "1.5 m / 3.0 s"): BE_SNAP,
+    ("direct-2ms", "1.5 m / 1.5 s"): BE_SNAP,
+    ("direct-20ms", "0.5 m / 1.5 s"): BE_SNAP,
+    ("direct-20ms", "1.5 m / 3.0 s"): BE_SNAP,
+    ("direct-20ms", "1.5 m / 1.5 s"): BE_SNAP,
+    # Found when the minimum was first measured on its own scale (it had been divided
+    # by the maximum): taut, but the minimum is first-order in dt (NOTES).
+    ("direct-20ms", "0.5 m / 3.0 s"): "taut; the minimum tension is off by an error linear in "
+    "the step (first-order backward Euler; the step sweep in the notes)",
+    # Since the lateral seed (it passed without one).
+    ("direct-2ms", "0.5 m / 1.5 s"): "slack; passes with no lateral seed (run by hand). Seeded, "
+    "the line's lateral motion grows to a similar size in both codes (the load's offset in the "
+    "table) and the direct solver's peak and heave range come out high: the lateral motion "
+    "changes the axial response differently in the two codes; cause not shown",
+    # The held-out set.
+    ("direct-20ms", "H1"): FIRST_ORDER,
+    ("direct-20ms", "H2"): FIRST_ORDER,
+    ("direct-2ms", "H4"): AXIAL_SLACK,
+    ("direct-20ms", "H4"): AXIAL_SLACK,
+    ("direct-2ms", "H5"): AXIAL_SLACK,
+    ("direct-20ms", "H5"): AXIAL_SLACK,
+    ("direct-2ms", "H6"): BE_SNAP,
+    ("direct-20ms", "H6"): BE_SNAP,
+    ("direct-2ms", "H7"): AXIAL_SLACK,
+    ("direct-20ms", "H7"): AXIAL_SLACK,
+    ("direct-2ms", "public"): AXIAL_SLACK,
+    ("direct-20ms", "public"): AXIAL_SLACK,
+}
+# The issue's MoorDyn figures for its public case: top tension min and max (N),
+# load heave range (m), in steady state.
+PUBLIC_ISSUE = (3.7e3, 178e3, 0.762)
+
+
+def compare(a, m, tol, band):
+    """ahcsim's figures `a` against MoorDyn's `m`: per figure, (cell text, within
+    tolerance, or None when the figure is not gated). Relative to MoorDyn's own
+    figure where `tol` names it; the minimum of a slack case as the difference,
+    within `band`."""
+    out = {}
+    for f in FIGURES:
+        scale, fmt = (1.0, ".3f") if f == "range" else (1e3, ".1f")
+        if f in tol:
+            e = abs(a[f] - m[f]) / abs(m[f])
+            out[f] = (f"{m[f] / scale:{fmt}} / {a[f] / scale:{fmt}} ({100 * e:.1f} %)", e <= tol[f])
+        else:
+            d = abs(a[f] - m[f])
+            out[f] = (f"{m[f] / 1e3:.2f} / {a[f] / 1e3:.2f} (Δ {d / 1e3:.2f} kN)", d <= band)
+    return out
+
+
+def tol_text(tol, band):
+    vals = sorted(set(tol.values()))
+    if len(vals) == 1 and len(tol) == len(FIGURES):
+        return f"{100 * vals[0]:.0f} %"
+    short = {"max": "max", "min": "min", "mean": "mean", "range": "range"}
+    text = ", ".join(f"{short[f]} {100 * tol[f]:.0f} %" for f in FIGURES if f in tol)
+    return text + (f"; min ±{band / 1e3:.2f} kN" if "min" not in tol else "")
+
+
+# ---------------------------------------------------------------------- the run
+
 def main():
     binary, out_md = sys.argv[1], sys.argv[2]
-    ran = {(key, amp, period) for key, _, _ in SOLVERS for amp, period in CASES}
+    started = time.perf_counter()
+    ran = {(key, c) for key, *_, cases in SOLVERS for c in cases}
     stale = sorted(set(EXPECTED_FAIL) - ran)
     if stale:
         sys.exit(f"EXPECTED_FAIL names runs that are not made: {stale}")
+    jobs = max(1, min(int(os.environ.get("CROSSCHECK_JOBS", "2")), os.cpu_count() or 1))
+    # MoorDyn once per case (shared by every solver's row) and again at half its
+    # step (its own convergence); ahcsim once per solver and case. The costliest
+    # runs first, so that the pool's workers finish together.
+    todo = [("md", c.key, dtm) for c in CASES for dtm in (DTM, DTM / 2)]
+    todo += [("ah", c, key) for key, *_, cases in SOLVER.values() for c in cases]
+    todo.sort(key=lambda j: -job_cost(j))
+    md, half, ahc = {}, {}, {}
+    times = collections.defaultdict(lambda: [0.0, 0.0, 0.0])  # wall, CPU, simulated s
+    with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {}
+        for job in todo:
+            if job[0] == "md":
+                futures[pool.submit(moordyn_run, job[1], job[2])] = job
+            else:
+                futures[pool.submit(ahcsim_run, binary, job[2], job[1])] = job
+        for fut in concurrent.futures.as_completed(futures):
+            job = futures[fut]
+            if job[0] == "md":
+                figs, wall, cpu = fut.result()
+                (md if job[2] == DTM else half)[job[1]] = figs
+                name = "moordyn" if job[2] == DTM else "moordyn-half"
+                text = f"MoorDyn dtM {job[2] * 1e3:g} ms, {job[1]}: {fmt_figs(figs)}"
+            else:
+                figs, why, wall, cpu = fut.result()
+                ahc[(job[2], job[1])] = (figs, why)
+                name = job[2]
+                text = f"{job[2]}, {job[1]}: {fmt_figs(figs) if figs else why}"
+            print(f"{text} ({wall:.1f} s)", flush=True)
+            t = times[name]
+            t[0] += wall
+            t[1] += cpu
+            t[2] += CASE[job[1]].duration
+
     rows = collections.defaultdict(list)  # solver key -> table rows
-    outcome = collections.defaultdict(list)  # status -> "solver A m / T s: detail"
-    for amp, period in CASES:
-        with tempfile.TemporaryDirectory() as wd:
-            m = figures(*moordyn_case(wd, amp, period))
-        slack = m[1] < SLACK_BAND
-        for key, label, setting in SOLVERS:
-            tol = tolerance(key, slack)
-            expected = EXPECTED_FAIL.get((key, amp, period))
-            name = f"{label}, {amp} m / {period} s"
-            with tempfile.TemporaryDirectory() as wd:
-                try:
-                    a = figures(*ahcsim_case(binary, wd, amp, period, setting,
-                                             timer="ahcsim" if setting is None else setting))
-                except subprocess.CalledProcessError as e:
-                    a, why = None, stop_reason(e)
-            tol_text = f"{100 * tol:.0f} %" + (f"; min ±{SLACK_BAND / 1e3:.2f} kN" if slack else "")
+    outcome = collections.defaultdict(list)  # status -> "solver, case: detail"
+    kinds = {c.key: classify(c, md[c.key]) for c in CASES}
+    for key, label, _, _, cases in SOLVERS:
+        for ck in cases:
+            case, m, kind = CASE[ck], md[ck], kinds[ck]
+            band = slack_band(case)
+            tol = tolerances(key, kind)
+            expected = EXPECTED_FAIL.get((key, ck))
+            name = f"{label}, {ck}"
+            a, why = ahc[(key, ck)]
+            tt = tol_text(tol, band)
             if a is None:
                 # Numerical trouble (or any other exit) is a failure of the case;
                 # an expected failure covers accuracy only.
-                cells, status = ["—", "—", "—"], f"FAIL ({why})"
+                cells, lateral, status = ["—"] * 4, "—", f"FAIL ({why})"
                 outcome["FAIL"].append(f"{name}: {why}")
             else:
-                checks = compare(a, m, tol)
-                cells = [c for c, _ in checks]
-                ok = all(k for _, k in checks)
-                bad = ", ".join(n for n, (_, k) in zip(("max", "min", "range"), checks) if not k)
+                checks = compare(a, m, tol, band)
+                cells = [checks[f][0] for f in FIGURES]
+                lateral = f"{1e3 * m['lateral']:.1f} / {1e3 * a['lateral']:.1f}"
+                ok = all(k for _, k in checks.values())
+                bad = ", ".join(f for f in FIGURES if not checks[f][1])
                 if ok and expected:
                     status = "unexpected pass — remove the expectation"
                     outcome[status].append(f"{name} (expected: {expected})")
@@ -409,15 +586,16 @@ def main():
                     outcome[status].append(f"{name}: {bad} off ({expected})")
                 else:
                     status = "FAIL"
-                    outcome[status].append(f"{name}: {bad} beyond {tol_text}")
-            row = (f"| {amp} | {period} | {'yes' if slack else 'no'} | "
-                   + " | ".join(cells) + f" | {tol_text} | {status} |")
-            rows[key].append(row)
-            print(f"{key:12s} {row}", flush=True)
-    write_doc(out_md, rows)
-    order = ["pass", f"expected fail ({ISSUE})", "unexpected pass — remove the expectation", "FAIL"]
+                    outcome[status].append(f"{name}: {bad} beyond {tt}")
+            rows[key].append(f"| {ck} | {kind} | " + " | ".join(cells)
+                             + f" | {lateral} | {tt} | {status} |")
+    elapsed = time.perf_counter() - started
+    order = ["pass", f"expected fail ({ISSUE})", "unexpected pass — remove the expectation",
+             "FAIL"]
     total = sum(len(v) for v in outcome.values())
-    print(f"\n{total} runs: " + ", ".join(f"{len(outcome[k])} {k}" for k in order if outcome[k]))
+    summary = (f"{total} runs: " + ", ".join(f"{len(outcome[k])} {k}" for k in order if outcome[k]))
+    write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
+    print(f"\n{summary}; {elapsed:.0f} s with {jobs} at once")
     for k in order[1:]:
         for line in outcome[k]:
             print(f"{k}: {line}")
@@ -425,70 +603,358 @@ def main():
     sys.exit(1 if failed else 0)
 
 
-def write_doc(out_md, rows):
-    simulated = DURATION * len(CASES)
-    header = (
-        "| A (m) | T (s) | slack | max tension MoorDyn / ahcsim (kN) | "
-        "min tension MoorDyn / ahcsim (kN) | load heave range MoorDyn / ahcsim (m) | "
-        "tolerance | status |\n|---|---|---|---|---|---|---|---|\n"
-    )
+def job_cost(job):
+    """A rough cost, for the order of the pool: length × simulated seconds × a
+    cost per metre-second measured for each code."""
+    case = CASE[job[1]]
+    if job[0] == "md":
+        per = 0.4 * DTM / job[2]
+    else:
+        per = {"rapier": 5.0, "galpha-2ms": 1.5, "direct-2ms": 0.5}.get(job[2], 0.1)
+    return per * case.length * case.duration
+
+
+def fmt_figs(f):
+    return (f"max {f['max'] / 1e3:.1f} min {f['min'] / 1e3:.2f} mean {f['mean'] / 1e3:.2f} kN, "
+            f"range {f['range']:.3f} m, lateral {1e3 * f['lateral']:.1f} mm"
+            + (f", min strain {f['min_strain']:.2e}" if "min_strain" in f else ""))
+
+
+def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary):
+    def kn(x):
+        return f"{x / 1e3:.1f}"
+
+    def rel(a, b):
+        return 100 * abs(a - b) / abs(b)
+
+    pub = md["public"]
     with open(out_md, "w") as f:
         f.write(
             "# Cross-check against MoorDyn\n\n"
             "Written by `scripts/moordyn_crosscheck.py` (run by `.ci/run`, which fails if "
-            "the script does). A vertical "
-            f"{LENGTH:.0f} m line of 32 mm wire, {SEGMENTS} segments, {W_LOAD/1e3:.1f} kN "
-            f"submerged load (static top tension {STATIC_TOP/1e3:.2f} kN); the top heaves "
-            f"as A·g(t)·sin(2πt/T) for {DURATION:.0f} s, with g a smoothstep ramp over the "
-            f"first {RAMP:.0f} s; figures over t = {WINDOW:.0f}–{DURATION:.0f} s. Axial damping "
-            f"{C_JOINT:.0f} N·s/m per joint in ahcsim, BA = {BA:.0f} N·s in MoorDyn "
-            f"(moordyn {importlib.metadata.version('moordyn')}).\n\n"
-            "Every run is gated. Each cell gives MoorDyn's figure, ahcsim's, and the "
-            "error on the figure's own scale: the maximum tension relative to MoorDyn's "
-            "maximum, the heave range relative to MoorDyn's range, the minimum tension "
-            "relative to MoorDyn's minimum, or, where MoorDyn's minimum is slack (below "
-            f"{SLACK_BAND / 1e3:.2f} kN, 2 % of the static top tension), as the difference "
-            f"Δ, which must be within {SLACK_BAND / 1e3:.2f} kN. Status: `pass`; `FAIL`; "
-            f"`expected fail ({ISSUE})`, a known disagreement that {ISSUE} (a second-order "
-            "rope solver) is to remove; `unexpected pass — remove the expectation`, which "
-            "fails the check like a `FAIL` so that the list of expected failures stays "
-            "true. A run that stops (ahcsim exit 3, numerical trouble) is a `FAIL` whether "
-            "or not it is expected to fail: the expectation is about accuracy.\n"
+            f"the script does), with moordyn {importlib.metadata.version('moordyn')}. Vertical "
+            "lines of 32 mm wire with a load hang from a top point that heaves as "
+            "A·g(t)·sin(2πt/T), g a smoothstep ramp over the first 10 s (or none: full "
+            "amplitude from t = 0). Every run of both codes is seeded the same way: the top "
+            f"also moves across the line, x = {LATERAL * 1e3:g} mm·g(t)·sin(2πt/T) (ahcsim "
+            "`bare_line.lateral_amplitude_m`; the same x motion, and its rate, of MoorDyn's "
+            "coupled top point), so that a lateral motion grows from the same seed in both "
+            "codes and not from round-off in one of them.\n\n"
+            "Both codes model the same line and load: 20 m segments (ahcsim: rigid capsules "
+            "on 6-DOF bushings; MoorDyn: lumped nodes), the same EA = "
+            f"{EA:.4g} N, mass per metre, normal drag ½ρC_n·d·l·|v_n|v_n and tangential drag "
+            "½ρC_t·πd·l·|v_t|v_t, no added mass on the rope in either code (MoorDyn Ca = "
+            "CaAx = 0; ahcsim has none), the axial dashpot c per joint in ahcsim and BA = "
+            "c·20 m in MoorDyn, acting in compression too in both (below); the load's mass, "
+            "the buoyancy of its volume (3.375 m³, a 1.5 m box in ahcsim, hung from its top "
+            "face), its added mass C_A·ρ·V (MoorDyn: the point's Ca on its volume; ahcsim "
+            "`load.added_mass_coefficient`) and the same drag coefficient C_D·S on every "
+            "axis (MoorDyn's point: ½ρC_D·S·|v|v; ahcsim: the same per axis, "
+            "`drag_coefficient_x` = `drag_coefficient_z`). MoorDyn starts from its "
+            f"stationary static solve, steps at dtM = {DTM * 1e3:g} ms, coupled every "
+            f"{DT * 1e3:g} ms; ahcsim starts in exact static equilibrium. Both histories are "
+            f"sampled every {DT * 1e3:g} ms (ahcsim's dt 20 ms rows: every step).\n\n"
+            "## The cases\n\n"
+            "T0 is the period of the load's axial mode on the line held at the top, with "
+            "the line's distributed mass: β·tan β = m′L/(M + C_A·ρV), T0 = 2πL/(β·c), "
+            "c = √(EA/m′). A case is **slack** where one of MoorDyn's segments is shorter "
+            "than its unstretched length at some sample in the window (every 10 ms; the "
+            "smallest strain is in the table), else **near resonance** where T/T0 is in "
+            "[0.5, 1.5], else **taut**. The window is a whole number of periods ending at the "
+            f"end of the run, at least {WINDOW['original']:g} s (original set) or "
+            f"{WINDOW['held-out']:g} s (held-out set).\n\n"
+            "- **Original set** (the cross-check's first eight cases): 1000 m of the "
+            f"paper's wire (m′ {PAPER_WIRE.mu} kg/m, C_n {PAPER_WIRE.cn}, C_t {PAPER_WIRE.ct}, "
+            f"c = {PAPER_WIRE.c_joint:.0f} N·s/m per joint), a 9.07 t load with no added "
+            f"mass and C_D·S = 0.02 × 7.07 m², {CASES[0].duration:g} s of forcing.\n"
+            "- **Held-out set** (issue 18): the 32 mm wire of the issue (m′ "
+            f"{WIRE_32.mu} kg/m, C_n {WIRE_32.cn}, C_t {WIRE_32.ct}, axial dashpot "
+            f"0.05·√(EA·m′) = {WIRE_32.c_joint:.0f} N·s/m per joint, BA = "
+            f"{WIRE_32.c_joint * SEG:.0f} N·s), loads of 5.6–8.7 t with C_A = 1 and "
+            f"C_D·S = 1.0 × 7.07 m², {CASE['H1'].duration:g} s of forcing, within the "
+            "issue's held-out ranges "
+            "(1000–3000 m, 0.6–1.2 m, 1.8–7 s): two taut cases near the resonance (H1, H2), a "
+            "taut long line off it (H3), four that go slack at, below and above it (H4–H7), "
+            "and the issue's public case (1500 m, 6.5 t, 0.35 m at 2.1 s from t = 0, no "
+            "ramp).\n\n"
+            "| case | set | length (m) | load (t) | C_A | C_D·S (m²) | A (m) | T (s) | ramp (s) "
+            "| T0 (s) | T/T0 | static top tension (kN) | window (s) | MoorDyn min strain "
+            "| kind |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         )
-        for key, label, setting in SOLVERS:
-            f.write(f"\n## {label}\n\n")
-            if setting is not None:
-                f.write(
-                    "`simulation.line_solver = \"direct\"`: the bushings solved by backward "
-                    "Euler in one block-tridiagonal solve per step (`src/solver/chain/`), "
-                    f"{setting[1]} substep.\n\n"
-                )
+        for c in CASES:
+            a, b = window(c)
+            f.write(
+                f"| {c.key} | {c.group} | {c.length:.0f} | {c.load.mass / 1e3:.2f} | "
+                f"{c.load.ca:g} | {c.load.cds:.3g} | {c.amp} | {c.period} | {c.ramp:g} | "
+                f"{t0(c):.3f} | {c.period / t0(c):.2f} | {kn(static_top(c))} | "
+                f"{a:.1f}–{b:.0f} | {100 * md[c.key]['min_strain']:+.3f} % | {kinds[c.key]} |\n"
+            )
+        f.write(
+            f"\nThe public case in MoorDyn here: {kn(pub['min'])}–{kn(pub['max'])} kN at the "
+            f"top and a load heave range of {pub['range']:.3f} m over t = "
+            f"{window(CASE['public'])[0]:.1f}–{window(CASE['public'])[1]:.0f} s, against the "
+            f"issue's {PUBLIC_ISSUE[0] / 1e3:g}–{PUBLIC_ISSUE[1] / 1e3:g} kN and "
+            f"{PUBLIC_ISSUE[2]} m in steady state.\n\n"
+            "**MoorDyn's own convergence.** Every case is run again at dtM = "
+            f"{DTM / 2 * 1e3:g} ms; the change of each figure (relative; the slack cases' "
+            "minimum as the difference):\n\n"
+            "| case | max tension (kN) | min tension (kN) | mean tension (kN) | heave range (m) | "
+            "load lateral max (mm) |\n|---|---|---|---|---|---|\n"
+        )
+        for c in CASES:
+            m, h = md[c.key], half[c.key]
+            if kinds[c.key] == "slack":
+                mn = f"{kn(m['min'])} → {kn(h['min'])} (Δ {abs(m['min'] - h['min']) / 1e3:.2f})"
+            else:
+                mn = f"{kn(m['min'])} → {kn(h['min'])} ({rel(h['min'], m['min']):.2f} %)"
+            f.write(
+                f"| {c.key} | {kn(m['max'])} → {kn(h['max'])} ({rel(h['max'], m['max']):.2f} %) "
+                f"| {mn} | {m['mean'] / 1e3:.2f} → {h['mean'] / 1e3:.2f} "
+                f"({rel(h['mean'], m['mean']):.2f} %) | {m['range']:.3f} → {h['range']:.3f} "
+                f"({rel(h['range'], m['range']):.2f} %) | {1e3 * m['lateral']:.1f} → "
+                f"{1e3 * h['lateral']:.1f} |\n"
+            )
+        f.write(
+            "\n## Results\n\n"
+            "Every run is gated. Each cell gives MoorDyn's figure, ahcsim's, and the error "
+            "on the figure's own scale: the maximum, mean and minimum top tension and the "
+            "load heave range relative to MoorDyn's, except the minimum of a slack case, "
+            "given as the difference Δ, which must be within the case's slack band (2 % of "
+            "its static top tension, in the tolerance column). The load's largest lateral "
+            "offset in the window (MoorDyn / ahcsim) is reported, not gated. Status: "
+            "`pass`; `FAIL`; "
+            f"`expected fail ({ISSUE})`, a known disagreement of rapier's joints or the "
+            f"direct solver that {ISSUE} is to remove; `unexpected pass — remove the "
+            "expectation`, which fails the check like a `FAIL` so that the list of expected "
+            "failures stays true. A run that stops (ahcsim exit 3, numerical trouble) is a "
+            "`FAIL` whether or not it is expected to fail: the expectation is about "
+            "accuracy. The generalized-α rows have no expected failures. This run: "
+            f"{summary}.\n"
+        )
+        header = (
+            "| case | kind | max tension MoorDyn / ahcsim (kN) | min tension (kN) | "
+            "mean tension (kN) | load heave range (m) | load lateral max (mm) | tolerance | "
+            "status |\n|---|---|---|---|---|---|---|---|---|\n"
+        )
+        intro = {
+            "galpha": "`simulation.line_solver = \"generalized-alpha\"`, ρ∞ = 0.8 (the "
+            "default), 1 substep: issue 18's tolerances (below).",
+            "rapier": "rapier's joints (`line_solver = \"rapier\"`), 8 substeps, 1 PGS "
+            "iteration. The original set only: on the held-out lines of 1500–3000 m "
+            "rapier's joints at dt 2 ms × 8 substeps cost too much for `.ci/run` (Time).",
+            "direct": "`simulation.line_solver = \"direct\"`: backward Euler in one "
+            "block-tridiagonal solve per step, 1 substep.",
+        }
+        for key, label, *_ in SOLVERS:
+            f.write(f"\n### {label}\n\n{intro[key.split('-')[0]]}\n\n")
             f.write(header + "\n".join(rows[key]) + "\n")
         f.write(f"\n## Expected failures ({ISSUE})\n\n")
-        labels = {key: label for key, label, _ in SOLVERS}
-        for (key, amp, period), why in EXPECTED_FAIL.items():
-            f.write(f"- {labels[key]}, {amp} m / {period} s: {why}.\n")
-        f.write(NOTES)
-        def per_s(d, k):  # ms per simulated second
-            return 1e3 * d[k] / simulated
+        labels = {key: label for key, label, *_ in SOLVERS}
+        for (key, ck), why in EXPECTED_FAIL.items():
+            f.write(f"- {labels[key]}, {ck}: {why}.\n")
+        f.write(notes(md, half, ahc, kinds))
 
-        direct = [(f"dt {1000 * st[0]:g} ms", st) for _, _, st in SOLVERS if st is not None]
+        def per_s(k, i):  # ms per simulated second
+            return 1e3 * times[k][i] / times[k][2] if times[k][2] else float("nan")
+
+        # rapier's joints on the held-out set, from their cost on the 1000 m line.
+        rapier_estimate = sum(per_s("rapier", 1) / 1e3 * (c.length / 1000) ** 1.5 * c.duration
+                              for c in CASES if c.group == "held-out")
+
         f.write(
             "\n## Time\n\n"
-            "Wall time and CPU time (user + system) per simulated second over these runs, "
-            "on one core each: MoorDyn "
-            f"{per_s(TIMES, 'moordyn'):.0f} ms wall, {per_s(CPU, 'moordyn'):.0f} ms CPU "
-            f"(its stepping loop, called from Python every {DT * 1e3:.0f} ms, internal dtM "
-            f"0.5 ms); ahcsim with rapier's joints {per_s(TIMES, 'ahcsim'):.0f} ms wall, "
-            f"{per_s(CPU, 'ahcsim'):.0f} ms CPU (whole process, writing every sample to "
-            "CSV; dt 2 ms, 8 substeps); the direct solver "
-            + ", ".join(f"{n} {per_s(TIMES, st):.1f} ms wall, {per_s(CPU, st):.1f} ms CPU"
-                        for n, st in direct)
-            + " (runs that stopped included up to their stop). `cargo bench --bench sim` "
-            "times the rig alone. Wall time depends on the machine's other work: its load "
-            f"average over the 5 minutes before this was written was {os.getloadavg()[1]:.1f} "
-            f"on {os.cpu_count()} cores; CPU time depends on it much less.\n"
+            f"This script took {elapsed / 60:.1f} min of wall time, {jobs} runs at a time on "
+            f"{os.cpu_count()} cores (`CROSSCHECK_JOBS`); the machine's load average over the "
+            f"5 minutes before this was written was {os.getloadavg()[1]:.1f}. Wall time and "
+            "CPU time (user + system) per simulated second, each run on one core: MoorDyn "
+            f"{per_s('moordyn', 0):.0f} ms wall, {per_s('moordyn', 1):.0f} ms CPU at dtM "
+            f"{DTM * 1e3:g} ms (its stepping loop, called from Python every {DT * 1e3:g} ms, "
+            "with the slack check), "
+            f"{per_s('moordyn-half', 0):.0f} ms wall, {per_s('moordyn-half', 1):.0f} ms CPU at "
+            f"{DTM / 2 * 1e3:g} ms; ahcsim (the whole process, writing every sample to CSV) "
+            + "; ".join(f"{label} {per_s(key, 0):.1f} ms wall, {per_s(key, 1):.1f} ms CPU"
+                        for key, label, *_ in SOLVERS)
+            + " (runs that stopped included up to their stop). These mix lines of 1000–3000 m "
+            "(50–150 segments). `cargo bench --bench sim` times the rig alone. Wall time "
+            "depends on the machine's other work; CPU time much less.\n\n"
+            "rapier's joints run the original set only: at their "
+            f"{per_s('rapier', 1):.0f} ms CPU per simulated second on its 1000 m line, with a "
+            "cost growing as about N^1.5 in the segments (issue 18), the held-out set's "
+            f"{sum(c.duration for c in CASES if c.group == 'held-out'):.0f} s on 1000–3000 m "
+            f"would add about {rapier_estimate / 60:.0f} "
+            "CPU-minutes (an estimate from that figure, not measured) to the "
+            f"{sum(t[1] for t in times.values()) / 60:.0f} CPU-minutes of this check's runs, "
+            "whose wall time is to stay within about 10 minutes on 2 cores.\n"
         )
+
+
+def err(a, m, f):
+    return 100 * abs(a[f] - m[f]) / abs(m[f])
+
+
+def md_converged(md, half, kinds, keys, ga):
+    """A sentence on MoorDyn's change at half its step over `keys`, and where it
+    is over 1 %, the generalized-α row's largest error there for scale."""
+    def change(k):
+        figs = [f for f in FIGURES if not (kinds[k] == "slack" and f == "min")]
+        return max((err(half[k], md[k], f), f) for f in figs)
+    off = [(k, *change(k)) for k in keys if change(k)[0] > 1.0]
+    within = max(change(k)[0] for k in keys)
+    if not off:
+        return (f"MoorDyn is converged on them at its step: at half the step its figures "
+                f"change by {within:.1f} % at most.")
+    rest = [k for k in keys if k not in {o[0] for o in off}]
+    text = "; ".join(f"{e:.1f} % on {k} ({f})" for k, e, f in off)
+    scale = "; ".join(
+        "on {0} the largest, {2} {1:.0f} % (MoorDyn's own change there {3:.1f} %)".format(
+            k, *max((err(ga[k], md[k], f), f, err(half[k], md[k], f)) for f in FIGURES
+                    if not (kinds[k] == "slack" and f == "min")))
+        for k, _, _ in off)
+    return (f"At half its step MoorDyn's figures change by {text}"
+            + (f", and by {max(change(k)[0] for k in rest):.1f} % at most on the others"
+               if rest else "")
+            + (": a peak set by a violent snap is a weak figure"
+               if all(f == "max" for _, _, f in off) else ": a weak figure there")
+            + f". Of ahcsim's errors, {scale}.")
+
+
+def notes(md, half, ahc, kinds):
+    """The notes, with every figure from this run."""
+    taut = [k for k in kinds if kinds[k] != "slack"]
+    slack = [k for k in kinds if kinds[k] == "slack"]
+    ga = {dt: {k: ahc[(f"galpha-{dt}ms", k)][0] for k in kinds} for dt in (2, 20)}
+    lat = {k: md[k]["lateral"] for k in kinds}
+
+    def worst(keys, dt):
+        e = [(err(ga[dt][k], md[k], f), k, f) for k in keys if ga[dt][k] for f in FIGURES]
+        return max(e) if e else (float("nan"), "—", "—")
+
+    orig = CASE["0.5 m / 1.5 s"]
+    top_above = [k for k in slack if md[k]["min"] >= slack_band(CASE[k])]
+    out = [
+        "\n## How the figures are compared, and why these tolerances\n\n"
+        "**Generalized-α: issue 18's tolerances.** Taut cases: 1 % on every figure. The issue "
+        "asks for it at dt 20 ms, the step at which the solver is to be fast; the dt 2 ms row "
+        "is held to the same. Near resonance: 5 %, both steps. Slack: peak 10 %, mean 1 %, "
+        "heave range 5 %. The issue names dt 2 ms for these; the dt 20 ms row is held to the "
+        "same (the issue gives nothing looser, and a run that stops fails whatever its "
+        "tolerance). The minimum of a slack case, which the issue does not name, is held to "
+        "the slack band as for the other solvers. No generalized-α row is an expected "
+        "failure: a failing one is a finding against the solver (last section), not a known "
+        "disagreement.\n\n"
+        "**rapier's joints and the direct solver: the tolerances kept.** 5 % (rapier's joints "
+        "everywhere, the direct solver where the wire goes slack): the tolerance the "
+        "cross-check held before the held-out set, for the modelling that the two codes do not "
+        "share: ahcsim's segments are rigid capsules with rotational inertia on 6-DOF "
+        "bushings, MoorDyn's are lumped point masses with no bending; the compared extremes "
+        "in the slack cases are snap peaks set by the instant a segment re-tensions. 3 % (the "
+        "direct solver where the wire stays taut): the accuracy at which the README states the "
+        "direct solver's speed against MoorDyn; a speed claim holds only at the accuracy it is "
+        "made at. The mean tension, new in the comparison, is held to the same tolerance as "
+        "the other figures of the row.\n\n"
+        "**The minimum.** Where the wire stays taut, MoorDyn's minimum is a figure like the "
+        "maximum and is held to the same relative tolerance. Where it goes slack, the top's "
+        "minimum is set by the slack spell, near zero or a small residue of it: a relative "
+        "error on it means nothing, and a fraction of the dynamic range would pass a code that "
+        "never goes slack. What matters there is that ahcsim is as slack as MoorDyn, so the "
+        "test is the difference Δ within the case's slack band, 2 % of its static top tension."
+        + (" In " + " and ".join(top_above) + " the line goes slack below the top while the "
+           "top's minimum stays above the band; the same test holds."
+           if top_above else "") + "\n\n"
+        "**The top tension** in both codes is the line's force on the top point along the top "
+        "segment, positive in tension and 0 when it would push (ahcsim's `rope_tension_n`: "
+        "spring and dashpot of the top joint, 0 when slack; MoorDyn: its coupled point's force "
+        "projected on the top segment, which includes the top node's half segment, as "
+        "ahcsim's top joint carries all of the first segment).\n\n"
+        "**The lateral seed.** A vertical line under a modulated tension is parametrically "
+        "excited across, so a lateral motion grows from whatever seeds it; without a seed it "
+        "grows from round-off in one code and from nothing in the other, and the comparison "
+        "depends on round-off. Seeded the same in both codes, the load's largest lateral "
+        f"offset in the window is {1e3 * max(lat[k] for k in taut):.1f} mm in MoorDyn over "
+        "the taut and near-resonance cases (generalized-α at dt 2 ms: "
+        f"{1e3 * max(ga[2][k]['lateral'] for k in taut if ga[2][k]):.1f} mm) and up to "
+        f"{1e3 * max(lat[k] for k in slack):.0f} mm over the slack cases "
+        f"({1e3 * max(ga[2][k]['lateral'] for k in slack if ga[2][k]):.0f} mm). One law "
+        "the codes do not share acts on it: MoorDyn's point drag is ½ρC_D·S·|v|v with |v| the "
+        "load's speed, ahcsim's is the same per axis; for a vertical motion they are equal, "
+        "but across the line MoorDyn's drag grows with the heave speed, ahcsim's with the "
+        "lateral speed alone, so MoorDyn damps the load's lateral motion more. By hand, a "
+        "much larger lateral drag on ahcsim's load cut its lateral motion but did not remove "
+        "the slack cases' disagreements (last section).\n\n"
+        "**The slack convention.** Both codes use MoorDyn's: a segment's spring carries no "
+        "compression but its dashpot acts in compression too (MoorDyn's Line.cpp applies "
+        "Td = BA·l̇/l to every segment; ahcsim `rope.damping.in_slack = true`). Without it, "
+        "ahcsim's slack joints carry no force at all, and on the original 0.5 m / 1.5 s case, "
+        f"driven {100 * (1 - orig.period / t0(orig)):.0f} % below the line's axial resonance "
+        f"(T0 = {t0(orig):.3f} s), the undamped slack spells let the near-resonant response "
+        "build up (measured when the convention was adopted).\n\n"
+        "**The implicit solvers' order.** Errors against MoorDyn of the minimum tension and "
+        "the heave range on two taut cases, at dt 2, 5, 10 and 20 ms:\n\n"
+        "| case | solver | " + " | ".join(f"dt {1e3 * d:g} ms" for d in SWEEP_DT)
+        + " |\n|---|---|" + "---|" * len(SWEEP_DT) + "\n"
+    ]
+    for ck in SWEEP_CASES:
+        for name, label in (("galpha", "generalized-α"), ("direct", "direct")):
+            cells = []
+            for d in SWEEP_DT:
+                a = ahc[(f"{name}-{1e3 * d:g}ms", ck)][0]
+                cells.append("stopped" if a is None else
+                             f"min {100 * (a['min'] / md[ck]['min'] - 1):+.1f} %, range "
+                             f"{100 * (a['range'] / md[ck]['range'] - 1):+.1f} %")
+            out.append(f"| {ck} | {label} | " + " | ".join(cells) + " |\n")
+    out.append(
+        "\nThe direct solver's errors grow about linearly with the step: a first-order time "
+        "error (backward Euler's numerical damping of the load's axial response), not a "
+        "modelling difference; the generalized-α solver's stay at what the two codes' "
+        "models differ by.\n\n"
+        "## What the generalized-α rows show\n\n"
+    )
+    w2, w20 = worst(taut, 2), worst(taut, 20)
+    out.append(
+        f"On every taut and near-resonance case it is within its tolerance at both steps: the "
+        f"largest error is {w2[0]:.1f} % at dt 2 ms ({w2[2]}, {w2[1]}) and {w20[0]:.1f} % at "
+        f"dt 20 ms ({w20[2]}, {w20[1]}).\n\n"
+    )
+    stopped20 = [k for k in slack if ga[20][k] is None]
+    if stopped20:
+        out.append(
+            f"At dt 20 ms it stops on {len(stopped20)} of the {len(slack)} slack cases "
+            f"({', '.join(stopped20)}): Newton does not converge, or its tangent is singular, "
+            "in the first slack spells (the times are in the table). By hand, at dt 5 ms it "
+            "runs through the ones tried (H4–H7, the public case, 0.5 m / 1.5 s), with "
+            "disagreements like those at dt 2 ms.\n\n"
+        )
+    bad2, bad_keys = [], []
+    for k in slack:
+        a = ga[2][k]
+        if a is None:
+            continue
+        tol = GALPHA_TOL["slack"]
+        off = [f"{f} {100 * (a[f] / md[k][f] - 1):+.0f} %" for f in tol
+               if err(a, md[k], f) > 100 * tol[f]]
+        if off:
+            bad2.append(f"{k} ({', '.join(off)})")
+            bad_keys.append(k)
+    if bad2:
+        out.append(
+            f"At dt 2 ms it fails on {len(bad2)} of the {len(slack)} slack cases: "
+            + "; ".join(bad2) + f". {md_converged(md, half, kinds, bad_keys, ga[2])} "
+            "Found by hand (runs not made by this "
+            "script, so their figures are not quoted here): these disagreements do not vanish "
+            "as the step shrinks (dt 1 and 0.5 ms tried), nor go away with ρ∞ (0, 0.5 and 1 "
+            "tried on H5 and H7); they remain with no "
+            "lateral seed at all, where nothing moves sideways in either code. On those purely "
+            "axial runs an independent 1-D lumped-mass integration (RK4 at 0.1 ms, masses at "
+            "the segment centres and the end joints of half length, as ahcsim's chain; "
+            "`scripts/axial_reference.c`) gives MoorDyn's heave range within a few per cent, "
+            "and the generalized-α solver follows it for the first few tens of "
+            "seconds and then turns aperiodic, its heave range per period jumping above and "
+            "below the reference's steady one. The direct solver is off on the same cases. So "
+            "the disagreement is in the axial slack response of ahcsim's implicit chain, not in "
+            "the lateral mode, the time step or the numerical damping; the seeded lateral "
+            "motion adds to it on some cases (the original 0.5 m / 1.5 s).\n"
+        )
+    return "".join(out)
 
 
 if __name__ == "__main__":
