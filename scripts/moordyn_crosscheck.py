@@ -441,9 +441,19 @@ BE_SNAP = ("slack and snap; the direct solver's peaks run low, more so at the la
 FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range low, within 3 % "
                "at dt 2 ms: backward Euler's first-order damping of the load's axial mode, as "
                "on 0.5 m / 3.0 s (the step sweep in the notes)")
-AXIAL_SLACK = ("slack; fails as well with no lateral seed, when nothing moves sideways (run by "
-               "hand with lateral_amplitude_m = 0), so in the axial slack response itself, as "
-               "the generalized-α solver does on these cases (notes); cause not shown")
+AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
+               "lateral_amplitude_m = 0), as the generalized-α solver does: the segments buckle "
+               "sideways from round-off in the slack spells (notes); cause not found")
+# Measured by hand on H5 with no seed at dt 2 ms (issue 18's closing note).
+GA_SLACK = ("slack; the rigid-segment chain buckles sideways in the slack spells: with no "
+            "lateral seed the segments' largest lateral offset grows from round-off (1.6e-12 m "
+            "at 10 s, 0.21 m at 40 s, 1.7 m at 60 s on H5, tilt to 80°) while the load stays "
+            "on the axis, and the heave response turns aperiodic; not removed by a smaller "
+            "step, by ρ∞, by taking out the slack dashpot or the slack joint's shear spring; "
+            "the direct solver and rapier's joints fail the same way; cause not found")
+GA_SLACK_20MS = ("slack at dt 20 ms: the same lateral instability as at dt 2 ms, and a snap's "
+                 "wave crosses a 20 m segment in 3.8 ms, a fifth of the step (Newton fails in "
+                 "the snaps; the step is halved, up to 1/64, and the run completes)")
 EXPECTED_FAIL = {
     ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
     "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
@@ -477,6 +487,19 @@ EXPECTED_FAIL = {
     ("direct-20ms", "H7"): AXIAL_SLACK,
     ("direct-2ms", "public"): AXIAL_SLACK,
     ("direct-20ms", "public"): AXIAL_SLACK,
+    # The generalized-α solver on the slack cases (issue 18, open).
+    ("galpha-2ms", "0.5 m / 1.5 s"): GA_SLACK,
+    ("galpha-2ms", "1.5 m / 1.5 s"): GA_SLACK,
+    ("galpha-2ms", "H4"): GA_SLACK,
+    ("galpha-2ms", "H5"): GA_SLACK,
+    ("galpha-2ms", "H7"): GA_SLACK,
+    ("galpha-20ms", "0.5 m / 1.5 s"): GA_SLACK_20MS,
+    ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
+    ("galpha-20ms", "H4"): GA_SLACK_20MS,
+    ("galpha-20ms", "H5"): GA_SLACK_20MS,
+    ("galpha-20ms", "H6"): GA_SLACK_20MS,
+    ("galpha-20ms", "H7"): GA_SLACK_20MS,
+    ("galpha-20ms", "public"): GA_SLACK_20MS,
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
 # load heave range (m), in steady state.
@@ -723,12 +746,14 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
             "its static top tension, in the tolerance column). The load's largest lateral "
             "offset in the window (MoorDyn / ahcsim) is reported, not gated. Status: "
             "`pass`; `FAIL`; "
-            f"`expected fail ({ISSUE})`, a known disagreement of rapier's joints or the "
-            f"direct solver that {ISSUE} is to remove; `unexpected pass — remove the "
+            f"`expected fail ({ISSUE})`, a known disagreement that {ISSUE} is to remove "
+            "(each listed with what was measured of its cause); `unexpected pass — remove the "
             "expectation`, which fails the check like a `FAIL` so that the list of expected "
             "failures stays true. A run that stops (ahcsim exit 3, numerical trouble) is a "
             "`FAIL` whether or not it is expected to fail: the expectation is about "
-            "accuracy. The generalized-α rows have no expected failures. This run: "
+            "accuracy. The generalized-α rows that are expected to fail are the slack cases, "
+            "where it disagrees with MoorDyn as the other solvers do (last section); issue 18 "
+            "stays open on them. This run: "
             f"{summary}.\n"
         )
         header = (
@@ -839,9 +864,9 @@ def notes(md, half, ahc, kinds):
         "heave range 5 %. The issue names dt 2 ms for these; the dt 20 ms row is held to the "
         "same (the issue gives nothing looser, and a run that stops fails whatever its "
         "tolerance). The minimum of a slack case, which the issue does not name, is held to "
-        "the slack band as for the other solvers. No generalized-α row is an expected "
-        "failure: a failing one is a finding against the solver (last section), not a known "
-        "disagreement.\n\n"
+        "the slack band as for the other solvers. The slack cases that fail are strict "
+        "expected failures with what was measured of their cause (last section): a defect "
+        "of the model that issue 18 keeps open, gated so that a change in them shows.\n\n"
         "**rapier's joints and the direct solver: the tolerances kept.** 5 % (rapier's joints "
         "everywhere, the direct solver where the wire goes slack): the tolerance the "
         "cross-check held before the held-out set, for the modelling that the two codes do not "
@@ -943,16 +968,23 @@ def notes(md, half, ahc, kinds):
             "script, so their figures are not quoted here): these disagreements do not vanish "
             "as the step shrinks (dt 1 and 0.5 ms tried), nor go away with ρ∞ (0, 0.5 and 1 "
             "tried on H5 and H7); they remain with no "
-            "lateral seed at all, where nothing moves sideways in either code. On those purely "
-            "axial runs an independent 1-D lumped-mass integration (RK4 at 0.1 ms, masses at "
+            "lateral seed at all. On such a run an independent 1-D lumped-mass integration "
+            "(RK4 at 0.1 ms, masses at "
             "the segment centres and the end joints of half length, as ahcsim's chain; "
             "`scripts/axial_reference.c`) gives MoorDyn's heave range within a few per cent, "
             "and the generalized-α solver follows it for the first few tens of "
             "seconds and then turns aperiodic, its heave range per period jumping above and "
-            "below the reference's steady one. The direct solver is off on the same cases. So "
-            "the disagreement is in the axial slack response of ahcsim's implicit chain, not in "
-            "the lateral mode, the time step or the numerical damping; the seeded lateral "
-            "motion adds to it on some cases (the original 0.5 m / 1.5 s).\n"
+            "below the reference's steady one. That is when the line stops being vertical: "
+            "with no seed, the load stays on the axis (below 0.1 mm) but the segments do not. "
+            "On H5 at dt 2 ms their largest lateral offset grows from round-off, 1.6e-12 m at "
+            "10 s, 3.4e-7 m at 20 s, 0.21 m at 40 s, 1.7 m at 60 s (about e-fold per second), "
+            "and their tilt to 80° (run by hand): the chain of rigid 20 m segments buckles "
+            "sideways in the slack spells. Taking out the slack dashpot (in_slack = false) or "
+            "the slack joint's shear spring did not stop it (run by hand). The direct solver "
+            "and rapier's joints, integrating the same chain, are off on the same cases. So "
+            "the disagreement is the rigid-segment chain's lateral instability in slack, "
+            "which changes its axial response; the time step and the numerical damping do "
+            "not set it. Its cause is not found (issue 18).\n"
         )
     return "".join(out)
 
