@@ -23,14 +23,15 @@ use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::RopeSolver;
-use crate::math::{skew, to_vector, v3};
+use crate::math::{to_vector, v3};
 use crate::rig::{Rig, RopeJoint};
 use element::{BushingLaw, Hydro, State};
-use scheme::{Scheme, dexp, exp_so3};
+use scheme::{Scheme, exp_so3};
 use tridiag::BlockTridiag;
 
 mod element;
 pub(crate) mod scheme;
+mod tangent;
 mod tridiag;
 
 /// Newton iterations of a step before it is given up.
@@ -273,131 +274,7 @@ impl GenAlphaLine {
     }
 }
 
-/// `s` moved along coordinate `j` of its motion by `eps`: position (j < 3) or
-/// rotation exp(eps·T·e)·q (j ≥ 3, T the rotation update's tangent map), or
-/// with `velocity` the linear or angular velocity.
-fn perturbed(s: &State, j: usize, eps: f64, t: &Matrix3<f64>, velocity: bool) -> State {
-    let mut p = *s;
-    let e = |i: usize| Vector3::from_fn(|r, _| if r == i { eps } else { 0.0 });
-    match (j < 3, velocity) {
-        (true, false) => p.x += e(j),
-        (false, false) => p.q = exp_so3(&(t * e(j - 3))) * p.q,
-        (true, true) => p.v += e(j),
-        (false, true) => p.w += e(j - 3),
-    }
-    p
-}
-
 impl GenAlphaLine {
-    /// The tangent of the residual with respect to v̇_{n+1} at the iterate:
-    /// M + ∂(ω × Iω)/∂v̇ − ∂F/∂v̇, with ∂x/∂v̇ = β′h², ∂v/∂v̇ = γ′h
-    /// (β′ = β·∂a/∂v̇, γ′ = γ·∂a/∂v̇) and rotations through dexp.
-    fn assemble(&mut self) {
-        self.tangent.clear();
-        let n = self.bodies.len();
-        let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
-        for i in 1..n {
-            let s = self.s1[i];
-            let iw = self.inertia(i, &s.q);
-            let mut m = Matrix6::zeros();
-            m.fixed_view_mut::<3, 3>(0, 0)
-                .copy_from(&(Matrix3::identity() * self.bodies[i].mass_kg));
-            let gyro = skew(&s.w) * iw - skew(&(iw * s.w));
-            m.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(iw + gyro * self.dv_dvdot()));
-            let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
-            let base = own(&s);
-            for j in 0..6 {
-                let (d, _) = self.column(&own, &s, &tmaps[i], j, &base);
-                let mut col = m.column_mut(j);
-                col -= d;
-            }
-            self.tangent.diag[i - 1] += m;
-        }
-        for k in 0..n - 1 {
-            self.joint_blocks[k] = self.joint_tangent(k, &tmaps);
-            self.add_joint(k, 1.0);
-        }
-    }
-
-    /// ∂v/∂v̇ = γ′h with γ′ = γ·∂a/∂v̇.
-    fn dv_dvdot(&self) -> f64 {
-        self.scheme.gamma * self.scheme.da() * self.h
-    }
-
-    /// −∂F/∂v̇ along unknown j of a body at `s` for a force function `f` (its
-    /// forces on two bodies), by forward differences: ∂x/∂v̇ = β′h² (rotations
-    /// through the tangent map `t`), ∂v/∂v̇ = γ′h.
-    fn column(
-        &self,
-        f: &dyn Fn(&State) -> ForcePair,
-        s: &State,
-        t: &Matrix3<f64>,
-        j: usize,
-        base: &ForcePair,
-    ) -> ForcePair {
-        let (sc, h) = (self.scheme, self.h);
-        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
-        let fq = f(&perturbed(s, j, FD_STEP, t, false));
-        let fv = f(&perturbed(s, j, FD_STEP, t, true));
-        let c = |q: Vector6<f64>, v: Vector6<f64>, b: Vector6<f64>| {
-            (q - b) * (bq / FD_STEP) + (v - b) * (gv / FD_STEP)
-        };
-        (c(fq.0, fv.0, base.0), c(fq.1, fv.1, base.1))
-    }
-
-    /// Joint k's part of the tangent at the iterate (see `joint_blocks`).
-    fn joint_tangent(&self, k: usize, tmaps: &[Matrix3<f64>]) -> [Matrix6<f64>; 4] {
-        let (law, taut) = (self.laws[k], self.taut[k]);
-        let (sa, sb) = (self.s1[k], self.s1[k + 1]);
-        let base = law.forces(&sa, &sb, taut);
-        let mut out = [Matrix6::zeros(); 4];
-        // Unknowns of the upper body (if free), then of the lower.
-        if k > 0 {
-            let f = |st: &State| law.forces(st, &sb, taut);
-            for j in 0..6 {
-                let (da, db) = self.column(&f, &sa, &tmaps[k], j, &base);
-                out[0].set_column(j, &-da);
-                out[1].set_column(j, &-db);
-            }
-        }
-        let f = |st: &State| law.forces(&sa, st, taut);
-        for j in 0..6 {
-            let (da, db) = self.column(&f, &sb, &tmaps[k + 1], j, &base);
-            out[2].set_column(j, &-da);
-            out[3].set_column(j, &-db);
-        }
-        out
-    }
-
-    /// Adds `sign` × joint k's cached blocks to the tangent.
-    fn add_joint(&mut self, k: usize, sign: f64) {
-        let b = self.joint_blocks[k];
-        if k > 0 {
-            self.tangent.diag[k - 1] += b[0] * sign;
-            self.tangent.lower[k - 1] += b[1] * sign;
-            self.tangent.upper[k - 1] += b[2] * sign;
-        }
-        self.tangent.diag[k] += b[3] * sign;
-    }
-
-    /// After an active-set change: the joints that changed take their tangent
-    /// at the iterate, the rest keep theirs, and the factors are redone from the
-    /// first row touched. Returns that row.
-    fn reassemble_changed(&mut self) -> usize {
-        let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
-        let mut start = usize::MAX;
-        for k in 0..self.laws.len() {
-            if self.taut[k] != self.tangent_taut[k] {
-                self.add_joint(k, -1.0);
-                self.joint_blocks[k] = self.joint_tangent(k, &tmaps);
-                self.add_joint(k, 1.0);
-                start = start.min(k.saturating_sub(1));
-            }
-        }
-        start
-    }
-
     /// Starts from the world's state: v̇₀ = a₀ = M⁻¹·F at t = 0.
     fn start(&mut self, rig: &Rig) {
         let n = self.bodies.len();
@@ -619,8 +496,8 @@ impl RopeSolver for GenAlphaLine {
         // do: the top is moved to its target here (a fifth of the step's cost).
         let w = &mut rig.world;
         let alone = w.bodies.len() == self.bodies.len()
-            && w.colliders.len() == 0
-            && w.impulse_joints.len() == 0;
+            && w.colliders.is_empty()
+            && w.impulse_joints.is_empty();
         if alone {
             let top = &mut w.bodies[rig.top];
             let next = *top.next_position();
