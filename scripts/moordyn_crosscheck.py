@@ -442,18 +442,18 @@ FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range lo
                "at dt 2 ms: backward Euler's first-order damping of the load's axial mode, as "
                "on 0.5 m / 3.0 s (the step sweep in the notes)")
 AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
-               "lateral_amplitude_m = 0), as the generalized-α solver does: the segments buckle "
-               "sideways from round-off in the slack spells (notes); cause not found")
-# Measured by hand on H5 with no seed at dt 2 ms (issue 18's closing note).
-GA_SLACK = ("slack; the rigid-segment chain buckles sideways in the slack spells: with no "
-            "lateral seed the segments' largest lateral offset grows from round-off (1.6e-12 m "
-            "at 10 s, 0.21 m at 40 s, 1.7 m at 60 s on H5, tilt to 80°) while the load stays "
-            "on the axis, and the heave response turns aperiodic; not removed by a smaller "
-            "step, by ρ∞, by taking out the slack dashpot or the slack joint's shear spring; "
-            "the direct solver and rapier's joints fail the same way; cause not found")
-GA_SLACK_20MS = ("slack at dt 20 ms: the same lateral instability as at dt 2 ms, and a snap's "
-                 "wave crosses a 20 m segment in 3.8 ms, a fifth of the step (Newton fails in "
-                 "the snaps; the step is halved, up to 1/64, and the run completes)")
+               "lateral_amplitude_m = 0): first-order backward Euler in the snaps, and the "
+               "lateral zig-zag near the load seen with the generalized-α solver (notes)")
+# Measured by hand on H5 (the notes).
+GA_SLACK = ("slack; two causes measured on H5 (notes): at dt 2 ms the scheme's own error on "
+            "the segment-scale axial waves (with no lateral seed it leaves the 1-D reference "
+            "at about 40 s, follows it at dt 0.5 ms), and, seeded, a lateral zig-zag of the "
+            "bottom segments next to the load in the spells when the joint to the load is "
+            "slack (cause not found)")
+GA_SLACK_20MS = ("slack at dt 20 ms: the causes at dt 2 ms, and a snap's wave crosses a 20 m "
+                 "segment in 3.8 ms, a fifth of the step (a step in which a joint turns slack "
+                 "or taut is redone as halves down to 2.5 ms, and where Newton fails down to "
+                 "1/64; the run completes)")
 EXPECTED_FAIL = {
     ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
     "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
@@ -497,7 +497,6 @@ EXPECTED_FAIL = {
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "H4"): GA_SLACK_20MS,
     ("galpha-20ms", "H5"): GA_SLACK_20MS,
-    ("galpha-20ms", "H6"): GA_SLACK_20MS,
     ("galpha-20ms", "H7"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
 }
@@ -964,27 +963,26 @@ def notes(md, half, ahc, kinds):
         out.append(
             f"At dt 2 ms it fails on {len(bad2)} of the {len(slack)} slack cases: "
             + "; ".join(bad2) + f". {md_converged(md, half, kinds, bad_keys, ga[2])} "
-            "Found by hand (runs not made by this "
-            "script, so their figures are not quoted here): these disagreements do not vanish "
-            "as the step shrinks (dt 1 and 0.5 ms tried), nor go away with ρ∞ (0, 0.5 and 1 "
-            "tried on H5 and H7); they remain with no "
-            "lateral seed at all. On such a run an independent 1-D lumped-mass integration "
-            "(RK4 at 0.1 ms, masses at "
-            "the segment centres and the end joints of half length, as ahcsim's chain; "
-            "`scripts/axial_reference.c`) gives MoorDyn's heave range within a few per cent, "
-            "and the generalized-α solver follows it for the first few tens of "
-            "seconds and then turns aperiodic, its heave range per period jumping above and "
-            "below the reference's steady one. That is when the line stops being vertical: "
-            "with no seed, the load stays on the axis (below 0.1 mm) but the segments do not. "
-            "On H5 at dt 2 ms their largest lateral offset grows from round-off, 1.6e-12 m at "
-            "10 s, 3.4e-7 m at 20 s, 0.21 m at 40 s, 1.7 m at 60 s (about e-fold per second), "
-            "and their tilt to 80° (run by hand): the chain of rigid 20 m segments buckles "
-            "sideways in the slack spells. Taking out the slack dashpot (in_slack = false) or "
-            "the slack joint's shear spring did not stop it (run by hand). The direct solver "
-            "and rapier's joints, integrating the same chain, are off on the same cases. So "
-            "the disagreement is the rigid-segment chain's lateral instability in slack, "
-            "which changes its axial response; the time step and the numerical damping do "
-            "not set it. Its cause is not found (issue 18).\n"
+            "Found by hand on H5 (runs not made by this script; `scripts/axial_reference.c` "
+            "is the independent 1-D lumped-mass integration, RK4, masses at the segment "
+            "centres and end joints of half length, as ahcsim's chain), two causes. (1) The "
+            "step. With no lateral seed the segments stay exactly on the axis (the bushing's "
+            "force acts on the upper body at the lower body's anchor, so the pair has no net "
+            "moment; `solver::galpha::element` tests), and the 1-D reference at 0.1 ms gives "
+            "MoorDyn's steady response. The generalized-α solver follows it to about 40 s at "
+            "dt 2 ms and 51 s at 1 ms, then turns aperiodic; at 0.5 ms it follows it to the end "
+            "(120 s). ρ∞ = 1, 0.5 and 0 at 2 ms leave it by 48 s; splitting only the steps "
+            "where the active set changes (down to 1/8) or where h²·|Δv̇|/12 exceeds 1e-6 m "
+            "does not keep it on, four substeps in every step do; RK4 itself at 2 ms stays on "
+            "(heave range 2.00 m against 1.98 m at 0.1 ms). So at dt 2 ms the scheme's own "
+            "error on the segment-scale axial waves (up to 2c/l = 530 rad/s, ωh = 1.06) moves "
+            "the response, not the slack switching. (2) A lateral zig-zag near the load. "
+            "Seeded, at dt 0.5 ms, H6, the public case and 1.5 m / 3.0 s agree, but H5 (range "
+            "+76 %), H4, H7 and the 1.5 s originals do not: the bottom segments next to the load "
+            "zig-zag (on H5 the largest second difference of the segments' lateral offsets as "
+            "large as the offsets, tilts to 80°, from about 20 s, in the spells when the joint "
+            "to the load is slack) and the load's lateral offset reaches 1.0 m against "
+            "MoorDyn's 0.06 m. The cause of (2) is not found (issue 18).\n"
         )
     return "".join(out)
 

@@ -65,7 +65,10 @@ impl BushingLaw {
         let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
         let x = a.q * self.axis_a;
         let delta = (b.x + rb) - (a.x + ra);
-        let ddelta = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&ra));
+        // The velocity of b's anchor relative to the point of `a` there: what
+        // the dashpot resists (zero in a rigid motion of the pair, and its force's
+        // power never positive).
+        let ddelta = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&(ra + delta)));
         let [kx, ks, kt, kb] = self.k;
         let [cx, cs, ct, cb] = self.c;
         let (kx, cx) = if taut { (kx, cx) } else { (0.0, self.slack_c) };
@@ -85,8 +88,11 @@ impl BushingLaw {
         };
         let theta = a.q * rel.scaled_axis();
         let t = -(split(&theta, kt, kb) + split(&(b.w - a.w), ct, cb));
+        // The force acts on `a` where it acts on `b` (at b's anchor): with the
+        // axial/shear split turning with `a`, that is the gradient of the
+        // potential ½·δᵀ·K(x)·δ and keeps the pair's moment balanced.
         let mb = rb.cross(&f) + t;
-        let ma = -(ra.cross(&f) + t);
+        let ma = -((ra + delta).cross(&f) + t);
         (
             Vector6::new(-f.x, -f.y, -f.z, ma.x, ma.y, ma.z),
             Vector6::new(f.x, f.y, f.z, mb.x, mb.y, mb.z),
@@ -149,6 +155,134 @@ impl Hydro {
                 let f = crate::math::v3(crate::env::hydro::load_force(&water, &hydro, v));
                 Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law() -> BushingLaw {
+        BushingLaw {
+            anchor_a: Vector3::new(0.0, -10.0, 0.0),
+            anchor_b: Vector3::new(0.0, 10.0, 0.0),
+            axis_a: -Vector3::y(),
+            rest_inv: UnitQuaternion::identity(),
+            k: [5.6e6, 1.6e6, 0.0, 0.0],
+            c: [1.0e3, 1.0e3, 0.0, 0.0],
+            slack_c: 1.0e3,
+        }
+    }
+
+    /// Two segments bent, twisted and pulled apart (or pushed together: `gap`
+    /// along the upper axis, m), moving.
+    fn pair(gap: f64) -> (State, State) {
+        let qa = UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.02, 0.1));
+        let qb = UnitQuaternion::from_scaled_axis(Vector3::new(-0.08, 0.03, 0.2));
+        let a = State {
+            x: Vector3::new(1.0, 2.0, -3.0),
+            q: qa,
+            v: Vector3::new(0.3, -0.1, 0.2),
+            w: Vector3::new(0.01, 0.02, -0.03),
+        };
+        let pa = a.x + qa * Vector3::new(0.0, -10.0, 0.0);
+        let pb = pa + qa * Vector3::new(0.004, -gap, -0.003);
+        let b = State {
+            x: pb - qb * Vector3::new(0.0, 10.0, 0.0),
+            q: qb,
+            v: Vector3::new(-0.2, 0.4, 0.1),
+            w: Vector3::new(-0.02, 0.01, 0.04),
+        };
+        (a, b)
+    }
+
+    /// The pair's forces have no net moment (about any point): the bushing is
+    /// internal to the rope. Applying the force on the upper body at its own
+    /// anchor, 0.2–0.5 m from the lower's, left a couple of gap × force.
+    #[test]
+    fn bushing_forces_balance_moments() {
+        for (gap, taut) in [(0.02, true), (-0.5, false), (-0.2, true)] {
+            let (a, b) = pair(gap);
+            let (fa, fb) = law().forces(&a, &b, taut);
+            let f = |g: &Vector6<f64>| Vector3::new(g[0], g[1], g[2]);
+            let m = |g: &Vector6<f64>| Vector3::new(g[3], g[4], g[5]);
+            let net_force = f(&fa) + f(&fb);
+            let net_moment = a.x.cross(&f(&fa)) + m(&fa) + b.x.cross(&f(&fb)) + m(&fb);
+            let scale = f(&fb).norm() * 20.0;
+            assert!(net_force.norm() < 1e-9 * scale, "{net_force}");
+            assert!(
+                net_moment.norm() < 1e-9 * scale,
+                "gap {gap}: {net_moment} of {scale}"
+            );
+        }
+    }
+
+    /// With no damping the spring's moment on the upper body is minus the
+    /// derivative of its energy ½·δᵀ·K(x)·δ under a rotation of that body (the
+    /// axial direction turning with it), by central differences; 1e-6 relative.
+    #[test]
+    fn bushing_spring_is_the_gradient_of_its_energy() {
+        let mut l = law();
+        l.c = [0.0; 4];
+        l.slack_c = 0.0;
+        for (gap, taut) in [(0.02, true), (-0.5, false)] {
+            let (a, b) = pair(gap);
+            let energy = |qa: UnitQuaternion<f64>| {
+                let d = (b.x + b.q * l.anchor_b) - (a.x + qa * l.anchor_a);
+                let x = qa * l.axis_a;
+                let (kx, ks) = (if taut { l.k[0] } else { 0.0 }, l.k[1]);
+                let dx = x.dot(&d);
+                0.5 * (ks * (d.norm_squared() - dx * dx) + kx * dx * dx)
+            };
+            let (fa, _) = l.forces(&a, &b, taut);
+            let h = 1e-6;
+            for axis in 0..3 {
+                let mut e = Vector3::zeros();
+                e[axis] = h;
+                let up = energy(UnitQuaternion::from_scaled_axis(e) * a.q);
+                let down = energy(UnitQuaternion::from_scaled_axis(-e) * a.q);
+                let dv = -(up - down) / (2.0 * h);
+                let moment = fa[3 + axis];
+                let scale = fa.fixed_rows::<3>(3).norm().max(1.0);
+                assert!(
+                    (moment - dv).abs() < 1e-6 * scale,
+                    "gap {gap}, axis {axis}: {moment} vs {dv}"
+                );
+            }
+        }
+    }
+
+    /// The dashpots never give the pair power (Σ F·v + M·ω ≤ 0) and resist no
+    /// rigid motion of it (zero power, zero force).
+    #[test]
+    fn bushing_dashpots_dissipate() {
+        let mut l = law();
+        l.k = [0.0; 4];
+        l.c = [1.0e3, 1.0e3, 50.0, 20.0];
+        let power = |a: &State, b: &State, taut: bool| {
+            let (fa, fb) = l.forces(a, b, taut);
+            let p = |g: &Vector6<f64>, s: &State| {
+                Vector3::new(g[0], g[1], g[2]).dot(&s.v) + Vector3::new(g[3], g[4], g[5]).dot(&s.w)
+            };
+            (p(&fa, a) + p(&fb, b), fb.norm())
+        };
+        for (gap, taut) in [(0.02, true), (-0.5, false), (-0.2, true)] {
+            let (a, b) = pair(gap);
+            let (p, _) = power(&a, &b, taut);
+            assert!(p <= 0.0, "gap {gap}: power {p} W");
+            // The pair turning and moving as one rigid body.
+            let (w, v0) = (Vector3::new(0.2, -0.1, 0.3), Vector3::new(1.0, 0.5, -0.2));
+            let rigid = |s: State| State {
+                v: v0 + w.cross(&s.x),
+                w,
+                ..s
+            };
+            let (p, f) = power(&rigid(a), &rigid(b), taut);
+            assert!(
+                p.abs() < 1e-9 && f < 1e-9,
+                "gap {gap}: rigid motion, power {p} W, force {f}"
+            );
         }
     }
 }

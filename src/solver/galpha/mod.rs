@@ -97,6 +97,9 @@ pub struct GenAlphaLine {
     /// Counts over the run: steps, Newton iterations, tangent factorisations,
     /// halved steps.
     pub stats: [u64; 4],
+    /// A step longer than this (s) in which a joint turns slack or taut is
+    /// redone as halves: 2/ω of the line's stiffest axial mode, 2·√(k/m).
+    event_step_s: f64,
     /// The step the factored tangent was built for (s).
     tangent_h: f64,
 }
@@ -176,6 +179,19 @@ impl GenAlphaLine {
             "a given top, free bodies below"
         );
         let n = bodies.len();
+        let omega_max = rig
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(k, j)| {
+                let m = if k == 0 {
+                    bodies[1].mass_kg
+                } else {
+                    bodies[k].mass_kg.min(bodies[k + 1].mass_kg)
+                };
+                2.0 * (j.bushing.stiffness[0] / m).sqrt()
+            })
+            .fold(0.0, f64::max);
         let zero = State {
             x: Vector3::zeros(),
             q: UnitQuaternion::identity(),
@@ -208,6 +224,7 @@ impl GenAlphaLine {
             line_slack: 0,
             stats: [0; 4],
             tangent_h: 0.0,
+            event_step_s: 2.0 / omega_max,
             bodies,
         }
     }
@@ -385,8 +402,9 @@ const MAX_HALVINGS: u32 = 6;
 
 impl GenAlphaLine {
     /// Takes the state from the top at `top0` to `top1` over `h`: one step, or,
-    /// where Newton fails (a snap within a long step), two halves with the top
-    /// between them on the cubic through its ends' positions and velocities.
+    /// where Newton fails (a snap within a long step) or a joint switches within
+    /// a step longer than `event_step_s`, two halves with the top between them
+    /// on the cubic through its ends' positions and velocities.
     fn span(&mut self, top0: State, top1: State, h: f64, depth: u32) -> Result<(), String> {
         self.h = h;
         let saved = (
@@ -396,12 +414,17 @@ impl GenAlphaLine {
             self.vd_prev.clone(),
         );
         let taut = self.taut.clone();
-        match self.solve_step(top1) {
-            Ok(()) => {
+        let res = self.solve_step(top1);
+        // A joint switching within a step long against its axial mode: the
+        // unilateral spring's energy error there grows with (ωh)² and, many
+        // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
+        let event = res.is_ok() && h > self.event_step_s && self.taut != taut;
+        match res {
+            Ok(()) if !event || depth >= MAX_HALVINGS => {
                 self.commit();
                 Ok(())
             }
-            Err(_) if depth < MAX_HALVINGS => {
+            _ if depth < MAX_HALVINGS => {
                 (self.s0, self.vd0, self.a0, self.vd_prev) = saved;
                 self.taut = taut;
                 self.stats[3] += 1;
@@ -414,6 +437,7 @@ impl GenAlphaLine {
                 self.span(top0, mid, h / 2.0, depth + 1)?;
                 self.span(mid, top1, h / 2.0, depth + 1)
             }
+            Ok(()) => unreachable!("a switching step at the last halving is kept"),
             Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
         }
     }
