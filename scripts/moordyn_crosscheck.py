@@ -978,10 +978,12 @@ def notes(md, half, ahc, kinds):
             "error on the segment-scale axial waves (up to 2c/l = 530 rad/s, ωh = 1.06) moves "
             "the response, not the slack switching. (2) A lateral zig-zag near the load. "
             "Seeded, at dt 0.5 ms, H6, the public case and 1.5 m / 3.0 s agree, but H5 (range "
-            "+76 %), H4, H7 and the 1.5 s originals do not: the bottom segments next to the load "
-            "zig-zag (on H5 the largest second difference of the segments' lateral offsets as "
-            "large as the offsets, tilts to 80°, from about 20 s, in the spells when the joint "
-            "to the load is slack) and the load's lateral offset reaches 1.0 m against "
+            "+54 %), H4 (+49 %), H7 (+28 %) and the 1.5 s originals do not: the bottom "
+            "segments next to the load zig-zag (seen on H5 before the dashpot took the "
+            "velocity at the force's point: the largest second difference of the segments' "
+            "lateral offsets as large as the offsets, tilts to 80°, from about 20 s, in the "
+            "spells when the joint "
+            "to the load is slack) and the load's lateral offset reaches 1.3 m against "
             "MoorDyn's 0.06 m. The cause of (2) is not found (issue 18).\n"
         )
     return "".join(out)
