@@ -142,3 +142,15 @@ pub fn setting(var: &str, default: f64) -> f64 {
             .unwrap_or_else(|_| panic!("{var} = {v:?} is not a number"))
     })
 }
+
+/// The line's free bodies, top to bottom: the segments, then the load.
+pub(crate) fn line_bodies(
+    sim: &ahcsim::model::flexible::FlexibleSim,
+) -> Vec<rapier3d_f64::prelude::RigidBodyHandle> {
+    let rig = &sim.rig;
+    rig.segments
+        .iter()
+        .map(|s| s.body)
+        .chain([rig.load])
+        .collect()
+}

@@ -73,14 +73,7 @@ fn undamped_taut_line_keeps_period_and_amplitude_at_20_ms() {
     let v0 = 0.05;
     let kick = |sim: &mut FlexibleSim| {
         let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
-        let bodies: Vec<_> = sim
-            .rig
-            .segments
-            .iter()
-            .map(|s| s.body)
-            .chain([sim.rig.load])
-            .collect();
-        for h in bodies {
+        for h in crate::common::line_bodies(sim) {
             let b = &mut sim.rig.world.bodies[h];
             let x = (top_z - b.translation().z).min(length);
             let v = -v0 * (beta * x).sin() / (beta * length).sin();

@@ -235,14 +235,7 @@ fn slope(y: &[f64]) -> f64 {
 /// `shape(depth)` gives as (v, dv/d depth).
 fn kick_sideways(sim: &mut FlexibleSim, shape: impl Fn(f64) -> (f64, f64)) {
     let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
-    let bodies: Vec<_> = sim
-        .rig
-        .segments
-        .iter()
-        .map(|s| s.body)
-        .chain([sim.rig.load])
-        .collect();
-    for h in bodies {
+    for h in crate::common::line_bodies(sim) {
         let b = &mut sim.rig.world.bodies[h];
         let (v, slope) = shape(top_z - b.translation().z);
         b.set_linvel(Vector::new(v, 0.0, 0.0), true);
