@@ -9,26 +9,30 @@
  *   below the last joint;
  * mode 0 (MoorDyn's): nodes at the segment ends (m'l inside, m'l/2 at the bottom
  *   with the load), springs of length l.
- * Both: spring EA/(elastic length) in tension only, dashpot c in tension and
- * compression (MoorDyn's convention, ahcsim rope.damping.in_slack = true), wet
+ * Both: spring EA/(elastic length) in tension only, dashpot BA/(elastic length)
+ * (c = BA/l given per l-long joint; the half-length end joints of mode 1 have 2c:
+ * ahcsim rope.damping.axial_n_s) in tension and compression (MoorDyn's
+ * convention, ahcsim rope.damping.in_slack = true), wet
  * weights, tangential rope drag 1/2 rho C_t pi d l |v|v, load drag 1/2 rho C_D S
  * |v|v, load added mass C_A rho V; top heave A g(t) sin(2 pi t/T), g a smoothstep
- * ramp (none if ramp = 0); exact static start; 20 m segments, d = 32 mm,
- * rho = 1025, g = 9.81.
+ * ramp (none if ramp = 0); exact static start; segments of SEG m (default 20),
+ * d = 32 mm, rho = 1025, g = 9.81.
  *
  * build: cc -O2 -o axial_reference scripts/axial_reference.c -lm
- * usage: axial_reference MODE L m' EA C_t c M V C_A C_DS A T RAMP DURATION DT
+ * usage: axial_reference MODE L m' EA C_t c M V C_A C_DS A T RAMP DURATION DT [SEG]
  *   e.g. H5: axial_reference 1 2500 4.0 1.1259e8 0.008 1061.2 6500 3.375 1 7.07 1.2 3.0 10 120 1e-4
- * prints every 2 ms: t (s), top tension (N; mode 1 as ahcsim reports it:
- * max(k s + c s', 0) while stretched, else 0; mode 0: |force| of the first
- * segment), load heave from static (m). Halve DT to check convergence.
+ *   (c: the dashpot of an SEG-long joint, BA/SEG)
+ * prints every 2 ms: t (s), top tension (N: the line's force on the top point,
+ * 0 where it would push, as both codes report it: mode 0 with its top node's
+ * weight, inertia and drag), load heave from static (m).
+ * Halve DT to check convergence.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 static int nm; /* masses below the prescribed top */
-static double amp, period, ramp, c, *m, *w, *k, *rest, *drag;
+static double amp, period, ramp, c, *cj, *m, *w, *k, *rest, *drag;
 
 static void top(double t, double *z, double *v) {
   double g = 1, gd = 0, om = 2 * M_PI / period;
@@ -45,7 +49,7 @@ static void top(double t, double *z, double *v) {
 static double spring(int j, const double *x, const double *v, double zt, double vt) {
   double xu = j == 0 ? -zt : x[j - 1], vu = j == 0 ? -vt : v[j - 1];
   double s = x[j] - xu - rest[j], rate = v[j] - vu;
-  return (s > 0 ? k[j] * s : 0.0) + c * rate;
+  return (s > 0 ? k[j] * s : 0.0) + cj[j] * rate;
 }
 
 static void deriv(double t, const double *x, const double *v, double *dx, double *dv) {
@@ -61,8 +65,8 @@ static void deriv(double t, const double *x, const double *v, double *dx, double
 }
 
 int main(int argc, char **argv) {
-  if (argc != 16) {
-    fprintf(stderr, "usage: %s MODE L mu EA Ct c M V Ca CdS A T RAMP DURATION DT\n", argv[0]);
+  if (argc != 16 && argc != 17) {
+    fprintf(stderr, "usage: %s MODE L mu EA Ct c M V Ca CdS A T RAMP DURATION DT [SEG]\n", argv[0]);
     return 2;
   }
   int mode = atoi(argv[1]);
@@ -74,11 +78,13 @@ int main(int argc, char **argv) {
   ramp = atof(argv[13]);
   double dur = atof(argv[14]), dt = atof(argv[15]);
   const double rho = 1025, g = 9.81, d = 0.032;
-  int n = (int)lround(L / 20.0);
+  double seg = argc > 16 ? atof(argv[16]) : 20.0;
+  int n = (int)lround(L / seg);
   double l = L / n, wr = (mu - rho * M_PI * d * d / 4) * g, wl = (M - rho * V) * g;
   double tdrag = 0.5 * rho * ct * M_PI * d, ma = M + ca * rho * V;
   nm = mode == 0 ? n : n + 1;
   m = calloc(nm, sizeof *m), w = calloc(nm, sizeof *w), k = calloc(nm, sizeof *k);
+  cj = calloc(nm, sizeof *cj);
   rest = calloc(nm, sizeof *rest), drag = calloc(nm, sizeof *drag);
   for (int j = 0; j < nm; j++) {
     int last = j == nm - 1;
@@ -94,6 +100,7 @@ int main(int argc, char **argv) {
       rest[j] = (j == 0 || last) ? l / 2 : l;
     }
     k[j] = ea / rest[j];
+    cj[j] = c * seg / rest[j];
   }
   double *x = calloc(nm, sizeof *x), *v = calloc(nm, sizeof *v);
   double *xs = calloc(nm, sizeof *xs), *vs = calloc(nm, sizeof *vs);
@@ -121,10 +128,16 @@ int main(int argc, char **argv) {
       double tn = (i + 1) * dt, zt, vt;
       top(tn, &zt, &vt);
       double tt = spring(0, x, v, zt, vt);
-      if (mode == 1)
-        tt = x[0] + zt - rest[0] > 0 ? fmax(tt, 0) : 0;
-      else
-        tt = fabs(tt);
+      if (mode == 0) {
+        /* MoorDyn's top node (half a segment) moves with the top: the force on
+         * the top point carries its wet weight, inertia and drag as well. */
+        double z1, v1, z2, v2, e = 1e-6;
+        top(tn + e, &z1, &v1);
+        top(tn - e, &z2, &v2);
+        double at = (v1 - v2) / (2 * e);
+        tt += wr * l / 2 + mu * l / 2 * at + tdrag * l / 2 * fabs(vt) * vt;
+      }
+      tt = fmax(tt, 0);
       printf("%.4f,%.3f,%.6f\n", tn, tt, -(x[nm - 1] - x0));
     }
   }

@@ -5,19 +5,25 @@ Vertical lines of 32 mm wire with a load hang from a top point driven in heave,
 z = A g(t) sin(2 pi t / T) (g a smoothstep ramp, or none), and by the same small
 lateral seed in both codes, x = A_lat g(t) sin(2 pi t / T) with A_lat = 1 mm
 (ahcsim: `bare_line.lateral_amplitude_m`; MoorDyn: the same x motion of its coupled
-top point). Two sets of cases:
+top point). Three sets of cases:
 
 - the original eight: 1000 m, a 9.07 t load with no added mass, A = 0.5 and 1.5 m,
   T = 1.5-8 s, 60 s of forcing;
 - issue 18's held-out set: lines of 1000-3000 m, loads of 5.6-8.7 t with added mass
   C_A = 1 and drag C_D S = 7.07 m^2, A = 0.35-1.2 m, T = 1.8-7 s, near the load's
-  axial resonance T0 or going slack, among them the issue's public case; 120 s.
+  axial resonance T0 or going slack, among them the issue's public case; 120 s;
+- top-hung: two held-out taut cases with the load a rigid 1.5 m box hung by its top
+  face (ahcsim's default; MoorDyn's Body with the line's end on a point of it).
 
-Both codes use the same line (20 m segments, EA, mass, drag, axial damping: ahcsim
-c per joint, MoorDyn BA = c * segment length; no rope added mass in either) and the
-same load (mass, buoyancy of its volume, added mass C_A rho V, the same quadratic
-drag C_D S on every axis). MoorDyn starts from its static solve (stationary initial
-conditions), ahcsim in exact static equilibrium.
+Both codes use the same line (20 m segments, EA, mass, drag, the axial dashpot BA:
+MoorDyn BA / l per segment, ahcsim BA over each joint's elastic length; no rope
+added mass in either) and the same load (mass, buoyancy of its volume, added mass
+C_A rho V, the quadratic drag C_D S |v| v on the velocity vector; a point, ahcsim's
+box hung by its centre, except the top-hung set). MoorDyn starts from its static
+solve (stationary initial conditions), ahcsim in exact static equilibrium. The
+purely axial problem of every case is also integrated by scripts/axial_reference.c
+in both codes' discretizations: where they differ, or a figure changes with the
+reference's own step (chaos), the slack cases' tolerances carry that.
 
 Compared over a whole number of forcing periods ending at the end of the run (at
 least the last 40 s, 60 s for the held-out set): maximum, minimum and mean top
@@ -73,9 +79,14 @@ WIRE_32 = Rope(4.0, 1.2, 0.008, 0.05 * math.sqrt(EA * 4.0))
 # 1/2 rho C_D S |v| v; ahcsim's the same coefficient along x, y and z).
 Load = collections.namedtuple("Load", "mass volume ca cds")
 
-# A case: key, set ("original" / "held-out"), length, rope, load, amplitude,
-# period, ramp (s; 0: the forcing starts at full amplitude at t = 0), duration.
-Case = collections.namedtuple("Case", "key group length rope load amp period ramp duration")
+# A case: key, set ("original" / "held-out" / "top-hung"), length, rope, load,
+# amplitude, period, ramp (s; 0: the forcing starts at full amplitude at t = 0),
+# duration, and how the line holds the load: "centre" (a point load: MoorDyn's
+# Point) or "top" (a rigid box hung by its top face, HANG m above its centre:
+# MoorDyn's Body with the line's end on a point of it, ahcsim's default).
+Case = collections.namedtuple("Case", "key group length rope load amp period ramp duration hung",
+                              defaults=("centre",))
+HANG = 0.75
 
 
 def original(amp, period):
@@ -109,10 +120,14 @@ CASES = [
     # The issue's public case: 1500 m, 6.5 t, 0.35 m at 2.1 s from t = 0.
     held_out("public", 1500.0, 6500.0, 0.35, 2.1, ramp=0.0),
 ]
+# The load as a rigid 1.5 m box hung by its top face, a pendulum about that point
+# (ahcsim's default; MoorDyn's Body): taut near and off the resonance.
+CASES += [CASE_._replace(key=f"{CASE_.key} top-hung", group="top-hung", hung="top")
+          for CASE_ in CASES if CASE_.key in ("H1", "H3")]
 CASE = {c.key: c for c in CASES}
 # The window: a whole number of periods ending at the end of the run, at least
 # this long.
-WINDOW = {"original": 40.0, "held-out": 60.0}
+WINDOW = {"original": 40.0, "held-out": 60.0, "top-hung": 60.0}
 
 
 def submerged_weights(case):
@@ -156,11 +171,11 @@ ahcsim cross-check: vertical wire with a load
 TypeName   Diam    Mass/m     EA        BA/-zeta    EI    Cd     Ca    CdAx    CaAx
 (name)     (m)     (kg/m)     (N)       (N-s/-)     (-)   (-)    (-)   (-)     (-)
 wire       {d}   {mu}        {ea:.6e}  {ba:.6e}    0     {cn}    0.0   {ct}     0.0
----------------------- POINTS --------------------------------
+{bodies}---------------------- POINTS --------------------------------
 ID   Attachment  X     Y     Z       Mass      Volume   CdA     Ca
 (#)  (-)         (m)   (m)   (m)     (kg)      (m^3)    (m^2)   (-)
 1    Coupled     0     0     0       0         0        0       0
-2    Free        0     0    {z_load:.6f}    {mass}   {volume}    {cds:.6f}  {ca}
+{load_point}
 ---------------------- LINES --------------------------------------
 ID   LineType  AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
 (#)  (name)    (#)      (#)      (m)       (-)      (-)
@@ -174,6 +189,18 @@ ID   LineType  AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
 1e-9     ThreshIC  its convergence threshold
 ------------------------- need this line --------------------------------------
 """
+
+
+# The load as a point, or as a body (its translational drag C_D·S on the velocity
+# vector, none on its rotation, as ahcsim's; its inertia the box's with the added
+# mass, as ahcsim scales it) with the line's end on a point HANG m above its centre.
+MD_POINT_LOAD = "2    Free        0     0    {z_load:.6f}    {mass}   {volume}    {cds:.6f}  {ca}"
+MD_BODY = """---------------------- BODIES -----------------------------------
+ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG* I* Volume CdA* Ca
+(#) (-) (m) (m) (m) (deg) (deg) (deg) (kg) (m) (kg-m^2) (m^3) (m^2) (-)
+1 Free 0 0 {z_body:.6f} 0 0 0 {mass} 0 {inertia:.6f} {volume} {cds:.6f}|0 {ca}
+"""
+MD_BODY_POINT = "2    Body1       0     0    {hang}    0    0    0  0"
 
 
 class Quiet:
@@ -211,10 +238,17 @@ def moordyn_run(key, dtm=DTM):
     n_seg = round(case.length / SEG)
     w_load, w_rope = submerged_weights(case)
     stretch = (w_load * case.length + 0.5 * w_rope * case.length**2) / EA
+    load = dict(z_load=-(case.length + stretch), mass=case.load.mass,
+                volume=case.load.volume, cds=case.load.cds, ca=case.load.ca)
+    if case.hung == "top":
+        inertia = (case.load.mass + case.load.ca * RHO * case.load.volume) * 2 * 1.5**2 / 12
+        bodies = MD_BODY.format(z_body=load["z_load"] - HANG, inertia=inertia, **load)
+        load_point = MD_BODY_POINT.format(hang=HANG)
+    else:
+        bodies, load_point = "", MD_POINT_LOAD.format(**load)
     text = MD_INPUT.format(
         d=D, mu=case.rope.mu, ea=EA, ba=case.rope.c_joint * SEG, cn=case.rope.cn,
-        ct=case.rope.ct, z_load=-(case.length + stretch), mass=case.load.mass,
-        volume=case.load.volume, cds=case.load.cds, ca=case.load.ca, length=case.length,
+        ct=case.rope.ct, bodies=bodies, load_point=load_point, length=case.length,
         segments=n_seg, dtm=f"{dtm:g}", rho=RHO, g=G,
     )
     t_from, _ = window(case)
@@ -226,9 +260,15 @@ def moordyn_run(key, dtm=DTM):
         start, cpu = time.perf_counter(), time.process_time()
         s = moordyn.Create(path)
         moordyn.Init(s, [0, 0, 0], [0, 0, 0])
-        load = moordyn.GetPoint(s, 2)
+        # The load's centre, as ahcsim reports it: the point, or the body.
+        if case.hung == "top":
+            body = moordyn.GetBody(s, 1)
+            centre = lambda: moordyn.GetBodyPos(body)  # noqa: E731
+        else:
+            point = moordyn.GetPoint(s, 2)
+            centre = lambda: moordyn.GetPointPos(point)  # noqa: E731
         line = moordyn.GetLine(s, 1)
-        z_static = moordyn.GetPointPos(load)[2]
+        z_static = centre()[2]
         t = 0.0
         min_strain = math.inf
         for i in range(round(case.duration / DT)):
@@ -236,7 +276,7 @@ def moordyn_run(key, dtm=DTM):
             z, v, x, vx = forcing(case, tau)
             f = moordyn.Step(s, [x, 0, z], [vx, 0, v], t, DT)
             t += DT
-            p = moordyn.GetPointPos(load)
+            p = centre()
             # The top tension as ahcsim reports it: the line's force on the top
             # point along the top segment, positive in tension, 0 in compression
             # (a slack segment's dashpot can push).
@@ -279,6 +319,52 @@ class History:
         }
 
 
+# ---------------------------------------------------------------------- the 1-D references
+
+# scripts/axial_reference.c: the purely axial problem (no lateral seed) as a chain
+# of lumped masses integrated by RK4, in MoorDyn's discretization (mode 0: nodes
+# at the segment ends) and in ahcsim's (mode 1: masses at the segment centres,
+# half-length end joints), each at two steps. Independent of both codes' solvers.
+REF_SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "axial_reference.c")
+REF_DT = (1e-4, 5e-5)
+
+
+def reference_build(folder):
+    path = os.path.join(folder, "axial_reference")
+    subprocess.run(["cc", "-O2", "-o", path, REF_SOURCE, "-lm"], check=True)
+    return path
+
+
+def reference_run(ref_binary, key, mode, dt):
+    """The case's axial chain in one discretization at step `dt`: its figures."""
+    c = CASE[key]
+    args = [mode, c.length, c.rope.mu, EA, c.rope.ct, c.rope.c_joint, c.load.mass,
+            c.load.volume, c.load.ca, c.load.cds, c.amp, c.period, c.ramp, c.duration, dt,
+            SEG]
+    p = subprocess.run([ref_binary, *map(str, args)], capture_output=True, text=True,
+                       check=True)
+    hist = History()
+    for line in p.stdout.splitlines():
+        t, top, z = map(float, line.split(","))
+        hist.add(t, top, z, 0.0)
+    return hist.figures(c)
+
+
+def reference_allowance(refs, m):
+    """Per figure, what the 1-D references say no comparison of the two codes at
+    these segments can resolve: the gap between the two discretizations (the
+    finer step of each) plus each one's change with its step (a figure that
+    changes with the step of a converged RK4 is not determined: chaos). Relative
+    to MoorDyn's figure `m`, the minimum in N."""
+    out = {}
+    for f in FIGURES:
+        gap = abs(refs[(1, REF_DT[1])][f] - refs[(0, REF_DT[1])][f])
+        spread = max(abs(refs[(mode, REF_DT[0])][f] - refs[(mode, REF_DT[1])][f])
+                     for mode in (0, 1))
+        out[f] = (gap + spread) / (1.0 if f == "min" else abs(m[f]))
+    return out
+
+
 # ---------------------------------------------------------------------- ahcsim
 
 SCENE = """name = "crosscheck"
@@ -310,7 +396,9 @@ fine_span_m = 0.0
 growth_ratio = 1.0
 coarse_length_m = {seg}
 [rope.damping]
-axial_n_s_m = {c}
+# MoorDyn's BA (N s): each joint gets BA / its elastic length, as MoorDyn's segment
+# BA / l (the half-length end joints twice the others).
+axial_n_s = {ba}
 shear_n_s_m = 1000.0
 rotational_n_m_s_rad = 10.0
 # MoorDyn's segment dashpot acts in compression too (Line.cpp: Td = BA·l̇/l on every
@@ -324,6 +412,10 @@ drag_area_x_m2 = {s}
 drag_coefficient_z = {cd}
 drag_area_z_m2 = {s}
 added_mass_coefficient = {ca}
+# Its drag on the velocity vector (½ρ C_D S |v| v), as MoorDyn's Point and Body; a
+# point load hung by its centre (0), or the box by its top face (0.75 m).
+attachment_height_m = {hang}
+drag_law = "vector"
 """
 
 # ahcsim's solvers: (key, label, dt, line solver or None for rapier's joints at
@@ -368,7 +460,8 @@ def ahcsim_run(binary, solver_key, key):
         duration=case.duration, dt=dt, out_dt=dt, g=G, rho=RHO, solver=solver,
         amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
         area=AREA, mu=case.rope.mu, length=case.length, cn=case.rope.cn, ct=case.rope.ct,
-        seg=SEG, c=case.rope.c_joint, mass=case.load.mass, volume=case.load.volume,
+        seg=SEG, ba=case.rope.c_joint * SEG, hang=HANG if case.hung == "top" else 0.0,
+        mass=case.load.mass, volume=case.load.volume,
         cd=case.load.cds / DRAG_AREA, s=DRAG_AREA, ca=case.load.ca,
     )
     with tempfile.TemporaryDirectory() as wd:
@@ -442,18 +535,17 @@ FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range lo
                "at dt 2 ms: backward Euler's first-order damping of the load's axial mode, as "
                "on 0.5 m / 3.0 s (the step sweep in the notes)")
 AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
-               "lateral_amplitude_m = 0): first-order backward Euler in the snaps, and the "
-               "lateral zig-zag near the load seen with the generalized-α solver (notes)")
-# Measured by hand on H5 (the notes).
-GA_SLACK = ("slack; two causes measured on H5 (notes): at dt 2 ms the scheme's own error on "
-            "the segment-scale axial waves (with no lateral seed it leaves the 1-D reference "
-            "at about 40 s, follows it at dt 0.5 ms), and, seeded, a lateral zig-zag of the "
-            "bottom segments next to the load in the spells when the joint to the load is "
-            "slack (cause not found)")
-GA_SLACK_20MS = ("slack at dt 20 ms: the causes at dt 2 ms, and a snap's wave crosses a 20 m "
-                 "segment in 3.8 ms, a fifth of the step (a step in which a joint turns slack "
-                 "or taut is redone as halves down to 2.5 ms, and where Newton fails down to "
-                 "1/64; the run completes)")
+               "lateral_amplitude_m = 0): first-order backward Euler in the snaps")
+# Measured by hand (the notes).
+GA_LATERAL = ("slack, seeded: the lateral response of the 20 m segments differs; with no "
+              "lateral seed it agrees within 0.1 % (run by hand), and MoorDyn's own max and "
+              "range change by 9 % from 20 to 10 m segments (run by hand)")
+GA_SNAP_STEP = ("slack with violent snaps (the top at 2.6 g): the step; with no lateral seed "
+                "at dt 2 ms max -16 %, range -10 %, at 0.5 ms within 0.6 % (run by hand)")
+GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
+                 "of the step (a step in which a joint turns slack or taut is redone as "
+                 "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
+                 "completes)")
 EXPECTED_FAIL = {
     ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
     "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
@@ -477,27 +569,19 @@ EXPECTED_FAIL = {
     # The held-out set.
     ("direct-20ms", "H1"): FIRST_ORDER,
     ("direct-20ms", "H2"): FIRST_ORDER,
-    ("direct-2ms", "H4"): AXIAL_SLACK,
-    ("direct-20ms", "H4"): AXIAL_SLACK,
+    ("direct-20ms", "H1 top-hung"): FIRST_ORDER,
     ("direct-2ms", "H5"): AXIAL_SLACK,
     ("direct-20ms", "H5"): AXIAL_SLACK,
     ("direct-2ms", "H6"): BE_SNAP,
     ("direct-20ms", "H6"): BE_SNAP,
     ("direct-2ms", "H7"): AXIAL_SLACK,
     ("direct-20ms", "H7"): AXIAL_SLACK,
-    ("direct-2ms", "public"): AXIAL_SLACK,
     ("direct-20ms", "public"): AXIAL_SLACK,
     # The generalized-α solver on the slack cases (issue 18, open).
-    ("galpha-2ms", "0.5 m / 1.5 s"): GA_SLACK,
-    ("galpha-2ms", "1.5 m / 1.5 s"): GA_SLACK,
-    ("galpha-2ms", "H4"): GA_SLACK,
-    ("galpha-2ms", "H5"): GA_SLACK,
-    ("galpha-2ms", "H7"): GA_SLACK,
+    ("galpha-2ms", "0.5 m / 1.5 s"): GA_LATERAL,
+    ("galpha-2ms", "1.5 m / 1.5 s"): GA_SNAP_STEP,
     ("galpha-20ms", "0.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
-    ("galpha-20ms", "H4"): GA_SLACK_20MS,
-    ("galpha-20ms", "H5"): GA_SLACK_20MS,
-    ("galpha-20ms", "H7"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
@@ -505,30 +589,39 @@ EXPECTED_FAIL = {
 PUBLIC_ISSUE = (3.7e3, 178e3, 0.762)
 
 
-def compare(a, m, tol, band):
+def compare(a, m, tol, band, allow=None):
     """ahcsim's figures `a` against MoorDyn's `m`: per figure, (cell text, within
-    tolerance, or None when the figure is not gated). Relative to MoorDyn's own
-    figure where `tol` names it; the minimum of a slack case as the difference,
-    within `band`."""
+    tolerance). Relative to MoorDyn's own figure where `tol` names it; the minimum
+    of a slack case as the difference, within `band`. `allow`: what the 1-D
+    references say the comparison cannot resolve, added to each (slack cases)."""
+    allow = allow or dict.fromkeys(FIGURES, 0.0)
     out = {}
     for f in FIGURES:
         scale, fmt = (1.0, ".3f") if f == "range" else (1e3, ".1f")
         if f in tol:
             e = abs(a[f] - m[f]) / abs(m[f])
-            out[f] = (f"{m[f] / scale:{fmt}} / {a[f] / scale:{fmt}} ({100 * e:.1f} %)", e <= tol[f])
+            out[f] = (f"{m[f] / scale:{fmt}} / {a[f] / scale:{fmt}} ({100 * e:.1f} %)",
+                      e <= tol[f] + allow[f])
         else:
             d = abs(a[f] - m[f])
-            out[f] = (f"{m[f] / 1e3:.2f} / {a[f] / 1e3:.2f} (Δ {d / 1e3:.2f} kN)", d <= band)
+            out[f] = (f"{m[f] / 1e3:.2f} / {a[f] / 1e3:.2f} (Δ {d / 1e3:.2f} kN)",
+                      d <= band + allow[f])
     return out
 
 
-def tol_text(tol, band):
-    vals = sorted(set(tol.values()))
-    if len(vals) == 1 and len(tol) == len(FIGURES):
-        return f"{100 * vals[0]:.0f} %"
-    short = {"max": "max", "min": "min", "mean": "mean", "range": "range"}
-    text = ", ".join(f"{short[f]} {100 * tol[f]:.0f} %" for f in FIGURES if f in tol)
-    return text + (f"; min ±{band / 1e3:.2f} kN" if "min" not in tol else "")
+def tol_text(tol, band, allow=None):
+    if allow is None:
+        vals = sorted(set(tol.values()))
+        if len(vals) == 1 and len(tol) == len(FIGURES):
+            return f"{100 * vals[0]:.0f} %"
+    allow = allow or dict.fromkeys(FIGURES, 0.0)
+
+    def plus(f, x):
+        return f" + {x:.1f}" if allow[f] else ""
+    text = ", ".join(f"{f} {100 * tol[f]:.0f}{plus(f, 100 * allow[f])} %"
+                     for f in FIGURES if f in tol)
+    return text + (f"; min ±{band / 1e3:.2f}{plus('min', allow['min'] / 1e3)} kN"
+                   if "min" not in tol else "")
 
 
 # ---------------------------------------------------------------------- the run
@@ -545,19 +638,28 @@ def main():
     # step (its own convergence); ahcsim once per solver and case. The costliest
     # runs first, so that the pool's workers finish together.
     todo = [("md", c.key, dtm) for c in CASES for dtm in (DTM, DTM / 2)]
+    todo += [("ref", c.key, (mode, dt)) for c in CASES for mode in (0, 1) for dt in REF_DT]
     todo += [("ah", c, key) for key, *_, cases in SOLVER.values() for c in cases]
     todo.sort(key=lambda j: -job_cost(j))
     md, half, ahc = {}, {}, {}
+    refs = collections.defaultdict(dict)  # case -> (mode, dt) -> figures
+    build = tempfile.TemporaryDirectory()
+    ref_binary = reference_build(build.name)
     times = collections.defaultdict(lambda: [0.0, 0.0, 0.0])  # wall, CPU, simulated s
     with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
         futures = {}
         for job in todo:
             if job[0] == "md":
                 futures[pool.submit(moordyn_run, job[1], job[2])] = job
+            elif job[0] == "ref":
+                futures[pool.submit(reference_run, ref_binary, job[1], *job[2])] = job
             else:
                 futures[pool.submit(ahcsim_run, binary, job[2], job[1])] = job
         for fut in concurrent.futures.as_completed(futures):
             job = futures[fut]
+            if job[0] == "ref":
+                refs[job[1]][job[2]] = fut.result()
+                continue
             if job[0] == "md":
                 figs, wall, cpu = fut.result()
                 (md if job[2] == DTM else half)[job[1]] = figs
@@ -582,17 +684,18 @@ def main():
             case, m, kind = CASE[ck], md[ck], kinds[ck]
             band = slack_band(case)
             tol = tolerances(key, kind)
+            allow = reference_allowance(refs[ck], m) if kind == "slack" else None
             expected = EXPECTED_FAIL.get((key, ck))
             name = f"{label}, {ck}"
             a, why = ahc[(key, ck)]
-            tt = tol_text(tol, band)
+            tt = tol_text(tol, band, allow)
             if a is None:
                 # Numerical trouble (or any other exit) is a failure of the case;
                 # an expected failure covers accuracy only.
                 cells, lateral, status = ["—"] * 4, "—", f"FAIL ({why})"
                 outcome["FAIL"].append(f"{name}: {why}")
             else:
-                checks = compare(a, m, tol, band)
+                checks = compare(a, m, tol, band, allow)
                 cells = [checks[f][0] for f in FIGURES]
                 lateral = f"{1e3 * m['lateral']:.1f} / {1e3 * a['lateral']:.1f}"
                 ok = all(k for _, k in checks.values())
@@ -616,7 +719,7 @@ def main():
              "FAIL"]
     total = sum(len(v) for v in outcome.values())
     summary = (f"{total} runs: " + ", ".join(f"{len(outcome[k])} {k}" for k in order if outcome[k]))
-    write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
+    write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary, refs)
     print(f"\n{summary}; {elapsed:.0f} s with {jobs} at once")
     for k in order[1:]:
         for line in outcome[k]:
@@ -631,6 +734,8 @@ def job_cost(job):
     case = CASE[job[1]]
     if job[0] == "md":
         per = 0.4 * DTM / job[2]
+    elif job[0] == "ref":
+        per = 0.03 * REF_DT[0] / job[2][1]
     else:
         per = {"rapier": 5.0, "galpha-2ms": 1.5, "direct-2ms": 0.5}.get(job[2], 0.1)
     return per * case.length * case.duration
@@ -642,7 +747,7 @@ def fmt_figs(f):
             + (f", min strain {f['min_strain']:.2e}" if "min_strain" in f else ""))
 
 
-def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary):
+def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary, refs):
     def kn(x):
         return f"{x / 1e3:.1f}"
 
@@ -666,12 +771,15 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
             "on 6-DOF bushings; MoorDyn: lumped nodes), the same EA = "
             f"{EA:.4g} N, mass per metre, normal drag ½ρC_n·d·l·|v_n|v_n and tangential drag "
             "½ρC_t·πd·l·|v_t|v_t, no added mass on the rope in either code (MoorDyn Ca = "
-            "CaAx = 0; ahcsim has none), the axial dashpot c per joint in ahcsim and BA = "
-            "c·20 m in MoorDyn, acting in compression too in both (below); the load's mass, "
-            "the buoyancy of its volume (3.375 m³, a 1.5 m box in ahcsim, hung from its top "
-            "face), its added mass C_A·ρ·V (MoorDyn: the point's Ca on its volume; ahcsim "
-            "`load.added_mass_coefficient`) and the same drag coefficient C_D·S on every "
-            "axis (MoorDyn's point: ½ρC_D·S·|v|v; ahcsim: the same per axis, "
+            "CaAx = 0; ahcsim has none), the same axial dashpot BA = c·20 m (MoorDyn: BA/l "
+            "on each segment; ahcsim `rope.damping.axial_n_s`: BA over each joint's elastic "
+            "length, c on the 20 m joints and 2c on the two half-length end joints, as their "
+            "stiffness is 2EA/l), acting in compression too in both (below); the same point "
+            "load: its mass, the buoyancy of its volume (3.375 m³; in ahcsim a 1.5 m box "
+            "hung by its centre, `load.attachment_height_m = 0`, so that its rotation leaves "
+            "its translation alone), its added mass C_A·ρ·V (MoorDyn: the point's Ca on its "
+            "volume; ahcsim `load.added_mass_coefficient`) and the same drag ½ρC_D·S·|v|v "
+            "on the velocity vector (ahcsim `load.drag_law = \"vector\"`, "
             "`drag_coefficient_x` = `drag_coefficient_z`). MoorDyn starts from its "
             f"stationary static solve, steps at dtM = {DTM * 1e3:g} ms, coupled every "
             f"{DT * 1e3:g} ms; ahcsim starts in exact static equilibrium. Both histories are "
@@ -737,6 +845,40 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
                 f"{1e3 * h['lateral']:.1f} |\n"
             )
         f.write(
+            "\n**The 1-D references** (`scripts/axial_reference.c`, RK4; every case, no "
+            "lateral seed): the axial chain alone in MoorDyn's discretization (masses at the "
+            "segment ends) and in ahcsim's (at the segment centres, half-length end joints), "
+            f"each at steps of {REF_DT[0] * 1e3:g} and {REF_DT[1] * 1e3:g} ms. Where the two "
+            "discretizations of the same continuum differ at these 20 m segments, or a "
+            "figure changes with the step of a converged RK4 (chaos), no comparison of the "
+            "two codes can resolve that difference: on the slack cases the gap plus the "
+            "larger change is added to each tolerance (the tolerance column: issue 18's + "
+            "this). Measured by hand on the public case, both discretizations converge to "
+            "one answer as the segments shorten (max / min / range at 20, 10, 5, 2.5 m: "
+            "MoorDyn's 177.9 / 3.11 / 0.767, 168.9 / 4.49 / 0.762, 167.2 / 4.27 / 0.762, "
+            "167.1 / 4.33 / 0.762; ahcsim's 179.3 / 6.73 / 0.758, 168.9 / 4.58 / 0.762, "
+            "167.2 / 4.39 / 0.762, 167.1 / 4.37 / 0.762; kN, kN, m).\n\n"
+            "| case | kind | max (kN): MoorDyn's / ahcsim's (step change) | min (kN) | mean (kN) "
+            "| heave range (m) | added to the tolerance |\n|---|---|---|---|---|---|---|\n"
+        )
+        for c in CASES:
+            r = refs[c.key]
+            fine = (r[(0, REF_DT[1])], r[(1, REF_DT[1])])
+
+            def cell(f, scale, fmt):
+                ch = max(abs(r[(mo, REF_DT[0])][f] - r[(mo, REF_DT[1])][f]) for mo in (0, 1))
+                return (f"{fine[0][f] / scale:{fmt}} / {fine[1][f] / scale:{fmt}} "
+                        f"({ch / scale:{fmt}})")
+            if kinds[c.key] == "slack":
+                al = reference_allowance(r, md[c.key])
+                added = (", ".join(f"{f} {100 * al[f]:.1f} %" for f in ("max", "mean", "range"))
+                         + f"; min {al['min'] / 1e3:.2f} kN")
+            else:
+                added = "— (not slack)"
+            f.write(f"| {c.key} | {kinds[c.key]} | {cell('max', 1e3, '.1f')} | "
+                    f"{cell('min', 1e3, '.2f')} | {cell('mean', 1e3, '.2f')} | "
+                    f"{cell('range', 1.0, '.3f')} | {added} |\n")
+        f.write(
             "\n## Results\n\n"
             "Every run is gated. Each cell gives MoorDyn's figure, ahcsim's, and the error "
             "on the figure's own scale: the maximum, mean and minimum top tension and the "
@@ -776,7 +918,7 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary)
         labels = {key: label for key, label, *_ in SOLVERS}
         for (key, ck), why in EXPECTED_FAIL.items():
             f.write(f"- {labels[key]}, {ck}: {why}.\n")
-        f.write(notes(md, half, ahc, kinds))
+        f.write(notes(md, half, ahc, kinds, refs))
 
         def per_s(k, i):  # ms per simulated second
             return 1e3 * times[k][i] / times[k][2] if times[k][2] else float("nan")
@@ -842,7 +984,7 @@ def md_converged(md, half, kinds, keys, ga):
             + f". Of ahcsim's errors, {scale}.")
 
 
-def notes(md, half, ahc, kinds):
+def notes(md, half, ahc, kinds, refs):
     """The notes, with every figure from this run."""
     taut = [k for k in kinds if kinds[k] != "slack"]
     slack = [k for k in kinds if kinds[k] == "slack"]
@@ -887,9 +1029,10 @@ def notes(md, half, ahc, kinds):
            if top_above else "") + "\n\n"
         "**The top tension** in both codes is the line's force on the top point along the top "
         "segment, positive in tension and 0 when it would push (ahcsim's `rope_tension_n`: "
-        "spring and dashpot of the top joint, 0 when slack; MoorDyn: its coupled point's force "
-        "projected on the top segment, which includes the top node's half segment, as "
-        "ahcsim's top joint carries all of the first segment).\n\n"
+        "spring and dashpot of the top joint, and while it is slack its dashpot's pull; "
+        "MoorDyn: its coupled point's force projected on the top segment, which includes the "
+        "top node's half segment, as ahcsim's top joint carries all of the first "
+        "segment).\n\n"
         "**The lateral seed.** A vertical line under a modulated tension is parametrically "
         "excited across, so a lateral motion grows from whatever seeds it; without a seed it "
         "grows from round-off in one code and from nothing in the other, and the comparison "
@@ -898,13 +1041,14 @@ def notes(md, half, ahc, kinds):
         "the taut and near-resonance cases (generalized-α at dt 2 ms: "
         f"{1e3 * max(ga[2][k]['lateral'] for k in taut if ga[2][k]):.1f} mm) and up to "
         f"{1e3 * max(lat[k] for k in slack):.0f} mm over the slack cases "
-        f"({1e3 * max(ga[2][k]['lateral'] for k in slack if ga[2][k]):.0f} mm). One law "
-        "the codes do not share acts on it: MoorDyn's point drag is ½ρC_D·S·|v|v with |v| the "
-        "load's speed, ahcsim's is the same per axis; for a vertical motion they are equal, "
-        "but across the line MoorDyn's drag grows with the heave speed, ahcsim's with the "
-        "lateral speed alone, so MoorDyn damps the load's lateral motion more. By hand, a "
-        "much larger lateral drag on ahcsim's load cut its lateral motion but did not remove "
-        "the slack cases' disagreements (last section).\n\n"
+        f"({1e3 * max(ga[2][k]['lateral'] for k in slack if ga[2][k]):.0f} mm). The load's "
+        "drag acts on the velocity vector in both codes, so a heaving load's drag damps its "
+        "sway as well (ahcsim's default, the paper's, is per axis, ½ρC_i·S_i·|v_i|v_i, which "
+        "leaves a heaving load's sway almost undamped). The load's lateral offset is reported, "
+        "not gated: from a 1 mm seed it is a small residue of waves attenuated by drag along "
+        "1–3 km, and it depends on the segments (by hand, a 1000 m line swayed 0.3 m at 1.5 s "
+        "at the top: the load's offset 19 / 2.9 mm in ahcsim / MoorDyn with 20 m segments, "
+        "13.7 / 5.2 mm with 10 m; both the same within 0.6 % at 3–20 s).\n\n"
         "**The slack convention.** Both codes use MoorDyn's: a segment's spring carries no "
         "compression but its dashpot acts in compression too (MoorDyn's Line.cpp applies "
         "Td = BA·l̇/l to every segment; ahcsim `rope.damping.in_slack = true`). Without it, "
@@ -948,44 +1092,65 @@ def notes(md, half, ahc, kinds):
             "runs through the ones tried (H4–H7, the public case, 0.5 m / 1.5 s), with "
             "disagreements like those at dt 2 ms.\n\n"
         )
-    bad2, bad_keys = [], []
+    bad2, bad_keys, allowed = [], [], []
     for k in slack:
         a = ga[2][k]
         if a is None:
             continue
-        tol = GALPHA_TOL["slack"]
+        tol, allow = GALPHA_TOL["slack"], reference_allowance(refs[k], md[k])
         off = [f"{f} {100 * (a[f] / md[k][f] - 1):+.0f} %" for f in tol
-               if err(a, md[k], f) > 100 * tol[f]]
+               if err(a, md[k], f) > 100 * (tol[f] + allow[f])]
         if off:
             bad2.append(f"{k} ({', '.join(off)})")
             bad_keys.append(k)
+        else:
+            by = [f"{f} {100 * (a[f] / md[k][f] - 1):+.1f} % (allowed {100 * tol[f]:.0f} + "
+                  f"{100 * allow[f]:.1f} %)" for f in tol if err(a, md[k], f) > 100 * tol[f]]
+            if by:
+                allowed.append(f"{k}: {', '.join(by)}")
     if bad2:
         out.append(
             f"At dt 2 ms it fails on {len(bad2)} of the {len(slack)} slack cases: "
-            + "; ".join(bad2) + f". {md_converged(md, half, kinds, bad_keys, ga[2])} "
-            "Found by hand on H5 (runs not made by this script; `scripts/axial_reference.c` "
-            "is the independent 1-D lumped-mass integration, RK4, masses at the segment "
-            "centres and end joints of half length, as ahcsim's chain), two causes. (1) The "
-            "step. With no lateral seed the segments stay exactly on the axis (the bushing's "
-            "force acts on the upper body at the lower body's anchor, so the pair has no net "
-            "moment; `solver::galpha::element` tests), and the 1-D reference at 0.1 ms gives "
-            "MoorDyn's steady response. The generalized-α solver follows it to about 40 s at "
-            "dt 2 ms and 51 s at 1 ms, then turns aperiodic; at 0.5 ms it follows it to the end "
-            "(120 s). ρ∞ = 1, 0.5 and 0 at 2 ms leave it by 48 s; splitting only the steps "
-            "where the active set changes (down to 1/8) or where h²·|Δv̇|/12 exceeds 1e-6 m "
-            "does not keep it on, four substeps in every step do; RK4 itself at 2 ms stays on "
-            "(heave range 2.00 m against 1.98 m at 0.1 ms). So at dt 2 ms the scheme's own "
-            "error on the segment-scale axial waves (up to 2c/l = 530 rad/s, ωh = 1.06) moves "
-            "the response, not the slack switching. (2) A lateral zig-zag near the load. "
-            "Seeded, at dt 0.5 ms, H6, the public case and 1.5 m / 3.0 s agree, but H5 (range "
-            "+54 %), H4 (+49 %), H7 (+28 %) and the 1.5 s originals do not: the bottom "
-            "segments next to the load zig-zag (seen on H5 before the dashpot took the "
-            "velocity at the force's point: the largest second difference of the segments' "
-            "lateral offsets as large as the offsets, tilts to 80°, from about 20 s, in the "
-            "spells when the joint "
-            "to the load is slack) and the load's lateral offset reaches 1.3 m against "
-            "MoorDyn's 0.06 m. The cause of (2) is not found (issue 18).\n"
+            + "; ".join(bad2) + f". {md_converged(md, half, kinds, bad_keys, ga[2])}\n\n"
         )
+    if allowed:
+        out.append(
+            "It passes only with what the 1-D references cannot resolve added to issue 18's "
+            "tolerances on " + "; ".join(allowed) + ".\n\n"
+        )
+    out.append(
+        "**What the slack disagreements were.** Until this version the generalized-α solver "
+        "failed five of the eight slack cases at dt 2 ms (H5's heave range +63 %). Found by "
+        "hand (runs not made by this script), four differences of the two models, not of the "
+        "solver, and each removed: (1) the load. ahcsim's box hung by its top face, a "
+        "pendulum about that point coupled to the line's sway; MoorDyn's load was a point. "
+        "MoorDyn's own Body hung the same way (0.75 m above its centre, the same inertia, no "
+        "rotational drag) swings as ahcsim's did: on H5 its heave range is 3.71 m and the "
+        "load's lateral offset 1.22 m, against 2.05 m and 0.06 m as a point (ahcsim top-hung, "
+        "dt 0.5 ms: 3.16 m, 1.3 m); with a rotational drag ½ρ·0.95 m⁵·|ω|ω, a 1.5 m cube's "
+        "with C_D = 1, still 3.28 m and 1.66 m. The point cases now hang ahcsim's box by its "
+        "centre (`load.attachment_height_m = 0`); the top-hung cases compare the two codes' "
+        "rigid loads. (2) The load's drag, per axis in ahcsim and on the velocity vector in "
+        "MoorDyn (`load.drag_law`). (3) The end joints' dashpot: the same c on every joint "
+        "left the half-length end joints half the damping ratio of the others; with BA over "
+        "each joint's length (`rope.damping.axial_n_s`) the two discretizations' 1-D "
+        "references agree on 1.5 m / 1.5 s within 1.3 % (they differed by 9 % on the range), "
+        "and ahcsim with no lateral seed agrees with MoorDyn on 0.5 m / 1.5 s within 0.1 %. "
+        "(4) The reported tension of a slack joint left out its dashpot's pull.\n\n"
+        "**What is left.** 1.5 m / 1.5 s at dt 2 ms (the top at 2.6 g): the step. With no "
+        "lateral seed, at dt 2 ms max −16 %, mean −4.6 %, range −9.6 %; at 0.5 ms −0.6 %, "
+        "+0.2 %, +0.1 % (by hand): the scheme's error on the snaps' segment-scale waves "
+        "(2c/l = 530 rad/s, ωh = 1.06 at 2 ms). 0.5 m / 1.5 s, seeded: the line's lateral "
+        "response. With no seed it agrees within 0.1 %; seeded, the load's lateral offset is "
+        f"{1e3 * md['0.5 m / 1.5 s']['lateral']:.0f} mm in MoorDyn and "
+        + (f"{1e3 * ga[2]['0.5 m / 1.5 s']['lateral']:.0f}" if ga[2]['0.5 m / 1.5 s'] else "—")
+        + " mm in ahcsim, and both codes' figures move with the segment length (by hand, "
+        "with 10 m segments in both: MoorDyn's max 217.6 kN and range 2.46 m, 9 % above its "
+        "own at 20 m; ahcsim's 234.7 kN, 2.745 m): a parametric lateral response that 20 m "
+        "segments do not resolve in either code. H4 is chaotic: the 1-D references' figures "
+        "change with the step of a converged RK4 (the table above), so its tolerance carries "
+        "that change. Issue 18 stays open on these.\n"
+    )
     return "".join(out)
 
 

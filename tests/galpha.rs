@@ -35,7 +35,7 @@ fn first_root(r: f64) -> f64 {
 /// A line with no drag and no damping of any kind.
 fn undamped(s: &mut Scene) {
     s.simulation.line_solver = LineSolver::GeneralizedAlpha;
-    s.rope.damping.axial_n_s_m = 0.0;
+    s.rope.damping.axial_n_s_m = Some(0.0);
     s.rope.damping.shear_n_s_m = 0.0;
     s.rope.damping.rotational_n_m_s_rad = 0.0;
     s.rope.normal_drag_coefficient = 0.0;
@@ -102,6 +102,60 @@ fn undamped_taut_line_keeps_period_and_amplitude_at_20_ms() {
         "period {measured} vs {period}"
     );
     assert!(decay.abs() < 0.01, "amplitude {first} → {last}");
+}
+
+/// The same line with only the wire's axial dashpot, given as its BA
+/// (`rope.damping.axial_n_s`), ρ∞ = 1, dt 2 ms. Each joint's dashpot is then
+/// BA/EA times its spring, the half-length end joints included, so the damping
+/// is stiffness-proportional and every mode decays at ζ = BA·ω/(2·EA) exactly
+/// (Rayleigh), whatever the segments. BA for ζ = 1 % on the first mode;
+/// measured by the logarithmic decrement of the load's heave over 12 periods.
+/// Tolerance 0.3 % of ζ: the scheme at ρ∞ = 1 dissipates nothing of its own
+/// (−0.009 % of amplitude over 51 periods, above) and sampling the peaks at
+/// 2 ms changes them by 1e-5; the same BA as one constant per joint (the end
+/// joints at half the ratio) gives −0.94 % (run by hand), this +0.00 %.
+#[test]
+fn axial_dashpot_from_ba_damps_the_first_mode_at_rayleigh_s_ratio() {
+    let dir = tempfile::tempdir().unwrap();
+    let (length, n) = (1000.0, 50usize);
+    let mut s = line(dir.path(), length, n, "top_motion = \"still\"");
+    undamped(&mut s);
+    let mu = s.rope.mass_per_length_kg_m;
+    let ea = s.rope.youngs_modulus_pa * s.rope.area_m2;
+    let tip = M + s.load.added_mass_coefficient * RHO * V;
+    let beta = first_root(mu * length / tip) / length;
+    let omega = beta * (ea / mu).sqrt();
+    let zeta = 0.01;
+    let ba = 2.0 * zeta * ea / omega;
+    s.rope.damping.axial_n_s_m = None;
+    s.rope.damping.axial_n_s = Some(ba);
+    s.simulation.rho_infinity = 1.0;
+    s.simulation.dt_s = 0.002;
+    s.simulation.output_interval_s = 0.002;
+    let kick = |sim: &mut FlexibleSim| {
+        let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
+        for h in crate::common::line_bodies(sim) {
+            let b = &mut sim.rig.world.bodies[h];
+            let x = (top_z - b.translation().z).min(length);
+            let v = -0.05 * (beta * x).sin() / (beta * length).sin();
+            b.set_linvel(Vector::new(0.0, 0.0, v), true);
+        }
+    };
+    let heave = |sim: &FlexibleSim| {
+        sim.rig.world.bodies[sim.rig.load].translation().z - sim.rig.load_static_z
+    };
+    let periods = 12.0;
+    let (_, z) = kicked(&s, (periods + 0.5) * 2.0 * PI / omega, kick, heave);
+    let p: Vec<f64> = peaks(&z.iter().map(|x| -x).collect::<Vec<_>>());
+    let k = p.len() - 1;
+    let measured = (p[0] / p[k]).ln() / (2.0 * PI * k as f64);
+    eprintln!(
+        "BA {ba:.4e} N·s: ζ {measured:.5} from {} peaks vs BA·ω/(2EA) {zeta:.5} ({:+.2} %)",
+        p.len(),
+        100.0 * (measured / zeta - 1.0)
+    );
+    assert!(k >= 10, "{} peaks", p.len());
+    assert!(rel(measured, zeta) < 0.003, "ζ {measured} vs {zeta}");
 }
 
 /// Mechanical energy of the line (J): kinetic (with the load's added mass),
@@ -293,4 +347,43 @@ fn realistic_ahc_baseline_converges_at_second_order() {
         f[1][3],
         f[2][3]
     );
+}
+
+/// Where the line holds the box (`load.attachment_height_m`): the box's centre
+/// hangs the attachment height below the line's end (by default 0.75 m, the top
+/// face of the 1.5 m box; 0, its centre; 2 m, a sling above it), and the line's
+/// statics do not change. (Its swing against an independent code: the top-hung
+/// MoorDyn cases, docs/moordyn-crosscheck.md.)
+#[test]
+fn the_attachment_height_sets_where_the_box_hangs() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut top = vec![];
+    for h in [None, Some(0.0), Some(2.0)] {
+        let mut s = line(dir.path(), 200.0, 10, "top_motion = \"still\"");
+        s.simulation.line_solver = LineSolver::GeneralizedAlpha;
+        s.simulation.substeps = 1;
+        s.load.attachment_height_m = h;
+        let motion = ShipMotion::calm();
+        let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
+        let w = &sim.rig.world;
+        let last = sim.rig.segments.last().unwrap();
+        let end = w.bodies[last.body].position().transform_point(Vector::new(
+            0.0,
+            -last.length_m / 2.0,
+            0.0,
+        ));
+        let drop = end.z - w.bodies[sim.rig.load].translation().z;
+        // The last joint's static stretch lies between them: 4.9 mm.
+        assert!(
+            (drop - h.unwrap_or(0.75) - 0.0049).abs() < 2e-4,
+            "{h:?}: the centre {drop} m below the line's end"
+        );
+        for _ in 0..500 {
+            sim.step().unwrap();
+        }
+        top.push(sim.rig.axial(0).tension_n);
+    }
+    for t in &top[1..] {
+        assert!(rel(*t, top[0]) < 1e-6, "top tension {top:?}");
+    }
 }

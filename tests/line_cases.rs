@@ -65,7 +65,7 @@ drag_area_z_m2 = 7.07
     );
     let mut s = scene_from(&text, dir).unwrap_or_else(|e| panic!("{e}"));
     // The TOML above leaves the rest at its defaults; tests edit the fields.
-    s.rope.damping.axial_n_s_m = 0.0;
+    s.rope.damping.axial_n_s_m = Some(0.0);
     s
 }
 
@@ -188,7 +188,7 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
         s.simulation.line_solver = solver;
         s.load.added_mass_coefficient = ca;
         s.load.mass_kg = mass_kg;
-        s.rope.damping.axial_n_s_m = 1.0e4;
+        s.rope.damping.axial_n_s_m = Some(1.0e4);
         let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
         if let Some(e) = err {
             bad.push(format!("{name}: {e}"));
@@ -332,7 +332,7 @@ fn axial_mode_decays_as_its_quadratic_and_linear_damping_predict() {
         let seg = length / n as f64;
         let c_eff = c * ((n - 1) as f64 * seg * seg + 2.0 * (seg / 2.0).powi(2)) / length.powi(2);
         let zeta = c_eff / (2.0 * (k * m_eff).sqrt());
-        let p = run(&|s| s.rope.damping.axial_n_s_m = c);
+        let p = run(&|s| s.rope.damping.axial_n_s_m = Some(c));
         let measured = log_decrement(&p) - delta0;
         let expect = 2.0 * PI * zeta / (1.0 - zeta * zeta).sqrt();
         eprintln!(
@@ -434,7 +434,7 @@ fn statics_and_period_with_added_mass_and_a_metallic_area() {
         s.simulation.duration_s = 20.0;
         s.load.added_mass_coefficient = ca;
         s.rope.area_m2 = area;
-        s.rope.damping.axial_n_s_m = 1000.0;
+        s.rope.damping.axial_n_s_m = Some(1000.0);
         let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::calm());
         assert!(err.is_none(), "{name}: {err:?}");
         let expect = static_top_n(&s);

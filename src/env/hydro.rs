@@ -2,6 +2,7 @@
 //! and the load's drag (Eq 10) and added mass.
 
 use rapier3d_f64::math::Vector;
+use serde::{Deserialize, Serialize};
 
 /// Water properties.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +54,29 @@ pub fn segment_force(
     buoy + fn_ + ft
 }
 
+/// How the load's quadratic drag combines its axes (`load.drag_law`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DragLaw {
+    /// −½ρ·C_i·S_i·|v_i|·v_i on each axis alone: the paper's Eq 8 and 10, the
+    /// component form of OrcaFlex's buoys.
+    #[default]
+    PerAxis,
+    /// −½ρ·C_i·S_i·|v|·v_i: Morison's drag on the velocity vector (MoorDyn's Point
+    /// and Body, DNV-RP-H103), so a heaving load's drag damps its sway as well.
+    Vector,
+}
+
+impl DragLaw {
+    /// The speed that multiplies component `vi` of velocity `v` (m/s).
+    pub fn speed(self, vi: f64, v: &[f64]) -> f64 {
+        match self {
+            DragLaw::PerAxis => vi.abs(),
+            DragLaw::Vector => v.iter().map(|x| x * x).sum::<f64>().sqrt(),
+        }
+    }
+}
+
 /// The load's coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoadHydro {
@@ -64,15 +88,51 @@ pub struct LoadHydro {
     pub drag_z: f64,
     /// Added mass A = C_A·ρ·V.
     pub added_mass_kg: f64,
+    /// How the drag's axes combine.
+    pub drag_law: DragLaw,
 }
 
-/// Buoyancy and drag on the load (Eq 10's ρgV and −½ρC S|v|v per axis, the x
-/// coefficients also on y), plus the upward force A·g that cancels the gravity
+/// Buoyancy and drag on the load (Eq 10's ρgV and −½ρC S|v|v by `drag_law`, the
+/// x coefficients also on y), plus the upward force A·g that cancels the gravity
 /// rapier applies to the added mass it carries as extra inertia.
 pub fn load_force(w: &Water, h: &LoadHydro, v: Vector) -> Vector {
+    let all = [v.x, v.y, v.z];
+    let s = |vi: f64| h.drag_law.speed(vi, &all);
     Vector::new(
-        -h.drag_x * v.x.abs() * v.x,
-        -h.drag_x * v.y.abs() * v.y,
-        w.rho * w.g * h.volume_m3 + h.added_mass_kg * w.g - h.drag_z * v.z.abs() * v.z,
+        -h.drag_x * s(v.x) * v.x,
+        -h.drag_x * s(v.y) * v.y,
+        w.rho * w.g * h.volume_m3 + h.added_mass_kg * w.g - h.drag_z * s(v.z) * v.z,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A load heaving at 2 m/s and swaying at 0.1 m/s: per axis, the sway's drag
+    /// is ½ρC S·0.1²; on the velocity vector, ½ρC S·|v|·0.1, 20 times that; the
+    /// heave's drag is the same to 0.13 %.
+    #[test]
+    fn the_vector_law_damps_sway_with_the_heave_speed() {
+        let w = Water {
+            rho: 1025.0,
+            g: 9.81,
+            surface_z: 0.0,
+        };
+        let law = |drag_law| LoadHydro {
+            volume_m3: 0.0,
+            drag_x: 100.0,
+            drag_z: 50.0,
+            added_mass_kg: 0.0,
+            drag_law,
+        };
+        let v = Vector::new(0.1, 0.0, 2.0);
+        let speed = (0.1f64 * 0.1 + 4.0).sqrt();
+        let a = load_force(&w, &law(DragLaw::PerAxis), v);
+        let b = load_force(&w, &law(DragLaw::Vector), v);
+        assert!((a.x + 100.0 * 0.1 * 0.1).abs() < 1e-12, "{a:?}");
+        assert!((b.x + 100.0 * speed * 0.1).abs() < 1e-12, "{b:?}");
+        assert!((a.z + 50.0 * 4.0).abs() < 1e-12 && (b.z + 50.0 * speed * 2.0).abs() < 1e-12);
+        assert!(b.x / a.x > 19.9 && (b.z / a.z - 1.0).abs() < 1.3e-3);
+    }
 }

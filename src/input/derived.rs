@@ -18,8 +18,9 @@ impl Scene {
             g_pa: r.shear_modulus_pa,
             mass_per_m: r.mass_per_length_kg_m,
             displaced_per_m: self.simulation.water_density_kg_m3 * PI * r.diameter_m.powi(2) / 4.0,
+            axial_damping_n_s: r.damping.axial_n_s,
             damping: [
-                r.damping.axial_n_s_m,
+                r.damping.axial_n_s_m.unwrap_or(0.0),
                 r.damping.shear_n_s_m,
                 r.damping.rotational_n_m_s_rad,
             ],

@@ -55,8 +55,16 @@ fn default_ct() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BushingDamping {
-    /// C11 (Table 3: 1 N·s/mm).
-    pub axial_n_s_m: f64,
+    /// C11 (Table 3: 1 N·s/mm), the same on every joint whatever its length.
+    /// Give this or `axial_n_s`.
+    #[serde(default)]
+    pub axial_n_s_m: Option<f64>,
+    /// The axial dashpot as a property of the wire, MoorDyn's BA (N·s: force per
+    /// unit strain rate): each joint gets BA ÷ its elastic length, as its
+    /// stiffness is EA ÷ that length, so a half-length end joint damps its own
+    /// mode as the others do. Give this or `axial_n_s_m`.
+    #[serde(default)]
+    pub axial_n_s: Option<f64>,
     /// C22 = C33 (Table 3: 1 N·s/mm).
     pub shear_n_s_m: f64,
     /// C44–C66 (Table 3: "10", unit garbled; read as N·m·s/rad).
@@ -71,7 +79,8 @@ pub struct BushingDamping {
 impl Default for BushingDamping {
     fn default() -> Self {
         BushingDamping {
-            axial_n_s_m: 1000.0,
+            axial_n_s_m: Some(1000.0),
+            axial_n_s: None,
             shear_n_s_m: 1000.0,
             rotational_n_m_s_rad: 10.0,
             in_slack: false,
@@ -101,6 +110,24 @@ pub struct Load {
     /// Added-mass coefficient C_A on ρ·V (0 reproduces the paper; DNV cube ≈ 0.69).
     #[serde(default)]
     pub added_mass_coefficient: f64,
+    /// Height of the line's attachment above the box's centre (m); absent: half
+    /// of `size_m[2]`, the top face. A top-hung box is a pendulum about that
+    /// point, its swing coupled to the line's lateral motion; 0 hangs it by its
+    /// centre, where its rotation leaves its translation alone (a point load, as
+    /// MoorDyn's Point or OrcaFlex's 3D buoy).
+    #[serde(default)]
+    pub attachment_height_m: Option<f64>,
+    /// How the drag's axes combine: "per_axis" (default; the paper's Eq 8 and 10)
+    /// or "vector" (Morison on the velocity vector, MoorDyn's convention).
+    #[serde(default)]
+    pub drag_law: crate::env::hydro::DragLaw,
+}
+
+impl Load {
+    /// The attachment's height above the centre (m), the default resolved.
+    pub fn attachment_height(&self) -> f64 {
+        self.attachment_height_m.unwrap_or(self.size_m[2] / 2.0)
+    }
 }
 
 fn default_box() -> [f64; 3] {

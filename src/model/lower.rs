@@ -150,6 +150,7 @@ pub fn line(scene: &Scene) -> LineSpec {
         },
         load: LoadSpec {
             size_m: load.size_m,
+            attachment_height_m: load.attachment_height(),
             mass_kg: load.mass_kg,
             submerged_weight_n: scene.load_submerged_weight_n(),
         },
@@ -158,6 +159,7 @@ pub fn line(scene: &Scene) -> LineSpec {
             drag_x: 0.5 * water.rho * load.drag_coefficient_x * load.drag_area_x_m2,
             drag_z: 0.5 * water.rho * load.drag_coefficient_z * load.drag_area_z_m2,
             added_mass_kg: scene.load_added_mass_kg(),
+            drag_law: load.drag_law,
         },
     }
 }
@@ -341,6 +343,7 @@ pub fn rigid(s: &Scene) -> RigidParams {
         rho,
         drag_x: 0.5 * rho * l.drag_coefficient_x * l.drag_area_x_m2,
         drag_z: 0.5 * rho * l.drag_coefficient_z * l.drag_area_z_m2,
+        drag_law: l.drag_law,
         rope_drag: 0.5 * rho * s.rope.normal_drag_coefficient * s.rope.diameter_m,
         length0_m: s.rope.length_m,
         ideal_ahc: s.ahc.mode == AhcMode::Ideal,

@@ -89,6 +89,18 @@ pub struct JointAxial {
     pub tension_n: f64,
 }
 
+/// The axial force a bushing transmits at `stretch` (m) and `rate` (m/s),
+/// positive in tension and 0 where it would push: spring and dashpot while
+/// stretched, the slack dashpot (if kept, `rope.damping.in_slack`) while not.
+pub(crate) fn axial_force(b: &Bushing, stretch: f64, rate: f64) -> f64 {
+    let f = if stretch > 0.0 {
+        b.stiffness[0] * stretch + b.damping[0] * rate
+    } else {
+        b.slack_damping_n_s_m * rate
+    };
+    f.max(0.0)
+}
+
 /// Axial stretch, its rate and the tension of a rope joint.
 pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
     let b1 = &world.bodies[jt.bushing.upper];
@@ -100,11 +112,7 @@ pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
     let v2 = b2.velocity_at_point(p2);
     let stretch = (p2 - p1).dot(axis);
     let rate = (v2 - v1).dot(axis);
-    let tension = if stretch > 0.0 {
-        (jt.bushing.stiffness[0] * stretch + jt.bushing.damping[0] * rate).max(0.0)
-    } else {
-        0.0
-    };
+    let tension = axial_force(&jt.bushing, stretch, rate);
     JointAxial {
         stretch_m: stretch,
         rate_m_s: rate,
@@ -122,8 +130,7 @@ pub fn joint_solver_tension(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
     match jt.handle.and_then(|h| world.impulse_joints.get(h)) {
         Some(j) if jt.taut => j.data.motors[0].impulse / substep_s(world),
         Some(_) => 0.0,
-        None if jt.taut => joint_axial(world, jt).tension_n,
-        None => 0.0,
+        None => joint_axial(world, jt).tension_n,
     }
 }
 
@@ -278,4 +285,34 @@ fn insert_bushing(
         );
     }
     world.map(|w| w.impulse_joints.insert(upper, lower, b.build(), true))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reported tension is the force the joint transmits, clipped where it
+    /// would push: spring and dashpot while stretched; while slack, the slack
+    /// dashpot's pull when the joint opens (MoorDyn's segment force), else 0.
+    #[test]
+    fn axial_force_includes_the_slack_dashpot_pull() {
+        let mut b = Bushing {
+            upper: RigidBodyHandle::invalid(),
+            lower: RigidBodyHandle::invalid(),
+            anchor_upper: Vector::ZERO,
+            anchor_lower: Vector::ZERO,
+            axis_upper: -Vector::Y,
+            rest_rotation: Rotation::IDENTITY,
+            elastic_length_m: 20.0,
+            stiffness: [5.6e6, 0.0, 0.0, 0.0, 0.0, 0.0],
+            damping: [1.0e3, 0.0, 0.0, 0.0, 0.0, 0.0],
+            slack_damping_n_s_m: 0.0,
+        };
+        assert_eq!(axial_force(&b, 0.01, -2.0), 5.6e4 - 2.0e3);
+        assert_eq!(axial_force(&b, 0.001, -10.0), 0.0);
+        assert_eq!(axial_force(&b, -0.1, 3.0), 0.0);
+        b.slack_damping_n_s_m = 1.0e3;
+        assert_eq!(axial_force(&b, -0.1, 3.0), 3.0e3);
+        assert_eq!(axial_force(&b, -0.1, -3.0), 0.0);
+    }
 }

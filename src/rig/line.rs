@@ -44,6 +44,8 @@ pub struct WorldSpec {
 pub struct LoadSpec {
     /// Box size x, y, z (m).
     pub size_m: [f64; 3],
+    /// Height of the line's attachment above the box's centre (m).
+    pub attachment_height_m: f64,
     /// Mass in air (kg).
     pub mass_kg: f64,
     /// Weight in water (N).
@@ -194,7 +196,6 @@ impl Rig {
             };
             tension[i] = tension[i + 1] + w * lengths[i];
         }
-        let damping = rope.bushing_damping();
         let stiff: Vec<[f64; 6]> = elastic.iter().map(|&l| rope.bushing_stiffness(l)).collect();
         let stretch: Vec<f64> = (0..=n)
             .map(|j| {
@@ -250,16 +251,18 @@ impl Rig {
                 anchor,
                 elastic[i],
                 stiff[i],
-                damping,
+                rope.bushing_damping(elastic[i]),
             ));
             segments.push(Segment { body, length_m: l });
             upper = body;
             upper_anchor = -anchor;
         }
-        // The load hangs from the last segment by its top face.
+        // The load hangs from the last segment at its attachment (by default its
+        // top face).
         let [sx, sy, sz] = load.size_m;
+        let hang = load.attachment_height_m;
         z -= stretch[n];
-        let load_static_z = z - sz / 2.0;
+        let load_static_z = z - hang;
         // The added mass scales the box's inertia with it.
         // Local Y is world z: half extents (x, z, y).
         let mut load_mass = ColliderBuilder::cuboid(sx / 2.0, sz / 2.0, sy / 2.0)
@@ -283,14 +286,14 @@ impl Rig {
             upper,
             load_body,
             upper_anchor,
-            Vector::new(0.0, sz / 2.0, 0.0),
+            Vector::new(0.0, hang, 0.0),
             elastic[n],
             stiff[n],
-            damping,
+            rope.bushing_damping(elastic[n]),
         ));
         if spec.slack_damping {
             for jt in &mut joints {
-                jt.bushing.slack_damping_n_s_m = damping[0];
+                jt.bushing.slack_damping_n_s_m = jt.bushing.damping[0];
             }
         }
         // rapier fills in mass properties at the first step; the direct solve
@@ -335,12 +338,7 @@ impl Rig {
         {
             let axis = top.rotation() * jt.bushing.axis_upper;
             a.rate_m_s += (top.linvel() - v).dot(axis);
-            a.tension_n = if a.stretch_m > 0.0 {
-                (jt.bushing.stiffness[0] * a.stretch_m + jt.bushing.damping[0] * a.rate_m_s)
-                    .max(0.0)
-            } else {
-                0.0
-            };
+            a.tension_n = crate::rig::bushing::axial_force(&jt.bushing, a.stretch_m, a.rate_m_s);
         }
         a
     }

@@ -17,8 +17,12 @@ pub struct RopeProps {
     pub mass_per_m: f64,
     /// Displaced water per metre, ρπd²/4.
     pub displaced_per_m: f64,
-    /// Bushing damping: axial, shear, rotational.
+    /// Bushing damping per joint: axial (N·s/m), shear (N·s/m), rotational
+    /// (N·m·s/rad).
     pub damping: [f64; 3],
+    /// The axial damping as the wire's BA (N·s), divided by each joint's elastic
+    /// length; replaces `damping[0]` where given.
+    pub axial_damping_n_s: Option<f64>,
 }
 
 impl RopeProps {
@@ -44,14 +48,47 @@ impl RopeProps {
         ]
     }
 
-    /// Bushing damping (Table 3, force-based) in the same axis order.
-    pub fn bushing_damping(&self) -> [f64; 6] {
+    /// Bushing damping (Table 3, force-based) of a joint of elastic length `l`
+    /// (m), in the same axis order.
+    pub fn bushing_damping(&self, l: f64) -> [f64; 6] {
         let [a, s, r] = self.damping;
+        let a = self.axial_damping_n_s.map_or(a, |ba| ba / l);
         [a, s, s, r, r, r]
     }
 
     /// Submerged weight per metre (N/m).
     pub fn wet_weight_per_m(&self, g: f64) -> f64 {
         (self.mass_per_m - self.displaced_per_m) * g
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Given as the wire's BA, the axial dashpot divides by the joint's elastic
+    /// length as the spring does: c/k is the same on a half-length end joint, and
+    /// BA = c·20 m gives c on a 20 m joint. The other axes stay per joint.
+    #[test]
+    fn axial_damping_from_ba_scales_as_the_stiffness() {
+        let mut r = RopeProps {
+            diameter_m: 0.032,
+            area_m2: 8.0425e-4,
+            e_pa: 1.4e11,
+            g_pa: 8.0e10,
+            mass_per_m: 4.0,
+            displaced_per_m: 0.8,
+            damping: [1000.0, 500.0, 10.0],
+            axial_damping_n_s: None,
+        };
+        assert_eq!(r.bushing_damping(10.0), r.bushing_damping(20.0));
+        r.axial_damping_n_s = Some(2.0e4);
+        let (full, half) = (r.bushing_damping(20.0), r.bushing_damping(10.0));
+        assert_eq!(full[0], 1000.0);
+        assert_eq!(half[0], 2000.0);
+        let ratio = |l: f64| r.bushing_damping(l)[0] / r.bushing_stiffness(l)[0];
+        assert!((ratio(10.0) / ratio(20.0) - 1.0).abs() < 1e-12);
+        assert_eq!(&half[1..], &full[1..]);
+        assert_eq!(full[1], 500.0);
     }
 }

@@ -136,13 +136,20 @@ impl Scene {
             }
         }
         let dmp = &r.damping;
-        v.range(
-            "rope.damping.axial_n_s_m",
-            dmp.axial_n_s_m,
-            0.0,
-            1e9,
-            "N·s/m",
-        );
+        match (dmp.axial_n_s_m, dmp.axial_n_s) {
+            (Some(c), None) => v.range("rope.damping.axial_n_s_m", c, 0.0, 1e9, "N·s/m"),
+            (None, Some(ba)) => v.range("rope.damping.axial_n_s", ba, 0.0, 1e11, "N·s"),
+            (Some(_), Some(_)) => v.problem(
+                "rope.damping.axial_n_s",
+                "given with rope.damping.axial_n_s_m: give one (axial_n_s_m, N·s/m, the same \
+                 on every joint; axial_n_s, N·s, the wire's BA, divided by each joint's length)",
+            ),
+            (None, None) => v.problem(
+                "rope.damping",
+                "no axial damping: give axial_n_s_m (N·s/m per joint, Table 3's C11) or \
+                 axial_n_s (N·s, the wire's BA as in MoorDyn)",
+            ),
+        }
         v.range(
             "rope.damping.shear_n_s_m",
             dmp.shear_n_s_m,
@@ -176,6 +183,9 @@ impl Scene {
         v.range("load.volume_m3", l.volume_m3, 0.0, 1e4, "m³");
         for (i, x) in l.size_m.iter().enumerate() {
             v.range(&format!("load.size_m[{i}]"), *x, 0.01, 100.0, "m");
+        }
+        if let Some(h) = l.attachment_height_m {
+            v.range("load.attachment_height_m", h, 0.0, 100.0, "m");
         }
         v.range(
             "load.drag_coefficient_x",

@@ -24,12 +24,24 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
     {
         let r = s.rope_props();
         let impedance = (r.ea() * r.mass_per_m).sqrt();
-        let c = s.rope.damping.axial_n_s_m;
+        // The largest joint damping: BA over the shortest joint, an end joint of
+        // half the shortest segment.
+        let seg = &s.rope.segments;
+        let (field, c) = match s.rope.damping.axial_n_s {
+            Some(ba) => (
+                "rope.damping.axial_n_s",
+                ba / (0.5 * seg.fine_length_m.min(seg.coarse_length_m)),
+            ),
+            None => (
+                "rope.damping.axial_n_s_m",
+                s.rope.damping.axial_n_s_m.unwrap_or(0.0),
+            ),
+        };
         if c > MAX_RAPIER_AXIAL_DAMPING_PER_IMPEDANCE * impedance {
             p.push((
-                "rope.damping.axial_n_s_m".into(),
+                field.into(),
                 format!(
-                    "{c} N·s/m is more than rapier's joints damp correctly: above the rope's \
+                    "{c:.0} N·s/m on a joint is more than rapier's joints damp correctly: above the rope's \
                      √(EA·m) = {impedance:.0} N·s/m they over-damp the line (6 % at 2.3×, twice \
                      the damping at 4.7×); use line_solver = \"direct\" or less damping"
                 ),
@@ -54,7 +66,8 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
             ));
         }
     }
-    let half_height = s.load.size_m[2] / 2.0;
+    // The box's top above the line's end.
+    let top_above_end = s.load.size_m[2] / 2.0 - s.load.attachment_height();
     match &s.bare_line {
         Some(b) => {
             let w = std::f64::consts::TAU / b.period_s;
@@ -73,7 +86,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                     ),
                 ));
             }
-            let load_top = b.top_z_m - s.rope.length_m + half_height;
+            let load_top = b.top_z_m - s.rope.length_m + top_above_end;
             if load_top > 0.0 {
                 p.push((
                     "rope.length_m".into(),
@@ -130,7 +143,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                     ));
                 }
             }
-            let load_top = b.z - s.rope.length_m + half_height;
+            let load_top = b.z - s.rope.length_m + top_above_end;
             if b.z > 0.0 && load_top > 0.0 {
                 p.push((
                     "rope.length_m".into(),

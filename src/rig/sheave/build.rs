@@ -240,7 +240,7 @@ impl SheaveRope {
             k[5] *= spec.bending_scale;
             k
         };
-        let damping = spec.rope.bushing_damping();
+        let damping = |j: usize| spec.rope.bushing_damping(elastic(j));
         // Local +Y of every body points back along the path (towards A) and local
         // +Z along the axle (world +y), so neighbours differ by bending only: no
         // spurious twist preloads the stiff torsion springs.
@@ -348,7 +348,7 @@ impl SheaveRope {
                         drum_pose.rotation.inverse() * rot_of(0),
                         elastic(0),
                         stiff(0),
-                        damping,
+                        damping(0),
                     )
                 }
                 _ => make_joint(
@@ -359,7 +359,7 @@ impl SheaveRope {
                     anchor,
                     elastic(k),
                     stiff(k),
-                    damping,
+                    damping(k),
                 ),
             };
             joints.push(joint);
@@ -381,7 +381,7 @@ impl SheaveRope {
             Vector::ZERO,
             elastic(n),
             stiff(n),
-            damping,
+            damping(n),
         ));
         if direct {
             // rapier fills in mass properties at the first step; the direct solve
