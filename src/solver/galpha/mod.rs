@@ -62,6 +62,16 @@ struct Body {
     hydro: Hydro,
 }
 
+/// The state at a step's start, kept while the step may be redone as halves.
+#[derive(Debug, Clone)]
+struct Saved {
+    s0: Vec<State>,
+    vd0: Vec<Vector6<f64>>,
+    a0: Vec<Vector6<f64>>,
+    vd_prev: Vec<Vector6<f64>>,
+    taut: Vec<bool>,
+}
+
 /// The line as one generalized-α system.
 pub struct GenAlphaLine {
     scheme: Scheme,
@@ -102,6 +112,8 @@ pub struct GenAlphaLine {
     event_step_s: f64,
     /// The step the factored tangent was built for (s).
     tangent_h: f64,
+    /// One saved start per depth of halving, allocated once.
+    saved: Vec<Saved>,
 }
 
 fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
@@ -225,6 +237,7 @@ impl GenAlphaLine {
             stats: [0; 4],
             tangent_h: 0.0,
             event_step_s: 2.0 / omega_max,
+            saved: Vec::new(),
             bodies,
         }
     }
@@ -407,26 +420,20 @@ impl GenAlphaLine {
     /// on the cubic through its ends' positions and velocities.
     fn span(&mut self, top0: State, top1: State, h: f64, depth: u32) -> Result<(), String> {
         self.h = h;
-        let saved = (
-            self.s0.clone(),
-            self.vd0.clone(),
-            self.a0.clone(),
-            self.vd_prev.clone(),
-        );
-        let taut = self.taut.clone();
+        self.save(depth as usize);
         let res = self.solve_step(top1);
         // A joint switching within a step long against its axial mode: the
         // unilateral spring's energy error there grows with (ωh)² and, many
         // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
-        let event = res.is_ok() && h > self.event_step_s && self.taut != taut;
+        let event =
+            res.is_ok() && h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
         match res {
             Ok(()) if !event || depth >= MAX_HALVINGS => {
                 self.commit();
                 Ok(())
             }
             _ if depth < MAX_HALVINGS => {
-                (self.s0, self.vd0, self.a0, self.vd_prev) = saved;
-                self.taut = taut;
+                self.restore(depth as usize);
                 self.stats[3] += 1;
                 let mid = State {
                     x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
@@ -440,6 +447,36 @@ impl GenAlphaLine {
             Ok(()) => unreachable!("a switching step at the last halving is kept"),
             Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
         }
+    }
+
+    /// Keeps the step's start at `depth` (no allocation after the first time).
+    fn save(&mut self, depth: usize) {
+        if self.saved.len() <= depth {
+            self.saved.push(Saved {
+                s0: self.s0.clone(),
+                vd0: self.vd0.clone(),
+                a0: self.a0.clone(),
+                vd_prev: self.vd_prev.clone(),
+                taut: self.taut.clone(),
+            });
+            return;
+        }
+        let k = &mut self.saved[depth];
+        k.s0.copy_from_slice(&self.s0);
+        k.vd0.copy_from_slice(&self.vd0);
+        k.a0.copy_from_slice(&self.a0);
+        k.vd_prev.copy_from_slice(&self.vd_prev);
+        k.taut.copy_from_slice(&self.taut);
+    }
+
+    /// Puts back the step's start kept at `depth`.
+    fn restore(&mut self, depth: usize) {
+        let k = &self.saved[depth];
+        self.s0.copy_from_slice(&k.s0);
+        self.vd0.copy_from_slice(&k.vd0);
+        self.a0.copy_from_slice(&k.a0);
+        self.vd_prev.copy_from_slice(&k.vd_prev);
+        self.taut.copy_from_slice(&k.taut);
     }
 
     /// The converged iterate becomes the state at the step's start.
