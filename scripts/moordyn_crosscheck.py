@@ -1147,9 +1147,16 @@ def notes(md, half, ahc, kinds, refs):
         + " mm in ahcsim, and both codes' figures move with the segment length (by hand, "
         "with 10 m segments in both: MoorDyn's max 217.6 kN and range 2.46 m, 9 % above its "
         "own at 20 m; ahcsim's 234.7 kN, 2.745 m): a parametric lateral response that 20 m "
-        "segments do not resolve in either code. H4 is chaotic: the 1-D references' figures "
-        "change with the step of a converged RK4 (the table above), so its tolerance carries "
-        "that change. Issue 18 stays open on these.\n"
+        "segments do not resolve in either code. The same shows on a taut line swayed 0.3 m "
+        "at the top at 1.5 s (by hand): the load's sway with 20 / 10 / 5 m segments is 19.2 / "
+        "13.7 / 11.95 mm in ahcsim (11.1 mm at 2.5 m) and 2.9 / 5.2 / 7.4 mm in MoorDyn (at "
+        "2.5 m and dtM 0.05 ms MoorDyn's run blew up), both moving to about 10–11 mm. H4 is "
+        "chaotic: the 1-D references' figures change with the step of a converged RK4 (the "
+        "table above), so its tolerance carries that change. A slack top-hung case is not "
+        "gated for the same reason: on H5 hung by its top face MoorDyn's Body gives a heave "
+        "range of 3.71 m at dtM 0.5 ms and 4.29 m at 0.25 ms (max 325 and 315 kN); ahcsim "
+        "3.54 m at dt 0.5 ms and 4.38 m at 2 ms (317 and 361 kN), by hand. Issue 18 stays "
+        "open on these.\n"
     )
     return "".join(out)
 
