@@ -350,19 +350,27 @@ def reference_run(ref_binary, key, mode, dt):
     return hist.figures(c)
 
 
+# The cases whose axial chain is the same (the top-hung ones are their point
+# twins in 1-D): the reference runs once for each such problem.
+AXIAL_TWIN = {c.key: next(d.key for d in CASES if d[2:9] == c[2:9]) for c in CASES}
+
+
+def reference_gap_and_change(refs, f):
+    """Figure `f` of the 1-D references: the gap between the two discretizations
+    (the finer step of each) and the larger change of one with its step."""
+    gap = abs(refs[(1, REF_DT[1])][f] - refs[(0, REF_DT[1])][f])
+    change = max(abs(refs[(mode, REF_DT[0])][f] - refs[(mode, REF_DT[1])][f])
+                 for mode in (0, 1))
+    return gap, change
+
+
 def reference_allowance(refs, m):
     """Per figure, what the 1-D references say no comparison of the two codes at
-    these segments can resolve: the gap between the two discretizations (the
-    finer step of each) plus each one's change with its step (a figure that
-    changes with the step of a converged RK4 is not determined: chaos). Relative
-    to MoorDyn's figure `m`, the minimum in N."""
-    out = {}
-    for f in FIGURES:
-        gap = abs(refs[(1, REF_DT[1])][f] - refs[(0, REF_DT[1])][f])
-        spread = max(abs(refs[(mode, REF_DT[0])][f] - refs[(mode, REF_DT[1])][f])
-                     for mode in (0, 1))
-        out[f] = (gap + spread) / (1.0 if f == "min" else abs(m[f]))
-    return out
+    these segments can resolve: the gap plus the change with the step (a figure
+    that changes with the step of a converged RK4 is not determined: chaos).
+    Relative to MoorDyn's figure `m`, the minimum in N."""
+    return {f: sum(reference_gap_and_change(refs, f)) / (1.0 if f == "min" else abs(m[f]))
+            for f in FIGURES}
 
 
 # ---------------------------------------------------------------------- ahcsim
@@ -638,7 +646,8 @@ def main():
     # step (its own convergence); ahcsim once per solver and case. The costliest
     # runs first, so that the pool's workers finish together.
     todo = [("md", c.key, dtm) for c in CASES for dtm in (DTM, DTM / 2)]
-    todo += [("ref", c.key, (mode, dt)) for c in CASES for mode in (0, 1) for dt in REF_DT]
+    todo += [("ref", k, (mode, dt)) for k in sorted(set(AXIAL_TWIN.values()))
+             for mode in (0, 1) for dt in REF_DT]
     todo += [("ah", c, key) for key, *_, cases in SOLVER.values() for c in cases]
     todo.sort(key=lambda j: -job_cost(j))
     md, half, ahc = {}, {}, {}
@@ -658,7 +667,9 @@ def main():
         for fut in concurrent.futures.as_completed(futures):
             job = futures[fut]
             if job[0] == "ref":
-                refs[job[1]][job[2]] = fut.result()
+                for k, twin in AXIAL_TWIN.items():
+                    if twin == job[1]:
+                        refs[k][job[2]] = fut.result()
                 continue
             if job[0] == "md":
                 figs, wall, cpu = fut.result()
@@ -866,7 +877,7 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary,
             fine = (r[(0, REF_DT[1])], r[(1, REF_DT[1])])
 
             def cell(f, scale, fmt):
-                ch = max(abs(r[(mo, REF_DT[0])][f] - r[(mo, REF_DT[1])][f]) for mo in (0, 1))
+                ch = reference_gap_and_change(r, f)[1]
                 return (f"{fine[0][f] / scale:{fmt}} / {fine[1][f] / scale:{fmt}} "
                         f"({ch / scale:{fmt}})")
             if kinds[c.key] == "slack":

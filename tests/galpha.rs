@@ -44,6 +44,25 @@ fn undamped(s: &mut Scene) {
     s.load.drag_coefficient_z = 0.0;
 }
 
+/// Sets every body of a `length` m line moving in the fixed-top rod's first
+/// axial mode, sin βx, `v0` m/s at the load.
+fn first_mode_kick(length: f64, beta: f64, v0: f64) -> impl FnOnce(&mut FlexibleSim) {
+    move |sim| {
+        let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
+        for h in crate::common::line_bodies(sim) {
+            let b = &mut sim.rig.world.bodies[h];
+            let x = (top_z - b.translation().z).min(length);
+            let v = -v0 * (beta * x).sin() / (beta * length).sin();
+            b.set_linvel(Vector::new(0.0, 0.0, v), true);
+        }
+    }
+}
+
+/// The load's heave from its static height (m).
+fn load_heave(sim: &FlexibleSim) -> f64 {
+    sim.rig.world.bodies[sim.rig.load].translation().z - sim.rig.load_static_z
+}
+
 /// An undamped taut 1000 m line (50 segments; no drag, no dashpots), ρ∞ = 1
 /// (no numerical dissipation), dt 20 ms, set ringing in its first axial mode
 /// (every body's velocity in the continuous rod's mode shape sin βx, 5 cm/s at
@@ -70,20 +89,12 @@ fn undamped_taut_line_keeps_period_and_amplitude_at_20_ms() {
     let tip = M + s.load.added_mass_coefficient * RHO * V;
     let beta = first_root(mu * length / tip) / length;
     let period = 2.0 * PI / (beta * (ea / mu).sqrt());
-    let v0 = 0.05;
-    let kick = |sim: &mut FlexibleSim| {
-        let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
-        for h in crate::common::line_bodies(sim) {
-            let b = &mut sim.rig.world.bodies[h];
-            let x = (top_z - b.translation().z).min(length);
-            let v = -v0 * (beta * x).sin() / (beta * length).sin();
-            b.set_linvel(Vector::new(0.0, 0.0, v), true);
-        }
-    };
-    let heave = |sim: &FlexibleSim| {
-        sim.rig.world.bodies[sim.rig.load].translation().z - sim.rig.load_static_z
-    };
-    let (t, z) = kicked(&s, 51.0 * period, kick, heave);
+    let (t, z) = kicked(
+        &s,
+        51.0 * period,
+        first_mode_kick(length, beta, 0.05),
+        load_heave,
+    );
     let (measured, crossings) = mean_period(&t, &z);
     let p: Vec<f64> = peaks(&z.iter().map(|x| -x).collect::<Vec<_>>());
     let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
@@ -132,20 +143,13 @@ fn axial_dashpot_from_ba_damps_the_first_mode_at_rayleigh_s_ratio() {
     s.simulation.rho_infinity = 1.0;
     s.simulation.dt_s = 0.002;
     s.simulation.output_interval_s = 0.002;
-    let kick = |sim: &mut FlexibleSim| {
-        let top_z = sim.rig.world.bodies[sim.rig.top].translation().z;
-        for h in crate::common::line_bodies(sim) {
-            let b = &mut sim.rig.world.bodies[h];
-            let x = (top_z - b.translation().z).min(length);
-            let v = -0.05 * (beta * x).sin() / (beta * length).sin();
-            b.set_linvel(Vector::new(0.0, 0.0, v), true);
-        }
-    };
-    let heave = |sim: &FlexibleSim| {
-        sim.rig.world.bodies[sim.rig.load].translation().z - sim.rig.load_static_z
-    };
     let periods = 12.0;
-    let (_, z) = kicked(&s, (periods + 0.5) * 2.0 * PI / omega, kick, heave);
+    let (_, z) = kicked(
+        &s,
+        (periods + 0.5) * 2.0 * PI / omega,
+        first_mode_kick(length, beta, 0.05),
+        load_heave,
+    );
     let p: Vec<f64> = peaks(&z.iter().map(|x| -x).collect::<Vec<_>>());
     let k = p.len() - 1;
     let measured = (p[0] / p[k]).ln() / (2.0 * PI * k as f64);

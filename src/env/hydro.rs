@@ -68,11 +68,11 @@ pub enum DragLaw {
 }
 
 impl DragLaw {
-    /// The speed that multiplies component `vi` of velocity `v` (m/s).
-    pub fn speed(self, vi: f64, v: &[f64]) -> f64 {
+    /// The speed that multiplies each component of velocity `v` (m/s).
+    pub fn speeds<const N: usize>(self, v: [f64; N]) -> [f64; N] {
         match self {
-            DragLaw::PerAxis => vi.abs(),
-            DragLaw::Vector => v.iter().map(|x| x * x).sum::<f64>().sqrt(),
+            DragLaw::PerAxis => v.map(f64::abs),
+            DragLaw::Vector => [v.iter().map(|x| x * x).sum::<f64>().sqrt(); N],
         }
     }
 }
@@ -96,12 +96,11 @@ pub struct LoadHydro {
 /// x coefficients also on y), plus the upward force A·g that cancels the gravity
 /// rapier applies to the added mass it carries as extra inertia.
 pub fn load_force(w: &Water, h: &LoadHydro, v: Vector) -> Vector {
-    let all = [v.x, v.y, v.z];
-    let s = |vi: f64| h.drag_law.speed(vi, &all);
+    let [sx, sy, sz] = h.drag_law.speeds([v.x, v.y, v.z]);
     Vector::new(
-        -h.drag_x * s(v.x) * v.x,
-        -h.drag_x * s(v.y) * v.y,
-        w.rho * w.g * h.volume_m3 + h.added_mass_kg * w.g - h.drag_z * s(v.z) * v.z,
+        -h.drag_x * sx * v.x,
+        -h.drag_x * sy * v.y,
+        w.rho * w.g * h.volume_m3 + h.added_mass_kg * w.g - h.drag_z * sz * v.z,
     )
 }
 

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use super::Scene;
 use crate::contact::SheaveGeometry;
-use crate::rope::RopeProps;
+use crate::rope::{AxialDamping, RopeProps};
 
 impl Scene {
     /// The rope's section and material properties.
@@ -18,12 +18,12 @@ impl Scene {
             g_pa: r.shear_modulus_pa,
             mass_per_m: r.mass_per_length_kg_m,
             displaced_per_m: self.simulation.water_density_kg_m3 * PI * r.diameter_m.powi(2) / 4.0,
-            axial_damping_n_s: r.damping.axial_n_s,
-            damping: [
-                r.damping.axial_n_s_m.unwrap_or(0.0),
-                r.damping.shear_n_s_m,
-                r.damping.rotational_n_m_s_rad,
-            ],
+            // Validation leaves exactly one of the two.
+            axial_damping: match (r.damping.axial_n_s, r.damping.axial_n_s_m) {
+                (Some(ba), _) => AxialDamping::Wire(ba),
+                (None, c) => AxialDamping::PerJoint(c.unwrap_or(0.0)),
+            },
+            damping: [r.damping.shear_n_s_m, r.damping.rotational_n_m_s_rad],
         }
     }
 

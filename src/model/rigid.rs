@@ -114,8 +114,8 @@ impl<'a> RigidModel<'a> {
             bk.v.x + ld * e_r[0] + l * beta_d * e_b[0],
             bk.v.z + ld * e_r[1] + l * beta_d * e_b[1],
         ];
-        let s = |vi: f64| p.drag_law.speed(vi, &v);
-        let drag = [-p.drag_x * s(v[0]) * v[0], -p.drag_z * s(v[1]) * v[1]];
+        let [sx, sz] = p.drag_law.speeds(v);
+        let drag = [-p.drag_x * sx * v[0], -p.drag_z * sz * v[1]];
         let inertia = p.mass_kg + p.added_mass_kg;
         let wet_weight = (p.mass_kg - p.displaced_kg) * p.g;
         // Eq 8: generalized force of load drag plus the rope's distributed drag.

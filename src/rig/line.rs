@@ -10,7 +10,7 @@ use rapier3d_f64::prelude::*;
 
 use super::body::q0;
 use super::bushing::LineSolver;
-use super::bushing::{JointAxial, RopeJoint, joint_axial, make_joint};
+use super::bushing::{JointAxial, RopeJoint, axial_force, joint_axial, make_joint};
 use crate::env::hydro::{LoadHydro, RopeDrag, Water, load_force, segment_force};
 use crate::rope::RopeProps;
 use crate::rope::plan::{SegmentPlan, segment_lengths};
@@ -338,7 +338,7 @@ impl Rig {
         {
             let axis = top.rotation() * jt.bushing.axis_upper;
             a.rate_m_s += (top.linvel() - v).dot(axis);
-            a.tension_n = crate::rig::bushing::axial_force(&jt.bushing, a.stretch_m, a.rate_m_s);
+            a.tension_n = axial_force(&jt.bushing, a.stretch_m, a.rate_m_s);
         }
         a
     }

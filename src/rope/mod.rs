@@ -4,4 +4,4 @@
 pub mod plan;
 pub mod props;
 
-pub use props::RopeProps;
+pub use props::{AxialDamping, RopeProps};

@@ -17,12 +17,30 @@ pub struct RopeProps {
     pub mass_per_m: f64,
     /// Displaced water per metre, ρπd²/4.
     pub displaced_per_m: f64,
-    /// Bushing damping per joint: axial (N·s/m), shear (N·s/m), rotational
-    /// (N·m·s/rad).
-    pub damping: [f64; 3],
-    /// The axial damping as the wire's BA (N·s), divided by each joint's elastic
-    /// length; replaces `damping[0]` where given.
-    pub axial_damping_n_s: Option<f64>,
+    /// The axial dashpot.
+    pub axial_damping: AxialDamping,
+    /// Bushing damping per joint: shear (N·s/m), rotational (N·m·s/rad).
+    pub damping: [f64; 2],
+}
+
+/// How the axial dashpot is given (`rope.damping`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AxialDamping {
+    /// The same on every joint (N·s/m; Table 3's C11, `axial_n_s_m`).
+    PerJoint(f64),
+    /// The wire's BA (N·s, force per unit strain rate; MoorDyn's, `axial_n_s`):
+    /// a joint of elastic length l gets BA / l, as its stiffness is EA / l.
+    Wire(f64),
+}
+
+impl AxialDamping {
+    /// The dashpot of a joint of elastic length `l` (m), N·s/m.
+    pub fn of_joint(self, l: f64) -> f64 {
+        match self {
+            AxialDamping::PerJoint(c) => c,
+            AxialDamping::Wire(ba) => ba / l,
+        }
+    }
 }
 
 impl RopeProps {
@@ -51,9 +69,8 @@ impl RopeProps {
     /// Bushing damping (Table 3, force-based) of a joint of elastic length `l`
     /// (m), in the same axis order.
     pub fn bushing_damping(&self, l: f64) -> [f64; 6] {
-        let [a, s, r] = self.damping;
-        let a = self.axial_damping_n_s.map_or(a, |ba| ba / l);
-        [a, s, s, r, r, r]
+        let [s, r] = self.damping;
+        [self.axial_damping.of_joint(l), s, s, r, r, r]
     }
 
     /// Submerged weight per metre (N/m).
@@ -78,11 +95,11 @@ mod tests {
             g_pa: 8.0e10,
             mass_per_m: 4.0,
             displaced_per_m: 0.8,
-            damping: [1000.0, 500.0, 10.0],
-            axial_damping_n_s: None,
+            axial_damping: AxialDamping::PerJoint(1000.0),
+            damping: [500.0, 10.0],
         };
         assert_eq!(r.bushing_damping(10.0), r.bushing_damping(20.0));
-        r.axial_damping_n_s = Some(2.0e4);
+        r.axial_damping = AxialDamping::Wire(2.0e4);
         let (full, half) = (r.bushing_damping(20.0), r.bushing_damping(10.0));
         assert_eq!(full[0], 1000.0);
         assert_eq!(half[0], 2000.0);

@@ -2,6 +2,7 @@
 
 use crate::input::a_frame_points;
 use crate::input::{Scene, TopMotion};
+use crate::rope::AxialDamping;
 
 use super::Problems;
 
@@ -24,18 +25,15 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
     {
         let r = s.rope_props();
         let impedance = (r.ea() * r.mass_per_m).sqrt();
-        // The largest joint damping: BA over the shortest joint, an end joint of
-        // half the shortest segment.
-        let seg = &s.rope.segments;
-        let (field, c) = match s.rope.damping.axial_n_s {
-            Some(ba) => (
-                "rope.damping.axial_n_s",
-                ba / (0.5 * seg.fine_length_m.min(seg.coarse_length_m)),
-            ),
-            None => (
-                "rope.damping.axial_n_s_m",
-                s.rope.damping.axial_n_s_m.unwrap_or(0.0),
-            ),
+        // The largest joint dashpot: on the shortest joint (no joint is shorter
+        // than half the shortest segment, an end joint's length).
+        let shortest = crate::rope::plan::segment_lengths(&s.rope.segments, s.rope.length_m)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        let c = r.axial_damping.of_joint(shortest / 2.0);
+        let field = match r.axial_damping {
+            AxialDamping::Wire(_) => "rope.damping.axial_n_s",
+            AxialDamping::PerJoint(_) => "rope.damping.axial_n_s_m",
         };
         if c > MAX_RAPIER_AXIAL_DAMPING_PER_IMPEDANCE * impedance {
             p.push((

@@ -425,28 +425,26 @@ impl GenAlphaLine {
         // A joint switching within a step long against its axial mode: the
         // unilateral spring's energy error there grows with (ωh)² and, many
         // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
-        let event =
-            res.is_ok() && h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
-        match res {
-            Ok(()) if !event || depth >= MAX_HALVINGS => {
-                self.commit();
-                Ok(())
-            }
-            _ if depth < MAX_HALVINGS => {
-                self.restore(depth as usize);
-                self.stats[3] += 1;
-                let mid = State {
-                    x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
-                    q: top0.q.slerp(&top1.q, 0.5),
-                    v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
-                    w: (top0.w + top1.w) * 0.5,
-                };
-                self.span(top0, mid, h / 2.0, depth + 1)?;
-                self.span(mid, top1, h / 2.0, depth + 1)
-            }
-            Ok(()) => unreachable!("a switching step at the last halving is kept"),
-            Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
+        let event = h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
+        if depth >= MAX_HALVINGS || (res.is_ok() && !event) {
+            return match res {
+                Ok(()) => {
+                    self.commit();
+                    Ok(())
+                }
+                Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
+            };
         }
+        self.restore(depth as usize);
+        self.stats[3] += 1;
+        let mid = State {
+            x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
+            q: top0.q.slerp(&top1.q, 0.5),
+            v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
+            w: (top0.w + top1.w) * 0.5,
+        };
+        self.span(top0, mid, h / 2.0, depth + 1)?;
+        self.span(mid, top1, h / 2.0, depth + 1)
     }
 
     /// Keeps the step's start at `depth` (no allocation after the first time).
