@@ -549,7 +549,7 @@ GA_LATERAL = ("slack, seeded: the lateral response of the 20 m segments differs;
               "lateral seed it agrees within 0.1 % (run by hand), and MoorDyn's own max and "
               "range change by 9 % from 20 to 10 m segments (run by hand)")
 GA_SNAP_STEP = ("slack with violent snaps (the top at 2.6 g): the step; with no lateral seed "
-                "at dt 2 ms max -16 %, range -10 %, at 0.5 ms within 0.6 % (run by hand)")
+                "at dt 2 ms max -24 % (an earlier build, differing there only in rounding, -16 %: the snaps at 2 ms move with round-off), at 0.5 ms within 0.6 % (scripts/crosscheck_by_hand.py)")
 GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
                  "of the step (a step in which a joint turns slack or taut is redone as "
                  "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
@@ -866,9 +866,10 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary,
             "larger change is added to each tolerance (the tolerance column: issue 18's + "
             "this). Measured by hand on the public case, both discretizations converge to "
             "one answer as the segments shorten (max / min / range at 20, 10, 5, 2.5 m: "
-            "MoorDyn's 177.9 / 3.11 / 0.767, 168.9 / 4.49 / 0.762, 167.2 / 4.27 / 0.762, "
-            "167.1 / 4.33 / 0.762; ahcsim's 179.3 / 6.73 / 0.758, 168.9 / 4.58 / 0.762, "
-            "167.2 / 4.39 / 0.762, 167.1 / 4.37 / 0.762; kN, kN, m).\n\n"
+            "MoorDyn's 178.2 / 3.45 / 0.767, 169.1 / 4.66 / 0.762, 167.3 / 4.36 / 0.762, "
+            "167.1 / 4.37 / 0.762; ahcsim's 179.3 / 6.73 / 0.758, 168.9 / 4.58 / 0.762, "
+            "167.2 / 4.39 / 0.762, 167.1 / 4.37 / 0.762; kN, kN, m; RK4 at 0.025 ms, the "
+            "last argument of `axial_reference` the segment length, c = 21224 N·s / it).\n\n"
             "| case | kind | max (kN): MoorDyn's / ahcsim's (step change) | min (kN) | mean (kN) "
             "| heave range (m) | added to the tolerance |\n|---|---|---|---|---|---|---|\n"
         )
@@ -1132,7 +1133,7 @@ def notes(md, half, ahc, kinds, refs):
     out.append(
         "**What the slack disagreements were.** Until this version the generalized-α solver "
         "failed five of the eight slack cases at dt 2 ms (H5's heave range +63 %). Found by "
-        "hand (runs not made by this script), four differences of the two models, not of the "
+        "hand (`scripts/crosscheck_by_hand.py` reruns every figure marked so on the current code; those of the old laws came from the builds of the time), four differences of the two models, not of the "
         "solver, and each removed: (1) the load. ahcsim's box hung by its top face, a "
         "pendulum about that point coupled to the line's sway; MoorDyn's load was a point. "
         "MoorDyn's own Body hung the same way (0.75 m above its centre, the same inertia, no "
@@ -1149,8 +1150,8 @@ def notes(md, half, ahc, kinds, refs):
         "and ahcsim with no lateral seed agrees with MoorDyn on 0.5 m / 1.5 s within 0.1 %. "
         "(4) The reported tension of a slack joint left out its dashpot's pull.\n\n"
         "**What is left.** 1.5 m / 1.5 s at dt 2 ms (the top at 2.6 g): the step. With no "
-        "lateral seed, at dt 2 ms max −16 %, mean −4.6 %, range −9.6 %; at 0.5 ms −0.6 %, "
-        "+0.2 %, +0.1 % (by hand): the scheme's error on the snaps' segment-scale waves "
+        "lateral seed, at dt 2 ms max −24 %, mean −1.5 %, range −2.2 % (an earlier build, differing there only in rounding: −16 %, −4.6 %, −9.6 %); at 0.5 ms −0.6 %, "
+        "+0.2 %, +0.1 % (`scripts/crosscheck_by_hand.py`, `--lateral 0`): the scheme's error on the snaps' segment-scale waves "
         "(2c/l = 530 rad/s, ωh = 1.06 at 2 ms). 0.5 m / 1.5 s, seeded: the line's lateral "
         "response. With no seed it agrees within 0.1 %; seeded, the load's lateral offset is "
         f"{1e3 * md['0.5 m / 1.5 s']['lateral']:.0f} mm in MoorDyn and "

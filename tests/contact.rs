@@ -980,7 +980,7 @@ fn spin_up(solver: Solver) {
     let (t, pull, h) = (2000.0, 100.0, 0.001);
     let mut s = pulled_spec(solver, 0.3, true, 1.5, t);
     s.bending_scale = 1e-5;
-    s.rope.damping[2] = 0.0;
+    s.rope.rotational_damping_n_m_s_rad = 0.0;
     s.dt_s = h;
     let scene = ahcsim::Scene::load(&root().join("scenes/bare/line-1000m-still.toml")).unwrap();
     let hand = groove_by_hand(&scene);

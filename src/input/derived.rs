@@ -23,7 +23,8 @@ impl Scene {
                 (Some(ba), _) => AxialDamping::Wire(ba),
                 (None, c) => AxialDamping::PerJoint(c.unwrap_or(0.0)),
             },
-            damping: [r.damping.shear_n_s_m, r.damping.rotational_n_m_s_rad],
+            shear_damping_n_s_m: r.damping.shear_n_s_m,
+            rotational_damping_n_m_s_rad: r.damping.rotational_n_m_s_rad,
         }
     }
 

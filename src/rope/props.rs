@@ -19,8 +19,10 @@ pub struct RopeProps {
     pub displaced_per_m: f64,
     /// The axial dashpot.
     pub axial_damping: AxialDamping,
-    /// Bushing damping per joint: shear (N·s/m), rotational (N·m·s/rad).
-    pub damping: [f64; 2],
+    /// Shear damping per joint (N·s/m).
+    pub shear_damping_n_s_m: f64,
+    /// Rotational damping per joint (N·m·s/rad).
+    pub rotational_damping_n_m_s_rad: f64,
 }
 
 /// How the axial dashpot is given (`rope.damping`).
@@ -69,7 +71,7 @@ impl RopeProps {
     /// Bushing damping (Table 3, force-based) of a joint of elastic length `l`
     /// (m), in the same axis order.
     pub fn bushing_damping(&self, l: f64) -> [f64; 6] {
-        let [s, r] = self.damping;
+        let (s, r) = (self.shear_damping_n_s_m, self.rotational_damping_n_m_s_rad);
         [self.axial_damping.of_joint(l), s, s, r, r, r]
     }
 
@@ -96,7 +98,8 @@ mod tests {
             mass_per_m: 4.0,
             displaced_per_m: 0.8,
             axial_damping: AxialDamping::PerJoint(1000.0),
-            damping: [500.0, 10.0],
+            shear_damping_n_s_m: 500.0,
+            rotational_damping_n_m_s_rad: 10.0,
         };
         assert_eq!(r.bushing_damping(10.0), r.bushing_damping(20.0));
         r.axial_damping = AxialDamping::Wire(2.0e4);
