@@ -14,6 +14,7 @@ usage: crosscheck_by_hand.py AHCSIM_BINARY CASE [options]
   --top-hung  the load a box hung by its top face in both (MoorDyn's Body)
   --rot-drag  MoorDyn Body's rotational C_D·A (m^5, default 0; ahcsim has none)
   --sway M    the top's sway for CASE "sway" (default 0.3)
+  --tol M     ahcsim's simulation.step_tolerance_m (default none: every step dt)
 e.g. crosscheck_by_hand.py $CARGO_TARGET_DIR/release/ahcsim "1.5 m / 1.5 s" --lateral 0 --dt 0.0005
 """
 import argparse
@@ -37,6 +38,7 @@ ap.add_argument("--dtm", type=float, default=xc.DTM)
 ap.add_argument("--top-hung", action="store_true")
 ap.add_argument("--rot-drag", type=float, default=0.0)
 ap.add_argument("--sway", type=float, default=0.3)
+ap.add_argument("--tol", type=float, default=None)
 a = ap.parse_args()
 
 if a.case == "sway":
@@ -52,13 +54,16 @@ xc.CASE[case.key] = case
 xc.LATERAL, xc.SEG = a.lateral, a.seg
 xc.MD_BODY = xc.MD_BODY.replace("|0 {ca}", f"|{a.rot_drag:g} {{ca}}")
 xc.SOLVER["by-hand"] = ("by-hand", "by hand", a.dt, "generalized-alpha", [])
+if a.tol is not None:
+    xc.SOLVER_EXTRA["by-hand"] = f"\nstep_tolerance_m = {a.tol!r}"
 
 md = xc.moordyn_run(case.key, a.dtm)[0]
-ah, why, wall, _ = xc.ahcsim_run(a.binary, "by-hand", case.key)
+ah, why, wall, cpu = xc.ahcsim_run(a.binary, "by-hand", case.key)
 if ah is None:
     sys.exit(f"ahcsim: {why}")
 print(f"{case.key}: MoorDyn (dtM {a.dtm * 1e3:g} ms) / ahcsim (dt {a.dt * 1e3:g} ms), "
-      f"segments {a.seg:g} m, seed {a.lateral * 1e3:g} mm" + (", top-hung" if a.top_hung else ""))
+      f"segments {a.seg:g} m, seed {a.lateral * 1e3:g} mm" + (", top-hung" if a.top_hung else "")
+      + (f", tolerance {a.tol:g} m" if a.tol is not None else "") + f"; ahcsim {cpu:.1f} s CPU")
 for f, scale, unit in (("max", 1e3, "kN"), ("min", 1e3, "kN"), ("mean", 1e3, "kN"),
                        ("range", 1.0, "m"), ("lateral", 1e-3, "mm")):
     rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] else ""

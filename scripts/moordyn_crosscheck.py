@@ -433,11 +433,14 @@ ORIGINAL = [c.key for c in CASES if c.group == "original"]
 SOLVERS = [
     ("galpha-2ms", "generalized-alpha, dt 2 ms", 0.002, "generalized-alpha", ALL),
     ("galpha-20ms", "generalized-alpha, dt 20 ms", 0.02, "generalized-alpha", ALL),
+    ("galpha-tol", "generalized-alpha, dt 20 ms, step to 1e-5 m", 0.02, "generalized-alpha", ALL),
     ("rapier", "rapier's joints, dt 2 ms × 8 substeps", DT, None, ORIGINAL),
     ("direct-2ms", "direct, dt 2 ms", 0.002, "direct", ALL),
     ("direct-20ms", "direct, dt 20 ms", 0.02, "direct", ALL),
 ]
 SOLVER = {s[0]: s for s in SOLVERS}
+# Scene lines a solver adds to [simulation] (its step control).
+SOLVER_EXTRA = {"galpha-tol": "\nstep_tolerance_m = 1e-5"}
 # The step sweep behind the notes' statement on the order of the implicit solvers:
 # both at dt 5 and 10 ms as well, on two taut cases (2 and 20 ms are in the tables).
 SWEEP_CASES = ["0.5 m / 3.0 s", "H1"]
@@ -463,7 +466,7 @@ def ahcsim_run(binary, solver_key, key):
     else:
         # The implicit solves have no PGS iterations (a scene that sets them is
         # refused); ρ∞ is the default (0.8).
-        solver = f'line_solver = "{line_solver}"\nsubsteps = 1'
+        solver = f'line_solver = "{line_solver}"\nsubsteps = 1' + SOLVER_EXTRA.get(solver_key, "")
     text = SCENE.format(
         duration=case.duration, dt=dt, out_dt=dt, g=G, rho=RHO, solver=solver,
         amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
@@ -548,12 +551,14 @@ AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
 GA_LATERAL = ("slack, seeded: the lateral response of the 20 m segments differs; with no "
               "lateral seed it agrees within 0.1 % (run by hand), and MoorDyn's own max and "
               "range change by 9 % from 20 to 10 m segments (run by hand)")
-GA_SNAP_STEP = ("slack with violent snaps (the top at 2.6 g): the step; with no lateral seed "
-                "at dt 2 ms max -24 % (an earlier build, differing there only in rounding, -16 %: the snaps at 2 ms move with round-off), at 0.5 ms within 0.6 % (scripts/crosscheck_by_hand.py)")
+GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: with the 1 mm seed the "
+              "run at dt 0.5 ms is off as well (max -8.5 %, mean +3.8 %, range -5.0 %), with no "
+              "seed at 0.5 ms it agrees within 0.6 % (run by hand): the lateral response, as on "
+              "0.5 m / 1.5 s; with no seed at dt 2 ms max -24 %: the step")
 GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
                  "of the step (a step in which a joint turns slack or taut is redone as "
                  "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
-                 "completes)")
+                 "completes); the same dt with the step chosen to 1e-5 m passes (its rows)")
 EXPECTED_FAIL = {
     ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
     "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
@@ -587,10 +592,12 @@ EXPECTED_FAIL = {
     ("direct-20ms", "public"): AXIAL_SLACK,
     # The generalized-α solver on the slack cases (issue 18, open).
     ("galpha-2ms", "0.5 m / 1.5 s"): GA_LATERAL,
-    ("galpha-2ms", "1.5 m / 1.5 s"): GA_SNAP_STEP,
+    ("galpha-2ms", "1.5 m / 1.5 s"): GA_VIOLENT,
     ("galpha-20ms", "0.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
+    ("galpha-tol", "0.5 m / 1.5 s"): GA_LATERAL,
+    ("galpha-tol", "1.5 m / 1.5 s"): GA_VIOLENT,
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
 # load heave range (m), in steady state.
@@ -678,7 +685,7 @@ def main():
                 text = f"MoorDyn dtM {job[2] * 1e3:g} ms, {job[1]}: {fmt_figs(figs)}"
             else:
                 figs, why, wall, cpu = fut.result()
-                ahc[(job[2], job[1])] = (figs, why)
+                ahc[(job[2], job[1])] = (figs, why, cpu)
                 name = job[2]
                 text = f"{job[2]}, {job[1]}: {fmt_figs(figs) if figs else why}"
             print(f"{text} ({wall:.1f} s)", flush=True)
@@ -698,7 +705,7 @@ def main():
             allow = reference_allowance(refs[ck], m) if kind == "slack" else None
             expected = EXPECTED_FAIL.get((key, ck))
             name = f"{label}, {ck}"
-            a, why = ahc[(key, ck)]
+            a, why, _ = ahc[(key, ck)]
             tt = tol_text(tol, band, allow)
             if a is None:
                 # Numerical trouble (or any other exit) is a failure of the case;
@@ -1130,6 +1137,21 @@ def notes(md, half, ahc, kinds, refs):
             "It passes only with what the 1-D references cannot resolve added to issue 18's "
             "tolerances on " + "; ".join(allowed) + ".\n\n"
         )
+    tol_rows = {k: ahc[("galpha-tol", k)] for k in kinds}
+    tol_bad = [k for k in slack if tol_rows[k][0] is None
+               or ("galpha-tol", k) in EXPECTED_FAIL]
+    cpu = lambda key, ks: sum(ahc[(key, k)][2] for k in ks) / sum(CASE[k].duration for k in ks)
+    out.append(
+        "**The step chosen to a tolerance** (`simulation.step_tolerance_m = 1e-5`, dt 20 ms: "
+        "the solve takes dt/2^k, halving where the local error estimate (β − 1/6)·h²·|Δv̇| "
+        "is above the tolerance): it passes every taut and near-resonance case as dt 20 ms "
+        f"does, and {len(slack) - len(tol_bad)} of the {len(slack)} slack cases, all but "
+        + ", ".join(tol_bad) + f" (seeded, those fail at dt 2 ms, and at a fixed 0.5 ms by hand). CPU per simulated "
+        f"second on the slack cases: {1e3 * cpu('galpha-tol', slack):.0f} ms, against "
+        f"{1e3 * cpu('galpha-2ms', slack):.0f} ms at a fixed dt 2 ms; on the taut ones "
+        f"{1e3 * cpu('galpha-tol', taut):.1f} ms against {1e3 * cpu('galpha-20ms', taut):.1f} ms "
+        "at a fixed 20 ms (the estimate stays below the tolerance there).\n\n"
+    )
     out.append(
         "**What the slack disagreements were.** Until this version the generalized-α solver "
         "failed five of the eight slack cases at dt 2 ms (H5's heave range +63 %). Found by "
@@ -1149,10 +1171,17 @@ def notes(md, half, ahc, kinds, refs):
         "references agree on 1.5 m / 1.5 s within 1.3 % (they differed by 9 % on the range), "
         "and ahcsim with no lateral seed agrees with MoorDyn on 0.5 m / 1.5 s within 0.1 %. "
         "(4) The reported tension of a slack joint left out its dashpot's pull.\n\n"
-        "**What is left.** 1.5 m / 1.5 s at dt 2 ms (the top at 2.6 g): the step. With no "
-        "lateral seed, at dt 2 ms max −24 %, mean −1.5 %, range −2.2 % (an earlier build, differing there only in rounding: −16 %, −4.6 %, −9.6 %); at 0.5 ms −0.6 %, "
-        "+0.2 %, +0.1 % (`scripts/crosscheck_by_hand.py`, `--lateral 0`): the scheme's error on the snaps' segment-scale waves "
-        "(2c/l = 530 rad/s, ωh = 1.06 at 2 ms). 0.5 m / 1.5 s, seeded: the line's lateral "
+        "**What is left.** 1.5 m / 1.5 s (the top at 2.6 g), seeded: the lateral response "
+        "as on 0.5 m / 1.5 s below, not the step. Seeded at dt 0.5 ms it is off as well (max "
+        "−8.5 %, mean +3.8 %, range −5.0 %); with no lateral seed at 0.5 ms −0.6 %, +0.2 %, "
+        "+0.1 %, and at dt 2 ms max −24 %, mean −1.5 %, range −2.2 % (by hand, "
+        "`scripts/crosscheck_by_hand.py`, `--lateral 0`). It is also sensitive: two runs of "
+        "it with no seed whose load heave differs by 4e-6 m at 3.8 s differ by 1.1 cm at 16.7 s "
+        "(a fixed 0.25 ms step against dt 2 ms with the step chosen to 1e-8 m, by hand; 0.5 "
+        "against 0.25 ms: 8e-7 m, then 6e-5 m), so the "
+        "step's error in the taut spells between the snaps, which a local error control lets "
+        "through, moves its peaks. "
+        "0.5 m / 1.5 s, seeded: the line's lateral "
         "response. With no seed it agrees within 0.1 %; seeded, the load's lateral offset is "
         f"{1e3 * md['0.5 m / 1.5 s']['lateral']:.0f} mm in MoorDyn and "
         + (f"{1e3 * ga[2]['0.5 m / 1.5 s']['lateral']:.0f}" if ga[2]['0.5 m / 1.5 s'] else "—")

@@ -164,17 +164,24 @@ fn slack_wire_cannot_push_and_the_load_falls_freely() {
 /// the dashpot (measured −0.8 % and −1.0 % at 2 ms; generalized-α at 0.5 ms
 /// within 0.02 % of 2 ms); 3 % for the first-order direct solve, whose
 /// numerical damping takes a little more of the impact (measured −2.0 %).
+/// The generalized-α solve also at dt 20 ms choosing its own step to a
+/// tolerance of 1e-5 m, same 2 % (output every 20 ms: the peak, 0.27 s wide,
+/// is sampled within 0.2 %).
 #[test]
 fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
+    use ahcsim::input::LineSolver::{Direct, GeneralizedAlpha, Rapier};
     let (length, delta, tau, mass_kg) = (100.0, 0.6, 0.3, 30_000.0);
     let ca = 0.69;
     let mut bad = vec![];
-    for (name, solver, tol) in [
-        ("rapier", ahcsim::input::LineSolver::Rapier, 0.02),
-        ("direct", ahcsim::input::LineSolver::Direct, 0.03),
+    for (name, solver, dt, step_tolerance, tol) in [
+        ("rapier", Rapier, 0.002, None, 0.02),
+        ("direct", Direct, 0.002, None, 0.03),
+        ("generalized-alpha", GeneralizedAlpha, 0.002, None, 0.02),
         (
-            "generalized-alpha",
-            ahcsim::input::LineSolver::GeneralizedAlpha,
+            "generalized-alpha, controlled",
+            GeneralizedAlpha,
+            0.02,
+            Some(1e-5),
             0.02,
         ),
     ] {
@@ -186,6 +193,9 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
         let mut s = line(dir.path(), length, 10, RECORD_TOP);
         s.simulation.duration_s = 4.0;
         s.simulation.line_solver = solver;
+        s.simulation.dt_s = dt;
+        s.simulation.output_interval_s = dt.max(0.01);
+        s.simulation.step_tolerance_m = step_tolerance;
         s.load.added_mass_coefficient = ca;
         s.load.mass_kg = mass_kg;
         s.rope.damping.axial_n_s_m = Some(1.0e4);

@@ -45,6 +45,13 @@ pub struct Simulation {
     /// (ωh)³).
     #[serde(default = "default_rho_infinity")]
     pub rho_infinity: f64,
+    /// The local error allowed per step on any rope body's position (m) with
+    /// `line_solver = "generalized-alpha"`: the solve then chooses its own
+    /// step, dt_s/2^k (k ≤ 10), halving where the estimate is above it and
+    /// doubling back where it is well below; `dt_s` stays the step of
+    /// everything else (ship, controller, output). Unset: every step is dt_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_tolerance_m: Option<f64>,
 }
 
 /// ρ∞ = 0.8: the rope's resolved modes (the load's axial mode, ωh ≈ 0.007 at

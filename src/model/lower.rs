@@ -20,6 +20,7 @@ use crate::model::flexible::spec::{AhcSpec, FlexibleSpec, TopSpec};
 use crate::model::flexible::{self, FlexibleSim};
 use crate::model::rigid::RigidParams;
 use crate::observe::recorder::{SheaveStage, ShipStage, Stage, WinchStage};
+use crate::rig::GenAlphaSpec;
 use crate::rig::drum::{DrumBodySpec, SPEED_GAIN_N_M_S_RAD};
 use crate::rig::line::{LineSpec, LoadSpec, WorldSpec};
 use crate::rig::sheave::{DrumSpec, End, SheaveRopeSpec, tangent_angles};
@@ -139,7 +140,10 @@ pub fn line(scene: &Scene) -> LineSpec {
         plan: scene.rope.segments.clone(),
         length_m: scene.rope.length_m,
         prestretch: scene.rope.prestretch,
-        rho_infinity: sim.rho_infinity,
+        galpha: GenAlphaSpec {
+            rho_infinity: sim.rho_infinity,
+            step_tolerance_m: sim.step_tolerance_m,
+        },
         slack_damping: scene.rope.damping.in_slack,
         solver: sim.line_solver,
         water,

@@ -27,6 +27,16 @@ pub enum LineSolver {
     GeneralizedAlpha,
 }
 
+/// The settings of the generalized-α solve ([`LineSolver::GeneralizedAlpha`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenAlphaSpec {
+    /// Spectral radius at infinite frequency ρ∞, in [0, 1].
+    pub rho_infinity: f64,
+    /// The local error allowed per step on any body's position (m), when the
+    /// solve chooses its own step (dt/2^k, at most dt); `None`: the step is dt.
+    pub step_tolerance_m: Option<f64>,
+}
+
 const AXES: [JointAxis; 6] = [
     JointAxis::LinX,
     JointAxis::LinY,

@@ -9,7 +9,7 @@
 use rapier3d_f64::prelude::*;
 
 use super::body::q0;
-use super::bushing::LineSolver;
+use super::bushing::{GenAlphaSpec, LineSolver};
 use super::bushing::{JointAxial, RopeJoint, axial_force, joint_axial, make_joint};
 use crate::env::hydro::{LoadHydro, RopeDrag, Water, load_force, segment_force};
 use crate::rope::RopeProps;
@@ -67,9 +67,9 @@ pub struct LineSpec {
     pub length_m: f64,
     /// Whether the line starts stretched to static equilibrium.
     pub prestretch: bool,
-    /// The generalized-α solve's spectral radius at infinite frequency ρ∞
-    /// (used with [`LineSolver::GeneralizedAlpha`]).
-    pub rho_infinity: f64,
+    /// The generalized-α solve's settings (used with
+    /// [`LineSolver::GeneralizedAlpha`]).
+    pub galpha: GenAlphaSpec,
     /// Whether a slack joint keeps its axial dashpot (MoorDyn's convention).
     pub slack_damping: bool,
     /// Who solves the bushings: rapier's joints, or the implicit solve (then they
@@ -116,8 +116,8 @@ pub struct Rig {
     pub implicit: bool,
     /// Who solves the line.
     pub solver: LineSolver,
-    /// The generalized-α solve's ρ∞.
-    pub rho_infinity: f64,
+    /// The generalized-α solve's settings.
+    pub galpha: GenAlphaSpec,
     /// The top's velocity at the end of the next step (m/s), when the driver
     /// knows it ([`Rig::set_top_motion`]); else the solve takes the mean over
     /// the step from the target pose.
@@ -319,7 +319,7 @@ impl Rig {
             } else {
                 LineSolver::Rapier
             },
-            rho_infinity: spec.rho_infinity,
+            galpha: spec.galpha,
             top_velocity: None,
         }
     }

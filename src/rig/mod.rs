@@ -11,7 +11,7 @@ pub mod sheave;
 
 pub use body::{BodyMotion, axle_angle_rad, axle_speed_rad_s, body_motion, q0, substep_s};
 pub use bushing::{
-    JointAxial, LineSolver, RopeJoint, joint_axial, joint_solver_tension, make_joint,
+    GenAlphaSpec, JointAxial, LineSolver, RopeJoint, joint_axial, joint_solver_tension, make_joint,
     make_joint_from,
 };
 pub use drum::WinchDrum;

@@ -57,4 +57,9 @@ pub trait RopeSolver {
     }
     /// Brakes (`on`) or frees the wheel in the solve, when it holds the wheel.
     fn brake_wheel(&mut self, _on: bool) {}
+    /// Figures of the whole run so far for the summary (the steps a solve that
+    /// chooses its own step took).
+    fn figures(&self) -> Vec<(&'static str, f64)> {
+        vec![]
+    }
 }

@@ -95,6 +95,16 @@ impl Scene {
             format!("must be 0..=100 (got {})", s.stabilization_iterations),
         );
         v.range("simulation.rho_infinity", s.rho_infinity, 0.0, 1.0, "");
+        if let Some(t) = s.step_tolerance_m {
+            v.range(
+                "simulation.step_tolerance_m",
+                t,
+                1e-9,
+                0.1,
+                "m (the local position error per step; 1e-5 resolves a snap's wave on 20 m \
+                 segments, docs/convergence.md)",
+            );
+        }
         v.check(
             s.line_solver != crate::input::LineSolver::GeneralizedAlpha || self.contact.is_none(),
             "simulation.line_solver",

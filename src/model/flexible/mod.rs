@@ -230,9 +230,7 @@ impl<'a> FlexibleSim<'a> {
                 rig.load_static_z -= top0.z - rest[2];
                 let solver: Box<dyn RopeSolver> = match rig.solver {
                     LineSolver::Direct => Box::new(ImplicitLine::new(&rig, &[])),
-                    LineSolver::GeneralizedAlpha => {
-                        Box::new(GenAlphaLine::new(&rig, rig.rho_infinity))
-                    }
+                    LineSolver::GeneralizedAlpha => Box::new(GenAlphaLine::new(&rig, rig.galpha)),
                     LineSolver::Rapier => Box::new(RapierJoints { sheave: false }),
                 };
                 (rig, solver, None)

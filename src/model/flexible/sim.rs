@@ -68,18 +68,19 @@ impl Simulation for FlexibleSim<'_> {
         self.contact.as_ref().is_some_and(|c| c.stop())
     }
 
-    /// The contact model's escape record.
+    /// The rope solve's step record and the contact model's escape record.
     fn figures(&self) -> Vec<(&'static str, f64)> {
+        let mut f = self.solver.figures();
         let Some(c) = &self.contact else {
-            return vec![];
+            return f;
         };
-        let mut f = vec![
+        f.extend([
             ("escape_events", c.escapes.len() as f64),
             (
                 "escape_events_near_slack",
                 c.escapes.iter().filter(|e| e.line_slack).count() as f64,
             ),
-        ];
+        ]);
         if self.stopped() {
             f.push(("stopped_by_escape", 1.0));
         }

@@ -65,10 +65,9 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
         }
     }
     if s.simulation.line_solver != crate::input::LineSolver::GeneralizedAlpha {
-        refuse(
-            "simulation.rho_infinity",
-            "only line_solver = \"generalized-alpha\" uses it",
-        );
+        for f in ["simulation.rho_infinity", "simulation.step_tolerance_m"] {
+            refuse(f, "only line_solver = \"generalized-alpha\" uses it");
+        }
     }
     if s.model == crate::input::Model::Flexible {
         let direct = s.simulation.line_solver == crate::input::LineSolver::Direct;

@@ -19,18 +19,20 @@
 //! Nonlinear Dyn. 5:031002 (the Lie-group update); Chrono's HHT and OrcaFlex's
 //! implicit integrator are of the same family.
 
-use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::RopeSolver;
 use crate::math::{to_vector, v3};
-use crate::rig::{Rig, RopeJoint};
+use crate::rig::{GenAlphaSpec, Rig, RopeJoint};
 use element::{BushingLaw, Hydro, State};
 use scheme::{Scheme, exp_so3};
-use tridiag::BlockTridiag;
+use tangent::Factored;
 
 mod element;
 pub(crate) mod scheme;
+mod step;
+use step::Saved;
 mod tangent;
 mod tridiag;
 
@@ -57,19 +59,12 @@ struct Body {
     /// Whether its motion is an unknown (dynamic), else given (the kinematic top).
     free: bool,
     mass_kg: f64,
+    /// The farthest of its joints' anchors from its centre (m): a rotation
+    /// error of θ moves a joint by up to θ times this.
+    lever_m: f64,
     /// Inertia about the centre of mass in the body's frame (kg·m²).
     inertia_local: Matrix3<f64>,
     hydro: Hydro,
-}
-
-/// The state at a step's start, kept while the step may be redone as halves.
-#[derive(Debug, Clone)]
-struct Saved {
-    s0: Vec<State>,
-    vd0: Vec<Vector6<f64>>,
-    a0: Vec<Vector6<f64>>,
-    vd_prev: Vec<Vector6<f64>>,
-    taut: Vec<bool>,
 }
 
 /// The line as one generalized-α system.
@@ -91,29 +86,34 @@ pub struct GenAlphaLine {
     s1: Vec<State>,
     theta: Vec<Vector3<f64>>,
     taut: Vec<bool>,
-    /// The active set the factored tangent was built with.
-    tangent_taut: Vec<bool>,
-    tangent: BlockTridiag,
-    tangent_ok: bool,
-    /// What each joint added to the tangent at its last assembly: rows and
-    /// columns (upper, upper), (lower, upper), (upper, lower), (lower, lower).
-    joint_blocks: Vec<[Matrix6<f64>; 4]>,
+    /// Factored tangents, one per step length lately used (a controlled or
+    /// halved step returns to its lengths), and the one in use.
+    tangents: Vec<Factored>,
+    current: usize,
     work: Vec<Vector6<f64>>,
     /// The step (s).
     h: f64,
     started: bool,
     /// Slack joints of the line in the last step.
     pub line_slack: usize,
-    /// Counts over the run: steps, Newton iterations, tangent factorisations,
-    /// halved steps.
-    pub stats: [u64; 4],
+    /// Counts over the run: world steps, Newton iterations, tangent
+    /// factorisations, redone steps, steps taken.
+    pub stats: [u64; 5],
     /// A step longer than this (s) in which a joint turns slack or taut is
     /// redone as halves: 2/ω of the line's stiffest axial mode, 2·√(k/m).
     event_step_s: f64,
-    /// The step the factored tangent was built for (s).
-    tangent_h: f64,
     /// One saved start per depth of halving, allocated once.
     saved: Vec<Saved>,
+    /// The local position error allowed per step (m), when the solve chooses
+    /// its step; then the step is dt/2^`level`.
+    tolerance_m: Option<f64>,
+    level: u32,
+    /// The shortest step taken (s), and the steps taken at the finest level
+    /// with their estimate above the tolerance.
+    shortest_s: f64,
+    over_tolerance: u64,
+    /// The length of the last step taken (s; 0 before the first).
+    h_last: f64,
 }
 
 fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
@@ -134,8 +134,8 @@ fn ang(v: &Vector6<f64>) -> Vector3<f64> {
 
 impl GenAlphaLine {
     /// The solve of `rig`'s line (a kinematic top, the segments, the load) with
-    /// spectral radius `rho_inf` at infinite frequency.
-    pub fn new(rig: &Rig, rho_inf: f64) -> GenAlphaLine {
+    /// the settings `spec`.
+    pub fn new(rig: &Rig, spec: GenAlphaSpec) -> GenAlphaLine {
         let world = &rig.world;
         let handles: Vec<RigidBodyHandle> = std::iter::once(rig.top)
             .chain(rig.segments.iter().map(|s| s.body))
@@ -175,10 +175,25 @@ impl GenAlphaLine {
                 } else {
                     Hydro::None
                 };
+                let lever = |j: Option<&RopeJoint>, upper: bool| {
+                    j.map_or(0.0, |j| {
+                        let a = if upper {
+                            j.bushing.anchor_upper
+                        } else {
+                            j.bushing.anchor_lower
+                        };
+                        a.length()
+                    })
+                };
+                let lever_m = lever(rig.joints.get(k), true).max(lever(
+                    k.checked_sub(1).and_then(|k| rig.joints.get(k)),
+                    false,
+                ));
                 Body {
                     handle: h,
                     free,
                     mass_kg: b.mass(),
+                    lever_m,
                     inertia_local: f
                         * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z))
                         * f.transpose(),
@@ -211,7 +226,7 @@ impl GenAlphaLine {
             w: Vector3::zeros(),
         };
         GenAlphaLine {
-            scheme: Scheme::new(rho_inf),
+            scheme: Scheme::new(spec.rho_infinity),
             laws: rig
                 .joints
                 .iter()
@@ -226,18 +241,20 @@ impl GenAlphaLine {
             s1: vec![zero; n],
             theta: vec![Vector3::zeros(); n],
             taut: vec![true; n - 1],
-            tangent_taut: vec![true; n - 1],
-            tangent: BlockTridiag::new(n - 1),
-            tangent_ok: false,
-            joint_blocks: vec![[Matrix6::zeros(); 4]; n - 1],
+            tangents: Vec::new(),
+            current: 0,
             work: vec![Vector6::zeros(); n - 1],
             h: 0.0,
             started: false,
             line_slack: 0,
-            stats: [0; 4],
-            tangent_h: 0.0,
+            stats: [0; 5],
             event_step_s: 2.0 / omega_max,
             saved: Vec::new(),
+            tolerance_m: spec.step_tolerance_m,
+            level: 0,
+            shortest_s: f64::INFINITY,
+            over_tolerance: 0,
+            h_last: 0.0,
             bodies,
         }
     }
@@ -347,15 +364,28 @@ impl GenAlphaLine {
         let n = self.bodies.len();
         let (sc, h) = (self.scheme, self.h);
         let bq = sc.beta * sc.da() * h * h;
-        if self.tangent_h != h {
-            self.tangent_ok = false;
-            self.tangent_h = h;
-        }
+        self.select_tangent(h);
         self.s1[0] = top1;
+        // The pseudo-acceleration a_n stands for v̇ at t_n + (α_m − α_f)·h
+        // (Arnold & Brüls 2007): a step of another length than the last shifts
+        // that time, so a_n is moved along v̇'s rate by as much. Without it each
+        // change of the step costs a first-order error (seen with the
+        // controlled step on violent snaps).
+        let ratio = if self.h_last > 0.0 {
+            h / self.h_last
+        } else {
+            1.0
+        };
+        if ratio != 1.0 {
+            let shift = (sc.alpha_m - sc.alpha_f) * (h - self.h_last) / self.h_last;
+            for i in 1..n {
+                self.a0[i] += (self.vd0[i] - self.vd_prev[i]) * shift;
+            }
+        }
         // Predictor: the acceleration extrapolated linearly from the last two
         // steps (after a step's start, constant).
         for i in 1..n {
-            self.vd1[i] = self.vd0[i] * 2.0 - self.vd_prev[i];
+            self.vd1[i] = self.vd0[i] + (self.vd0[i] - self.vd_prev[i]) * ratio;
             self.advance(i);
         }
         self.update_active_set();
@@ -363,25 +393,27 @@ impl GenAlphaLine {
         let mut fresh = false;
         for it in 0..MAX_ITERATIONS {
             self.residual();
-            if !self.tangent_ok || self.taut != self.tangent_taut {
-                let start = if self.tangent_ok {
+            let t = &self.tangents[self.current];
+            if !t.ok || self.taut != t.taut {
+                let start = if t.ok {
                     self.reassemble_changed()
                 } else {
                     self.assemble();
                     0
                 };
-                self.tangent
+                let t = &mut self.tangents[self.current];
+                t.matrix
                     .factor_from(start)
                     .map_err(|k| format!("body {} (the Newton tangent is singular)", k + 1))?;
-                self.tangent_taut.copy_from_slice(&self.taut);
-                self.tangent_ok = true;
+                t.taut.copy_from_slice(&self.taut);
+                t.ok = true;
                 fresh = true;
                 self.stats[2] += 1;
             }
             for r in &mut self.work {
                 *r = -*r;
             }
-            self.tangent.solve(&mut self.work);
+            self.tangents[self.current].matrix.solve(&mut self.work);
             let mut size: f64 = 0.0;
             for i in 1..n {
                 let d = self.work[i - 1];
@@ -398,7 +430,7 @@ impl GenAlphaLine {
                 return Ok(());
             }
             if !fresh && size > SLOW_CONTRACTION * last {
-                self.tangent_ok = false;
+                self.tan().ok = false;
             }
             last = size;
             fresh = false;
@@ -407,87 +439,6 @@ impl GenAlphaLine {
             "the line (Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
              {last:.1e} m)"
         ))
-    }
-}
-
-/// Halvings of a step whose Newton iterations fail, at most (1/64 of it).
-const MAX_HALVINGS: u32 = 6;
-
-impl GenAlphaLine {
-    /// Takes the state from the top at `top0` to `top1` over `h`: one step, or,
-    /// where Newton fails (a snap within a long step) or a joint switches within
-    /// a step longer than `event_step_s`, two halves with the top between them
-    /// on the cubic through its ends' positions and velocities.
-    fn span(&mut self, top0: State, top1: State, h: f64, depth: u32) -> Result<(), String> {
-        self.h = h;
-        self.save(depth as usize);
-        let res = self.solve_step(top1);
-        // A joint switching within a step long against its axial mode: the
-        // unilateral spring's energy error there grows with (ωh)² and, many
-        // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
-        let event = h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
-        if depth >= MAX_HALVINGS || (res.is_ok() && !event) {
-            return match res {
-                Ok(()) => {
-                    self.commit();
-                    Ok(())
-                }
-                Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
-            };
-        }
-        self.restore(depth as usize);
-        self.stats[3] += 1;
-        let mid = State {
-            x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
-            q: top0.q.slerp(&top1.q, 0.5),
-            v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
-            w: (top0.w + top1.w) * 0.5,
-        };
-        self.span(top0, mid, h / 2.0, depth + 1)?;
-        self.span(mid, top1, h / 2.0, depth + 1)
-    }
-
-    /// Keeps the step's start at `depth` (no allocation after the first time).
-    fn save(&mut self, depth: usize) {
-        if self.saved.len() <= depth {
-            self.saved.push(Saved {
-                s0: self.s0.clone(),
-                vd0: self.vd0.clone(),
-                a0: self.a0.clone(),
-                vd_prev: self.vd_prev.clone(),
-                taut: self.taut.clone(),
-            });
-            return;
-        }
-        let k = &mut self.saved[depth];
-        k.s0.copy_from_slice(&self.s0);
-        k.vd0.copy_from_slice(&self.vd0);
-        k.a0.copy_from_slice(&self.a0);
-        k.vd_prev.copy_from_slice(&self.vd_prev);
-        k.taut.copy_from_slice(&self.taut);
-    }
-
-    /// Puts back the step's start kept at `depth`.
-    fn restore(&mut self, depth: usize) {
-        let k = &self.saved[depth];
-        self.s0.copy_from_slice(&k.s0);
-        self.vd0.copy_from_slice(&k.vd0);
-        self.a0.copy_from_slice(&k.a0);
-        self.vd_prev.copy_from_slice(&k.vd_prev);
-        self.taut.copy_from_slice(&k.taut);
-    }
-
-    /// The converged iterate becomes the state at the step's start.
-    fn commit(&mut self) {
-        let sc = self.scheme;
-        for i in 1..self.bodies.len() {
-            let a1 =
-                Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
-            self.a0[i] = a1;
-            self.vd_prev[i] = self.vd0[i];
-            self.vd0[i] = self.vd1[i];
-        }
-        self.s0.copy_from_slice(&self.s1);
     }
 }
 
@@ -540,7 +491,10 @@ impl RopeSolver for GenAlphaLine {
             w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
         };
         let top0 = self.s0[0];
-        self.span(top0, top1, h, 0)?;
+        match self.tolerance_m {
+            None => self.span(top0, top1, h, 0)?,
+            Some(tol) => self.controlled(top0, top1, h, tol)?,
+        }
         self.h = h;
         self.stats[0] += 1;
         let mut slack = 0;
@@ -578,5 +532,24 @@ impl RopeSolver for GenAlphaLine {
 
     fn slack_joints(&self, _rig: &Rig) -> usize {
         self.line_slack
+    }
+
+    fn figures(&self) -> Vec<(&'static str, f64)> {
+        let mut f = vec![
+            ("line_solver_steps", self.stats[4] as f64),
+            ("line_solver_newton_iterations", self.stats[1] as f64),
+            ("line_solver_factorizations", self.stats[2] as f64),
+            ("line_solver_steps_redone", self.stats[3] as f64),
+        ];
+        if self.shortest_s.is_finite() {
+            f.push(("line_solver_shortest_step_s", self.shortest_s));
+        }
+        if self.tolerance_m.is_some() {
+            f.push((
+                "line_solver_steps_over_tolerance",
+                self.over_tolerance as f64,
+            ));
+        }
+        f
     }
 }

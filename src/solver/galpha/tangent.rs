@@ -7,30 +7,90 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::element::State;
 use super::scheme::{dexp, exp_so3};
+use super::tridiag::BlockTridiag;
 use super::{FD_STEP, ForcePair, GenAlphaLine};
 use crate::math::skew;
 
-/// `s` moved along coordinate `j` of its motion by `eps`: position (j < 3) or
-/// rotation exp(eps·T·e)·q (j ≥ 3, T the rotation update's tangent map), or
-/// with `velocity` the linear or angular velocity.
-fn perturbed(s: &State, j: usize, eps: f64, t: &Matrix3<f64>, velocity: bool) -> State {
+/// `s` moved along coordinate `j` of its motion: by `dx` in position (j < 3)
+/// or rotation exp(dx·T·e)·q (j ≥ 3, T the rotation update's tangent map), and
+/// by `dv` in the matching velocity.
+fn perturbed(s: &State, j: usize, dx: f64, dv: f64, t: &Matrix3<f64>) -> State {
     let mut p = *s;
-    let e = |i: usize| Vector3::from_fn(|r, _| if r == i { eps } else { 0.0 });
-    match (j < 3, velocity) {
-        (true, false) => p.x += e(j),
-        (false, false) => p.q = exp_so3(&(t * e(j - 3))) * p.q,
-        (true, true) => p.v += e(j),
-        (false, true) => p.w += e(j - 3),
+    let e = |i: usize| Vector3::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
+    if j < 3 {
+        p.x += e(j) * dx;
+        p.v += e(j) * dv;
+    } else {
+        p.q = exp_so3(&(t * e(j - 3) * dx)) * p.q;
+        p.w += e(j - 3) * dv;
     }
     p
 }
 
+/// Distinct step lengths whose factored tangents are kept.
+const KEPT: usize = 3;
+
+/// A factored tangent and what it was built for.
+#[derive(Debug, Clone)]
+pub(super) struct Factored {
+    pub(super) matrix: BlockTridiag,
+    /// What each joint added at its last assembly: rows and columns (upper,
+    /// upper), (lower, upper), (upper, lower), (lower, lower).
+    joint_blocks: Vec<[Matrix6<f64>; 4]>,
+    /// The active set it was built with.
+    pub(super) taut: Vec<bool>,
+    /// Whether it is assembled and factored.
+    pub(super) ok: bool,
+    /// The step it was built for (s), and when it was last used (a count).
+    h: f64,
+    used: u64,
+}
+
 impl GenAlphaLine {
+    /// The tangent in use.
+    pub(super) fn tan(&mut self) -> &mut Factored {
+        &mut self.tangents[self.current]
+    }
+
+    /// Uses the tangent kept for step `h`, else the least lately used one
+    /// (to be built anew).
+    pub(super) fn select_tangent(&mut self, h: f64) {
+        let joints = self.laws.len();
+        let clock = self.stats[1] + 1;
+        let i = match self.tangents.iter().position(|t| t.h == h) {
+            Some(i) => i,
+            None if self.tangents.len() < KEPT => {
+                self.tangents.push(Factored {
+                    matrix: BlockTridiag::new(joints),
+                    joint_blocks: vec![[Matrix6::zeros(); 4]; joints],
+                    taut: vec![true; joints],
+                    ok: false,
+                    h,
+                    used: 0,
+                });
+                self.tangents.len() - 1
+            }
+            None => {
+                let (i, _) = self
+                    .tangents
+                    .iter()
+                    .enumerate()
+                    .min_by_key(|(_, t)| t.used)
+                    .unwrap();
+                self.tangents[i].ok = false;
+                self.tangents[i].h = h;
+                i
+            }
+        };
+        self.tangents[i].used = clock;
+        self.current = i;
+    }
+
     /// The tangent of the residual with respect to v̇_{n+1} at the iterate:
     /// M + ∂(ω × Iω)/∂v̇ − ∂F/∂v̇, with ∂x/∂v̇ = β′h², ∂v/∂v̇ = γ′h
     /// (β′ = β·∂a/∂v̇, γ′ = γ·∂a/∂v̇) and rotations through dexp.
     pub(super) fn assemble(&mut self) {
-        self.tangent.clear();
+        self.tan().matrix.clear();
         let n = self.bodies.len();
         let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
         for i in 1..n {
@@ -49,10 +109,11 @@ impl GenAlphaLine {
                 let mut col = m.column_mut(j);
                 col -= d;
             }
-            self.tangent.diag[i - 1] += m;
+            self.tan().matrix.diag[i - 1] += m;
         }
         for k in 0..n - 1 {
-            self.joint_blocks[k] = self.joint_tangent(k, &tmaps);
+            let b = self.joint_tangent(k, &tmaps);
+            self.tan().joint_blocks[k] = b;
             self.add_joint(k, 1.0);
         }
     }
@@ -62,9 +123,11 @@ impl GenAlphaLine {
         self.scheme.gamma * self.scheme.da() * self.h
     }
 
-    /// −∂F/∂v̇ along unknown j of a body at `s` for a force function `f` (its
-    /// forces on two bodies), by forward differences: ∂x/∂v̇ = β′h² (rotations
-    /// through the tangent map `t`), ∂v/∂v̇ = γ′h.
+    /// ∂F/∂v̇ along unknown j of a body at `s` for a force function `f` (its
+    /// forces on two bodies), by one forward difference along the direction
+    /// the unknown moves the state: ∂x/∂v̇ = β′h² (rotations through the
+    /// tangent map `t`) and ∂v/∂v̇ = γ′h together, the position moved by
+    /// FD_STEP.
     fn column(
         &self,
         f: &dyn Fn(&State) -> ForcePair,
@@ -75,12 +138,9 @@ impl GenAlphaLine {
     ) -> ForcePair {
         let (sc, h) = (self.scheme, self.h);
         let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
-        let fq = f(&perturbed(s, j, FD_STEP, t, false));
-        let fv = f(&perturbed(s, j, FD_STEP, t, true));
-        let c = |q: Vector6<f64>, v: Vector6<f64>, b: Vector6<f64>| {
-            (q - b) * (bq / FD_STEP) + (v - b) * (gv / FD_STEP)
-        };
-        (c(fq.0, fv.0, base.0), c(fq.1, fv.1, base.1))
+        let fp = f(&perturbed(s, j, FD_STEP, FD_STEP * gv / bq, t));
+        let c = |p: Vector6<f64>, b: Vector6<f64>| (p - b) * (bq / FD_STEP);
+        (c(fp.0, base.0), c(fp.1, base.1))
     }
 
     /// Joint k's part of the tangent at the iterate (see `joint_blocks`).
@@ -109,13 +169,14 @@ impl GenAlphaLine {
 
     /// Adds `sign` × joint k's cached blocks to the tangent.
     fn add_joint(&mut self, k: usize, sign: f64) {
-        let b = self.joint_blocks[k];
+        let t = self.tan();
+        let b = t.joint_blocks[k];
         if k > 0 {
-            self.tangent.diag[k - 1] += b[0] * sign;
-            self.tangent.lower[k - 1] += b[1] * sign;
-            self.tangent.upper[k - 1] += b[2] * sign;
+            t.matrix.diag[k - 1] += b[0] * sign;
+            t.matrix.lower[k - 1] += b[1] * sign;
+            t.matrix.upper[k - 1] += b[2] * sign;
         }
-        self.tangent.diag[k] += b[3] * sign;
+        t.matrix.diag[k] += b[3] * sign;
     }
 
     /// After an active-set change: the joints that changed take their tangent
@@ -125,9 +186,10 @@ impl GenAlphaLine {
         let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
         let mut start = usize::MAX;
         for k in 0..self.laws.len() {
-            if self.taut[k] != self.tangent_taut[k] {
+            if self.taut[k] != self.tangents[self.current].taut[k] {
                 self.add_joint(k, -1.0);
-                self.joint_blocks[k] = self.joint_tangent(k, &tmaps);
+                let b = self.joint_tangent(k, &tmaps);
+                self.tan().joint_blocks[k] = b;
                 self.add_joint(k, 1.0);
                 start = start.min(k.saturating_sub(1));
             }

@@ -1,0 +1,239 @@
+//! How the solve advances over one step of the world (dt): the whole step,
+//! halved where Newton fails or a joint switches within a step long against its
+//! axial mode; or, with a tolerance, steps of dt/2^k chosen by a local error
+//! estimate (Zienkiewicz & Xie 1991, Earthquake Eng. Struct. Dyn. 20:871:
+//! e = (β − 1/6)·h²·(v̇_{n+1} − v̇_n), the position error of the scheme's
+//! second-order update against a cubic), as OrcaFlex's variable implicit step
+//! and Chrono's adaptive HHT.
+
+use nalgebra::Vector6;
+
+use super::element::State;
+use super::{GenAlphaLine, ang, lin};
+
+/// The state at a step's start, kept while the step may be redone as halves.
+#[derive(Debug, Clone)]
+pub(super) struct Saved {
+    s0: Vec<State>,
+    vd0: Vec<Vector6<f64>>,
+    a0: Vec<Vector6<f64>>,
+    vd_prev: Vec<Vector6<f64>>,
+    taut: Vec<bool>,
+}
+
+/// Halvings of a step whose Newton iterations fail, at most (1/64 of it).
+const MAX_HALVINGS: u32 = 6;
+
+impl GenAlphaLine {
+    /// Takes the state from the top at `top0` to `top1` over `h`: one step, or,
+    /// where Newton fails (a snap within a long step) or a joint switches within
+    /// a step longer than `event_step_s`, two halves with the top between them
+    /// on the cubic through its ends' positions and velocities.
+    pub(super) fn span(
+        &mut self,
+        top0: State,
+        top1: State,
+        h: f64,
+        depth: u32,
+    ) -> Result<(), String> {
+        self.h = h;
+        self.save(depth as usize);
+        let res = self.solve_step(top1);
+        // A joint switching within a step long against its axial mode: the
+        // unilateral spring's energy error there grows with (ωh)² and, many
+        // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
+        let event = h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
+        if depth >= MAX_HALVINGS || (res.is_ok() && !event) {
+            return match res {
+                Ok(()) => {
+                    self.commit();
+                    Ok(())
+                }
+                Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
+            };
+        }
+        self.restore(depth as usize);
+        self.stats[3] += 1;
+        let mid = State {
+            x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
+            q: top0.q.slerp(&top1.q, 0.5),
+            v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
+            w: (top0.w + top1.w) * 0.5,
+        };
+        self.span(top0, mid, h / 2.0, depth + 1)?;
+        self.span(mid, top1, h / 2.0, depth + 1)
+    }
+
+    /// Keeps the step's start at `depth` (no allocation after the first time).
+    fn save(&mut self, depth: usize) {
+        if self.saved.len() <= depth {
+            self.saved.push(Saved {
+                s0: self.s0.clone(),
+                vd0: self.vd0.clone(),
+                a0: self.a0.clone(),
+                vd_prev: self.vd_prev.clone(),
+                taut: self.taut.clone(),
+            });
+            return;
+        }
+        let k = &mut self.saved[depth];
+        k.s0.copy_from_slice(&self.s0);
+        k.vd0.copy_from_slice(&self.vd0);
+        k.a0.copy_from_slice(&self.a0);
+        k.vd_prev.copy_from_slice(&self.vd_prev);
+        k.taut.copy_from_slice(&self.taut);
+    }
+
+    /// Puts back the step's start kept at `depth`.
+    fn restore(&mut self, depth: usize) {
+        let k = &self.saved[depth];
+        self.s0.copy_from_slice(&k.s0);
+        self.vd0.copy_from_slice(&k.vd0);
+        self.a0.copy_from_slice(&k.a0);
+        self.vd_prev.copy_from_slice(&k.vd_prev);
+        self.taut.copy_from_slice(&k.taut);
+    }
+
+    /// The converged iterate becomes the state at the step's start.
+    fn commit(&mut self) {
+        self.stats[4] += 1;
+        self.shortest_s = self.shortest_s.min(self.h);
+        self.h_last = self.h;
+        let sc = self.scheme;
+        for i in 1..self.bodies.len() {
+            let a1 =
+                Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
+            self.a0[i] = a1;
+            self.vd_prev[i] = self.vd0[i];
+            self.vd0[i] = self.vd1[i];
+        }
+        self.s0.copy_from_slice(&self.s1);
+    }
+}
+
+/// Finest step of the controlled solve: dt / 2^MAX_LEVEL.
+const MAX_LEVEL: u32 = 10;
+/// The step is doubled back only where the estimate for the doubled step
+/// (2³ × this one's) stays below this share of the tolerance.
+const GROW_SHARE: f64 = 0.5;
+
+/// The top's state at `tau` into a step of length `h` from `top0` to `top1`:
+/// the cubic through its ends' positions and velocities, the rotation slerped.
+fn top_at(top0: &State, top1: &State, h: f64, tau: f64) -> State {
+    let s = tau / h;
+    let (s2, s3) = (s * s, s * s * s);
+    let x = top0.x * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + top0.v * ((s3 - 2.0 * s2 + s) * h)
+        + top1.x * (3.0 * s2 - 2.0 * s3)
+        + top1.v * ((s3 - s2) * h);
+    let v = (top1.x - top0.x) * ((6.0 * s - 6.0 * s2) / h)
+        + top0.v * (3.0 * s2 - 4.0 * s + 1.0)
+        + top1.v * (3.0 * s2 - 2.0 * s);
+    State {
+        x,
+        q: top0.q.slerp(&top1.q, s),
+        v,
+        w: top0.w * (1.0 - s) + top1.w * s,
+    }
+}
+
+impl GenAlphaLine {
+    /// The local error estimate of the step just solved, over the step's start
+    /// (m): (β − 1/6)·h²·|Δv̇| on the centre, plus the rotation's times the
+    /// body's anchor lever, the largest over the bodies.
+    fn local_error_m(&self) -> f64 {
+        let c = (self.scheme.beta - 1.0 / 6.0).abs() * self.h * self.h;
+        (1..self.bodies.len())
+            .map(|i| {
+                let d: Vector6<f64> = self.vd1[i] - self.vd0[i];
+                c * (lin(&d).norm() + ang(&d).norm() * self.bodies[i].lever_m)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Takes the state from the top at `top0` to `top1` over `dt` in steps of
+    /// dt/2^level: a step whose estimate is above `tol_m` (or whose Newton
+    /// fails, or where a joint switches within a step long against its axial
+    /// mode) is redone at a finer level; the level is coarsened again where the
+    /// doubled step's estimate would stay well inside the tolerance. At the
+    /// finest level a step is taken whatever its estimate.
+    pub(super) fn controlled(
+        &mut self,
+        top0: State,
+        top1: State,
+        dt: f64,
+        tol_m: f64,
+    ) -> Result<(), String> {
+        let grid = 1u64 << MAX_LEVEL;
+        let mut at = 0u64;
+        while at < grid {
+            let unit = grid >> self.level;
+            let end = at + unit;
+            let ta = at as f64 / grid as f64 * dt;
+            let tb = end as f64 / grid as f64 * dt;
+            let b = if end == grid {
+                top1
+            } else {
+                top_at(&top0, &top1, dt, tb)
+            };
+            self.h = tb - ta;
+            self.save(0);
+            let res = self.solve_step(b);
+            let event = self.h > self.event_step_s && self.taut != self.saved[0].taut;
+            let ratio = match res {
+                Ok(()) => self.local_error_m() / tol_m,
+                Err(_) => f64::INFINITY,
+            };
+            if (ratio > 1.0 || event) && self.level < MAX_LEVEL {
+                self.restore(0);
+                self.stats[3] += 1;
+                // The error goes as h³: as many levels as that asks, one to three.
+                let up = if ratio.is_finite() && ratio > 1.0 {
+                    (ratio.log2() / 3.0).ceil().clamp(1.0, 3.0) as u32
+                } else {
+                    1
+                };
+                self.level = (self.level + up).min(MAX_LEVEL);
+                continue;
+            }
+            if let Err(e) = res {
+                return Err(format!("{e}, with the step at dt/{grid}"));
+            }
+            self.over_tolerance += u64::from(ratio > 1.0);
+            self.commit();
+            at = end;
+            if self.level > 0 && at.is_multiple_of(2 * unit) && ratio * 8.0 < GROW_SHARE {
+                self.level -= 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    /// The top between a step's ends is the cubic through their positions and
+    /// velocities: a cubic motion is reproduced exactly, position and velocity,
+    /// and the ends are the ends.
+    #[test]
+    fn the_top_between_the_ends_is_their_cubic() {
+        let x = |t: f64| Vector3::new(0.3 * t * t * t - t, 2.0 * t * t, 1.0 + 0.5 * t);
+        let v = |t: f64| Vector3::new(0.9 * t * t - 1.0, 4.0 * t, 0.5);
+        let at = |t: f64| State {
+            x: x(t),
+            q: UnitQuaternion::identity(),
+            v: v(t),
+            w: Vector3::zeros(),
+        };
+        let (t0, h) = (0.7, 0.02);
+        let (a, b) = (at(t0), at(t0 + h));
+        for tau in [0.0, 0.003, 0.01, 0.0175, h] {
+            let s = top_at(&a, &b, h, tau);
+            assert!((s.x - x(t0 + tau)).norm() < 1e-12, "x at {tau}");
+            assert!((s.v - v(t0 + tau)).norm() < 1e-9, "v at {tau}");
+        }
+    }
+}
