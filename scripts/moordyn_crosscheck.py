@@ -430,17 +430,20 @@ drag_law = "vector"
 # 8 substeps and 1 PGS iteration, the cases it runs).
 ALL = [c.key for c in CASES]
 ORIGINAL = [c.key for c in CASES if c.group == "original"]
+# The generalized-α solve choosing its own step within dt 20 ms to this local error (m).
+STEP_TOL = 1e-4
 SOLVERS = [
     ("galpha-2ms", "generalized-alpha, dt 2 ms", 0.002, "generalized-alpha", ALL),
     ("galpha-20ms", "generalized-alpha, dt 20 ms", 0.02, "generalized-alpha", ALL),
-    ("galpha-tol", "generalized-alpha, dt 20 ms, step to 1e-5 m", 0.02, "generalized-alpha", ALL),
+    ("galpha-tol", f"generalized-alpha, dt 20 ms, step to {STEP_TOL:g} m", 0.02, "generalized-alpha",
+     ALL),
     ("rapier", "rapier's joints, dt 2 ms × 8 substeps", DT, None, ORIGINAL),
     ("direct-2ms", "direct, dt 2 ms", 0.002, "direct", ALL),
     ("direct-20ms", "direct, dt 20 ms", 0.02, "direct", ALL),
 ]
 SOLVER = {s[0]: s for s in SOLVERS}
 # Scene lines a solver adds to [simulation] (its step control).
-SOLVER_EXTRA = {"galpha-tol": "\nstep_tolerance_m = 1e-5"}
+SOLVER_EXTRA = {"galpha-tol": f"\nstep_tolerance_m = {STEP_TOL!r}"}
 # The step sweep behind the notes' statement on the order of the implicit solvers:
 # both at dt 5 and 10 ms as well, on two taut cases (2 and 20 ms are in the tables).
 SWEEP_CASES = ["0.5 m / 3.0 s", "H1"]
@@ -558,7 +561,7 @@ GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: with the 1 m
 GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
                  "of the step (a step in which a joint turns slack or taut is redone as "
                  "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
-                 "completes); the same dt with the step chosen to 1e-5 m passes (its rows)")
+                 "completes); the public case passes at the same dt with the step chosen to a tolerance (its rows)")
 EXPECTED_FAIL = {
     ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
     "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
@@ -1142,8 +1145,8 @@ def notes(md, half, ahc, kinds, refs):
                or ("galpha-tol", k) in EXPECTED_FAIL]
     cpu = lambda key, ks: sum(ahc[(key, k)][2] for k in ks) / sum(CASE[k].duration for k in ks)
     out.append(
-        "**The step chosen to a tolerance** (`simulation.step_tolerance_m = 1e-5`, dt 20 ms: "
-        "the solve takes dt/2^k, halving where the local error estimate (β − 1/6)·h²·|Δv̇| "
+        f"**The step chosen to a tolerance** (`simulation.step_tolerance_m = {STEP_TOL:g}`, dt 20 ms: "
+        "the solve takes dt/2^k, one to three levels finer where the local error estimate (β − 1/6)·h²·|Δv̇| "
         "is above the tolerance): it passes every taut and near-resonance case as dt 20 ms "
         f"does, and {len(slack) - len(tol_bad)} of the {len(slack)} slack cases, all but "
         + ", ".join(tol_bad) + f" (seeded, those fail at dt 2 ms, and at a fixed 0.5 ms by hand). CPU per simulated "

@@ -222,6 +222,24 @@ fn snap_peak_matches_the_energy_balance_of_dnv_rp_h103() {
         if rel(peak, expect) > tol {
             bad.push(format!("{name}: {peak} vs {expect}"));
         }
+        // The controlled solve took shorter steps where it had to, every one
+        // within its tolerance.
+        if step_tolerance.is_some() {
+            let fig = |k: &str| series.events.get(k).copied().unwrap_or(f64::NAN);
+            let (steps, over) = (
+                fig("line_solver_steps"),
+                fig("line_solver_steps_over_tolerance"),
+            );
+            let world = (4.0 / dt).round();
+            eprintln!(
+                "snap ({name}): {steps} steps for {world} world steps, {over} over tolerance"
+            );
+            if !(steps > world && over == 0.0) {
+                bad.push(format!(
+                    "{name}: {steps} steps for {world}, {over} over tolerance"
+                ));
+            }
+        }
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }

@@ -47,9 +47,10 @@ pub struct Simulation {
     pub rho_infinity: f64,
     /// The local error allowed per step on any rope body's position (m) with
     /// `line_solver = "generalized-alpha"`: the solve then chooses its own
-    /// step, dt_s/2^k (k ≤ 10), halving where the estimate is above it and
-    /// doubling back where it is well below; `dt_s` stays the step of
-    /// everything else (ship, controller, output). Unset: every step is dt_s.
+    /// step, dt_s/2^k (k ≤ 10), one to three levels finer where the local
+    /// error estimate is above it, one coarser where it is well below; `dt_s`
+    /// stays the step of everything else (ship, controller, output). Unset:
+    /// every step is dt_s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_tolerance_m: Option<f64>,
 }

@@ -96,13 +96,16 @@ impl Scene {
         );
         v.range("simulation.rho_infinity", s.rho_infinity, 0.0, 1.0, "");
         if let Some(t) = s.step_tolerance_m {
-            v.range(
+            v.range_hint(
                 "simulation.step_tolerance_m",
                 t,
                 1e-9,
                 0.1,
-                "m (the local position error per step; 1e-5 resolves a snap's wave on 20 m \
-                 segments, docs/convergence.md)",
+                "m",
+                Some(
+                    "the local position error allowed per step; 1e-4 m at dt 20 ms gives the \
+                     MoorDyn cross-check's slack cases, docs/convergence.md",
+                ),
             );
         }
         v.check(

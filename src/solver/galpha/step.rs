@@ -165,21 +165,25 @@ impl GenAlphaLine {
         tol_m: f64,
     ) -> Result<(), String> {
         let grid = 1u64 << MAX_LEVEL;
+        // The finest level whose step is short enough for a joint to switch in.
+        let event_level = (0..MAX_LEVEL)
+            .find(|&l| dt / (1u64 << l) as f64 <= self.event_step_s)
+            .unwrap_or(MAX_LEVEL);
         let mut at = 0u64;
         while at < grid {
             let unit = grid >> self.level;
             let end = at + unit;
-            let ta = at as f64 / grid as f64 * dt;
-            let tb = end as f64 / grid as f64 * dt;
             let b = if end == grid {
                 top1
             } else {
-                top_at(&top0, &top1, dt, tb)
+                top_at(&top0, &top1, dt, end as f64 / grid as f64 * dt)
             };
-            self.h = tb - ta;
+            // Exact in binary: every step of a level has the same length.
+            self.h = dt / (1u64 << self.level) as f64;
             self.save(0);
             let res = self.solve_step(b);
-            let event = self.h > self.event_step_s && self.taut != self.saved[0].taut;
+            let switched = self.taut != self.saved[0].taut;
+            let event = self.h > self.event_step_s && switched;
             let ratio = match res {
                 Ok(()) => self.local_error_m() / tol_m,
                 Err(_) => f64::INFINITY,
@@ -187,13 +191,18 @@ impl GenAlphaLine {
             if (ratio > 1.0 || event) && self.level < MAX_LEVEL {
                 self.restore(0);
                 self.stats[3] += 1;
-                // The error goes as h³: as many levels as that asks, one to three.
+                // The error goes as h³: as many levels as that asks, one to
+                // three; a switch, straight to a step short enough for it.
                 let up = if ratio.is_finite() && ratio > 1.0 {
                     (ratio.log2() / 3.0).ceil().clamp(1.0, 3.0) as u32
                 } else {
                     1
                 };
-                self.level = (self.level + up).min(MAX_LEVEL);
+                let mut level = self.level + up;
+                if event {
+                    level = level.max(event_level);
+                }
+                self.level = level.min(MAX_LEVEL);
                 continue;
             }
             if let Err(e) = res {
@@ -202,7 +211,15 @@ impl GenAlphaLine {
             self.over_tolerance += u64::from(ratio > 1.0);
             self.commit();
             at = end;
-            if self.level > 0 && at.is_multiple_of(2 * unit) && ratio * 8.0 < GROW_SHARE {
+            // Coarser where the doubled step's estimate stays well inside the
+            // tolerance, on the coarser grid, and not past a switch's step
+            // while joints are switching.
+            let coarser_ok = !(switched && self.level <= event_level);
+            if self.level > 0
+                && at.is_multiple_of(2 * unit)
+                && ratio * 8.0 < GROW_SHARE
+                && coarser_ok
+            {
                 self.level -= 1;
             }
         }

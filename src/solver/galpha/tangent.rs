@@ -41,7 +41,7 @@ pub(super) struct Factored {
     pub(super) taut: Vec<bool>,
     /// Whether it is assembled and factored.
     pub(super) ok: bool,
-    /// The step it was built for (s), and when it was last used (a count).
+    /// The step it was built for (s), and the world step it was last used in.
     h: f64,
     used: u64,
 }
@@ -53,12 +53,18 @@ impl GenAlphaLine {
     }
 
     /// Uses the tangent kept for step `h`, else the least lately used one
-    /// (to be built anew).
+    /// (to be built anew); one not used in this or the last world step is
+    /// built anew too (the line has moved on since).
     pub(super) fn select_tangent(&mut self, h: f64) {
         let joints = self.laws.len();
-        let clock = self.stats[1] + 1;
+        let clock = self.stats[0] + 1;
         let i = match self.tangents.iter().position(|t| t.h == h) {
-            Some(i) => i,
+            Some(i) => {
+                if self.tangents[i].used + 1 < clock {
+                    self.tangents[i].ok = false;
+                }
+                i
+            }
             None if self.tangents.len() < KEPT => {
                 self.tangents.push(Factored {
                     matrix: BlockTridiag::new(joints),
