@@ -369,17 +369,17 @@ impl GenAlphaLine {
         // The pseudo-acceleration a_n stands for v̇ at t_n + (α_m − α_f)·h
         // (Arnold & Brüls 2007): a step of another length than the last shifts
         // that time, so a_n is moved along v̇'s rate by as much. Without it each
-        // change of the step costs a first-order error (seen with the
-        // controlled step on violent snaps).
+        // change of the step costs a first-order error (scheme.rs's test).
         let ratio = if self.h_last > 0.0 {
             h / self.h_last
         } else {
             1.0
         };
         if ratio != 1.0 {
-            let shift = (sc.alpha_m - sc.alpha_f) * (h - self.h_last) / self.h_last;
+            let h_last = self.h_last;
             for i in 1..n {
-                self.a0[i] += (self.vd0[i] - self.vd_prev[i]) * shift;
+                let (a, vd, vp) = (self.a0[i], self.vd0[i], self.vd_prev[i]);
+                self.a0[i] = Vector6::from_fn(|r, _| sc.shifted(a[r], vd[r], vp[r], h, h_last));
             }
         }
         // Predictor: the acceleration extrapolated linearly from the last two

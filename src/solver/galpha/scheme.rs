@@ -52,6 +52,14 @@ impl Scheme {
         v0 + h * ((1.0 - self.gamma) * a0 + self.gamma * a1)
     }
 
+    /// The pseudo-acceleration a_n for a step of length `h` after one of
+    /// `h_last`: a_n stands for v̇ at t_n + (α_m − α_f)·h (Arnold & Brüls
+    /// 2007), so a change of the step moves it along v̇'s rate, taken from the
+    /// true accelerations of the last two steps' ends.
+    pub(crate) fn shifted(&self, a0: f64, vdot0: f64, vdot_prev: f64, h: f64, h_last: f64) -> f64 {
+        a0 + (vdot0 - vdot_prev) * ((self.alpha_m - self.alpha_f) * (h - h_last) / h_last)
+    }
+
     /// Increment over the step: h·v_n + h²·((½ − β)·a_n + β·a_{n+1}).
     pub(crate) fn increment(&self, h: f64, v0: f64, a0: f64, a1: f64) -> f64 {
         h * v0 + h * h * ((0.5 - self.beta) * a0 + self.beta * a1)
@@ -188,5 +196,37 @@ mod tests {
                 d.column(i)
             );
         }
+    }
+
+    /// An oscillator ẍ = −x stepped with lengths alternating H and H/4 (a
+    /// controlled step's changes), against cos t at t = 10: the error falls as
+    /// H² with the pseudo-acceleration shifted at each change, and does not
+    /// without (Arnold & Brüls's time offset (α_m − α_f)·h left stale).
+    #[test]
+    fn alternating_steps_stay_second_order_with_the_shift() {
+        let s = Scheme::new(0.8);
+        let error = |big: f64, shift: bool| {
+            let (mut x, mut v) = (1.0, 0.0);
+            let (mut vd, mut a, mut vd_prev, mut h_last) = (-1.0, -1.0, -1.0, 0.0_f64);
+            let pairs = (10.0 / (1.25 * big)).round() as usize;
+            for k in 0..2 * pairs {
+                let h = if k % 2 == 0 { big } else { big / 4.0 };
+                if shift && h_last > 0.0 {
+                    a = s.shifted(a, vd, vd_prev, h, h_last);
+                }
+                // v̇₁ = −x₁ with x₁ linear in v̇₁.
+                let x_of = |vd1: f64| x + s.increment(h, v, a, s.pseudo(vd1, vd, a));
+                let vd1 = -x_of(0.0) / (1.0 + s.beta * s.da() * h * h);
+                let a1 = s.pseudo(vd1, vd, a);
+                (x, v) = (x_of(vd1), s.velocity(h, v, a, a1));
+                (vd_prev, vd, a, h_last) = (vd, vd1, a1, h);
+            }
+            (x - 10.0_f64.cos()).abs()
+        };
+        let order = |shift: bool| (error(0.05, shift) / error(0.025, shift)).log2();
+        let (with, without) = (order(true), order(false));
+        assert!(with > 1.8, "order with the shift {with:.2}");
+        // Measured: 2.00 with it; without, the error stalls near 6e-4 (0.3).
+        assert!(without < 1.5, "order without it {without:.2}");
     }
 }
