@@ -96,9 +96,8 @@ pub struct GenAlphaLine {
     started: bool,
     /// Slack joints of the line in the last step.
     pub line_slack: usize,
-    /// Counts over the run: world steps, Newton iterations, tangent
-    /// factorisations, redone steps, steps taken.
-    pub stats: [u64; 5],
+    /// Counts over the run.
+    pub counts: Counts,
     /// A step longer than this (s) in which a joint turns slack or taut is
     /// redone as halves: 2/ω of the line's stiffest axial mode, 2·√(k/m).
     event_step_s: f64,
@@ -114,6 +113,25 @@ pub struct GenAlphaLine {
     over_tolerance: u64,
     /// The length of the last step taken (s; 0 before the first).
     h_last: f64,
+    /// Each body's rotation-update tangent map at the iterate (the assembly's
+    /// working space).
+    tmaps: Vec<Matrix3<f64>>,
+}
+
+/// What the solve did over a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Steps of the world (dt).
+    pub world_steps: u64,
+    /// Steps of the line taken (dt or shorter).
+    pub steps: u64,
+    /// Steps solved and redone shorter.
+    pub redone: u64,
+    /// Newton iterations over those steps.
+    pub newton_iterations: u64,
+    /// Tangent factorisations, whole or from the first row an active-set
+    /// change touched.
+    pub factorizations: u64,
 }
 
 fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
@@ -175,20 +193,16 @@ impl GenAlphaLine {
                 } else {
                     Hydro::None
                 };
-                let lever = |j: Option<&RopeJoint>, upper: bool| {
-                    j.map_or(0.0, |j| {
-                        let a = if upper {
-                            j.bushing.anchor_upper
-                        } else {
-                            j.bushing.anchor_lower
-                        };
-                        a.length()
-                    })
-                };
-                let lever_m = lever(rig.joints.get(k), true).max(lever(
-                    k.checked_sub(1).and_then(|k| rig.joints.get(k)),
-                    false,
-                ));
+                // The joint above hangs from its lower anchor, the one below from
+                // its upper.
+                let lever_m = [
+                    k.checked_sub(1).map(|j| rig.joints[j].bushing.anchor_lower),
+                    rig.joints.get(k).map(|j| j.bushing.anchor_upper),
+                ]
+                .into_iter()
+                .flatten()
+                .map(|a| a.length())
+                .fold(0.0, f64::max);
                 Body {
                     handle: h,
                     free,
@@ -247,7 +261,8 @@ impl GenAlphaLine {
             h: 0.0,
             started: false,
             line_slack: 0,
-            stats: [0; 5],
+            counts: Counts::default(),
+            tmaps: vec![Matrix3::identity(); n],
             event_step_s: 2.0 / omega_max,
             saved: Vec::new(),
             tolerance_m: spec.step_tolerance_m,
@@ -408,7 +423,7 @@ impl GenAlphaLine {
                 t.taut.copy_from_slice(&self.taut);
                 t.ok = true;
                 fresh = true;
-                self.stats[2] += 1;
+                self.counts.factorizations += 1;
             }
             for r in &mut self.work {
                 *r = -*r;
@@ -424,7 +439,7 @@ impl GenAlphaLine {
                 size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
                 self.advance(i);
             }
-            self.stats[1] += 1;
+            self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
             if size < TOLERANCE && !changed {
                 return Ok(());
@@ -496,7 +511,7 @@ impl RopeSolver for GenAlphaLine {
             Some(tol) => self.controlled(top0, top1, h, tol)?,
         }
         self.h = h;
-        self.stats[0] += 1;
+        self.counts.world_steps += 1;
         let mut slack = 0;
         for (jt, &t) in rig.joints.iter_mut().zip(&self.taut) {
             jt.taut = t;
@@ -536,10 +551,16 @@ impl RopeSolver for GenAlphaLine {
 
     fn figures(&self) -> Vec<(&'static str, f64)> {
         let mut f = vec![
-            ("line_solver_steps", self.stats[4] as f64),
-            ("line_solver_newton_iterations", self.stats[1] as f64),
-            ("line_solver_factorizations", self.stats[2] as f64),
-            ("line_solver_steps_redone", self.stats[3] as f64),
+            ("line_solver_steps", self.counts.steps as f64),
+            (
+                "line_solver_newton_iterations",
+                self.counts.newton_iterations as f64,
+            ),
+            (
+                "line_solver_factorizations",
+                self.counts.factorizations as f64,
+            ),
+            ("line_solver_steps_redone", self.counts.redone as f64),
         ];
         if self.shortest_s.is_finite() {
             f.push(("line_solver_shortest_step_s", self.shortest_s));

@@ -11,7 +11,7 @@ use nalgebra::Vector6;
 use super::element::State;
 use super::{GenAlphaLine, ang, lin};
 
-/// The state at a step's start, kept while the step may be redone as halves.
+/// The state at a step's start, kept while the step may be redone shorter.
 #[derive(Debug, Clone)]
 pub(super) struct Saved {
     s0: Vec<State>,
@@ -53,7 +53,7 @@ impl GenAlphaLine {
             };
         }
         self.restore(depth as usize);
-        self.stats[3] += 1;
+        self.counts.redone += 1;
         let mid = State {
             x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
             q: top0.q.slerp(&top1.q, 0.5),
@@ -96,7 +96,7 @@ impl GenAlphaLine {
 
     /// The converged iterate becomes the state at the step's start.
     fn commit(&mut self) {
-        self.stats[4] += 1;
+        self.counts.steps += 1;
         self.shortest_s = self.shortest_s.min(self.h);
         self.h_last = self.h;
         let sc = self.scheme;
@@ -190,7 +190,7 @@ impl GenAlphaLine {
             };
             if (ratio > 1.0 || event) && self.level < MAX_LEVEL {
                 self.restore(0);
-                self.stats[3] += 1;
+                self.counts.redone += 1;
                 // The error goes as h³: as many levels as that asks, one to
                 // three; a switch, straight to a step short enough for it.
                 let up = if ratio.is_finite() && ratio > 1.0 {

@@ -47,6 +47,13 @@ pub(super) struct Factored {
 }
 
 impl GenAlphaLine {
+    /// Each body's dexp at its rotation increment, into `tmaps`.
+    fn refresh_tangent_maps(&mut self) {
+        for (t, th) in self.tmaps.iter_mut().zip(&self.theta) {
+            *t = dexp(th);
+        }
+    }
+
     /// The tangent in use.
     pub(super) fn tan(&mut self) -> &mut Factored {
         &mut self.tangents[self.current]
@@ -57,7 +64,7 @@ impl GenAlphaLine {
     /// built anew too (the line has moved on since).
     pub(super) fn select_tangent(&mut self, h: f64) {
         let joints = self.laws.len();
-        let clock = self.stats[0] + 1;
+        let clock = self.counts.world_steps + 1;
         let i = match self.tangents.iter().position(|t| t.h == h) {
             Some(i) => {
                 if self.tangents[i].used + 1 < clock {
@@ -98,7 +105,7 @@ impl GenAlphaLine {
     pub(super) fn assemble(&mut self) {
         self.tan().matrix.clear();
         let n = self.bodies.len();
-        let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
+        self.refresh_tangent_maps();
         for i in 1..n {
             let s = self.s1[i];
             let iw = self.inertia(i, &s.q);
@@ -111,14 +118,14 @@ impl GenAlphaLine {
             let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
             let base = own(&s);
             for j in 0..6 {
-                let (d, _) = self.column(&own, &s, &tmaps[i], j, &base);
+                let (d, _) = self.column(&own, &s, &self.tmaps[i], j, &base);
                 let mut col = m.column_mut(j);
                 col -= d;
             }
             self.tan().matrix.diag[i - 1] += m;
         }
         for k in 0..n - 1 {
-            let b = self.joint_tangent(k, &tmaps);
+            let b = self.joint_tangent(k);
             self.tan().joint_blocks[k] = b;
             self.add_joint(k, 1.0);
         }
@@ -150,7 +157,7 @@ impl GenAlphaLine {
     }
 
     /// Joint k's part of the tangent at the iterate (see `joint_blocks`).
-    fn joint_tangent(&self, k: usize, tmaps: &[Matrix3<f64>]) -> [Matrix6<f64>; 4] {
+    fn joint_tangent(&self, k: usize) -> [Matrix6<f64>; 4] {
         let (law, taut) = (self.laws[k], self.taut[k]);
         let (sa, sb) = (self.s1[k], self.s1[k + 1]);
         let base = law.forces(&sa, &sb, taut);
@@ -159,14 +166,14 @@ impl GenAlphaLine {
         if k > 0 {
             let f = |st: &State| law.forces(st, &sb, taut);
             for j in 0..6 {
-                let (da, db) = self.column(&f, &sa, &tmaps[k], j, &base);
+                let (da, db) = self.column(&f, &sa, &self.tmaps[k], j, &base);
                 out[0].set_column(j, &-da);
                 out[1].set_column(j, &-db);
             }
         }
         let f = |st: &State| law.forces(&sa, st, taut);
         for j in 0..6 {
-            let (da, db) = self.column(&f, &sb, &tmaps[k + 1], j, &base);
+            let (da, db) = self.column(&f, &sb, &self.tmaps[k + 1], j, &base);
             out[2].set_column(j, &-da);
             out[3].set_column(j, &-db);
         }
@@ -189,12 +196,12 @@ impl GenAlphaLine {
     /// at the iterate, the rest keep theirs, and the factors are redone from the
     /// first row touched. Returns that row.
     pub(super) fn reassemble_changed(&mut self) -> usize {
-        let tmaps: Vec<Matrix3<f64>> = self.theta.iter().map(dexp).collect();
+        self.refresh_tangent_maps();
         let mut start = usize::MAX;
         for k in 0..self.laws.len() {
             if self.taut[k] != self.tangents[self.current].taut[k] {
                 self.add_joint(k, -1.0);
-                let b = self.joint_tangent(k, &tmaps);
+                let b = self.joint_tangent(k);
                 self.tan().joint_blocks[k] = b;
                 self.add_joint(k, 1.0);
                 start = start.min(k.saturating_sub(1));
