@@ -15,6 +15,8 @@ usage: crosscheck_by_hand.py AHCSIM_BINARY CASE [options]
   --rot-drag  MoorDyn Body's rotational C_D·A (m^5, default 0; ahcsim has none)
   --sway M    the top's sway for CASE "sway" (default 0.3)
   --tol M     ahcsim's simulation.step_tolerance_m (default none: every step dt)
+  --out S     ahcsim's output interval (default its dt)
+  --keep DIR  copy ahcsim's run (timeseries.csv, summary.json) to DIR (new)
 e.g. crosscheck_by_hand.py $CARGO_TARGET_DIR/release/ahcsim "1.5 m / 1.5 s" --lateral 0 --dt 0.0005
 """
 import argparse
@@ -39,6 +41,8 @@ ap.add_argument("--top-hung", action="store_true")
 ap.add_argument("--rot-drag", type=float, default=0.0)
 ap.add_argument("--sway", type=float, default=0.3)
 ap.add_argument("--tol", type=float, default=None)
+ap.add_argument("--out", type=float, default=None)
+ap.add_argument("--keep", default=None)
 a = ap.parse_args()
 
 if a.case == "sway":
@@ -51,7 +55,7 @@ else:
 case = case._replace(rope=case.rope._replace(c_joint=case.rope.c_joint * 20.0 / a.seg),
                      hung="top" if a.top_hung else case.hung)
 xc.CASE[case.key] = case
-xc.LATERAL, xc.SEG = a.lateral, a.seg
+xc.LATERAL, xc.SEG, xc.KEEP, xc.OUT_DT = a.lateral, a.seg, a.keep, a.out
 xc.MD_BODY = xc.MD_BODY.replace("|0 {ca}", f"|{a.rot_drag:g} {{ca}}")
 xc.SOLVER["by-hand"] = ("by-hand", "by hand", a.dt, "generalized-alpha", [])
 if a.tol is not None:
@@ -68,3 +72,5 @@ for f, scale, unit in (("max", 1e3, "kN"), ("min", 1e3, "kN"), ("mean", 1e3, "kN
                        ("range", 1.0, "m"), ("lateral", 1e-3, "mm")):
     rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] else ""
     print(f"  {f:8s} {md[f] / scale:10.4g} / {ah[f] / scale:10.4g} {unit}{rel}")
+for k, v in sorted(ah["solver"].items()):
+    print(f"  {k} {v:g}")

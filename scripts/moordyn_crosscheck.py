@@ -41,10 +41,12 @@ environment: CROSSCHECK_JOBS   runs at once (default 2, at most the cores)
 import collections
 import concurrent.futures
 import csv
+import json
 import importlib.metadata
 import math
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -442,6 +444,10 @@ SOLVERS = [
     ("direct-20ms", "direct, dt 20 ms", 0.02, "direct", ALL),
 ]
 SOLVER = {s[0]: s for s in SOLVERS}
+# A directory to copy ahcsim's run into (scripts/crosscheck_by_hand.py --keep), or None.
+KEEP = None
+# ahcsim's output interval there (s), or None: its dt.
+OUT_DT = None
 # Scene lines a solver adds to [simulation] (its step control).
 SOLVER_EXTRA = {"galpha-tol": f"\nstep_tolerance_m = {STEP_TOL!r}"}
 # The step sweep behind the notes' statement on the order of the implicit solvers:
@@ -471,7 +477,7 @@ def ahcsim_run(binary, solver_key, key):
         # refused); ρ∞ is the default (0.8).
         solver = f'line_solver = "{line_solver}"\nsubsteps = 1' + SOLVER_EXTRA.get(solver_key, "")
     text = SCENE.format(
-        duration=case.duration, dt=dt, out_dt=dt, g=G, rho=RHO, solver=solver,
+        duration=case.duration, dt=dt, out_dt=OUT_DT or dt, g=G, rho=RHO, solver=solver,
         amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
         area=AREA, mu=case.rope.mu, length=case.length, cn=case.rope.cn, ct=case.rope.ct,
         seg=SEG, ba=case.rope.c_joint * SEG, hang=HANG if case.hung == "top" else 0.0,
@@ -493,7 +499,14 @@ def ahcsim_run(binary, solver_key, key):
             for row in csv.DictReader(f):
                 hist.add(float(row["time_s"]), float(row["rope_tension_n"]),
                          float(row["load_displacement_z_m"]), float(row["load_x_m"]))
-    return hist.figures(case), None, wall, cpu
+        figs = hist.figures(case)
+        # The line solve's step record, where it gives one (generalized-α).
+        with open(os.path.join(out, "summary.json")) as f:
+            metrics = json.load(f).get("metrics", {})
+        figs["solver"] = {k: v for k, v in metrics.items() if k.startswith("line_solver_")}
+        if KEEP:
+            shutil.copytree(out, KEEP)
+    return figs, None, wall, cpu
 
 
 def stop_reason(p):

@@ -225,6 +225,14 @@ mod tests {
         };
         let order = |shift: bool| (error(0.05, shift) / error(0.025, shift)).log2();
         let (with, without) = (order(true), order(false));
+        eprintln!(
+            "alternating steps: error at H 0.05 / 0.025 with the shift {:.2e} / {:.2e} (order \
+             {with:.2}), without {:.2e} / {:.2e} (order {without:.2})",
+            error(0.05, true),
+            error(0.025, true),
+            error(0.05, false),
+            error(0.025, false)
+        );
         assert!(with > 1.8, "order with the shift {with:.2}");
         // Measured: 2.00 with it; without, the error stalls near 6e-4 (0.3).
         assert!(without < 1.5, "order without it {without:.2}");
