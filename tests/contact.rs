@@ -12,8 +12,8 @@ use crate::common::{range, root};
 
 const DT: f64 = 0.002;
 
-/// Two tests of one check: `$rapier` with rapier's solve, `$direct` with the
-/// direct solve.
+/// Tests of one check: `$rapier` with rapier's solve, `$direct` with the
+/// direct solve, and (where given) `$galpha` with the generalized-α solve.
 macro_rules! both_solvers {
     ($rapier:ident, $direct:ident, $check:ident) => {
         #[test]
@@ -26,6 +26,14 @@ macro_rules! both_solvers {
             $check(Solver::Direct);
         }
     };
+    ($rapier:ident, $direct:ident, $galpha:ident, $check:ident) => {
+        both_solvers!($rapier, $direct, $check);
+
+        #[test]
+        fn $galpha() {
+            $check(Solver::GenAlpha);
+        }
+    };
 }
 
 /// Which solve a test runs: rapier's joints and contacts, or the direct solve with
@@ -34,6 +42,7 @@ macro_rules! both_solvers {
 enum Solver {
     Rapier,
     Direct,
+    GenAlpha,
 }
 
 /// 0.1 m segments (the paper's length) of the 32 mm wire over the default
@@ -73,6 +82,7 @@ fn spec_for(solver: Solver, friction: f64, free_wheel: bool, end_b: [f64; 2]) ->
         solver: match solver {
             Solver::Direct => LineSolver::Direct,
             Solver::Rapier => LineSolver::Rapier,
+            Solver::GenAlpha => LineSolver::GeneralizedAlpha,
         },
         law,
     }
@@ -106,6 +116,7 @@ fn run<const N: usize>(
 both_solvers!(
     capstan_ratio_at_the_slip_limit,
     direct_capstan_ratio_at_the_slip_limit,
+    galpha_capstan_ratio_at_the_slip_limit,
     capstan
 );
 
@@ -144,19 +155,8 @@ fn capstan(solver: Solver) {
     // outside the tangent joints.
     let mut points: Vec<(usize, f64, f64)> = vec![];
     let w = &rig.world;
-    match &rig.chain {
-        Some(chain) => {
-            let wheel = chain.sheave().unwrap();
-            for (body, n, f) in wheel.forces() {
-                let k = rig
-                    .rig
-                    .segments
-                    .iter()
-                    .position(|&b| chain.index_of(b) == Some(body))
-                    .unwrap();
-                points.push((k, n, f));
-            }
-        }
+    match rig.contact_forces() {
+        Some(p) => points = p,
         None => {
             for pair in w.narrow_phase.contact_pairs_with(rig.rig.wheel_collider) {
                 let rapier3d_f64::prelude::PairContacts::Rigid(rc) = &pair.contacts else {
@@ -176,9 +176,12 @@ fn capstan(solver: Solver) {
         }
     }
     // rapier's friction cone is exact; the direct solve's friction is
-    // regularised below 1 mm/s and lagged by one solve, at 50 mm/s of sliding.
+    // regularised below 1 mm/s and lagged by one solve, at 50 mm/s of sliding;
+    // the generalized-α solve's μN·v_t/√(v_t² + v_s²) is short of μN by
+    // ½·(v_s/v_t)² = 2·10⁻⁴ there.
     let tol = match solver {
         Solver::Rapier => 1e-6,
+        Solver::GenAlpha => 1e-3,
         Solver::Direct => 0.02,
     };
     let (mut saturated, mut total, mut outside, mut worst) = (0.0, 0.0, 0.0, 1.0f64);
@@ -216,6 +219,7 @@ fn capstan(solver: Solver) {
 both_solvers!(
     normal_force_balances_the_tension_resultant,
     direct_normal_force_balances_the_tension_resultant,
+    galpha_normal_force_balances_the_tension_resultant,
     wrap_balance
 );
 
@@ -273,6 +277,7 @@ fn wrap_balance(solver: Solver) {
 both_solvers!(
     free_sheave_turns_without_slip,
     direct_free_sheave_turns_without_slip,
+    galpha_free_sheave_turns_without_slip,
     free_sheave
 );
 
@@ -305,6 +310,7 @@ fn free_sheave(solver: Solver) {
 both_solvers!(
     lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it,
     direct_lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it,
+    galpha_lateral_offset_beyond_the_flange_is_an_escape_and_none_without_it,
     forced_escape
 );
 
@@ -367,6 +373,7 @@ fn contact_scene(rel: &str, solver: Solver) -> ahcsim::Scene {
     s.simulation.line_solver = match solver {
         Solver::Rapier => LineSolver::Rapier,
         Solver::Direct => LineSolver::Direct,
+        Solver::GenAlpha => LineSolver::GeneralizedAlpha,
     };
     s
 }
@@ -374,6 +381,7 @@ fn contact_scene(rel: &str, solver: Solver) -> ahcsim::Scene {
 both_solvers!(
     coupled_still_ship_wrap_force_and_no_escape,
     direct_coupled_still_ship_wrap_force_and_no_escape,
+    galpha_coupled_still_ship_wrap_force_and_no_escape,
     coupled_still
 );
 
@@ -467,6 +475,7 @@ fn payout_beyond_the_local_rope_stops_the_run() {
 both_solvers!(
     coupled_ahc_run_does_not_escape,
     direct_coupled_ahc_run_does_not_escape,
+    galpha_coupled_ahc_run_does_not_escape,
     coupled_ahc
 );
 
@@ -489,6 +498,7 @@ fn coupled_ahc(solver: Solver) {
 both_solvers!(
     shallow_groove_escapes_where_the_standard_groove_holds,
     direct_shallow_groove_escapes_where_the_standard_groove_holds,
+    galpha_shallow_groove_escapes_where_the_standard_groove_holds,
     groove_escapes
 );
 
@@ -874,13 +884,7 @@ fn step_pulled(rig: &mut IsolatedSheave, fa: Vector, fb: Vector, extra: &[(usize
     for &(k, f) in extra {
         rig.world.bodies[rig.rig.segments[k]].add_force(f, false);
     }
-    if let Some(chain) = &mut rig.chain {
-        chain
-            .apply(&mut rig.world, &mut [], &mut rig.rig.joints)
-            .expect("the direct solve of the sheave model");
-        rig.rig.solved_reports = chain.contact_reports();
-    }
-    rig.world.step();
+    rig.step_with_forces();
 }
 
 /// The test rig's sheave from the scene's own numbers, not the code's
@@ -949,6 +953,7 @@ fn pulled_spec(
 both_solvers!(
     sheave_spun_up_by_unequal_tensions_follows_its_inertia,
     direct_sheave_spun_up_by_unequal_tensions_follows_its_inertia,
+    galpha_sheave_spun_up_by_unequal_tensions_follows_its_inertia,
     spin_up
 );
 
@@ -966,8 +971,13 @@ both_solvers!(
 /// Bug caught: a wrong wheel inertia in either solve (×2 is 50 % off), or a wheel
 /// whose spin does not carry the rope (the rope is 8.8 % of the total inertia).
 /// Tolerance 1.5 %: α is the slope of the spin over 0.15–0.6 s, after the start's
-/// ringing; measured +0.2 % (direct) and +0.8 % (rapier's joints). Three losses
-/// that are not inertia are kept out:
+/// ringing; measured +0.2 % (direct) and +0.8 % (rapier's joints). The ringing
+/// (the legs' axial modes on the 1 kg ends) biases so short a fit: the
+/// generalized-α solve, which does not damp it, gives +1.50 % over 0.15–0.6 s
+/// at dt 2, 1, 0.5 and 0.25 ms alike, +0.05 % over 0.15–1.2 s and −0.07 % over
+/// 0.15–2.4 s; so it is fitted over 0.15–2.4 s, to 0.5 %. (Over 2.4 s the direct
+/// solve gives −4.9 % and rapier's −2.5 %: the losses below grow with the
+/// rope's speed.) Three losses that are not inertia are kept out:
 /// - the bending springs' energy, stored where the rope bends onto the wheel and
 ///   shed where it leaves as a straight chain (measured: 4–5 N of the 100 N at
 ///   bending_scale 1e-3; 1e-5 here, as in `wrap_balance`);
@@ -978,6 +988,11 @@ both_solvers!(
 ///   and 0.5 ms with 400 N of ΔT; so dt 1 ms and 100 N here (0.22 m/s at the end).
 fn spin_up(solver: Solver) {
     let (t, pull, h) = (2000.0, 100.0, 0.001);
+    // The fit's end, and the tolerance (see above).
+    let (t_end, tol) = match solver {
+        Solver::GenAlpha => (2.4, 0.005),
+        _ => (0.6, 0.015),
+    };
     let mut s = pulled_spec(solver, 0.3, true, 1.5, t);
     s.bending_scale = 1e-5;
     s.rope.rotational_damping_n_m_s_rad = 0.0;
@@ -992,7 +1007,7 @@ fn spin_up(solver: Solver) {
     let exact = pull * r / (i_wheel + (m_rope + m_ends) * r * r);
     let mut rig = IsolatedSheave::build(&s);
     let (mut st, mut sw, mut stt, mut stw, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for k in 0..600 {
+    for k in 0..(t_end / h).round() as usize {
         let time = (k + 1) as f64 * h;
         let u = (time / 0.05).min(1.0);
         let d = pull * u * u * (3.0 - 2.0 * u);
@@ -1018,7 +1033,7 @@ fn spin_up(solver: Solver) {
         100.0 * (alpha / exact - 1.0)
     );
     assert!(
-        (alpha / exact - 1.0).abs() < 0.015,
+        (alpha / exact - 1.0).abs() < tol,
         "α {alpha:.5} rad/s², expected {exact:.5} rad/s² (ratio {:.4})",
         alpha / exact
     );
@@ -1027,6 +1042,7 @@ fn spin_up(solver: Solver) {
 both_solvers!(
     groove_wall_holds_the_lateral_load_its_angle_allows,
     direct_groove_wall_holds_the_lateral_load_its_angle_allows,
+    galpha_groove_wall_holds_the_lateral_load_its_angle_allows,
     groove_wall
 );
 

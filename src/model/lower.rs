@@ -189,6 +189,13 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
     let leg = c.drum_side_length_m.min(span);
     let end_a = [ta[0] - u[0] * leg, ta[1] - u[1] * leg];
     let rope = scene.rope_props();
+    // The generalized-α solve steps the rope over the sheave with its own
+    // inertia; the others scale it (docs/contact.md).
+    let mass_scale = if scene.simulation.line_solver == crate::input::LineSolver::GeneralizedAlpha {
+        1.0
+    } else {
+        c.mass_scale
+    };
     let drum_spec = c.drum.then(|| DrumSpec {
         centre: [d[0] - b.x, d[2] - b.z],
         barrel_radius_m: scene.drum.barrel_diameter_m / 2.0,
@@ -204,7 +211,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
         rope,
         bending_scale: c.bending_scale,
         axial_scale: 1.0,
-        mass_scale: c.mass_scale,
+        mass_scale,
         segment_length_m: c.segment_length_m,
         end_a: (end_a, End::Kinematic),
         // The junction with the line: as heavy as one (mass-scaled) segment,
@@ -212,7 +219,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
         end_b: (
             [rp, -c.load_side_length_m],
             End::Force {
-                mass_kg: rope.mass_per_m * c.segment_length_m * c.mass_scale,
+                mass_kg: rope.mass_per_m * c.segment_length_m * mass_scale,
             },
         ),
         free_wheel: true,
@@ -230,7 +237,7 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
         law: ImpactLaw::standard(
             scene.rope.diameter_m,
             scene.rope.youngs_modulus_pa,
-            rope.mass_per_m * c.segment_length_m * c.mass_scale,
+            rope.mass_per_m * c.segment_length_m * mass_scale,
             c.friction,
         ),
     };

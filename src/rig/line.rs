@@ -220,7 +220,7 @@ impl Rig {
         // rapier's joints.
         let kinematic_top = !world.bodies[top_body].is_dynamic();
         let direct = (spec.solver == LineSolver::Direct && (above_implicit || kinematic_top))
-            || (spec.solver == LineSolver::GeneralizedAlpha && kinematic_top);
+            || (spec.solver == LineSolver::GeneralizedAlpha && (above_implicit || kinematic_top));
         for (i, &l) in lengths.iter().enumerate() {
             z -= stretch[i];
             let centre = z - l / 2.0;

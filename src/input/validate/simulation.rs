@@ -109,10 +109,11 @@ impl Scene {
             );
         }
         v.check(
-            s.line_solver != crate::input::LineSolver::GeneralizedAlpha || self.contact.is_none(),
+            s.line_solver != crate::input::LineSolver::GeneralizedAlpha
+                || !self.contact.as_ref().is_some_and(|c| c.drum),
             "simulation.line_solver",
-            "\"generalized-alpha\" solves a line below a given top and does not yet hold the \
-             rope over the sheave: with [contact] use \"direct\" or \"rapier\"",
+            "\"generalized-alpha\" holds the rope over the sheave but not yet a modelled drum: \
+             with contact.drum = true use \"direct\" or \"rapier\"",
         );
     }
 }

@@ -196,12 +196,16 @@ impl<'a> FlexibleSim<'a> {
                 rig.load_static_z -= p.z - (rest[2] - leg);
                 // The direct solve spans the rope over the sheave and the line, and
                 // computes their contacts with the wheel and the drum.
-                let mut solver: Box<dyn RopeSolver> = if rig.implicit {
-                    let mut s = ImplicitLine::new(&rig, &contact.rig.joints);
-                    s.attach_sheave(&contact.rig);
-                    Box::new(s)
-                } else {
-                    Box::new(RapierJoints { sheave: true })
+                let mut solver: Box<dyn RopeSolver> = match rig.solver {
+                    LineSolver::Direct => {
+                        let mut s = ImplicitLine::new(&rig, &contact.rig.joints);
+                        s.attach_sheave(&contact.rig);
+                        Box::new(s)
+                    }
+                    LineSolver::GeneralizedAlpha => {
+                        Box::new(GenAlphaLine::with_sheave(&rig, &contact.rig, rig.galpha))
+                    }
+                    LineSolver::Rapier => Box::new(RapierJoints { sheave: true }),
                 };
                 // With the drum: dynamic relaxation before t = 0 (as line codes do
                 // for their initial conditions). The solver starts cold, and on the

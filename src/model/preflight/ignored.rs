@@ -71,6 +71,7 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
     }
     if s.model == crate::input::Model::Flexible {
         let direct = s.simulation.line_solver == crate::input::LineSolver::Direct;
+        let galpha = s.simulation.line_solver == crate::input::LineSolver::GeneralizedAlpha;
         if s.contact.is_some() && s.bare_line.is_none() {
             for f in ["simulation.substeps", "simulation.pgs_iterations"] {
                 refuse(
@@ -79,13 +80,21 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
                      contact.pgs_iterations",
                 );
             }
-            if direct {
+            if direct || galpha {
                 for f in ["contact.substeps", "contact.pgs_iterations"] {
                     refuse(
                         f,
-                        "the implicit solve (line_solver = \"direct\") steps the rope itself",
+                        "the implicit solves (line_solver = \"direct\" and \
+                         \"generalized-alpha\") step the rope themselves",
                     );
                 }
+            }
+            if galpha {
+                refuse(
+                    "contact.mass_scale",
+                    "line_solver = \"generalized-alpha\" steps the rope over the sheave with its \
+                     own inertia (no mass scaling)",
+                );
             }
         } else if direct {
             for f in [

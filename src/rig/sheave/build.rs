@@ -176,7 +176,7 @@ impl SheaveRope {
         // (docs/contact.md).
         ip.contact_softness = SpringCoefficients::new(1000.0, 1.0);
         ip.static_contact_softness = SpringCoefficients::new(2000.0, 1.0);
-        if spec.solver == LineSolver::Direct {
+        if spec.solver != LineSolver::Rapier {
             // rapier only moves the bodies and holds the wheel on its axle.
             ip.num_solver_iterations = 1;
             ip.num_internal_pgs_iterations = 1;
@@ -208,7 +208,8 @@ impl SheaveRope {
             .collect();
         let end_pts = [vec3(verts[0]), vec3(verts[n])];
 
-        let direct = spec.solver == LineSolver::Direct;
+        // The direct and the generalized-α solves hold the rope themselves.
+        let direct = spec.solver != LineSolver::Rapier;
         // With the direct solve the rope's colliders touch nothing in rapier: the
         // capsules give the mass properties and the drawing.
         let rope_groups = if direct {

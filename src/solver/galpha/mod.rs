@@ -1,10 +1,13 @@
 //! The rope stepped by its own second-order implicit scheme
 //! (`simulation.line_solver = "generalized-alpha"`): generalized-α in its
-//! Lie-group form ([`scheme`]) on the bodies of the line (segments and load),
-//! Newton iterations on the full nonlinear residual, the bushings' slack as an
-//! active set inside the loop, and the water's drag implicit. rapier keeps the
-//! world: the top's kinematic motion, and the bodies' poses and velocities,
-//! which this solve writes back after each step.
+//! Lie-group form ([`scheme`]) on the bodies of a chain (the rope over the
+//! sheave, the line's segments and load), Newton iterations on the full
+//! nonlinear residual, the bushings' slack as an active set inside the loop,
+//! the water's drag implicit, and the rope's contact with the sheave (Eq 13–15)
+//! with the wheel's spin as one more unknown ([`wheel`]). rapier keeps the
+//! world: the kinematic bodies' motion (the top, the wheel's mount), the
+//! wheel's axle, and the bodies' poses and velocities, which this solve writes
+//! back after each step.
 //!
 //! The tangent is consistent: each element's forces differentiated at the
 //! iterate (every geometric-stiffness term, the axis turning with the upper
@@ -12,29 +15,34 @@
 //! the rotation update. Modified Newton keeps the factored tangent while the
 //! iterations contract fast, across steps, and refreshes it when they do not or
 //! when the active set changed. The matrix is block tridiagonal (one 6×6 block
-//! row per body), factored in O(N).
+//! row per body) with a border for the wheel's spin, factored in O(N).
 //!
 //! References: Chung & Hulbert (1993), J. Appl. Mech. 60:371; Arnold & Brüls
 //! (2007), Multibody Syst. Dyn. 18:185; Brüls & Cardona (2010), J. Comput.
 //! Nonlinear Dyn. 5:031002 (the Lie-group update); Chrono's HHT and OrcaFlex's
 //! implicit integrator are of the same family.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
-use super::RopeSolver;
-use crate::math::{to_vector, v3};
-use crate::rig::{GenAlphaSpec, Rig, RopeJoint};
+use crate::math::v3;
 use element::{BushingLaw, Hydro, State};
 use scheme::{Scheme, exp_so3};
 use tangent::Factored;
 
+mod attach;
+mod build;
 mod element;
 pub(crate) mod scheme;
 mod step;
 use step::Saved;
 mod tangent;
 mod tridiag;
+mod wheel;
+mod world;
+use wheel::WheelTerm;
 
 /// Newton iterations of a step before it is given up.
 const MAX_ITERATIONS: usize = 60;
@@ -56,9 +64,11 @@ type ForcePair = (Vector6<f64>, Vector6<f64>);
 #[derive(Debug, Clone, Copy)]
 struct Body {
     handle: RigidBodyHandle,
-    /// Whether its motion is an unknown (dynamic), else given (the kinematic top).
+    /// Whether its motion is an unknown (dynamic), else given (kinematic).
     free: bool,
     mass_kg: f64,
+    /// Mass times rapier's gravity scale (kg): what gravity pulls.
+    weight_kg: f64,
     /// The farthest of its joints' anchors from its centre (m): a rotation
     /// error of θ moves a joint by up to θ times this.
     lever_m: f64,
@@ -67,12 +77,37 @@ struct Body {
     hydro: Hydro,
 }
 
-/// The line as one generalized-α system.
+/// A body whose motion the solve is given (kinematic in rapier): one of the
+/// chain's, or one its terms follow (the wheel's mount).
+#[derive(Debug, Clone, Copy)]
+struct Given {
+    handle: RigidBodyHandle,
+    /// Its index in the chain, if it is one of the chain's bodies.
+    body: Option<usize>,
+}
+
+/// A chain of bodies (the rope over the sheave and the line) as one
+/// generalized-α system.
 pub struct GenAlphaLine {
     scheme: Scheme,
-    /// Top to bottom: the top, the segments, the load; joint k joins bodies k
-    /// and k + 1.
+    /// Top to bottom: joint k joins bodies k and k + 1.
     bodies: Vec<Body>,
+    /// The bodies given their motion, and their states at the end of the last
+    /// world step and at the time of the step being solved.
+    given: Vec<Given>,
+    g_end: Vec<State>,
+    g_now: Vec<State>,
+    /// The user forces on each body at the world step's start (N, N·m).
+    ext: Vec<Vector6<f64>>,
+    /// The rope's contact with the sheave, when the chain runs over it.
+    wheel: Option<WheelTerm>,
+    /// The first joint of the line (those before it are the rope over the
+    /// sheave), for the slack count.
+    line_from: usize,
+    /// The given body whose velocity the rig states (the line's top).
+    top_given: Option<usize>,
+    /// The free bodies' indices.
+    free_ids: Arc<[usize]>,
     laws: Vec<BushingLaw>,
     gravity: Vector3<f64>,
     /// The state at t_n, its true acceleration v̇_n and pseudo-acceleration a_n.
@@ -91,11 +126,15 @@ pub struct GenAlphaLine {
     tangents: Vec<Factored>,
     current: usize,
     work: Vec<Vector6<f64>>,
+    /// The last Newton correction, while a line search halves it.
+    dir: Vec<Vector6<f64>>,
     /// The step (s).
     h: f64,
     started: bool,
     /// Slack joints of the line in the last step.
     pub line_slack: usize,
+    /// The wheel's residual (unknown n of the system).
+    wheel_res: f64,
     /// Counts over the run.
     pub counts: Counts,
     /// A step longer than this (s) in which a joint turns slack or taut is
@@ -151,129 +190,6 @@ fn ang(v: &Vector6<f64>) -> Vector3<f64> {
 }
 
 impl GenAlphaLine {
-    /// The solve of `rig`'s line (a kinematic top, the segments, the load) with
-    /// the settings `spec`.
-    pub fn new(rig: &Rig, spec: GenAlphaSpec) -> GenAlphaLine {
-        let world = &rig.world;
-        let handles: Vec<RigidBodyHandle> = std::iter::once(rig.top)
-            .chain(rig.segments.iter().map(|s| s.body))
-            .chain([rig.load])
-            .collect();
-        assert_eq!(
-            handles.len(),
-            rig.joints.len() + 1,
-            "one joint between bodies"
-        );
-        let bodies: Vec<Body> = handles
-            .iter()
-            .enumerate()
-            .map(|(k, &h)| {
-                let b = &world.bodies[h];
-                let mp = &b.mass_properties().local_mprops;
-                let free = b.is_dynamic();
-                if free {
-                    assert!(
-                        mp.local_com.length() < 1e-12,
-                        "centre of mass at the origin"
-                    );
-                }
-                let p = mp.principal_inertia();
-                let f = Matrix3::from(nq(mp.principal_inertia_local_frame).to_rotation_matrix());
-                let hydro = if k == handles.len() - 1 {
-                    Hydro::Load {
-                        water: rig.water,
-                        hydro: rig.load_hydro,
-                    }
-                } else if k > 0 {
-                    Hydro::Segment {
-                        water: rig.water,
-                        drag: rig.rope_drag,
-                        length_m: rig.segments[k - 1].length_m,
-                    }
-                } else {
-                    Hydro::None
-                };
-                // The joint above hangs from its lower anchor, the one below from
-                // its upper.
-                let lever_m = [
-                    k.checked_sub(1).map(|j| rig.joints[j].bushing.anchor_lower),
-                    rig.joints.get(k).map(|j| j.bushing.anchor_upper),
-                ]
-                .into_iter()
-                .flatten()
-                .map(|a| a.length())
-                .fold(0.0, f64::max);
-                Body {
-                    handle: h,
-                    free,
-                    mass_kg: b.mass(),
-                    lever_m,
-                    inertia_local: f
-                        * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z))
-                        * f.transpose(),
-                    hydro,
-                }
-            })
-            .collect();
-        assert!(
-            !bodies[0].free && bodies[1..].iter().all(|b| b.free),
-            "a given top, free bodies below"
-        );
-        let n = bodies.len();
-        let omega_max = rig
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(k, j)| {
-                let m = if k == 0 {
-                    bodies[1].mass_kg
-                } else {
-                    bodies[k].mass_kg.min(bodies[k + 1].mass_kg)
-                };
-                2.0 * (j.bushing.stiffness[0] / m).sqrt()
-            })
-            .fold(0.0, f64::max);
-        let zero = State {
-            x: Vector3::zeros(),
-            q: UnitQuaternion::identity(),
-            v: Vector3::zeros(),
-            w: Vector3::zeros(),
-        };
-        GenAlphaLine {
-            scheme: Scheme::new(spec.rho_infinity),
-            laws: rig
-                .joints
-                .iter()
-                .map(|j| BushingLaw::new(&j.bushing))
-                .collect(),
-            gravity: v3(world.gravity),
-            s0: vec![zero; n],
-            vd0: vec![Vector6::zeros(); n],
-            vd_prev: vec![Vector6::zeros(); n],
-            a0: vec![Vector6::zeros(); n],
-            vd1: vec![Vector6::zeros(); n],
-            s1: vec![zero; n],
-            theta: vec![Vector3::zeros(); n],
-            taut: vec![true; n - 1],
-            tangents: Vec::new(),
-            current: 0,
-            work: vec![Vector6::zeros(); n - 1],
-            h: 0.0,
-            started: false,
-            line_slack: 0,
-            counts: Counts::default(),
-            tmaps: vec![Matrix3::identity(); n],
-            event_step_s: 2.0 / omega_max,
-            saved: Vec::new(),
-            tolerance_m: spec.step_tolerance_m,
-            level: 0,
-            shortest_s: f64::INFINITY,
-            over_tolerance: 0,
-            h_last: 0.0,
-            bodies,
-        }
-    }
-
     fn read(world: &PhysicsWorld, h: RigidBodyHandle) -> State {
         let b = &world.bodies[h];
         State {
@@ -290,31 +206,48 @@ impl GenAlphaLine {
         r.matrix() * self.bodies[i].inertia_local * r.matrix().transpose()
     }
 
-    /// Gravity and the water on body i at state s.
+    /// Gravity, the water and the user forces on body i at state s.
     fn own_force(&self, i: usize, s: &State) -> Vector6<f64> {
-        let g = self.gravity * self.bodies[i].mass_kg;
-        self.bodies[i].hydro.force(s) + Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0)
+        let g = self.gravity * self.bodies[i].weight_kg;
+        self.bodies[i].hydro.force(s) + Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0) + self.ext[i]
     }
 
     /// The residual M·v̇ + ω × Iω − F of every free body at the iterate, into
-    /// `work` (unknown i − 1 for body i).
+    /// `work` (row i for body i; a given body's row is zero), and the wheel's
+    /// into `wheel_res`.
     fn residual(&mut self) {
         let n = self.bodies.len();
-        for i in 1..n {
+        for i in 0..n {
+            if !self.bodies[i].free {
+                self.work[i] = Vector6::zeros();
+                continue;
+            }
             let s = self.s1[i];
             let iw = self.inertia(i, &s.q);
             let vd = self.vd1[i];
             let m = self.bodies[i].mass_kg;
             let l = lin(&vd) * m;
             let a = iw * ang(&vd) + s.w.cross(&(iw * s.w));
-            self.work[i - 1] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z) - self.own_force(i, &s);
+            self.work[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z) - self.own_force(i, &s);
         }
         for k in 0..n - 1 {
             let (fa, fb) = self.laws[k].forces(&self.s1[k], &self.s1[k + 1], self.taut[k]);
-            if k > 0 {
-                self.work[k - 1] -= fa;
+            if self.bodies[k].free {
+                self.work[k] -= fa;
             }
-            self.work[k] -= fb;
+            if self.bodies[k + 1].free {
+                self.work[k + 1] -= fb;
+            }
+        }
+        if let Some(w) = &self.wheel {
+            let mount = self.g_now[w.mount_slot];
+            let mut torque = 0.0;
+            for &(i, half) in &w.candidates {
+                let (f, t) = w.force(&self.s1[i], half, &mount, w.dof.v1);
+                self.work[i] -= f;
+                torque += t;
+            }
+            self.wheel_res = w.residual(torque);
         }
     }
 
@@ -334,27 +267,101 @@ impl GenAlphaLine {
             w: ang(&v1),
         };
     }
+
+    /// The free bodies' indices.
+    fn free(&self) -> Arc<[usize]> {
+        self.free_ids.clone()
+    }
 }
 
+/// Halvings of a Newton correction that raised the residual, at most.
+const MAX_BACKTRACKS: usize = 8;
+
 impl GenAlphaLine {
+    /// The residual's size as accelerations (m/s², a rotation's times the
+    /// body's lever; the wheel's spin times its rim), squared and summed.
+    fn merit(&self) -> f64 {
+        let bodies: f64 = self
+            .free()
+            .iter()
+            .map(|&i| {
+                let (r, b) = (self.work[i], &self.bodies[i]);
+                let lever = b.lever_m.max(1e-3);
+                (lin(&r).norm_squared() + ang(&r).norm_squared() / (lever * lever))
+                    / (b.mass_kg * b.mass_kg)
+            })
+            .sum();
+        let wheel = self.wheel.as_ref().map_or(0.0, |w| {
+            let r = self.wheel_res / w.inertia() * w.rim_m();
+            r * r
+        });
+        bodies + wheel
+    }
+
+    /// After a full Newton correction (in `work`, and `ds` for the wheel)
+    /// from an iterate whose merit was `phi`: while the merit rose, the
+    /// correction is halved (backtracking, as for Newton on a sigmoid such as
+    /// the regularised friction, which otherwise cycles). Leaves the residual
+    /// at the iterate taken.
+    fn line_search(&mut self, phi: f64, ds: f64) {
+        let (sc, h) = (self.scheme, self.h);
+        self.dir.copy_from_slice(&self.work);
+        self.residual();
+        let mut alpha = 1.0;
+        for _ in 0..MAX_BACKTRACKS {
+            if self.merit() <= phi {
+                return;
+            }
+            alpha *= 0.5;
+            for &i in self.free().iter() {
+                self.vd1[i] -= self.dir[i] * alpha;
+                self.advance(i);
+            }
+            if let Some(w) = &mut self.wheel {
+                w.correct(&sc, h, -ds * alpha);
+            }
+            self.residual();
+        }
+    }
+
     /// Starts from the world's state: v̇₀ = a₀ = M⁻¹·F at t = 0.
-    fn start(&mut self, rig: &Rig) {
+    fn start(&mut self, world: &PhysicsWorld, top_velocity: Option<Vector3<f64>>) {
         let n = self.bodies.len();
         for i in 0..n {
-            self.s0[i] = Self::read(&rig.world, self.bodies[i].handle);
+            self.s0[i] = Self::read(world, self.bodies[i].handle);
         }
-        if let Some(v) = rig.top_velocity {
-            self.s0[0].v = v3(v);
+        for (j, g) in self.given.iter().enumerate() {
+            let mut s = Self::read(world, g.handle);
+            if let (Some(v), true) = (top_velocity, self.top_given == Some(j)) {
+                s.v = v;
+            }
+            self.g_end[j] = s;
+            if let Some(i) = g.body {
+                self.s0[i] = s;
+            }
+        }
+        self.g_now.copy_from_slice(&self.g_end);
+        if let Some(w) = &mut self.wheel {
+            let m = self.g_end[w.mount_slot];
+            w.init_spin(world, &m);
+            w.record_contact(&self.s0, &m);
         }
         self.s1.copy_from_slice(&self.s0);
         self.vd1.fill(Vector6::zeros());
         self.residual();
-        for i in 1..n {
+        for &i in self.free().iter() {
             let iw = self.inertia(i, &self.s0[i].q);
-            let r = -self.work[i - 1];
+            let r = -self.work[i];
             let l = lin(&r) / self.bodies[i].mass_kg;
             let a = iw.try_inverse().unwrap_or_else(Matrix3::zeros) * ang(&r);
             self.vd0[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z);
+        }
+        if let Some(w) = &mut self.wheel
+            && w.free
+        {
+            w.dof.vd0 = -self.wheel_res / w.inertia();
+            w.dof.a0 = w.dof.vd0;
+            w.dof.vd_prev = w.dof.vd0;
         }
         self.a0.copy_from_slice(&self.vd0);
         self.vd_prev.copy_from_slice(&self.vd0);
@@ -373,14 +380,24 @@ impl GenAlphaLine {
         changed
     }
 
-    /// One step of the line: Newton on the residual at t_{n+1}. An error names
-    /// the body where it broke down and how.
-    fn solve_step(&mut self, top1: State) -> Result<(), String> {
-        let n = self.bodies.len();
+    /// The given bodies at the end of the step being solved: `ends`, in the
+    /// order of `given`.
+    fn set_given(&mut self, ends: &[State]) {
+        for (j, g) in self.given.iter().enumerate() {
+            self.g_now[j] = ends[j];
+            if let Some(i) = g.body {
+                self.s1[i] = ends[j];
+            }
+        }
+    }
+
+    /// One step: Newton on the residual at t_{n+1}, the given bodies at
+    /// `ends` then. An error names the body where it broke down and how.
+    fn solve_step(&mut self, ends: &[State]) -> Result<(), String> {
         let (sc, h) = (self.scheme, self.h);
         let bq = sc.beta * sc.da() * h * h;
         self.select_tangent(h);
-        self.s1[0] = top1;
+        self.set_given(ends);
         // The pseudo-acceleration a_n stands for v̇ at t_n + (α_m − α_f)·h
         // (Arnold & Brüls 2007): a step of another length than the last shifts
         // that time, so a_n is moved along v̇'s rate by as much. Without it each
@@ -392,34 +409,48 @@ impl GenAlphaLine {
         };
         if ratio != 1.0 {
             let h_last = self.h_last;
-            for i in 1..n {
+            for &i in self.free().iter() {
                 let (a, vd, vp) = (self.a0[i], self.vd0[i], self.vd_prev[i]);
                 self.a0[i] = Vector6::from_fn(|r, _| sc.shifted(a[r], vd[r], vp[r], h, h_last));
+            }
+            if let Some(w) = &mut self.wheel {
+                w.dof.shift(&sc, h, h_last);
             }
         }
         // Predictor: the acceleration extrapolated linearly from the last two
         // steps (after a step's start, constant).
-        for i in 1..n {
+        for &i in self.free().iter() {
             self.vd1[i] = self.vd0[i] + (self.vd0[i] - self.vd_prev[i]) * ratio;
             self.advance(i);
+        }
+        if let Some(w) = &mut self.wheel {
+            w.dof.predict(&sc, h, ratio);
         }
         self.update_active_set();
         let mut last = f64::INFINITY;
         let mut fresh = false;
+        // Whether `work` holds the residual at the iterate (a line search
+        // leaves it there).
+        let mut have_residual = false;
         for it in 0..MAX_ITERATIONS {
-            self.residual();
+            if !have_residual {
+                self.residual();
+            }
+            have_residual = false;
+            let phi = self.merit();
+            let touch = self.touching_changed();
             let t = &self.tangents[self.current];
-            if !t.ok || self.taut != t.taut {
-                let start = if t.ok {
+            if !t.ok || self.taut != t.taut || touch {
+                // The contacts' part is not cached: with the wheel, all anew.
+                let start = if t.ok && !touch && self.wheel.is_none() {
                     self.reassemble_changed()
                 } else {
                     self.assemble();
                     0
                 };
                 let t = &mut self.tangents[self.current];
-                t.matrix
-                    .factor_from(start)
-                    .map_err(|k| format!("body {} (the Newton tangent is singular)", k + 1))?;
+                t.factor_from(start)
+                    .map_err(|k| format!("body {k} (the Newton tangent is singular)"))?;
                 t.taut.copy_from_slice(&self.taut);
                 t.ok = true;
                 fresh = true;
@@ -428,10 +459,11 @@ impl GenAlphaLine {
             for r in &mut self.work {
                 *r = -*r;
             }
-            self.tangents[self.current].matrix.solve(&mut self.work);
+            let mut ds = -self.wheel_res;
+            self.tangents[self.current].solve(&mut self.work, &mut ds);
             let mut size: f64 = 0.0;
-            for i in 1..n {
-                let d = self.work[i - 1];
+            for &i in self.free().iter() {
+                let d = self.work[i];
                 if d.iter().any(|x| !x.is_finite()) {
                     return Err(format!("body {i} (Newton correction not finite)"));
                 }
@@ -439,10 +471,24 @@ impl GenAlphaLine {
                 size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
                 self.advance(i);
             }
+            if let Some(w) = &mut self.wheel {
+                if !ds.is_finite() {
+                    return Err("the sheave's spin (Newton correction not finite)".into());
+                }
+                size = size.max(w.correct(&sc, h, ds) * bq);
+            }
             self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
             if size < TOLERANCE && !changed {
+                if let Some(w) = &mut self.wheel {
+                    let m = self.g_now[w.mount_slot];
+                    w.record_contact(&self.s1, &m);
+                }
                 return Ok(());
+            }
+            if self.wheel.is_some() && !changed {
+                self.line_search(phi, ds);
+                have_residual = true;
             }
             if !fresh && size > SLOW_CONTRACTION * last {
                 self.tan().ok = false;
@@ -454,123 +500,5 @@ impl GenAlphaLine {
             "the line (Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
              {last:.1e} m)"
         ))
-    }
-}
-
-impl RopeSolver for GenAlphaLine {
-    fn name(&self) -> &'static str {
-        "the generalized-α line solve (line_solver = \"generalized-alpha\")"
-    }
-
-    fn remedy(&self, _rig: &Rig) -> String {
-        "reduce simulation.dt_s; check the load, the wire and the segment plan \
-         (rope.segments) for values far from a LARS"
-            .into()
-    }
-
-    fn exact(&self) -> bool {
-        true
-    }
-
-    fn before_forces(&mut self, _rig: &mut Rig) {}
-
-    fn owns_hydro(&self) -> bool {
-        true
-    }
-
-    fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
-        assert!(
-            above.is_empty(),
-            "the generalized-α solve holds a line below a given top"
-        );
-        self.h = rig.world.integration_parameters.dt;
-        if !self.started {
-            self.start(rig);
-        } else {
-            // The world's state, which is this solve's own unless something
-            // set it between steps (a test's kick).
-            for i in 1..self.bodies.len() {
-                self.s0[i] = Self::read(&rig.world, self.bodies[i].handle);
-            }
-        }
-        // The top at t_{n+1}: its target pose and velocity.
-        let h = self.h;
-        let top = &rig.world.bodies[rig.top];
-        let (p0, p1) = (top.position(), top.next_position());
-        let top1 = State {
-            x: v3(p1.translation),
-            q: nq(p1.rotation),
-            v: rig
-                .top_velocity
-                .map_or(v3(p1.translation - p0.translation) / h, v3),
-            w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
-        };
-        let top0 = self.s0[0];
-        match self.tolerance_m {
-            None => self.span(top0, top1, h, 0)?,
-            Some(tol) => self.controlled(top0, top1, h, tol)?,
-        }
-        self.h = h;
-        self.counts.world_steps += 1;
-        let mut slack = 0;
-        for (jt, &t) in rig.joints.iter_mut().zip(&self.taut) {
-            jt.taut = t;
-            slack += usize::from(!t);
-        }
-        self.line_slack = slack;
-        // rapier moves the top and anything else in its world; the line's
-        // bodies then take this solve's state. A world of the line alone (no
-        // other body, joint or collider) has nothing for rapier's pipeline to
-        // do: the top is moved to its target here (a fifth of the step's cost).
-        let w = &mut rig.world;
-        let alone = w.bodies.len() == self.bodies.len()
-            && w.colliders.is_empty()
-            && w.impulse_joints.is_empty();
-        if alone {
-            let top = &mut w.bodies[rig.top];
-            let next = *top.next_position();
-            top.set_position(next, false);
-        } else {
-            for b in &self.bodies[1..] {
-                w.bodies[b.handle].reset_forces(false);
-            }
-            w.step();
-        }
-        for (b, s) in self.bodies.iter().zip(&self.s1).skip(1) {
-            let body = &mut rig.world.bodies[b.handle];
-            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
-            body.set_linvel(to_vector(&s.v), false);
-            body.set_angvel(to_vector(&s.w), false);
-        }
-        Ok(())
-    }
-
-    fn slack_joints(&self, _rig: &Rig) -> usize {
-        self.line_slack
-    }
-
-    fn figures(&self) -> Vec<(&'static str, f64)> {
-        let mut f = vec![
-            ("line_solver_steps", self.counts.steps as f64),
-            (
-                "line_solver_newton_iterations",
-                self.counts.newton_iterations as f64,
-            ),
-            (
-                "line_solver_factorizations",
-                self.counts.factorizations as f64,
-            ),
-            ("line_solver_steps_redone", self.counts.redone as f64),
-        ];
-        if self.shortest_s.is_finite() {
-            f.push(("line_solver_shortest_step_s", self.shortest_s));
-        }
-        if self.tolerance_m.is_some() {
-            f.push((
-                "line_solver_steps_over_tolerance",
-                self.over_tolerance as f64,
-            ));
-        }
-        f
     }
 }

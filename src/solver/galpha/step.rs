@@ -9,6 +9,7 @@
 use nalgebra::Vector6;
 
 use super::element::State;
+use super::wheel::SpinDof;
 use super::{GenAlphaLine, ang, lin};
 
 /// The state at a step's start, kept while the step may be redone shorter.
@@ -19,30 +20,56 @@ pub(super) struct Saved {
     a0: Vec<Vector6<f64>>,
     vd_prev: Vec<Vector6<f64>>,
     taut: Vec<bool>,
+    spin: Option<SpinDof>,
+    contact: Vec<bool>,
 }
 
 /// Halvings of a step whose Newton iterations fail, at most (1/64 of it).
 const MAX_HALVINGS: u32 = 6;
 
 impl GenAlphaLine {
-    /// Takes the state from the top at `top0` to `top1` over `h`: one step, or,
-    /// where Newton fails (a snap within a long step) or a joint switches within
-    /// a step longer than `event_step_s`, two halves with the top between them
-    /// on the cubic through its ends' positions and velocities.
+    /// Whether the step of length `h` just solved from the start saved at
+    /// `depth` is too long for what switched in it: a joint's slack (against
+    /// `event_step_s`) or a capsule's touch of the wheel (against the
+    /// contact's).
+    fn event(&self, h: f64, depth: usize) -> bool {
+        let joint = self.taut != self.saved[depth].taut;
+        let contact = self
+            .wheel
+            .as_ref()
+            .is_some_and(|w| h > w.event_step_s && w.contact != self.saved[depth].contact);
+        (joint && h > self.event_step_s) || contact
+    }
+
+    /// The step a switch needs (s): the joints', or the contact's too.
+    fn event_step(&self, depth: usize) -> f64 {
+        match &self.wheel {
+            Some(w) if w.contact != self.saved[depth].contact => {
+                self.event_step_s.min(w.event_step_s)
+            }
+            _ => self.event_step_s,
+        }
+    }
+
+    /// Takes the state from the given bodies at `g0` to `g1` over `h`: one
+    /// step, or, where Newton fails (a snap within a long step) or a joint
+    /// switches within a step longer than `event_step_s`, two halves with the
+    /// given bodies between them on the cubic through their ends' positions and
+    /// velocities.
     pub(super) fn span(
         &mut self,
-        top0: State,
-        top1: State,
+        g0: &[State],
+        g1: &[State],
         h: f64,
         depth: u32,
     ) -> Result<(), String> {
         self.h = h;
         self.save(depth as usize);
-        let res = self.solve_step(top1);
+        let res = self.solve_step(g1);
         // A joint switching within a step long against its axial mode: the
         // unilateral spring's energy error there grows with (ωh)² and, many
         // switches on, can feed a slack line (at dt 20 ms on 20 m segments).
-        let event = h > self.event_step_s && self.taut != self.saved[depth as usize].taut;
+        let event = self.event(h, depth as usize);
         if depth >= MAX_HALVINGS || (res.is_ok() && !event) {
             return match res {
                 Ok(()) => {
@@ -54,14 +81,18 @@ impl GenAlphaLine {
         }
         self.restore(depth as usize);
         self.counts.redone += 1;
-        let mid = State {
-            x: (top0.x + top1.x) * 0.5 + (top0.v - top1.v) * (h / 8.0),
-            q: top0.q.slerp(&top1.q, 0.5),
-            v: (top1.x - top0.x) * (1.5 / h) - (top0.v + top1.v) * 0.25,
-            w: (top0.w + top1.w) * 0.5,
-        };
-        self.span(top0, mid, h / 2.0, depth + 1)?;
-        self.span(mid, top1, h / 2.0, depth + 1)
+        let mid: Vec<State> = g0
+            .iter()
+            .zip(g1)
+            .map(|(a, b)| State {
+                x: (a.x + b.x) * 0.5 + (a.v - b.v) * (h / 8.0),
+                q: a.q.slerp(&b.q, 0.5),
+                v: (b.x - a.x) * (1.5 / h) - (a.v + b.v) * 0.25,
+                w: (a.w + b.w) * 0.5,
+            })
+            .collect();
+        self.span(g0, &mid, h / 2.0, depth + 1)?;
+        self.span(&mid, g1, h / 2.0, depth + 1)
     }
 
     /// Keeps the step's start at `depth` (no allocation after the first time).
@@ -73,6 +104,8 @@ impl GenAlphaLine {
                 a0: self.a0.clone(),
                 vd_prev: self.vd_prev.clone(),
                 taut: self.taut.clone(),
+                spin: self.wheel.as_ref().map(|w| w.dof),
+                contact: self.wheel.as_ref().map_or(vec![], |w| w.contact.clone()),
             });
             return;
         }
@@ -82,6 +115,10 @@ impl GenAlphaLine {
         k.a0.copy_from_slice(&self.a0);
         k.vd_prev.copy_from_slice(&self.vd_prev);
         k.taut.copy_from_slice(&self.taut);
+        k.spin = self.wheel.as_ref().map(|w| w.dof);
+        if let Some(w) = &self.wheel {
+            k.contact.copy_from_slice(&w.contact);
+        }
     }
 
     /// Puts back the step's start kept at `depth`.
@@ -92,6 +129,10 @@ impl GenAlphaLine {
         self.a0.copy_from_slice(&k.a0);
         self.vd_prev.copy_from_slice(&k.vd_prev);
         self.taut.copy_from_slice(&k.taut);
+        if let (Some(w), Some(d)) = (&mut self.wheel, k.spin) {
+            w.dof = d;
+            w.contact.copy_from_slice(&k.contact);
+        }
     }
 
     /// The converged iterate becomes the state at the step's start.
@@ -100,7 +141,10 @@ impl GenAlphaLine {
         self.shortest_s = self.shortest_s.min(self.h);
         self.h_last = self.h;
         let sc = self.scheme;
-        for i in 1..self.bodies.len() {
+        if let Some(w) = &mut self.wheel {
+            w.dof.commit(&sc);
+        }
+        for &i in self.free().iter() {
             let a1 =
                 Vector6::from_fn(|r, _| sc.pseudo(self.vd1[i][r], self.vd0[i][r], self.a0[i][r]));
             self.a0[i] = a1;
@@ -143,15 +187,20 @@ impl GenAlphaLine {
     /// body's anchor lever, the largest over the bodies.
     fn local_error_m(&self) -> f64 {
         let c = (self.scheme.beta - 1.0 / 6.0).abs() * self.h * self.h;
-        (1..self.bodies.len())
-            .map(|i| {
+        let wheel = self
+            .wheel
+            .as_ref()
+            .map_or(0.0, |w| c * (w.dof.vd1 - w.dof.vd0).abs() * w.rim_m());
+        self.free()
+            .iter()
+            .map(|&i| {
                 let d: Vector6<f64> = self.vd1[i] - self.vd0[i];
                 c * (lin(&d).norm() + ang(&d).norm() * self.bodies[i].lever_m)
             })
-            .fold(0.0, f64::max)
+            .fold(wheel, f64::max)
     }
 
-    /// Takes the state from the top at `top0` to `top1` over `dt` in steps of
+    /// Takes the state from the given bodies at `g0` to `g1` over `dt` in steps of
     /// dt/2^level: a step whose estimate is above `tol_m` (or whose Newton
     /// fails, or where a joint switches within a step long against its axial
     /// mode) is redone at a finer level; the level is coarsened again where the
@@ -159,31 +208,44 @@ impl GenAlphaLine {
     /// finest level a step is taken whatever its estimate.
     pub(super) fn controlled(
         &mut self,
-        top0: State,
-        top1: State,
+        g0: &[State],
+        g1: &[State],
         dt: f64,
         tol_m: f64,
     ) -> Result<(), String> {
+        let mut b: Vec<State> = g1.to_vec();
         let grid = 1u64 << MAX_LEVEL;
         // The finest level whose step is short enough for a joint to switch in.
-        let event_level = (0..MAX_LEVEL)
-            .find(|&l| dt / (1u64 << l) as f64 <= self.event_step_s)
-            .unwrap_or(MAX_LEVEL);
+        let level_for = |step: f64| {
+            (0..MAX_LEVEL)
+                .find(|&l| dt / (1u64 << l) as f64 <= step)
+                .unwrap_or(MAX_LEVEL)
+        };
+        let mut event_level = level_for(self.event_step_s);
         let mut at = 0u64;
         while at < grid {
             let unit = grid >> self.level;
             let end = at + unit;
-            let b = if end == grid {
-                top1
-            } else {
-                top_at(&top0, &top1, dt, end as f64 / grid as f64 * dt)
-            };
+            for (j, bj) in b.iter_mut().enumerate() {
+                *bj = if end == grid {
+                    g1[j]
+                } else {
+                    top_at(&g0[j], &g1[j], dt, end as f64 / grid as f64 * dt)
+                };
+            }
             // Exact in binary: every step of a level has the same length.
             self.h = dt / (1u64 << self.level) as f64;
             self.save(0);
-            let res = self.solve_step(b);
-            let switched = self.taut != self.saved[0].taut;
-            let event = self.h > self.event_step_s && switched;
+            let res = self.solve_step(&b);
+            let switched = self.taut != self.saved[0].taut
+                || self
+                    .wheel
+                    .as_ref()
+                    .is_some_and(|w| w.contact != self.saved[0].contact);
+            let event = self.event(self.h, 0);
+            if switched {
+                event_level = level_for(self.event_step(0));
+            }
             let ratio = match res {
                 Ok(()) => self.local_error_m() / tol_m,
                 Err(_) => f64::INFINITY,

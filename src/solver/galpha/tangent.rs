@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::element::State;
 use super::scheme::{dexp, exp_so3};
-use super::tridiag::BlockTridiag;
+use super::tridiag::{BlockTridiag, Border};
 use super::{FD_STEP, ForcePair, GenAlphaLine};
 use crate::math::skew;
 
@@ -27,6 +27,10 @@ fn perturbed(s: &State, j: usize, dx: f64, dv: f64, t: &Matrix3<f64>) -> State {
     p
 }
 
+/// The velocity difference of a contact's tangent (m/s, rad/s for the
+/// wheel's spin): a thousandth of the friction's transition speed v_s.
+const CONTACT_FD_M_S: f64 = 1e-6;
+
 /// Distinct step lengths whose factored tangents are kept.
 const KEPT: usize = 3;
 
@@ -37,13 +41,40 @@ pub(super) struct Factored {
     /// What each joint added at its last assembly: rows and columns (upper,
     /// upper), (lower, upper), (upper, lower), (lower, lower).
     joint_blocks: Vec<[Matrix6<f64>; 4]>,
-    /// The active set it was built with.
+    /// The wheel's spin as a border unknown, when the chain runs over one.
+    border: Option<Border>,
+    /// The active set it was built with, and the rope capsules touching the
+    /// wheel then.
     pub(super) taut: Vec<bool>,
+    touch: Vec<bool>,
     /// Whether it is assembled and factored.
     pub(super) ok: bool,
     /// The step it was built for (s), and the world step it was last used in.
     h: f64,
     used: u64,
+}
+
+impl Factored {
+    /// Factors the blocks from row `start` on (see
+    /// [`BlockTridiag::factor_from`]), and the border. An error is the row of a
+    /// singular pivot.
+    pub(super) fn factor_from(&mut self, start: usize) -> Result<(), usize> {
+        self.matrix.factor_from(start)?;
+        if let Some(b) = &mut self.border
+            && !b.factor(&self.matrix)
+        {
+            return Err(self.matrix.diag.len());
+        }
+        Ok(())
+    }
+
+    /// Solves for the blocks' right-hand side `rhs` and the border's `rs`.
+    pub(super) fn solve(&self, rhs: &mut [Vector6<f64>], rs: &mut f64) {
+        match &self.border {
+            Some(b) => b.solve(&self.matrix, rhs, rs),
+            None => self.matrix.solve(rhs),
+        }
+    }
 }
 
 impl GenAlphaLine {
@@ -64,6 +95,8 @@ impl GenAlphaLine {
     /// built anew too (the line has moved on since).
     pub(super) fn select_tangent(&mut self, h: f64) {
         let joints = self.laws.len();
+        let n = self.bodies.len();
+        let wheel = self.wheel.as_ref().map(|w| w.candidates.len());
         let clock = self.counts.world_steps + 1;
         let i = match self.tangents.iter().position(|t| t.h == h) {
             Some(i) => {
@@ -74,9 +107,11 @@ impl GenAlphaLine {
             }
             None if self.tangents.len() < KEPT => {
                 self.tangents.push(Factored {
-                    matrix: BlockTridiag::new(joints),
+                    matrix: BlockTridiag::new(n),
                     joint_blocks: vec![[Matrix6::zeros(); 4]; joints],
+                    border: wheel.map(|_| Border::new(n)),
                     taut: vec![true; joints],
+                    touch: vec![false; wheel.unwrap_or(0)],
                     ok: false,
                     h,
                     used: 0,
@@ -106,7 +141,11 @@ impl GenAlphaLine {
         self.tan().matrix.clear();
         let n = self.bodies.len();
         self.refresh_tangent_maps();
-        for i in 1..n {
+        for i in 0..n {
+            if !self.bodies[i].free {
+                self.tan().matrix.diag[i] = Matrix6::identity();
+                continue;
+            }
             let s = self.s1[i];
             let iw = self.inertia(i, &s.q);
             let mut m = Matrix6::zeros();
@@ -118,17 +157,83 @@ impl GenAlphaLine {
             let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
             let base = own(&s);
             for j in 0..6 {
-                let (d, _) = self.column(&own, &s, &self.tmaps[i], j, &base);
+                let (d, _) = self.column(&own, &s, &self.tmaps[i], j, &base, FD_STEP);
                 let mut col = m.column_mut(j);
                 col -= d;
             }
-            self.tan().matrix.diag[i - 1] += m;
+            self.tan().matrix.diag[i] += m;
         }
         for k in 0..n - 1 {
             let b = self.joint_tangent(k);
             self.tan().joint_blocks[k] = b;
             self.add_joint(k, 1.0);
         }
+        self.assemble_wheel();
+    }
+
+    /// The wheel's part: each touching capsule's contact stiffness and damping
+    /// on its diagonal block, and the spin's border row, column and corner.
+    fn assemble_wheel(&mut self) {
+        let Some(w) = self.wheel.take() else {
+            return;
+        };
+        let (sc, h) = (self.scheme, self.h);
+        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let mount = self.g_now[w.mount_slot];
+        let spin = w.dof.v1;
+        // The friction turns on the scale of v_s: the difference moves the
+        // velocity by CONTACT_FD_M_S, the position by as much as goes with it.
+        let step = CONTACT_FD_M_S * bq / gv;
+        let mut corner = w.inertia();
+        if let Some(b) = self.tan().border.as_mut() {
+            b.clear();
+        }
+        for (c, &(i, half)) in w.candidates.iter().enumerate() {
+            let s = self.s1[i];
+            let touching = w.touches_any(&s, half, &mount);
+            self.tan().touch[c] = touching;
+            if !touching {
+                continue;
+            }
+            let f = |st: &State| {
+                let (f, t) = w.force(st, half, &mount, spin);
+                (f, Vector6::new(t, 0.0, 0.0, 0.0, 0.0, 0.0))
+            };
+            let base = f(&s);
+            let mut block = Matrix6::zeros();
+            let mut row = Vector6::zeros();
+            for j in 0..6 {
+                let (df, dt) = self.column(&f, &s, &self.tmaps[i], j, &base, step);
+                block.set_column(j, &-df);
+                row[j] = -dt[0];
+            }
+            self.tan().matrix.diag[i] += block;
+            if w.free {
+                // ∂/∂ṡ through the spin, γ′h per unit ṡ.
+                let (fp, tp) = w.force(&s, half, &mount, spin + CONTACT_FD_M_S);
+                let b = self.tan().border.as_mut().expect("a border for the wheel");
+                b.col[i] = -(fp - base.0) * (gv / CONTACT_FD_M_S);
+                b.row[i] = row;
+                corner -= (tp - base.1[0]) * (gv / CONTACT_FD_M_S);
+            }
+        }
+        if let Some(b) = self.tan().border.as_mut() {
+            b.corner = corner;
+        }
+        self.wheel = Some(w);
+    }
+
+    /// Whether the capsules touching the wheel differ from the tangent's.
+    pub(super) fn touching_changed(&mut self) -> bool {
+        let Some(w) = &self.wheel else {
+            return false;
+        };
+        let mount = self.g_now[w.mount_slot];
+        let t = &self.tangents[self.current];
+        w.candidates
+            .iter()
+            .zip(&t.touch)
+            .any(|(&(i, half), &was)| w.touches_any(&self.s1[i], half, &mount) != was)
     }
 
     /// ∂v/∂v̇ = γ′h with γ′ = γ·∂a/∂v̇.
@@ -140,7 +245,7 @@ impl GenAlphaLine {
     /// forces on two bodies), by one forward difference along the direction
     /// the unknown moves the state: ∂x/∂v̇ = β′h² (rotations through the
     /// tangent map `t`) and ∂v/∂v̇ = γ′h together, the position moved by
-    /// FD_STEP.
+    /// `step` (m; FD_STEP for the bushings and the water).
     fn column(
         &self,
         f: &dyn Fn(&State) -> ForcePair,
@@ -148,11 +253,12 @@ impl GenAlphaLine {
         t: &Matrix3<f64>,
         j: usize,
         base: &ForcePair,
+        step: f64,
     ) -> ForcePair {
         let (sc, h) = (self.scheme, self.h);
         let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
-        let fp = f(&perturbed(s, j, FD_STEP, FD_STEP * gv / bq, t));
-        let c = |p: Vector6<f64>, b: Vector6<f64>| (p - b) * (bq / FD_STEP);
+        let fp = f(&perturbed(s, j, step, step * gv / bq, t));
+        let c = |p: Vector6<f64>, b: Vector6<f64>| (p - b) * (bq / step);
         (c(fp.0, base.0), c(fp.1, base.1))
     }
 
@@ -162,20 +268,29 @@ impl GenAlphaLine {
         let (sa, sb) = (self.s1[k], self.s1[k + 1]);
         let base = law.forces(&sa, &sb, taut);
         let mut out = [Matrix6::zeros(); 4];
-        // Unknowns of the upper body (if free), then of the lower.
-        if k > 0 {
+        // Unknowns of the upper body (if free), then of the lower (if free).
+        if self.bodies[k].free {
             let f = |st: &State| law.forces(st, &sb, taut);
             for j in 0..6 {
-                let (da, db) = self.column(&f, &sa, &self.tmaps[k], j, &base);
+                let (da, db) = self.column(&f, &sa, &self.tmaps[k], j, &base, FD_STEP);
                 out[0].set_column(j, &-da);
                 out[1].set_column(j, &-db);
             }
         }
-        let f = |st: &State| law.forces(&sa, st, taut);
-        for j in 0..6 {
-            let (da, db) = self.column(&f, &sb, &self.tmaps[k + 1], j, &base);
-            out[2].set_column(j, &-da);
-            out[3].set_column(j, &-db);
+        if self.bodies[k + 1].free {
+            let f = |st: &State| law.forces(&sa, st, taut);
+            for j in 0..6 {
+                let (da, db) = self.column(&f, &sb, &self.tmaps[k + 1], j, &base, FD_STEP);
+                out[2].set_column(j, &-da);
+                out[3].set_column(j, &-db);
+            }
+        }
+        // A given body's row stays the identity.
+        if !self.bodies[k].free {
+            out[2] = Matrix6::zeros();
+        }
+        if !self.bodies[k + 1].free {
+            out[1] = Matrix6::zeros();
         }
         out
     }
@@ -184,12 +299,10 @@ impl GenAlphaLine {
     fn add_joint(&mut self, k: usize, sign: f64) {
         let t = self.tan();
         let b = t.joint_blocks[k];
-        if k > 0 {
-            t.matrix.diag[k - 1] += b[0] * sign;
-            t.matrix.lower[k - 1] += b[1] * sign;
-            t.matrix.upper[k - 1] += b[2] * sign;
-        }
-        t.matrix.diag[k] += b[3] * sign;
+        t.matrix.diag[k] += b[0] * sign;
+        t.matrix.lower[k] += b[1] * sign;
+        t.matrix.upper[k] += b[2] * sign;
+        t.matrix.diag[k + 1] += b[3] * sign;
     }
 
     /// After an active-set change: the joints that changed take their tangent
@@ -204,7 +317,7 @@ impl GenAlphaLine {
                 let b = self.joint_tangent(k);
                 self.tan().joint_blocks[k] = b;
                 self.add_joint(k, 1.0);
-                start = start.min(k.saturating_sub(1));
+                start = start.min(k);
             }
         }
         start

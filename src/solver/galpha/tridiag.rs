@@ -75,20 +75,85 @@ impl BlockTridiag {
     }
 }
 
+/// One more scalar unknown coupled to the blocks (the wheel's spin): its column
+/// `col` (∂ of each block row by it), row `row` (its equation's ∂ by each
+/// block's unknowns) and `corner`, solved by the Schur complement on the
+/// factored blocks A: [[A, c], [rᵀ, d]].
+#[derive(Debug, Clone)]
+pub(crate) struct Border {
+    pub(crate) col: Vec<Vector6<f64>>,
+    pub(crate) row: Vec<Vector6<f64>>,
+    pub(crate) corner: f64,
+    /// A⁻¹·c and d − rᵀ·A⁻¹·c.
+    z: Vec<Vector6<f64>>,
+    schur: f64,
+}
+
+impl Border {
+    pub(crate) fn new(n: usize) -> Border {
+        Border {
+            col: vec![Vector6::zeros(); n],
+            row: vec![Vector6::zeros(); n],
+            corner: 0.0,
+            z: vec![Vector6::zeros(); n],
+            schur: 0.0,
+        }
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.col.fill(Vector6::zeros());
+        self.row.fill(Vector6::zeros());
+        self.corner = 0.0;
+    }
+
+    /// Factors the border on the factored blocks `a`; false if singular.
+    pub(crate) fn factor(&mut self, a: &BlockTridiag) -> bool {
+        self.z.copy_from_slice(&self.col);
+        a.solve(&mut self.z);
+        self.schur = self.corner
+            - self
+                .row
+                .iter()
+                .zip(&self.z)
+                .map(|(r, z)| r.dot(z))
+                .sum::<f64>();
+        self.schur.is_finite() && self.schur != 0.0
+    }
+
+    /// Solves for the blocks' right-hand side `rhs` and the border's `rs`, in
+    /// place.
+    pub(crate) fn solve(&self, a: &BlockTridiag, rhs: &mut [Vector6<f64>], rs: &mut f64) {
+        a.solve(rhs);
+        let s = (*rs
+            - self
+                .row
+                .iter()
+                .zip(rhs.iter())
+                .map(|(r, y)| r.dot(y))
+                .sum::<f64>())
+            / self.schur;
+        for (x, z) in rhs.iter_mut().zip(&self.z) {
+            *x -= z * s;
+        }
+        *rs = s;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Against nalgebra's dense LU on the assembled matrix: a non-symmetric,
-    /// diagonally dominant system of 5 blocks, to round-off.
-    #[test]
-    fn matches_dense_lu() {
-        let n = 5;
-        let mut x = 0.37;
-        let mut rnd = || {
+    /// A deterministic stream in [−1, 1).
+    fn stream(seed: f64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
             x = (x * 7919.0 + 0.618_f64).fract();
             x * 2.0 - 1.0
-        };
+        }
+    }
+
+    /// A non-symmetric, diagonally dominant system of `n` blocks.
+    fn random(n: usize, rnd: &mut impl FnMut() -> f64) -> BlockTridiag {
         let mut t = BlockTridiag::new(n);
         for k in 0..n {
             t.diag[k] = Matrix6::from_fn(|_, _| rnd()) + Matrix6::identity() * 20.0;
@@ -97,30 +162,90 @@ mod tests {
                 t.lower[k] = Matrix6::from_fn(|_, _| rnd());
             }
         }
-        let mut dense = nalgebra::DMatrix::zeros(6 * n, 6 * n);
+        t
+    }
+
+    /// The blocks assembled into a dense matrix with `extra` more rows and
+    /// columns (zero).
+    fn dense(t: &BlockTridiag, extra: usize) -> nalgebra::DMatrix<f64> {
+        let n = t.diag.len();
+        let mut d = nalgebra::DMatrix::zeros(6 * n + extra, 6 * n + extra);
         for k in 0..n {
-            dense.view_mut((6 * k, 6 * k), (6, 6)).copy_from(&t.diag[k]);
+            d.view_mut((6 * k, 6 * k), (6, 6)).copy_from(&t.diag[k]);
             if k + 1 < n {
-                dense
-                    .view_mut((6 * k, 6 * k + 6), (6, 6))
+                d.view_mut((6 * k, 6 * k + 6), (6, 6))
                     .copy_from(&t.upper[k]);
-                dense
-                    .view_mut((6 * k + 6, 6 * k), (6, 6))
+                d.view_mut((6 * k + 6, 6 * k), (6, 6))
                     .copy_from(&t.lower[k]);
             }
         }
-        let b: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
-        let mut db = nalgebra::DVector::zeros(6 * n);
-        for k in 0..n {
-            db.rows_mut(6 * k, 6).copy_from(&b[k]);
+        d
+    }
+
+    fn stacked(b: &[Vector6<f64>], extra: &[f64]) -> nalgebra::DVector<f64> {
+        let mut v = nalgebra::DVector::zeros(6 * b.len() + extra.len());
+        for (k, bk) in b.iter().enumerate() {
+            v.rows_mut(6 * k, 6).copy_from(bk);
         }
-        let want = dense.lu().solve(&db).expect("invertible");
+        for (i, e) in extra.iter().enumerate() {
+            v[6 * b.len() + i] = *e;
+        }
+        v
+    }
+
+    /// Against nalgebra's dense LU on the assembled matrix: a non-symmetric,
+    /// diagonally dominant system of 5 blocks, to round-off.
+    #[test]
+    fn matches_dense_lu() {
+        let mut rnd = stream(0.37);
+        let n = 5;
+        let mut t = random(n, &mut rnd);
+        let b: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
+        let want = dense(&t, 0)
+            .lu()
+            .solve(&stacked(&b, &[]))
+            .expect("invertible");
         t.factor_from(0).expect("invertible");
         let mut got = b.clone();
         t.solve(&mut got);
-        for k in 0..n {
+        for (k, g) in got.iter().enumerate() {
             let w = want.rows(6 * k, 6);
-            assert!((got[k] - w).norm() < 1e-12 * (1.0 + w.norm()), "block {k}");
+            assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "block {k}");
         }
+    }
+
+    /// The bordered system [[A, c], [rᵀ, d]] against nalgebra's dense LU on
+    /// the assembled matrix, to round-off.
+    #[test]
+    fn border_matches_dense_lu() {
+        let mut rnd = stream(0.21);
+        let n = 4;
+        let mut t = random(n, &mut rnd);
+        let mut b = Border::new(n);
+        for k in 0..n {
+            b.col[k] = Vector6::from_fn(|_, _| rnd());
+            b.row[k] = Vector6::from_fn(|_, _| rnd());
+        }
+        b.corner = 15.0;
+        let m = 6 * n + 1;
+        let mut d = dense(&t, 1);
+        for k in 0..n {
+            d.view_mut((6 * k, m - 1), (6, 1)).copy_from(&b.col[k]);
+            d.view_mut((m - 1, 6 * k), (1, 6))
+                .copy_from(&b.row[k].transpose());
+        }
+        d[(m - 1, m - 1)] = b.corner;
+        let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
+        let rs = rnd();
+        let want = d.lu().solve(&stacked(&rhs, &[rs])).expect("invertible");
+        t.factor_from(0).expect("invertible");
+        assert!(b.factor(&t));
+        let (mut got, mut s) = (rhs.clone(), rs);
+        b.solve(&t, &mut got, &mut s);
+        for (k, g) in got.iter().enumerate() {
+            let w = want.rows(6 * k, 6);
+            assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "block {k}");
+        }
+        assert!((s - want[m - 1]).abs() < 1e-12 * (1.0 + want[m - 1].abs()));
     }
 }

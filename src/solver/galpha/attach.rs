@@ -1,0 +1,98 @@
+//! Puts the rope over the sheave into the generalized-α solve: its bodies and
+//! joints ahead of the line's, and its contact with the wheel.
+
+use rapier3d_f64::prelude::*;
+
+use super::GenAlphaLine;
+use super::build::line_bodies;
+use super::element::Hydro;
+use super::wheel::WheelTerm;
+use crate::contact::GrooveProfile;
+use crate::math::v3;
+use crate::rig::bushing::Bushing;
+use crate::rig::sheave::SheaveRope;
+use crate::rig::{GenAlphaSpec, Rig};
+
+impl GenAlphaLine {
+    /// The solve of the rope over the sheave `sheave` (end A, its segments, end
+    /// B) and `rig`'s line hanging from end B, with the rope's contact on the
+    /// wheel.
+    pub fn with_sheave(rig: &Rig, sheave: &SheaveRope, spec: GenAlphaSpec) -> GenAlphaLine {
+        let (line, hydro) = line_bodies(rig, false);
+        let joints: Vec<&Bushing> = rig.joints.iter().map(|j| &j.bushing).collect();
+        let mut s = Self::over(&rig.world, sheave, spec, &line, hydro, &joints);
+        s.top_given = s.given.iter().position(|g| g.handle == rig.top);
+        s
+    }
+
+    /// The solve of the rope over the sheave alone (in a world of its own).
+    pub fn sheave_alone(
+        world: &PhysicsWorld,
+        sheave: &SheaveRope,
+        spec: GenAlphaSpec,
+    ) -> GenAlphaLine {
+        Self::over(world, sheave, spec, &[], vec![], &[])
+    }
+
+    fn over(
+        world: &PhysicsWorld,
+        sheave: &SheaveRope,
+        spec: GenAlphaSpec,
+        below: &[RigidBodyHandle],
+        below_hydro: Vec<Hydro>,
+        below_joints: &[&Bushing],
+    ) -> GenAlphaLine {
+        assert!(
+            sheave.drum.is_none(),
+            "the generalized-α solve does not hold a drum (refused in validation)"
+        );
+        let handles: Vec<RigidBodyHandle> = std::iter::once(sheave.ends[0])
+            .chain(sheave.segments.iter().copied())
+            .chain([sheave.ends[1]])
+            .chain(below.iter().copied())
+            .collect();
+        let bushings: Vec<&Bushing> = sheave
+            .joints
+            .iter()
+            .map(|j| &j.bushing)
+            .chain(below_joints.iter().copied())
+            .collect();
+        let hydro: Vec<Hydro> = std::iter::repeat_n(Hydro::None, sheave.segments.len() + 2)
+            .chain(below_hydro)
+            .collect();
+        let mut s =
+            GenAlphaLine::chain(world, &handles, &bushings, hydro, spec, sheave.joints.len());
+        let slot = s.follow(sheave.mount);
+        let (m, w) = (
+            world.bodies[sheave.mount].position(),
+            world.bodies[sheave.wheel].position(),
+        );
+        let centre_local = v3(m.inverse_transform_point(w.translation));
+        let axle_local = v3(m.rotation.inverse() * (w.rotation * Vector::Y));
+        let candidates = sheave
+            .segments
+            .iter()
+            .zip(&sheave.half_core_m)
+            .map(|(&h, &half)| (s.index_of(h).expect("the chain holds the rope"), half))
+            .collect();
+        s.wheel = Some(WheelTerm::new(
+            sheave.wheel,
+            slot,
+            centre_local,
+            axle_local,
+            sheave.wheel_joint.is_some(),
+            sheave.geometry.inertia_kg_m2(),
+            GrooveProfile::new(&sheave.geometry),
+            sheave.geometry.rope_radius_m,
+            sheave.law,
+            candidates,
+            sheave.segment_length_m,
+            sheave
+                .segments
+                .iter()
+                .map(|&h| world.bodies[h].mass())
+                .fold(f64::INFINITY, f64::min),
+        ));
+        s
+    }
+}

@@ -1,0 +1,385 @@
+//! The rope's contact with the sheave in the generalized-α solve: the force of
+//! Eq 13 (the Adams IMPACT function, K_c·x^e plus a STEP-ramped damping, with
+//! Coulomb friction regularised below v_s) on each rope segment, evaluated at
+//! the iterate from the segment's state, the wheel's mount and its spin, and the
+//! wheel's spin relative to its mount as one more unknown of the scheme (a
+//! border row and column of the tangent). The narrow phase is the direct
+//! solve's: the point of each capsule's core nearest the axle against every edge
+//! of the groove's profile ([`crate::contact::GrooveProfile`]).
+//!
+//! Unlike the direct solve's contact ([`crate::solver::chain::WheelContact`]),
+//! nothing is linearised about the step's start: the force is a function of the
+//! state at t_{n+1}, so Newton converges on the contact as on the bushings.
+
+use nalgebra::{Vector3, Vector6};
+use rapier3d_f64::prelude::*;
+
+use super::element::State;
+use super::scheme::Scheme;
+use crate::contact::{ContactReport, GrooveProfile, ImpactLaw, arc_span};
+
+/// A scalar degree of freedom of the scheme: its velocity, true and pseudo
+/// acceleration at the step's start, the last step's acceleration, and the
+/// iterate's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct SpinDof {
+    pub(super) v0: f64,
+    pub(super) vd0: f64,
+    pub(super) a0: f64,
+    pub(super) vd_prev: f64,
+    pub(super) vd1: f64,
+    pub(super) v1: f64,
+}
+
+impl SpinDof {
+    /// a_n moved for a step of `h` after one of `h_last` (as the bodies').
+    pub(super) fn shift(&mut self, sc: &Scheme, h: f64, h_last: f64) {
+        self.a0 = sc.shifted(self.a0, self.vd0, self.vd_prev, h, h_last);
+    }
+
+    /// The predictor (as the bodies').
+    pub(super) fn predict(&mut self, sc: &Scheme, h: f64, ratio: f64) {
+        self.vd1 = self.vd0 + (self.vd0 - self.vd_prev) * ratio;
+        self.advance(sc, h);
+    }
+
+    fn advance(&mut self, sc: &Scheme, h: f64) {
+        let a1 = sc.pseudo(self.vd1, self.vd0, self.a0);
+        self.v1 = sc.velocity(h, self.v0, self.a0, a1);
+    }
+
+    /// The converged iterate becomes the step's start.
+    pub(super) fn commit(&mut self, sc: &Scheme) {
+        self.a0 = sc.pseudo(self.vd1, self.vd0, self.a0);
+        self.vd_prev = self.vd0;
+        self.vd0 = self.vd1;
+        self.v0 = self.v1;
+    }
+}
+
+/// The rope's contact with one wheel, and the wheel's spin.
+#[derive(Debug, Clone)]
+pub(super) struct WheelTerm {
+    /// The wheel body (its local Y the axle).
+    wheel: RigidBodyHandle,
+    /// The wheel's mount, as a given body of the solve (its slot there).
+    pub(super) mount_slot: usize,
+    /// The wheel's centre and axle in the mount's frame.
+    centre_local: Vector3<f64>,
+    axle_local: Vector3<f64>,
+    /// Whether the wheel turns (a revolute joint), and whether it does now (not
+    /// while braked).
+    turns: bool,
+    pub(super) free: bool,
+    /// Polar moment of inertia about the axle (kg·m²).
+    inertia_kg_m2: f64,
+    profile: GrooveProfile,
+    rope_radius_m: f64,
+    law: ImpactLaw,
+    /// Chain index of each rope capsule and half the length of its core (m).
+    pub(super) candidates: Vec<(usize, f64)>,
+    /// The spin relative to the mount (rad/s).
+    pub(super) dof: SpinDof,
+    /// Whether each candidate touched at the end of the last step solved.
+    pub(super) contact: Vec<bool>,
+    /// A step longer than this (s) in which a capsule touches or leaves the
+    /// wheel is redone as halves: 2/ω of a segment on the contact's tangent
+    /// stiffness at x_c max (an impact's energy error grows with (ωh)², and
+    /// generalized-α's pseudo-acceleration carries it past the release).
+    pub(super) event_step_s: f64,
+    /// The mount's angular acceleration about the axle over the world step
+    /// (rad/s²): the wheel's inertia resists it.
+    pub(super) mount_accel: f64,
+    segment_length_m: f64,
+    /// Contact state after the last world step.
+    pub(super) report: ContactReport,
+    /// The contacts that pressed at the last world step's end: chain index,
+    /// normal and friction force (N).
+    pub(super) pressing: Vec<(usize, f64, f64)>,
+}
+
+/// One touch of a capsule on a profile edge.
+struct Touch {
+    /// The contact point on the rope's surface, the normal out of the wheel.
+    p: Vector3<f64>,
+    n: Vector3<f64>,
+    depth_m: f64,
+}
+
+impl WheelTerm {
+    /// The contact of the capsules `candidates` (chain index, half core length)
+    /// of radius `rope_radius_m` with a wheel of `profile` whose centre and axle
+    /// in its mount's frame are `centre_local`, `axle_local`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn new(
+        wheel: RigidBodyHandle,
+        mount_slot: usize,
+        centre_local: Vector3<f64>,
+        axle_local: Vector3<f64>,
+        turns: bool,
+        inertia_kg_m2: f64,
+        profile: GrooveProfile,
+        rope_radius_m: f64,
+        law: ImpactLaw,
+        candidates: Vec<(usize, f64)>,
+        segment_length_m: f64,
+        segment_mass_kg: f64,
+    ) -> WheelTerm {
+        let n = candidates.len();
+        let k = law.exponent * law.stiffness * law.powers(law.depth_m).1;
+        WheelTerm {
+            wheel,
+            mount_slot,
+            centre_local,
+            axle_local,
+            turns,
+            free: turns,
+            inertia_kg_m2,
+            profile,
+            rope_radius_m,
+            law,
+            candidates,
+            dof: SpinDof::default(),
+            contact: vec![false; n],
+            event_step_s: 2.0 / (k / segment_mass_kg).sqrt(),
+            mount_accel: 0.0,
+            segment_length_m,
+            report: ContactReport::default(),
+            pressing: Vec::with_capacity(n),
+        }
+    }
+
+    /// The spin relative to the mount `m` now, from the world.
+    pub(super) fn init_spin(&mut self, world: &PhysicsWorld, m: &State) {
+        let a = self.frame(m).1;
+        let w = crate::math::v3(world.bodies[self.wheel].angvel());
+        self.dof = SpinDof {
+            v0: if self.free { (w - m.w).dot(&a) } else { 0.0 },
+            ..SpinDof::default()
+        };
+        self.dof.v1 = self.dof.v0;
+    }
+
+    /// Gives the wheel its solved spin (with the mount's motion at `m`), before
+    /// rapier moves it on its axle.
+    pub(super) fn set_wheel_velocity(&self, world: &mut PhysicsWorld, m: &State) {
+        if !self.turns {
+            return;
+        }
+        let (c, a) = self.frame(m);
+        let w = m.w + a * self.dof.v1;
+        let v = m.v + m.w.cross(&(c - m.x));
+        let b = &mut world.bodies[self.wheel];
+        b.set_linvel(crate::math::to_vector(&v), false);
+        b.set_angvel(crate::math::to_vector(&w), false);
+    }
+
+    /// The largest radius of the wheel (m): a spin error times it is the rim's.
+    pub(super) fn rim_m(&self) -> f64 {
+        self.profile.outer_radius_m()
+    }
+
+    /// Brakes the wheel to its mount (`on`), or frees it again (if it turns).
+    pub(super) fn brake(&mut self, on: bool) {
+        self.free = self.turns && !on;
+        if !self.free {
+            self.dof = SpinDof::default();
+        }
+    }
+
+    /// The wheel's centre and axle (world) with the mount at `m`.
+    pub(super) fn frame(&self, m: &State) -> (Vector3<f64>, Vector3<f64>) {
+        (m.x + m.q * self.centre_local, m.q * self.axle_local)
+    }
+
+    /// The touches of the capsule at `s` (half core `half`) with the wheel of
+    /// centre `c` and axle `a`, each given to `f`.
+    fn touches(
+        &self,
+        s: &State,
+        half: f64,
+        c: &Vector3<f64>,
+        a: &Vector3<f64>,
+        mut f: impl FnMut(Touch),
+    ) {
+        let radial = |u: Vector3<f64>| u - a * u.dot(a);
+        let axis = s.q * Vector3::y();
+        let e0 = s.x + axis * half;
+        let d = axis * (-2.0 * half);
+        // A capsule wholly beyond the flange tips touches nothing.
+        let r = self.rope_radius_m;
+        if radial(s.x - c).norm() - half > self.profile.outer_radius_m() + r {
+            return;
+        }
+        // The core's point nearest the axle.
+        let (r0, rd) = (radial(e0 - c), radial(d));
+        let dd = rd.norm_squared();
+        let t = if dd > 0.0 {
+            (-r0.dot(&rd) / dd).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let q = e0 + d * t;
+        let rq = radial(q - c);
+        let rho = rq.norm();
+        if rho < 1e-9 {
+            return;
+        }
+        let (y, out) = ((q - c).dot(a), rq / rho);
+        self.profile.touches(y, rho, r, r, |tc| {
+            let n = (out * tc.normal[1] + a * tc.normal[0]).normalize();
+            f(Touch {
+                p: q - n * r,
+                n,
+                depth_m: tc.depth_m,
+            });
+        });
+    }
+
+    /// The contact force on the segment at `s` (force, moment about its centre)
+    /// and its torque on the wheel about the axle (N·m), with the mount at `m`
+    /// and the wheel's spin `spin` relative to it (rad/s).
+    pub(super) fn force(&self, s: &State, half: f64, m: &State, spin: f64) -> (Vector6<f64>, f64) {
+        let (c, a) = self.frame(m);
+        let law = self.law;
+        let (mut out, mut torque) = (Vector6::zeros(), 0.0);
+        self.touches(s, half, &c, &a, |t| {
+            let f = self.pressure(s, m, &c, &a, spin, &t, law);
+            let mo = (t.p - s.x).cross(&f);
+            out += Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
+            torque -= a.dot(&(t.p - c).cross(&f));
+        });
+        (out, torque)
+    }
+
+    /// Eq 13 at one touch: the normal force K_c·x^e − STEP(x)·c_max·ẋ (never
+    /// pulling) and regularised Coulomb friction μ·N·v_t / √(|v_t|² + v_s²),
+    /// on the rope.
+    #[allow(clippy::too_many_arguments)]
+    fn pressure(
+        &self,
+        s: &State,
+        m: &State,
+        c: &Vector3<f64>,
+        a: &Vector3<f64>,
+        spin: f64,
+        t: &Touch,
+        law: ImpactLaw,
+    ) -> Vector3<f64> {
+        let rope = s.v + s.w.cross(&(t.p - s.x));
+        let rim = m.v + m.w.cross(&(t.p - m.x)) + a.cross(&(t.p - c)) * spin;
+        let v = rope - rim;
+        let vn = v.dot(&t.n);
+        let normal =
+            (law.stiffness * law.powers(t.depth_m).0 - law.damping_at(t.depth_m) * vn).max(0.0);
+        let vt = v - t.n * vn;
+        // Smooth for Newton: viscous below v_s, Coulomb above (within
+        // ½·(v_s/|v_t|)² of μN; 2·10⁻⁴ at 50 mm/s of sliding).
+        let slip = (vt.norm_squared() + law.transition_speed_m_s.powi(2)).sqrt();
+        t.n * normal - vt * (law.friction * normal / slip)
+    }
+
+    /// Records which capsules touch at the states `s` (the chain's); whether
+    /// that changed.
+    pub(super) fn record_contact(&mut self, s: &[State], m: &State) -> bool {
+        let mut changed = false;
+        for c in 0..self.candidates.len() {
+            let (i, half) = self.candidates[c];
+            let t = self.touches_any(&s[i], half, m);
+            changed |= t != self.contact[c];
+            self.contact[c] = t;
+        }
+        changed
+    }
+
+    /// Whether the capsule at `s` touches the wheel (with the mount at `m`).
+    pub(super) fn touches_any(&self, s: &State, half: f64, m: &State) -> bool {
+        let (c, a) = self.frame(m);
+        let mut any = false;
+        self.touches(s, half, &c, &a, |_| any = true);
+        any
+    }
+
+    /// The spin's residual I·(ṡ + mount's angular acceleration) − torque; zero
+    /// while braked (the spin is then held at the mount's).
+    pub(super) fn residual(&self, torque: f64) -> f64 {
+        if self.free {
+            self.inertia_kg_m2 * (self.dof.vd1 + self.mount_accel) - torque
+        } else {
+            0.0
+        }
+    }
+
+    /// ∂(residual)/∂ṡ before the contacts' share.
+    pub(super) fn inertia(&self) -> f64 {
+        if self.free { self.inertia_kg_m2 } else { 1.0 }
+    }
+
+    /// Applies a Newton correction `ds` of ṡ; returns |ds| (rad/s²).
+    pub(super) fn correct(&mut self, sc: &Scheme, h: f64, ds: f64) -> f64 {
+        if !self.free {
+            return 0.0;
+        }
+        self.dof.vd1 += ds;
+        self.dof.advance(sc, h);
+        ds.abs() * self.profile.outer_radius_m()
+    }
+
+    /// The contact state at the states `s` (the chain's) with the mount at `m`:
+    /// forces on the wheel, wrap, slip, and the pressing contacts.
+    pub(super) fn finish(&mut self, s: &[State], m: &State) {
+        let (c, a) = self.frame(m);
+        let (e1, e2) = {
+            let e1 = a
+                .cross(&Vector3::x())
+                .try_normalize(1e-9)
+                .unwrap_or_else(|| a.cross(&Vector3::z()).normalize());
+            (e1, a.cross(&e1))
+        };
+        let mut rep = ContactReport::default();
+        let mut angles = vec![];
+        let mut slip = 0.0;
+        self.pressing.clear();
+        let law = self.law;
+        for &(i, half) in &self.candidates {
+            let st = &s[i];
+            // The slip at the segment's first pressing touch, along the rim.
+            let mut pressed: Option<f64> = None;
+            let mut touches = vec![];
+            self.touches(st, half, &c, &a, |t| touches.push(t));
+            for t in &touches {
+                let f = self.pressure(st, m, &c, &a, self.dof.v1, t, law);
+                let normal = f.dot(&t.n);
+                if normal <= 0.0 {
+                    continue;
+                }
+                if pressed.is_none() {
+                    let r = t.p - c;
+                    let rim = m.v + m.w.cross(&(t.p - m.x)) + a.cross(&r) * self.dof.v1;
+                    let rope = st.v + st.w.cross(&(t.p - st.x));
+                    let tangent = a.cross(&(r - a * r.dot(&a))).normalize();
+                    pressed = Some((rope - rim).dot(&tangent));
+                }
+                rep.force_n -= rapier3d_f64::math::Vector::new(f.x, f.y, f.z);
+                rep.normal_sum_n += normal;
+                self.pressing.push((i, normal, (f - t.n * normal).norm()));
+            }
+            if let Some(v) = pressed {
+                let p = st.x - c;
+                let radial = p - a * p.dot(&a);
+                let rho = radial.norm().max(1e-9);
+                angles.push((
+                    radial.dot(&e2).atan2(radial.dot(&e1)),
+                    self.segment_length_m / rho,
+                ));
+                slip += v;
+                rep.segments_in_contact += 1;
+            }
+        }
+        if !angles.is_empty() {
+            rep.slip_m_s = slip / angles.len() as f64;
+            rep.wrap_rad = arc_span(&mut angles);
+        }
+        self.report = rep;
+    }
+}

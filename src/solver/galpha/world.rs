@@ -1,0 +1,212 @@
+//! The solve's step of rapier's world: the given bodies' motion read from their
+//! kinematic targets, the chain advanced over dt, rapier stepped for everything
+//! else, and the chain's state written back.
+
+use nalgebra::Vector3;
+use rapier3d_f64::prelude::*;
+
+use super::element::State;
+use super::{GenAlphaLine, nq, rq};
+use crate::contact::ContactReport;
+use crate::math::{to_vector, v3};
+use crate::rig::{Rig, RopeJoint};
+use crate::solver::RopeSolver;
+
+impl GenAlphaLine {
+    /// Steps `world` by its dt: the chain by this solve, the rest by rapier.
+    /// `top_velocity`: the line's top's velocity at the step's end, when the
+    /// rig states it (else from its kinematic target). The joints' slack flags
+    /// are then [`GenAlphaLine::taut`].
+    pub fn step_world(
+        &mut self,
+        world: &mut PhysicsWorld,
+        top_velocity: Option<Vector3<f64>>,
+    ) -> Result<(), String> {
+        let h = world.integration_parameters.dt;
+        self.h = h;
+        if !self.started {
+            self.start(world, top_velocity);
+        } else {
+            // The world's state, which is this solve's own unless something
+            // set it between steps (a test's kick).
+            for &i in self.free().iter() {
+                self.s0[i] = Self::read(world, self.bodies[i].handle);
+            }
+        }
+        for (i, b) in self.bodies.iter().enumerate() {
+            if b.free {
+                let body = &world.bodies[b.handle];
+                let (f, t) = (v3(body.user_force()), v3(body.user_torque()));
+                self.ext[i] = nalgebra::Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+            }
+        }
+        // The given bodies at t_{n+1}: their target poses and velocities.
+        let g0 = self.g_end.clone();
+        let mut g1 = g0.clone();
+        for (j, g) in self.given.iter().enumerate() {
+            let b = &world.bodies[g.handle];
+            let (p0, p1) = (b.position(), b.next_position());
+            let stated = top_velocity.filter(|_| self.top_given == Some(j));
+            g1[j] = State {
+                x: v3(p1.translation),
+                q: nq(p1.rotation),
+                v: stated.unwrap_or_else(|| v3(p1.translation - p0.translation) / h),
+                w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+            };
+        }
+        if let Some(w) = &mut self.wheel {
+            let (m0, m1) = (g0[w.mount_slot], g1[w.mount_slot]);
+            let (a0, a1) = (w.frame(&m0).1, w.frame(&m1).1);
+            w.mount_accel = (m1.w.dot(&a1) - m0.w.dot(&a0)) / h;
+        }
+        match self.tolerance_m {
+            None => self.span(&g0, &g1, h, 0)?,
+            Some(tol) => self.controlled(&g0, &g1, h, tol)?,
+        }
+        self.g_end = g1;
+        self.h = h;
+        self.counts.world_steps += 1;
+        self.line_slack = self.taut[self.line_from..].iter().filter(|t| !**t).count();
+        if let Some(w) = &mut self.wheel {
+            let m = self.g_end[w.mount_slot];
+            w.finish(&self.s1, &m);
+        }
+        // rapier moves the given bodies and anything else in its world (the
+        // wheel at its solved spin); the chain's bodies then take this
+        // solve's state. A world of the chain alone (no other body, joint or
+        // collider) has nothing for rapier's pipeline to do: the given bodies
+        // are moved to their targets here (a fifth of the step's cost).
+        let alone = world.bodies.len() == self.bodies.len()
+            && world.colliders.is_empty()
+            && world.impulse_joints.is_empty();
+        if alone {
+            for g in &self.given {
+                let b = &mut world.bodies[g.handle];
+                let next = *b.next_position();
+                b.set_position(next, false);
+            }
+        } else {
+            for &i in self.free().iter() {
+                world.bodies[self.bodies[i].handle].reset_forces(false);
+            }
+            if let Some(w) = &self.wheel {
+                w.set_wheel_velocity(world, &self.g_end[w.mount_slot]);
+            }
+            world.step();
+        }
+        for &i in self.free().iter() {
+            let (b, s) = (&self.bodies[i], &self.s1[i]);
+            let body = &mut world.bodies[b.handle];
+            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
+            body.set_linvel(to_vector(&s.v), false);
+            body.set_angvel(to_vector(&s.w), false);
+        }
+        Ok(())
+    }
+
+    /// Each joint's axial spring is engaged (taut) after the last step, in the
+    /// chain's order.
+    pub fn taut(&self) -> &[bool] {
+        &self.taut
+    }
+
+    /// The rope's contact on the sheave after the last step, when the chain runs
+    /// over one.
+    pub fn sheave_report(&self) -> Option<ContactReport> {
+        self.wheel.as_ref().map(|w| w.report)
+    }
+
+    /// The contacts on the sheave that pressed at the end of the last step: the
+    /// body's index in the chain, normal and friction force (N).
+    pub fn sheave_forces(&self) -> &[(usize, f64, f64)] {
+        self.wheel.as_ref().map_or(&[], |w| &w.pressing)
+    }
+
+    /// Brakes the sheave to its mount (`on`) or frees it (if it turns).
+    pub fn brake_sheave(&mut self, on: bool) {
+        if let Some(w) = &mut self.wheel {
+            w.brake(on);
+            for t in &mut self.tangents {
+                t.ok = false;
+            }
+        }
+    }
+
+    /// The chain index of body `h`, if it is one of the chain's.
+    pub fn index_of(&self, h: RigidBodyHandle) -> Option<usize> {
+        self.bodies.iter().position(|b| b.handle == h)
+    }
+}
+
+impl RopeSolver for GenAlphaLine {
+    fn name(&self) -> &'static str {
+        "the generalized-α line solve (line_solver = \"generalized-alpha\")"
+    }
+
+    fn remedy(&self, _rig: &Rig) -> String {
+        "reduce simulation.dt_s; check the load, the wire and the segment plan \
+         (rope.segments) for values far from a LARS"
+            .into()
+    }
+
+    fn exact(&self) -> bool {
+        true
+    }
+
+    fn before_forces(&mut self, _rig: &mut Rig) {}
+
+    fn owns_hydro(&self) -> bool {
+        true
+    }
+
+    fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
+        self.step_world(&mut rig.world, rig.top_velocity.map(v3))?;
+        let n_above = above.len();
+        for (k, jt) in above.iter_mut().chain(rig.joints.iter_mut()).enumerate() {
+            jt.taut = self.taut[k];
+        }
+        debug_assert_eq!(n_above + rig.joints.len(), self.taut.len());
+        Ok(())
+    }
+
+    fn slack_joints(&self, _rig: &Rig) -> usize {
+        self.line_slack
+    }
+
+    fn holds_sheave(&self) -> bool {
+        self.wheel.is_some()
+    }
+
+    fn contact_reports(&self) -> [Option<ContactReport>; 2] {
+        [self.sheave_report(), None]
+    }
+
+    fn brake_wheel(&mut self, on: bool) {
+        self.brake_sheave(on);
+    }
+
+    fn figures(&self) -> Vec<(&'static str, f64)> {
+        let mut f = vec![
+            ("line_solver_steps", self.counts.steps as f64),
+            (
+                "line_solver_newton_iterations",
+                self.counts.newton_iterations as f64,
+            ),
+            (
+                "line_solver_factorizations",
+                self.counts.factorizations as f64,
+            ),
+            ("line_solver_steps_redone", self.counts.redone as f64),
+        ];
+        if self.shortest_s.is_finite() {
+            f.push(("line_solver_shortest_step_s", self.shortest_s));
+        }
+        if self.tolerance_m.is_some() {
+            f.push((
+                "line_solver_steps_over_tolerance",
+                self.over_tolerance as f64,
+            ));
+        }
+        f
+    }
+}
