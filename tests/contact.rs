@@ -610,6 +610,7 @@ fn escape_study_stops_on_the_interval_width() {
 both_solvers!(
     drum_winds_and_unwinds_over_the_ahc_stroke,
     direct_drum_winds_and_unwinds_over_the_ahc_stroke,
+    galpha_drum_winds_and_unwinds_over_the_ahc_stroke,
     drum_winds
 );
 

@@ -108,12 +108,5 @@ impl Scene {
                 ),
             );
         }
-        v.check(
-            s.line_solver != crate::input::LineSolver::GeneralizedAlpha
-                || !self.contact.as_ref().is_some_and(|c| c.drum),
-            "simulation.line_solver",
-            "\"generalized-alpha\" holds the rope over the sheave but not yet a modelled drum: \
-             with contact.drum = true use \"direct\" or \"rapier\"",
-        );
     }
 }

@@ -219,7 +219,9 @@ impl<'a> FlexibleSim<'a> {
                             .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
                             .expect("no payout while relaxing");
                         solver.before_forces(&mut rig);
-                        rig.apply_hydro();
+                        if !solver.owns_hydro() {
+                            rig.apply_hydro();
+                        }
                         step_rig(&mut rig, solver.as_mut(), Some(&mut contact))
                             .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);

@@ -3,7 +3,7 @@
 
 use rapier3d_f64::prelude::*;
 
-use crate::contact::{ImpactLaw, SheaveGeometry};
+use crate::contact::{GrooveProfile, ImpactLaw, SheaveGeometry};
 use crate::rig::bushing::LineSolver;
 use crate::rope::RopeProps;
 
@@ -124,3 +124,17 @@ pub const DRUM_FLANGE_HEIGHT_M: f64 = 0.3;
 
 /// How thick the drum's flanges are.
 pub const DRUM_FLANGE_THICKNESS_M: f64 = 0.03;
+
+impl DrumParts {
+    /// The barrel and its flanges as a contact profile (the implicit solves'
+    /// narrow phase).
+    pub fn barrel_profile(&self) -> GrooveProfile {
+        let rb = self.spec.barrel_radius_m;
+        GrooveProfile::drum(
+            rb,
+            self.spec.width_m / 2.0,
+            rb + DRUM_FLANGE_HEIGHT_M,
+            DRUM_FLANGE_THICKNESS_M,
+        )
+    }
+}

@@ -5,7 +5,7 @@ use rapier3d_f64::prelude::*;
 
 use super::{DirectChain, SpinDrive, Term, WheelContact};
 use crate::contact::GrooveProfile;
-use crate::rig::sheave::{DRUM_FLANGE_HEIGHT_M, DRUM_FLANGE_THICKNESS_M, SheaveRope};
+use crate::rig::sheave::SheaveRope;
 
 impl SheaveRope {
     /// The rope-on-wheel contact of the direct solve `chain` (which holds this
@@ -52,13 +52,7 @@ impl SheaveRope {
         let (law, d) = (self.law, self.drum.as_ref()?);
         let mut law = law;
         law.friction = 0.0;
-        let rb = d.spec.barrel_radius_m;
-        let profile = GrooveProfile::drum(
-            rb,
-            d.spec.width_m / 2.0,
-            rb + DRUM_FLANGE_HEIGHT_M,
-            DRUM_FLANGE_THICKNESS_M,
-        );
+        let profile = d.barrel_profile();
         Some(WheelContact::new(
             d.body,
             self.mount,

@@ -5,6 +5,7 @@ use rapier3d_f64::prelude::*;
 
 use super::GenAlphaLine;
 use super::build::line_bodies;
+use super::drum::DrumTerm;
 use super::element::Hydro;
 use super::wheel::WheelTerm;
 use crate::contact::GrooveProfile;
@@ -42,10 +43,6 @@ impl GenAlphaLine {
         below_hydro: Vec<Hydro>,
         below_joints: &[&Bushing],
     ) -> GenAlphaLine {
-        assert!(
-            sheave.drum.is_none(),
-            "the generalized-α solve does not hold a drum (refused in validation)"
-        );
         let handles: Vec<RigidBodyHandle> = std::iter::once(sheave.ends[0])
             .chain(sheave.segments.iter().copied())
             .chain([sheave.ends[1]])
@@ -69,30 +66,75 @@ impl GenAlphaLine {
         );
         let centre_local = v3(m.inverse_transform_point(w.translation));
         let axle_local = v3(m.rotation.inverse() * (w.rotation * Vector::Y));
-        let candidates = sheave
+        let candidates: Vec<(usize, f64)> = sheave
             .segments
             .iter()
             .zip(&sheave.half_core_m)
             .map(|(&h, &half)| (s.index_of(h).expect("the chain holds the rope"), half))
             .collect();
-        s.wheel = Some(WheelTerm::new(
+        let lightest = sheave
+            .segments
+            .iter()
+            .map(|&h| world.bodies[h].mass())
+            .fold(f64::INFINITY, f64::min);
+        let turns = sheave.wheel_joint.is_some();
+        s.wheels.push(WheelTerm::new(
             sheave.wheel,
+            turns.then_some(0),
             slot,
             centre_local,
             axle_local,
-            sheave.wheel_joint.is_some(),
+            turns,
             sheave.geometry.inertia_kg_m2(),
             GrooveProfile::new(&sheave.geometry),
             sheave.geometry.rope_radius_m,
             sheave.law,
-            candidates,
+            candidates.clone(),
             sheave.segment_length_m,
-            sheave
-                .segments
-                .iter()
-                .map(|&h| world.bodies[h].mass())
-                .fold(f64::INFINITY, f64::min),
+            lightest,
         ));
+        let mut scalars = usize::from(turns);
+        if let Some(d) = &sheave.drum {
+            // The barrel and flanges: frictionless (as with the other solves),
+            // turning with the drum, so no spin of their own.
+            let mut law = sheave.law;
+            law.friction = 0.0;
+            let profile = d.barrel_profile();
+            let dp = world.bodies[d.body].position();
+            s.wheels.push(WheelTerm::new(
+                d.body,
+                None,
+                slot,
+                v3(m.inverse_transform_point(dp.translation)),
+                v3(m.rotation.inverse() * (dp.rotation * Vector::Y)),
+                false,
+                d.spec.inertia_kg_m2,
+                profile,
+                sheave.geometry.rope_radius_m,
+                law,
+                candidates,
+                sheave.segment_length_m,
+                lightest,
+            ));
+            // The drum is the chain's body 0: its state follows its angle.
+            assert_eq!(handles[0], d.body, "the drum is the chain's first body");
+            let mount = GenAlphaLine::read(world, sheave.mount);
+            let drum = GenAlphaLine::read(world, d.body);
+            s.drum = Some(DrumTerm::new(
+                d.body,
+                scalars,
+                slot,
+                &mount,
+                &drum,
+                d.spec.inertia_kg_m2,
+                d.spec.speed_gain_n_m_s,
+                d.spec.max_torque_n_m,
+            ));
+            scalars += 1;
+            s.bodies[0].free = false;
+            s.free_ids = (0..s.bodies.len()).filter(|&i| s.bodies[i].free).collect();
+        }
+        s.sres = vec![0.0; scalars];
         s
     }
 }

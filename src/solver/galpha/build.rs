@@ -125,7 +125,8 @@ impl GenAlphaLine {
             g_now: vec![zero; given.len()],
             given,
             ext: vec![Vector6::zeros(); n],
-            wheel: None,
+            wheels: vec![],
+            drum: None,
             line_from,
             top_given: None,
             free_ids,
@@ -144,7 +145,7 @@ impl GenAlphaLine {
             h: 0.0,
             started: false,
             line_slack: 0,
-            wheel_res: 0.0,
+            sres: vec![],
             counts: Counts::default(),
             tmaps: vec![Matrix3::identity(); n],
             event_step_s: if omega_max > 0.0 {

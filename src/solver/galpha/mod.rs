@@ -34,14 +34,17 @@ use tangent::Factored;
 
 mod attach;
 mod build;
+mod drum;
 mod element;
 pub(crate) mod scheme;
 mod step;
 use step::Saved;
+mod scalars;
 mod tangent;
 mod tridiag;
 mod wheel;
 mod world;
+use drum::DrumTerm;
 use wheel::WheelTerm;
 
 /// Newton iterations of a step before it is given up.
@@ -99,8 +102,11 @@ pub struct GenAlphaLine {
     g_now: Vec<State>,
     /// The user forces on each body at the world step's start (N, N·m).
     ext: Vec<Vector6<f64>>,
-    /// The rope's contact with the sheave, when the chain runs over it.
-    wheel: Option<WheelTerm>,
+    /// The rope's contact with the sheave (first) and a drum's barrel, when
+    /// the chain runs over them.
+    wheels: Vec<WheelTerm>,
+    /// The drum, when it is the chain's first body.
+    drum: Option<DrumTerm>,
     /// The first joint of the line (those before it are the rope over the
     /// sheave), for the slack count.
     line_from: usize,
@@ -133,8 +139,9 @@ pub struct GenAlphaLine {
     started: bool,
     /// Slack joints of the line in the last step.
     pub line_slack: usize,
-    /// The wheel's residual (unknown n of the system).
-    wheel_res: f64,
+    /// The scalar unknowns' residuals (the sheave's spin, the drum's), in
+    /// their border order.
+    sres: Vec<f64>,
     /// Counts over the run.
     pub counts: Counts,
     /// A step longer than this (s) in which a joint turns slack or taut is
@@ -213,8 +220,8 @@ impl GenAlphaLine {
     }
 
     /// The residual M·v̇ + ω × Iω − F of every free body at the iterate, into
-    /// `work` (row i for body i; a given body's row is zero), and the wheel's
-    /// into `wheel_res`.
+    /// `work` (row i for body i; a given body's row is zero), and the scalar
+    /// unknowns' into `sres`.
     fn residual(&mut self) {
         let n = self.bodies.len();
         for i in 0..n {
@@ -238,16 +245,27 @@ impl GenAlphaLine {
             if self.bodies[k + 1].free {
                 self.work[k + 1] -= fb;
             }
+            // The drum takes the first joint's moment about its axle.
+            if k == 0
+                && let Some(d) = &self.drum
+            {
+                let a = d.axle(&self.g_now[d.mount_slot]);
+                self.sres[d.border] = d.residual(a.dot(&ang(&fa)));
+            }
         }
-        if let Some(w) = &self.wheel {
+        for w in &self.wheels {
             let mount = self.g_now[w.mount_slot];
             let mut torque = 0.0;
             for &(i, half) in &w.candidates {
                 let (f, t) = w.force(&self.s1[i], half, &mount, w.dof.v1);
-                self.work[i] -= f;
+                if self.bodies[i].free {
+                    self.work[i] -= f;
+                }
                 torque += t;
             }
-            self.wheel_res = w.residual(torque);
+            if let Some(j) = w.border {
+                self.sres[j] = w.residual(torque);
+            }
         }
     }
 
@@ -274,56 +292,7 @@ impl GenAlphaLine {
     }
 }
 
-/// Halvings of a Newton correction that raised the residual, at most.
-const MAX_BACKTRACKS: usize = 8;
-
 impl GenAlphaLine {
-    /// The residual's size as accelerations (m/s², a rotation's times the
-    /// body's lever; the wheel's spin times its rim), squared and summed.
-    fn merit(&self) -> f64 {
-        let bodies: f64 = self
-            .free()
-            .iter()
-            .map(|&i| {
-                let (r, b) = (self.work[i], &self.bodies[i]);
-                let lever = b.lever_m.max(1e-3);
-                (lin(&r).norm_squared() + ang(&r).norm_squared() / (lever * lever))
-                    / (b.mass_kg * b.mass_kg)
-            })
-            .sum();
-        let wheel = self.wheel.as_ref().map_or(0.0, |w| {
-            let r = self.wheel_res / w.inertia() * w.rim_m();
-            r * r
-        });
-        bodies + wheel
-    }
-
-    /// After a full Newton correction (in `work`, and `ds` for the wheel)
-    /// from an iterate whose merit was `phi`: while the merit rose, the
-    /// correction is halved (backtracking, as for Newton on a sigmoid such as
-    /// the regularised friction, which otherwise cycles). Leaves the residual
-    /// at the iterate taken.
-    fn line_search(&mut self, phi: f64, ds: f64) {
-        let (sc, h) = (self.scheme, self.h);
-        self.dir.copy_from_slice(&self.work);
-        self.residual();
-        let mut alpha = 1.0;
-        for _ in 0..MAX_BACKTRACKS {
-            if self.merit() <= phi {
-                return;
-            }
-            alpha *= 0.5;
-            for &i in self.free().iter() {
-                self.vd1[i] -= self.dir[i] * alpha;
-                self.advance(i);
-            }
-            if let Some(w) = &mut self.wheel {
-                w.correct(&sc, h, -ds * alpha);
-            }
-            self.residual();
-        }
-    }
-
     /// Starts from the world's state: v̇₀ = a₀ = M⁻¹·F at t = 0.
     fn start(&mut self, world: &PhysicsWorld, top_velocity: Option<Vector3<f64>>) {
         let n = self.bodies.len();
@@ -341,11 +310,12 @@ impl GenAlphaLine {
             }
         }
         self.g_now.copy_from_slice(&self.g_end);
-        if let Some(w) = &mut self.wheel {
+        for w in &mut self.wheels {
             let m = self.g_end[w.mount_slot];
             w.init_spin(world, &m);
             w.record_contact(&self.s0, &m);
         }
+        self.init_drum(world);
         self.s1.copy_from_slice(&self.s0);
         self.vd1.fill(Vector6::zeros());
         self.residual();
@@ -356,13 +326,7 @@ impl GenAlphaLine {
             let a = iw.try_inverse().unwrap_or_else(Matrix3::zeros) * ang(&r);
             self.vd0[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z);
         }
-        if let Some(w) = &mut self.wheel
-            && w.free
-        {
-            w.dof.vd0 = -self.wheel_res / w.inertia();
-            w.dof.a0 = w.dof.vd0;
-            w.dof.vd_prev = w.dof.vd0;
-        }
+        self.start_scalars();
         self.a0.copy_from_slice(&self.vd0);
         self.vd_prev.copy_from_slice(&self.vd0);
         self.started = true;
@@ -389,6 +353,7 @@ impl GenAlphaLine {
                 self.s1[i] = ends[j];
             }
         }
+        self.place_drum();
     }
 
     /// One step: Newton on the residual at t_{n+1}, the given bodies at
@@ -413,8 +378,8 @@ impl GenAlphaLine {
                 let (a, vd, vp) = (self.a0[i], self.vd0[i], self.vd_prev[i]);
                 self.a0[i] = Vector6::from_fn(|r, _| sc.shifted(a[r], vd[r], vp[r], h, h_last));
             }
-            if let Some(w) = &mut self.wheel {
-                w.dof.shift(&sc, h, h_last);
+            for d in self.scalar_dofs() {
+                d.shift(&sc, h, h_last);
             }
         }
         // Predictor: the acceleration extrapolated linearly from the last two
@@ -423,9 +388,10 @@ impl GenAlphaLine {
             self.vd1[i] = self.vd0[i] + (self.vd0[i] - self.vd_prev[i]) * ratio;
             self.advance(i);
         }
-        if let Some(w) = &mut self.wheel {
-            w.dof.predict(&sc, h, ratio);
+        for d in self.scalar_dofs() {
+            d.predict(&sc, h, ratio);
         }
+        self.place_drum();
         self.update_active_set();
         let mut last = f64::INFINITY;
         let mut fresh = false;
@@ -441,16 +407,21 @@ impl GenAlphaLine {
             let touch = self.touching_changed();
             let t = &self.tangents[self.current];
             if !t.ok || self.taut != t.taut || touch {
-                // The contacts' part is not cached: with the wheel, all anew.
-                let start = if t.ok && !touch && self.wheel.is_none() {
+                // The contacts' and the drum's parts are not cached: with
+                // them, all anew.
+                let start = if t.ok && !touch && self.wheels.is_empty() && self.drum.is_none() {
                     self.reassemble_changed()
                 } else {
                     self.assemble();
                     0
                 };
                 let t = &mut self.tangents[self.current];
-                t.factor_from(start)
-                    .map_err(|k| format!("body {k} (the Newton tangent is singular)"))?;
+                t.factor_from(start).map_err(|k| match k {
+                    usize::MAX => "the sheave's or the drum's spin (the Newton tangent's \
+                                   Schur complement is singular)"
+                        .to_string(),
+                    k => format!("body {k} (the Newton tangent is singular)"),
+                })?;
                 t.taut.copy_from_slice(&self.taut);
                 t.ok = true;
                 fresh = true;
@@ -459,7 +430,7 @@ impl GenAlphaLine {
             for r in &mut self.work {
                 *r = -*r;
             }
-            let mut ds = -self.wheel_res;
+            let mut ds: Vec<f64> = self.sres.iter().map(|r| -r).collect();
             self.tangents[self.current].solve(&mut self.work, &mut ds);
             let mut size: f64 = 0.0;
             for &i in self.free().iter() {
@@ -471,23 +442,23 @@ impl GenAlphaLine {
                 size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
                 self.advance(i);
             }
-            if let Some(w) = &mut self.wheel {
-                if !ds.is_finite() {
-                    return Err("the sheave's spin (Newton correction not finite)".into());
-                }
-                size = size.max(w.correct(&sc, h, ds) * bq);
+            if ds.iter().any(|x| !x.is_finite()) {
+                return Err(
+                    "the sheave's or the drum's spin (Newton correction not finite)".into(),
+                );
             }
+            size = size.max(self.correct_scalars(&ds, 1.0) * bq);
             self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
             if size < TOLERANCE && !changed {
-                if let Some(w) = &mut self.wheel {
+                for w in &mut self.wheels {
                     let m = self.g_now[w.mount_slot];
                     w.record_contact(&self.s1, &m);
                 }
                 return Ok(());
             }
-            if self.wheel.is_some() && !changed {
-                self.line_search(phi, ds);
+            if !self.wheels.is_empty() && !changed {
+                self.line_search(phi, &ds);
                 have_residual = true;
             }
             if !fresh && size > SLOW_CONTRACTION * last {

@@ -20,8 +20,8 @@ pub(super) struct Saved {
     a0: Vec<Vector6<f64>>,
     vd_prev: Vec<Vector6<f64>>,
     taut: Vec<bool>,
-    spin: Option<SpinDof>,
-    contact: Vec<bool>,
+    dofs: Vec<SpinDof>,
+    contact: Vec<Vec<bool>>,
 }
 
 /// Halvings of a step whose Newton iterations fail, at most (1/64 of it).
@@ -35,20 +35,21 @@ impl GenAlphaLine {
     fn event(&self, h: f64, depth: usize) -> bool {
         let joint = self.taut != self.saved[depth].taut;
         let contact = self
-            .wheel
-            .as_ref()
-            .is_some_and(|w| h > w.event_step_s && w.contact != self.saved[depth].contact);
+            .wheels
+            .iter()
+            .zip(&self.saved[depth].contact)
+            .any(|(w, c)| h > w.event_step_s && w.contact != *c);
         (joint && h > self.event_step_s) || contact
     }
 
     /// The step a switch needs (s): the joints', or the contact's too.
     fn event_step(&self, depth: usize) -> f64 {
-        match &self.wheel {
-            Some(w) if w.contact != self.saved[depth].contact => {
-                self.event_step_s.min(w.event_step_s)
-            }
-            _ => self.event_step_s,
-        }
+        self.wheels
+            .iter()
+            .zip(&self.saved[depth].contact)
+            .filter(|(w, c)| w.contact != **c)
+            .map(|(w, _)| w.event_step_s)
+            .fold(self.event_step_s, f64::min)
     }
 
     /// Takes the state from the given bodies at `g0` to `g1` over `h`: one
@@ -104,8 +105,8 @@ impl GenAlphaLine {
                 a0: self.a0.clone(),
                 vd_prev: self.vd_prev.clone(),
                 taut: self.taut.clone(),
-                spin: self.wheel.as_ref().map(|w| w.dof),
-                contact: self.wheel.as_ref().map_or(vec![], |w| w.contact.clone()),
+                dofs: self.scalar_values(),
+                contact: self.wheels.iter().map(|w| w.contact.clone()).collect(),
             });
             return;
         }
@@ -115,9 +116,16 @@ impl GenAlphaLine {
         k.a0.copy_from_slice(&self.a0);
         k.vd_prev.copy_from_slice(&self.vd_prev);
         k.taut.copy_from_slice(&self.taut);
-        k.spin = self.wheel.as_ref().map(|w| w.dof);
-        if let Some(w) = &self.wheel {
-            k.contact.copy_from_slice(&w.contact);
+        for (d, v) in k.dofs.iter_mut().zip(
+            self.wheels
+                .iter()
+                .map(|w| w.dof)
+                .chain(self.drum.iter().map(|d| d.dof)),
+        ) {
+            *d = v;
+        }
+        for (c, w) in k.contact.iter_mut().zip(&self.wheels) {
+            c.copy_from_slice(&w.contact);
         }
     }
 
@@ -129,10 +137,12 @@ impl GenAlphaLine {
         self.a0.copy_from_slice(&k.a0);
         self.vd_prev.copy_from_slice(&k.vd_prev);
         self.taut.copy_from_slice(&k.taut);
-        if let (Some(w), Some(d)) = (&mut self.wheel, k.spin) {
-            w.dof = d;
-            w.contact.copy_from_slice(&k.contact);
+        for (w, c) in self.wheels.iter_mut().zip(&k.contact) {
+            w.contact.copy_from_slice(c);
         }
+        let dofs = std::mem::take(&mut self.saved[depth].dofs);
+        self.set_scalar_values(&dofs);
+        self.saved[depth].dofs = dofs;
     }
 
     /// The converged iterate becomes the state at the step's start.
@@ -141,8 +151,8 @@ impl GenAlphaLine {
         self.shortest_s = self.shortest_s.min(self.h);
         self.h_last = self.h;
         let sc = self.scheme;
-        if let Some(w) = &mut self.wheel {
-            w.dof.commit(&sc);
+        for d in self.scalar_dofs() {
+            d.commit(&sc);
         }
         for &i in self.free().iter() {
             let a1 =
@@ -188,9 +198,15 @@ impl GenAlphaLine {
     fn local_error_m(&self) -> f64 {
         let c = (self.scheme.beta - 1.0 / 6.0).abs() * self.h * self.h;
         let wheel = self
-            .wheel
-            .as_ref()
-            .map_or(0.0, |w| c * (w.dof.vd1 - w.dof.vd0).abs() * w.rim_m());
+            .wheels
+            .iter()
+            .map(|w| c * (w.dof.vd1 - w.dof.vd0).abs() * w.rim_m())
+            .chain(
+                self.drum
+                    .iter()
+                    .map(|d| c * (d.dof.vd1 - d.dof.vd0).abs() * self.bodies[0].lever_m),
+            )
+            .fold(0.0, f64::max);
         self.free()
             .iter()
             .map(|&i| {
@@ -239,9 +255,10 @@ impl GenAlphaLine {
             let res = self.solve_step(&b);
             let switched = self.taut != self.saved[0].taut
                 || self
-                    .wheel
-                    .as_ref()
-                    .is_some_and(|w| w.contact != self.saved[0].contact);
+                    .wheels
+                    .iter()
+                    .zip(&self.saved[0].contact)
+                    .any(|(w, c)| w.contact != *c);
             let event = self.event(self.h, 0);
             if switched {
                 event_level = level_for(self.event_step(0));

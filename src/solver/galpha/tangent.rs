@@ -41,12 +41,13 @@ pub(super) struct Factored {
     /// What each joint added at its last assembly: rows and columns (upper,
     /// upper), (lower, upper), (upper, lower), (lower, lower).
     joint_blocks: Vec<[Matrix6<f64>; 4]>,
-    /// The wheel's spin as a border unknown, when the chain runs over one.
+    /// The scalar unknowns (the sheave's spin, the drum's) as a border, when
+    /// there are any.
     border: Option<Border>,
-    /// The active set it was built with, and the rope capsules touching the
+    /// The active set it was built with, and the rope capsules touching each
     /// wheel then.
     pub(super) taut: Vec<bool>,
-    touch: Vec<bool>,
+    touch: Vec<Vec<bool>>,
     /// Whether it is assembled and factored.
     pub(super) ok: bool,
     /// The step it was built for (s), and the world step it was last used in.
@@ -63,13 +64,13 @@ impl Factored {
         if let Some(b) = &mut self.border
             && !b.factor(&self.matrix)
         {
-            return Err(self.matrix.diag.len());
+            return Err(usize::MAX);
         }
         Ok(())
     }
 
-    /// Solves for the blocks' right-hand side `rhs` and the border's `rs`.
-    pub(super) fn solve(&self, rhs: &mut [Vector6<f64>], rs: &mut f64) {
+    /// Solves for the blocks' right-hand side `rhs` and the scalars' `rs`.
+    pub(super) fn solve(&self, rhs: &mut [Vector6<f64>], rs: &mut [f64]) {
         match &self.border {
             Some(b) => b.solve(&self.matrix, rhs, rs),
             None => self.matrix.solve(rhs),
@@ -96,7 +97,12 @@ impl GenAlphaLine {
     pub(super) fn select_tangent(&mut self, h: f64) {
         let joints = self.laws.len();
         let n = self.bodies.len();
-        let wheel = self.wheel.as_ref().map(|w| w.candidates.len());
+        let scalars = self.sres.len();
+        let touch: Vec<Vec<bool>> = self
+            .wheels
+            .iter()
+            .map(|w| vec![false; w.candidates.len()])
+            .collect();
         let clock = self.counts.world_steps + 1;
         let i = match self.tangents.iter().position(|t| t.h == h) {
             Some(i) => {
@@ -109,9 +115,9 @@ impl GenAlphaLine {
                 self.tangents.push(Factored {
                     matrix: BlockTridiag::new(n),
                     joint_blocks: vec![[Matrix6::zeros(); 4]; joints],
-                    border: wheel.map(|_| Border::new(n)),
+                    border: (scalars > 0).then(|| Border::new(n, scalars)),
                     taut: vec![true; joints],
-                    touch: vec![false; wheel.unwrap_or(0)],
+                    touch,
                     ok: false,
                     h,
                     used: 0,
@@ -168,15 +174,19 @@ impl GenAlphaLine {
             self.tan().joint_blocks[k] = b;
             self.add_joint(k, 1.0);
         }
-        self.assemble_wheel();
+        if let Some(b) = self.tan().border.as_mut() {
+            b.clear();
+        }
+        for k in 0..self.wheels.len() {
+            self.assemble_wheel(k);
+        }
+        self.assemble_drum();
     }
 
-    /// The wheel's part: each touching capsule's contact stiffness and damping
+    /// Wheel k's part: each touching capsule's contact stiffness and damping
     /// on its diagonal block, and the spin's border row, column and corner.
-    fn assemble_wheel(&mut self) {
-        let Some(w) = self.wheel.take() else {
-            return;
-        };
+    fn assemble_wheel(&mut self, k: usize) {
+        let w = self.wheels[k].clone();
         let (sc, h) = (self.scheme, self.h);
         let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
         let mount = self.g_now[w.mount_slot];
@@ -185,14 +195,12 @@ impl GenAlphaLine {
         // velocity by CONTACT_FD_M_S, the position by as much as goes with it.
         let step = CONTACT_FD_M_S * bq / gv;
         let mut corner = w.inertia();
-        if let Some(b) = self.tan().border.as_mut() {
-            b.clear();
-        }
         for (c, &(i, half)) in w.candidates.iter().enumerate() {
             let s = self.s1[i];
             let touching = w.touches_any(&s, half, &mount);
-            self.tan().touch[c] = touching;
-            if !touching {
+            self.tan().touch[k][c] = touching;
+            // A given body's row stays the identity.
+            if !touching || !self.bodies[i].free {
                 continue;
             }
             let f = |st: &State| {
@@ -208,32 +216,70 @@ impl GenAlphaLine {
                 row[j] = -dt[0];
             }
             self.tan().matrix.diag[i] += block;
-            if w.free {
+            if let (Some(jb), true) = (w.border, w.free) {
                 // ∂/∂ṡ through the spin, γ′h per unit ṡ.
                 let (fp, tp) = w.force(&s, half, &mount, spin + CONTACT_FD_M_S);
                 let b = self.tan().border.as_mut().expect("a border for the wheel");
-                b.col[i] = -(fp - base.0) * (gv / CONTACT_FD_M_S);
-                b.row[i] = row;
+                b.cols[jb][i] = -(fp - base.0) * (gv / CONTACT_FD_M_S);
+                b.rows[jb][i] = row;
                 corner -= (tp - base.1[0]) * (gv / CONTACT_FD_M_S);
             }
         }
-        if let Some(b) = self.tan().border.as_mut() {
-            b.corner = corner;
+        if let (Some(jb), Some(b)) = (w.border, self.tan().border.as_mut()) {
+            b.corner[(jb, jb)] = corner;
         }
-        self.wheel = Some(w);
+    }
+
+    /// The drum's part: its angle's coupling to the first segment through the
+    /// first joint (border row and column), and its corner: inertia, the speed
+    /// loop, the joint's stiffness about the axle.
+    fn assemble_drum(&mut self) {
+        let Some(d) = self.drum.clone() else {
+            return;
+        };
+        let (sc, h) = (self.scheme, self.h);
+        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let m = self.g_now[d.mount_slot];
+        let a = d.axle(&m);
+        let a6 = Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z);
+        let (law, taut) = (self.laws[0], self.taut[0]);
+        let (s0, s1) = (self.s1[0], self.s1[1]);
+        let base = law.forces(&s0, &s1, taut);
+        let jb = d.border;
+        // Row: the joint's moment on the drum by the first segment's unknowns.
+        let mut row = Vector6::zeros();
+        if self.bodies[1].free {
+            let f = |st: &State| law.forces(&s0, st, taut);
+            for j in 0..6 {
+                let (da, _) = self.column(&f, &s1, &self.tmaps[1], j, &base, FD_STEP);
+                row[j] = -a6.dot(&da);
+            }
+        }
+        // Column and corner: the drum turned by FD_STEP rad and spun by as much
+        // as goes with it (γ′h per β′h²), as `column` moves a body.
+        let turned = d.state(&m, d.dof.x1 + FD_STEP, d.dof.v1 + FD_STEP * gv / bq);
+        let (fa, fb) = law.forces(&turned, &s1, taut);
+        let col = -(fb - base.1) * (bq / FD_STEP);
+        let corner = d.inertia(gv) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
+        let free = self.bodies[1].free;
+        let b = self.tan().border.as_mut().expect("a border for the drum");
+        if free {
+            b.cols[jb][1] = col;
+            b.rows[jb][1] = row;
+        }
+        b.corner[(jb, jb)] = corner;
     }
 
     /// Whether the capsules touching the wheel differ from the tangent's.
     pub(super) fn touching_changed(&mut self) -> bool {
-        let Some(w) = &self.wheel else {
-            return false;
-        };
-        let mount = self.g_now[w.mount_slot];
         let t = &self.tangents[self.current];
-        w.candidates
-            .iter()
-            .zip(&t.touch)
-            .any(|(&(i, half), &was)| w.touches_any(&self.s1[i], half, &mount) != was)
+        self.wheels.iter().zip(&t.touch).any(|(w, touch)| {
+            let mount = self.g_now[w.mount_slot];
+            w.candidates
+                .iter()
+                .zip(touch)
+                .any(|(&(i, half), &was)| w.touches_any(&self.s1[i], half, &mount) != was)
+        })
     }
 
     /// ∂v/∂v̇ = γ′h with γ′ = γ·∂a/∂v̇.

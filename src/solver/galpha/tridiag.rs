@@ -75,67 +75,86 @@ impl BlockTridiag {
     }
 }
 
-/// One more scalar unknown coupled to the blocks (the wheel's spin): its column
-/// `col` (∂ of each block row by it), row `row` (its equation's ∂ by each
-/// block's unknowns) and `corner`, solved by the Schur complement on the
-/// factored blocks A: [[A, c], [rᵀ, d]].
+/// Scalar unknowns coupled to the blocks (the wheel's spin, the drum's):
+/// their columns `cols[j]` (∂ of each block row by unknown j), rows `rows[j]`
+/// (its equation's ∂ by each block's unknowns) and the dense `corner`,
+/// solved by the Schur complement on the factored blocks A:
+/// [[A, C], [Rᵀ, D]].
 #[derive(Debug, Clone)]
 pub(crate) struct Border {
-    pub(crate) col: Vec<Vector6<f64>>,
-    pub(crate) row: Vec<Vector6<f64>>,
-    pub(crate) corner: f64,
-    /// A⁻¹·c and d − rᵀ·A⁻¹·c.
-    z: Vec<Vector6<f64>>,
-    schur: f64,
+    pub(crate) cols: Vec<Vec<Vector6<f64>>>,
+    pub(crate) rows: Vec<Vec<Vector6<f64>>>,
+    pub(crate) corner: nalgebra::DMatrix<f64>,
+    /// A⁻¹·C, and the factors of D − Rᵀ·A⁻¹·C.
+    z: Vec<Vec<Vector6<f64>>>,
+    schur: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
 }
 
 impl Border {
-    pub(crate) fn new(n: usize) -> Border {
+    /// `m` scalar unknowns beside `n` blocks.
+    pub(crate) fn new(n: usize, m: usize) -> Border {
         Border {
-            col: vec![Vector6::zeros(); n],
-            row: vec![Vector6::zeros(); n],
-            corner: 0.0,
-            z: vec![Vector6::zeros(); n],
-            schur: 0.0,
+            cols: vec![vec![Vector6::zeros(); n]; m],
+            rows: vec![vec![Vector6::zeros(); n]; m],
+            corner: nalgebra::DMatrix::zeros(m, m),
+            z: vec![vec![Vector6::zeros(); n]; m],
+            schur: None,
         }
     }
 
     pub(crate) fn clear(&mut self) {
-        self.col.fill(Vector6::zeros());
-        self.row.fill(Vector6::zeros());
-        self.corner = 0.0;
+        for c in self.cols.iter_mut().chain(self.rows.iter_mut()) {
+            c.fill(Vector6::zeros());
+        }
+        self.corner.fill(0.0);
     }
 
     /// Factors the border on the factored blocks `a`; false if singular.
     pub(crate) fn factor(&mut self, a: &BlockTridiag) -> bool {
-        self.z.copy_from_slice(&self.col);
-        a.solve(&mut self.z);
-        self.schur = self.corner
-            - self
-                .row
-                .iter()
-                .zip(&self.z)
-                .map(|(r, z)| r.dot(z))
-                .sum::<f64>();
-        self.schur.is_finite() && self.schur != 0.0
+        let m = self.cols.len();
+        for (z, c) in self.z.iter_mut().zip(&self.cols) {
+            z.copy_from_slice(c);
+            a.solve(z);
+        }
+        let dot = |r: &[Vector6<f64>], z: &[Vector6<f64>]| -> f64 {
+            r.iter().zip(z).map(|(r, z)| r.dot(z)).sum()
+        };
+        let s = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+            self.corner[(i, j)] - dot(&self.rows[i], &self.z[j])
+        });
+        if s.iter().any(|x| !x.is_finite()) {
+            return false;
+        }
+        let lu = s.lu();
+        let ok = lu.is_invertible();
+        self.schur = Some(lu);
+        ok
     }
 
-    /// Solves for the blocks' right-hand side `rhs` and the border's `rs`, in
+    /// Solves for the blocks' right-hand side `rhs` and the scalars' `rs`, in
     /// place.
-    pub(crate) fn solve(&self, a: &BlockTridiag, rhs: &mut [Vector6<f64>], rs: &mut f64) {
+    pub(crate) fn solve(&self, a: &BlockTridiag, rhs: &mut [Vector6<f64>], rs: &mut [f64]) {
         a.solve(rhs);
-        let s = (*rs
-            - self
-                .row
-                .iter()
-                .zip(rhs.iter())
-                .map(|(r, y)| r.dot(y))
-                .sum::<f64>())
-            / self.schur;
-        for (x, z) in rhs.iter_mut().zip(&self.z) {
-            *x -= z * s;
+        let m = rs.len();
+        let b = nalgebra::DVector::from_fn(m, |i, _| {
+            rs[i]
+                - self.rows[i]
+                    .iter()
+                    .zip(rhs.iter())
+                    .map(|(r, y)| r.dot(y))
+                    .sum::<f64>()
+        });
+        let s = self
+            .schur
+            .as_ref()
+            .and_then(|lu| lu.solve(&b))
+            .unwrap_or_else(|| nalgebra::DVector::from_element(m, f64::NAN));
+        for (j, z) in self.z.iter().enumerate() {
+            for (x, zk) in rhs.iter_mut().zip(z) {
+                *x -= zk * s[j];
+            }
         }
-        *rs = s;
+        rs.copy_from_slice(s.as_slice());
     }
 }
 
@@ -214,30 +233,35 @@ mod tests {
         }
     }
 
-    /// The bordered system [[A, c], [rᵀ, d]] against nalgebra's dense LU on
-    /// the assembled matrix, to round-off.
+    /// The bordered system [[A, C], [Rᵀ, D]] with two scalar unknowns against
+    /// nalgebra's dense LU on the assembled matrix, to round-off.
     #[test]
     fn border_matches_dense_lu() {
         let mut rnd = stream(0.21);
         let n = 4;
         let mut t = random(n, &mut rnd);
-        let mut b = Border::new(n);
-        for k in 0..n {
-            b.col[k] = Vector6::from_fn(|_, _| rnd());
-            b.row[k] = Vector6::from_fn(|_, _| rnd());
+        let ms = 2;
+        let mut b = Border::new(n, ms);
+        for j in 0..ms {
+            for k in 0..n {
+                b.cols[j][k] = Vector6::from_fn(|_, _| rnd());
+                b.rows[j][k] = Vector6::from_fn(|_, _| rnd());
+            }
         }
-        b.corner = 15.0;
-        let m = 6 * n + 1;
-        let mut d = dense(&t, 1);
-        for k in 0..n {
-            d.view_mut((6 * k, m - 1), (6, 1)).copy_from(&b.col[k]);
-            d.view_mut((m - 1, 6 * k), (1, 6))
-                .copy_from(&b.row[k].transpose());
+        b.corner = nalgebra::DMatrix::from_fn(ms, ms, |i, j| if i == j { 15.0 } else { rnd() });
+        let mut d = dense(&t, ms);
+        for j in 0..ms {
+            for k in 0..n {
+                d.view_mut((6 * k, 6 * n + j), (6, 1))
+                    .copy_from(&b.cols[j][k]);
+                d.view_mut((6 * n + j, 6 * k), (1, 6))
+                    .copy_from(&b.rows[j][k].transpose());
+            }
         }
-        d[(m - 1, m - 1)] = b.corner;
+        d.view_mut((6 * n, 6 * n), (ms, ms)).copy_from(&b.corner);
         let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
-        let rs = rnd();
-        let want = d.lu().solve(&stacked(&rhs, &[rs])).expect("invertible");
+        let rs = [rnd(), rnd()];
+        let want = d.lu().solve(&stacked(&rhs, &rs)).expect("invertible");
         t.factor_from(0).expect("invertible");
         assert!(b.factor(&t));
         let (mut got, mut s) = (rhs.clone(), rs);
@@ -246,6 +270,9 @@ mod tests {
             let w = want.rows(6 * k, 6);
             assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "block {k}");
         }
-        assert!((s - want[m - 1]).abs() < 1e-12 * (1.0 + want[m - 1].abs()));
+        for j in 0..ms {
+            let w = want[6 * n + j];
+            assert!((s[j] - w).abs() < 1e-12 * (1.0 + w.abs()), "scalar {j}");
+        }
     }
 }

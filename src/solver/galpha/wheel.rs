@@ -18,11 +18,13 @@ use super::element::State;
 use super::scheme::Scheme;
 use crate::contact::{ContactReport, GrooveProfile, ImpactLaw, arc_span};
 
-/// A scalar degree of freedom of the scheme: its velocity, true and pseudo
-/// acceleration at the step's start, the last step's acceleration, and the
-/// iterate's.
+/// A scalar degree of freedom of the scheme (an angle): its position,
+/// velocity, true and pseudo acceleration at the step's start, the last
+/// step's acceleration, and the iterate's.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(super) struct SpinDof {
+    pub(super) x0: f64,
+    pub(super) x1: f64,
     pub(super) v0: f64,
     pub(super) vd0: f64,
     pub(super) a0: f64,
@@ -43,9 +45,10 @@ impl SpinDof {
         self.advance(sc, h);
     }
 
-    fn advance(&mut self, sc: &Scheme, h: f64) {
+    pub(super) fn advance(&mut self, sc: &Scheme, h: f64) {
         let a1 = sc.pseudo(self.vd1, self.vd0, self.a0);
         self.v1 = sc.velocity(h, self.v0, self.a0, a1);
+        self.x1 = self.x0 + sc.increment(h, self.v0, self.a0, a1);
     }
 
     /// The converged iterate becomes the step's start.
@@ -54,6 +57,7 @@ impl SpinDof {
         self.vd_prev = self.vd0;
         self.vd0 = self.vd1;
         self.v0 = self.v1;
+        self.x0 = self.x1;
     }
 }
 
@@ -62,6 +66,9 @@ impl SpinDof {
 pub(super) struct WheelTerm {
     /// The wheel body (its local Y the axle).
     wheel: RigidBodyHandle,
+    /// The wheel's spin's index among the solve's scalar unknowns, when it
+    /// turns (a drum's barrel turns with the drum and has none).
+    pub(super) border: Option<usize>,
     /// The wheel's mount, as a given body of the solve (its slot there).
     pub(super) mount_slot: usize,
     /// The wheel's centre and axle in the mount's frame.
@@ -113,6 +120,7 @@ impl WheelTerm {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         wheel: RigidBodyHandle,
+        border: Option<usize>,
         mount_slot: usize,
         centre_local: Vector3<f64>,
         axle_local: Vector3<f64>,
@@ -129,6 +137,7 @@ impl WheelTerm {
         let k = law.exponent * law.stiffness * law.powers(law.depth_m).1;
         WheelTerm {
             wheel,
+            border: border.filter(|_| turns),
             mount_slot,
             centre_local,
             axle_local,

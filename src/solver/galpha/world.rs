@@ -33,11 +33,14 @@ impl GenAlphaLine {
                 self.s0[i] = Self::read(world, self.bodies[i].handle);
             }
         }
+        // The user forces set for this step (a test's pull), then cleared: the
+        // solve holds them, rapier must not apply them again.
         for (i, b) in self.bodies.iter().enumerate() {
             if b.free {
-                let body = &world.bodies[b.handle];
+                let body = &mut world.bodies[b.handle];
                 let (f, t) = (v3(body.user_force()), v3(body.user_torque()));
                 self.ext[i] = nalgebra::Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+                body.reset_forces(false);
             }
         }
         // The given bodies at t_{n+1}: their target poses and velocities.
@@ -54,10 +57,14 @@ impl GenAlphaLine {
                 w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
             };
         }
-        if let Some(w) = &mut self.wheel {
+        for w in &mut self.wheels {
             let (m0, m1) = (g0[w.mount_slot], g1[w.mount_slot]);
             let (a0, a1) = (w.frame(&m0).1, w.frame(&m1).1);
             w.mount_accel = (m1.w.dot(&a1) - m0.w.dot(&a0)) / h;
+        }
+        if let Some(d) = &mut self.drum {
+            let (m0, m1) = (g0[d.mount_slot], g1[d.mount_slot]);
+            d.mount_accel = (m1.w.dot(&d.axle(&m1)) - m0.w.dot(&d.axle(&m0))) / h;
         }
         match self.tolerance_m {
             None => self.span(&g0, &g1, h, 0)?,
@@ -67,7 +74,7 @@ impl GenAlphaLine {
         self.h = h;
         self.counts.world_steps += 1;
         self.line_slack = self.taut[self.line_from..].iter().filter(|t| !**t).count();
-        if let Some(w) = &mut self.wheel {
+        for w in &mut self.wheels {
             let m = self.g_end[w.mount_slot];
             w.finish(&self.s1, &m);
         }
@@ -86,13 +93,16 @@ impl GenAlphaLine {
                 b.set_position(next, false);
             }
         } else {
-            for &i in self.free().iter() {
-                world.bodies[self.bodies[i].handle].reset_forces(false);
-            }
-            if let Some(w) = &self.wheel {
+            for w in &self.wheels {
                 w.set_wheel_velocity(world, &self.g_end[w.mount_slot]);
             }
+            if let Some(d) = &self.drum {
+                d.write(world, &self.s1[0], false);
+            }
             world.step();
+        }
+        if let Some(d) = &self.drum {
+            d.write(world, &self.s1[0], true);
         }
         for &i in self.free().iter() {
             let (b, s) = (&self.bodies[i], &self.s1[i]);
@@ -113,18 +123,18 @@ impl GenAlphaLine {
     /// The rope's contact on the sheave after the last step, when the chain runs
     /// over one.
     pub fn sheave_report(&self) -> Option<ContactReport> {
-        self.wheel.as_ref().map(|w| w.report)
+        self.wheels.first().map(|w| w.report)
     }
 
     /// The contacts on the sheave that pressed at the end of the last step: the
     /// body's index in the chain, normal and friction force (N).
     pub fn sheave_forces(&self) -> &[(usize, f64, f64)] {
-        self.wheel.as_ref().map_or(&[], |w| &w.pressing)
+        self.wheels.first().map_or(&[], |w| &w.pressing)
     }
 
     /// Brakes the sheave to its mount (`on`) or frees it (if it turns).
     pub fn brake_sheave(&mut self, on: bool) {
-        if let Some(w) = &mut self.wheel {
+        if let Some(w) = self.wheels.first_mut() {
             w.brake(on);
             for t in &mut self.tangents {
                 t.ok = false;
@@ -174,11 +184,21 @@ impl RopeSolver for GenAlphaLine {
     }
 
     fn holds_sheave(&self) -> bool {
-        self.wheel.is_some()
+        !self.wheels.is_empty()
+    }
+
+    fn set_drum_command(&mut self, target_rad_s: f64) {
+        if let Some(d) = &mut self.drum {
+            d.target_rad_s = target_rad_s;
+        }
+    }
+
+    fn drum_torque_n_m(&self) -> Option<f64> {
+        self.drum.as_ref().map(|d| d.motor_n_m(d.dof.v1))
     }
 
     fn contact_reports(&self) -> [Option<ContactReport>; 2] {
-        [self.sheave_report(), None]
+        [self.sheave_report(), self.wheels.get(1).map(|w| w.report)]
     }
 
     fn brake_wheel(&mut self, on: bool) {

@@ -1,0 +1,145 @@
+//! The solve's scalar unknowns beside the bodies (the sheave's spin, the
+//! drum's angle), and the line search that keeps Newton from cycling on the
+//! regularised friction.
+
+use rapier3d_f64::prelude::*;
+
+use super::wheel::SpinDof;
+use super::{GenAlphaLine, ang, lin};
+
+/// Halvings of a Newton correction that raised the residual, at most.
+const MAX_BACKTRACKS: usize = 8;
+
+impl GenAlphaLine {
+    /// Every scalar degree of freedom: the wheels' spins, then the drum's.
+    pub(super) fn scalar_dofs(&mut self) -> impl Iterator<Item = &mut SpinDof> {
+        self.wheels
+            .iter_mut()
+            .map(|w| &mut w.dof)
+            .chain(self.drum.iter_mut().map(|d| &mut d.dof))
+    }
+
+    /// Their values, in that order.
+    pub(super) fn scalar_values(&self) -> Vec<SpinDof> {
+        self.wheels
+            .iter()
+            .map(|w| w.dof)
+            .chain(self.drum.iter().map(|d| d.dof))
+            .collect()
+    }
+
+    /// Puts back values taken by [`Self::scalar_values`].
+    pub(super) fn set_scalar_values(&mut self, values: &[SpinDof]) {
+        for (d, v) in self.scalar_dofs().zip(values) {
+            *d = *v;
+        }
+        self.place_drum();
+    }
+
+    /// Applies `alpha` times the Newton corrections `ds` (in border order) to
+    /// the scalar unknowns; the largest, as a rim's or an anchor's travel
+    /// rate (m/s²).
+    pub(super) fn correct_scalars(&mut self, ds: &[f64], alpha: f64) -> f64 {
+        let (sc, h) = (self.scheme, self.h);
+        let mut size: f64 = 0.0;
+        for w in &mut self.wheels {
+            if let Some(j) = w.border {
+                size = size.max(w.correct(&sc, h, ds[j] * alpha));
+            }
+        }
+        if let Some(d) = &mut self.drum {
+            d.dof.vd1 += ds[d.border] * alpha;
+            d.dof.advance(&sc, h);
+            size = size.max((ds[d.border] * alpha).abs() * self.bodies[0].lever_m);
+        }
+        self.place_drum();
+        size
+    }
+
+    /// The drum body's state at the iterate, from its angle and the mount's.
+    pub(super) fn place_drum(&mut self) {
+        if let Some(d) = &self.drum {
+            self.s1[0] = d.state(&self.g_now[d.mount_slot], d.dof.x1, d.dof.v1);
+        }
+    }
+
+    /// The drum's spin relative to its mount at the start, from the world.
+    pub(super) fn init_drum(&mut self, world: &PhysicsWorld) {
+        if let Some(d) = &mut self.drum {
+            let m = self.g_end[d.mount_slot];
+            let w = crate::math::v3(world.bodies[d.body].angvel());
+            d.dof = SpinDof {
+                v0: (w - m.w).dot(&d.axle(&m)),
+                ..SpinDof::default()
+            };
+            d.dof.v1 = d.dof.v0;
+            self.s0[0] = d.state(&m, 0.0, d.dof.v0);
+        }
+    }
+
+    /// After the start's residual: each scalar's acceleration from it.
+    pub(super) fn start_scalars(&mut self) {
+        for w in &mut self.wheels {
+            if let (Some(j), true) = (w.border, w.free) {
+                w.dof.vd0 = -self.sres[j] / w.inertia();
+                w.dof.a0 = w.dof.vd0;
+                w.dof.vd_prev = w.dof.vd0;
+            }
+        }
+        if let Some(d) = &mut self.drum {
+            d.dof.vd0 = -self.sres[d.border] / d.inertia_kg_m2();
+            d.dof.a0 = d.dof.vd0;
+            d.dof.vd_prev = d.dof.vd0;
+        }
+    }
+
+    /// The residual's size as accelerations (m/s², a rotation's times the
+    /// body's lever; the spins' times the rim or the anchor), squared and
+    /// summed.
+    pub(super) fn merit(&self) -> f64 {
+        let bodies: f64 = self
+            .free()
+            .iter()
+            .map(|&i| {
+                let (r, b) = (self.work[i], &self.bodies[i]);
+                let lever = b.lever_m.max(1e-3);
+                (lin(&r).norm_squared() + ang(&r).norm_squared() / (lever * lever))
+                    / (b.mass_kg * b.mass_kg)
+            })
+            .sum();
+        let wheels: f64 = self
+            .wheels
+            .iter()
+            .filter_map(|w| w.border.map(|j| self.sres[j] / w.inertia() * w.rim_m()))
+            .map(|r| r * r)
+            .sum();
+        let drum = self.drum.as_ref().map_or(0.0, |d| {
+            let r = self.sres[d.border] / d.inertia_kg_m2() * self.bodies[0].lever_m;
+            r * r
+        });
+        bodies + wheels + drum
+    }
+
+    /// After a full Newton correction (in `work`, and `ds` for the scalars)
+    /// from an iterate whose merit was `phi`: while the merit rose, the
+    /// correction is halved (backtracking, as for Newton on a sigmoid such as
+    /// the regularised friction, which otherwise cycles). Leaves the residual
+    /// at the iterate taken.
+    pub(super) fn line_search(&mut self, phi: f64, ds: &[f64]) {
+        self.dir.copy_from_slice(&self.work);
+        self.residual();
+        let mut alpha = 1.0;
+        for _ in 0..MAX_BACKTRACKS {
+            if self.merit() <= phi {
+                return;
+            }
+            alpha *= 0.5;
+            for &i in self.free().iter() {
+                self.vd1[i] -= self.dir[i] * alpha;
+                self.advance(i);
+            }
+            self.correct_scalars(ds, -alpha);
+            self.residual();
+        }
+    }
+}
