@@ -26,21 +26,27 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# (name, scene, the line solver to run it with in place of the scene's, or None)
 SCENES = [
-    ("bare 1000 m line, 50 segments, still", "scenes/bare/line-1000m-still.toml"),
-    ("paper 55 kN / 1000 m / level 3, ideal AHC", "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml"),
-    ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact", "scenes/contact/ss3-55kN-ahc-contact.toml"),
-    ("the same with the drum modelled (sheave and drum contact)", "scenes/contact/ss3-55kN-ahc-drum-contact.toml"),
+    ("bare 1000 m line, 50 segments, still", "scenes/bare/line-1000m-still.toml", None),
+    ("paper 55 kN / 1000 m / level 3, ideal AHC", "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml", None),
+    ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact", "scenes/contact/ss3-55kN-ahc-contact.toml", None),
+    ("the same with the drum modelled (sheave and drum contact)", "scenes/contact/ss3-55kN-ahc-drum-contact.toml", None),
+    ("sheave contact, generalized-α solve (no mass scaling)", "scenes/contact/ss3-55kN-ahc-contact.toml", "generalized-alpha"),
+    ("sheave and drum contact, generalized-α solve", "scenes/contact/ss3-55kN-ahc-drum-contact.toml", "generalized-alpha"),
 ]
 
 
-def run_scene(binary, rel, seconds, workdir, prefix=()):
-    """Wall time of `ahcsim run` on a copy of scene `rel` lasting `seconds`, run
-    under the command `prefix` (e.g. valgrind) if given; and the finished process."""
+def run_scene(binary, rel, seconds, workdir, prefix=(), solver=None):
+    """Wall time of `ahcsim run` on a copy of scene `rel` lasting `seconds` (with
+    `line_solver = solver` if given), run under the command `prefix` (e.g.
+    valgrind) if given; and the finished process."""
     src = os.path.join(ROOT, rel)
     with open(src) as f:
         text = f.read()
     text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", text, count=1)
+    if solver:
+        text = re.sub(r"(?m)^line_solver = .*$", f'line_solver = "{solver}"', text, count=1)
     # Keep relative paths (records) valid: write the copy beside the original.
     copy = os.path.join(os.path.dirname(src), f".bench-{os.getpid()}.toml")
     with open(copy, "w") as f:
@@ -55,21 +61,22 @@ def run_scene(binary, rel, seconds, workdir, prefix=()):
         os.remove(copy)
 
 
-def cpu_seconds(binary, rel, seconds, workdir):
+def cpu_seconds(binary, rel, seconds, workdir, solver=None):
     """CPU time (user + system) of one `ahcsim run`: less disturbed than wall time by
     other work on a shared machine."""
     import resource
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    run_scene(binary, rel, seconds, workdir)
+    run_scene(binary, rel, seconds, workdir, solver=solver)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def instructions(binary, rel, seconds, workdir):
+def instructions(binary, rel, seconds, workdir, solver=None):
     """Instructions one `ahcsim run` executes (valgrind's callgrind): unlike times,
     the same from run to run and undisturbed by other work on the machine."""
     _, p = run_scene(binary, rel, seconds, workdir,
-                     ("valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null"))
+                     ("valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null"),
+                     solver)
     m = re.search(r"Collected : (\d+)", p.stderr)
     if not m:
         raise RuntimeError(f"callgrind gave no count on {rel}: {p.stderr[-500:]}")
@@ -84,11 +91,11 @@ def compare(old, new, seconds, repeats, measure, what, fmt):
     print("| Scene | Before | After | After / before | Spread of the runs (before, after) |")
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as work:
-        for name, rel in SCENES:
+        for name, rel, solver in SCENES:
             vals = {old: [], new: []}
             for _ in range(repeats):
                 for b in (old, new):
-                    vals[b].append(measure(b, rel, seconds, work))
+                    vals[b].append(measure(b, rel, seconds, work, solver))
             med = {b: sorted(v)[len(v) // 2] for b, v in vals.items()}
             spread = {b: (max(v) - min(v)) / med[b] for b, v in vals.items()}
             print(f"| {name} | {fmt(med[old])} | {fmt(med[new])} | {med[new] / med[old]:.4f} "
@@ -115,8 +122,8 @@ def main():
     print("| Scene | Wall per simulated s | Real-time factor |")
     print("|---|---|---|")
     with tempfile.TemporaryDirectory() as work:
-        for name, rel in SCENES:
-            wall, _ = run_scene(binary, rel, seconds, work)
+        for name, rel, solver in SCENES:
+            wall, _ = run_scene(binary, rel, seconds, work, solver=solver)
             print(f"| {name} | {1000 * wall / seconds:.1f} ms | {seconds / wall:.1f}× |")
     # Escape-study throughput: two contact runs side by side, as a study runs them.
     rel = "scenes/contact/ss4-55kN-no-ahc-contact.toml"
@@ -143,6 +150,13 @@ def main():
         import moordyn_crosscheck as mc
     except ImportError as e:
         print(f"\nMoorDyn not available ({e}): pip install moordyn==2.7.2 for the comparison")
+        return
+    if not hasattr(mc, "TIMES"):
+        # The cross-check's runner was rewritten around its cases and times both
+        # codes itself; this section has not been moved onto it yet.
+        print("\nMoorDyn timing: not in this script any more; the cross-check times both "
+              "codes on every case (docs/moordyn-crosscheck.md, `python3 "
+              "scripts/moordyn_crosscheck.py BINARY OUT.md`)")
         return
     # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes, each
     # at its default step and at the cheapest step that keeps its own accuracy

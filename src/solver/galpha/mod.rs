@@ -253,11 +253,15 @@ impl GenAlphaLine {
                 self.sres[d.border] = d.residual(a.dot(&ang(&fa)));
             }
         }
-        for w in &self.wheels {
+        for k in 0..self.wheels.len() {
+            let mut now = std::mem::take(&mut self.wheels[k].now);
+            let w = &self.wheels[k];
             let mount = self.g_now[w.mount_slot];
+            let (c, a) = w.frame(&mount);
             let mut torque = 0.0;
-            for &(i, half) in &w.candidates {
-                let (f, t) = w.force(&self.s1[i], half, &mount, w.dof.v1);
+            for (touch, &(i, half)) in now.iter_mut().zip(&w.candidates) {
+                let (f, t, any) = w.force_in(&self.s1[i], half, &mount, &c, &a, w.dof.v1);
+                *touch = any;
                 if self.bodies[i].free {
                     self.work[i] -= f;
                 }
@@ -266,6 +270,7 @@ impl GenAlphaLine {
             if let Some(j) = w.border {
                 self.sres[j] = w.residual(torque);
             }
+            self.wheels[k].now = now;
         }
     }
 

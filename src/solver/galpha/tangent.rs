@@ -272,14 +272,12 @@ impl GenAlphaLine {
 
     /// Whether the capsules touching the wheel differ from the tangent's.
     pub(super) fn touching_changed(&mut self) -> bool {
+        // The touches of the last residual, at the iterate.
         let t = &self.tangents[self.current];
-        self.wheels.iter().zip(&t.touch).any(|(w, touch)| {
-            let mount = self.g_now[w.mount_slot];
-            w.candidates
-                .iter()
-                .zip(touch)
-                .any(|(&(i, half), &was)| w.touches_any(&self.s1[i], half, &mount) != was)
-        })
+        self.wheels
+            .iter()
+            .zip(&t.touch)
+            .any(|(w, touch)| w.now != *touch)
     }
 
     /// ∂v/∂v̇ = γ′h with γ′ = γ·∂a/∂v̇.

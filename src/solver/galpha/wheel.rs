@@ -87,8 +87,12 @@ pub(super) struct WheelTerm {
     pub(super) candidates: Vec<(usize, f64)>,
     /// The spin relative to the mount (rad/s).
     pub(super) dof: SpinDof,
-    /// Whether each candidate touched at the end of the last step solved.
+    /// Whether each candidate touched at the end of the last step solved, and
+    /// at the iterate of the last residual.
     pub(super) contact: Vec<bool>,
+    pub(super) now: Vec<bool>,
+    /// The profile's largest radius (m).
+    outer_m: f64,
     /// A step longer than this (s) in which a capsule touches or leaves the
     /// wheel is redone as halves: 2/ω of a segment on the contact's tangent
     /// stiffness at x_c max (an impact's energy error grows with (ωh)², and
@@ -150,6 +154,8 @@ impl WheelTerm {
             candidates,
             dof: SpinDof::default(),
             contact: vec![false; n],
+            now: vec![false; n],
+            outer_m: profile.outer_radius_m(),
             event_step_s: 2.0 / (k / segment_mass_kg).sqrt(),
             mount_accel: 0.0,
             segment_length_m,
@@ -185,7 +191,7 @@ impl WheelTerm {
 
     /// The largest radius of the wheel (m): a spin error times it is the rim's.
     pub(super) fn rim_m(&self) -> f64 {
-        self.profile.outer_radius_m()
+        self.outer_m
     }
 
     /// Brakes the wheel to its mount (`on`), or frees it again (if it turns).
@@ -212,14 +218,14 @@ impl WheelTerm {
         mut f: impl FnMut(Touch),
     ) {
         let radial = |u: Vector3<f64>| u - a * u.dot(a);
+        // A capsule wholly beyond the flange tips touches nothing.
+        let r = self.rope_radius_m;
+        if radial(s.x - c).norm() - half > self.outer_m + r {
+            return;
+        }
         let axis = s.q * Vector3::y();
         let e0 = s.x + axis * half;
         let d = axis * (-2.0 * half);
-        // A capsule wholly beyond the flange tips touches nothing.
-        let r = self.rope_radius_m;
-        if radial(s.x - c).norm() - half > self.profile.outer_radius_m() + r {
-            return;
-        }
         // The core's point nearest the axle.
         let (r0, rd) = (radial(e0 - c), radial(d));
         let dd = rd.norm_squared();
@@ -250,15 +256,31 @@ impl WheelTerm {
     /// and the wheel's spin `spin` relative to it (rad/s).
     pub(super) fn force(&self, s: &State, half: f64, m: &State, spin: f64) -> (Vector6<f64>, f64) {
         let (c, a) = self.frame(m);
+        let (f, t, _) = self.force_in(s, half, m, &c, &a, spin);
+        (f, t)
+    }
+
+    /// [`Self::force`] with the wheel's centre `c` and axle `a` given, and
+    /// whether the capsule touches.
+    pub(super) fn force_in(
+        &self,
+        s: &State,
+        half: f64,
+        m: &State,
+        c: &Vector3<f64>,
+        a: &Vector3<f64>,
+        spin: f64,
+    ) -> (Vector6<f64>, f64, bool) {
         let law = self.law;
-        let (mut out, mut torque) = (Vector6::zeros(), 0.0);
-        self.touches(s, half, &c, &a, |t| {
-            let f = self.pressure(s, m, &c, &a, spin, &t, law);
+        let (mut out, mut torque, mut any) = (Vector6::zeros(), 0.0, false);
+        self.touches(s, half, c, a, |t| {
+            any = true;
+            let f = self.pressure(s, m, c, a, spin, &t, law);
             let mo = (t.p - s.x).cross(&f);
             out += Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
             torque -= a.dot(&(t.p - c).cross(&f));
         });
-        (out, torque)
+        (out, torque, any)
     }
 
     /// Eq 13 at one touch: the normal force K_c·x^e − STEP(x)·c_max·ẋ (never
@@ -331,7 +353,7 @@ impl WheelTerm {
         }
         self.dof.vd1 += ds;
         self.dof.advance(sc, h);
-        ds.abs() * self.profile.outer_radius_m()
+        ds.abs() * self.outer_m
     }
 
     /// The contact state at the states `s` (the chain's) with the mount at `m`:
