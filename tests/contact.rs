@@ -458,7 +458,16 @@ fn coupled_still(solver: Solver) {
 /// model-limit error (exit code 3), not with a rope run off the wheel.
 #[test]
 fn payout_beyond_the_local_rope_stops_the_run() {
-    let mut s = crate::common::scene("scenes/contact/ss3-55kN-ahc-contact.toml");
+    payout_beyond(Solver::Direct);
+}
+
+#[test]
+fn galpha_payout_beyond_the_local_rope_stops_the_run() {
+    payout_beyond(Solver::GenAlpha);
+}
+
+fn payout_beyond(solver: Solver) {
+    let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", solver);
     s.contact.as_mut().unwrap().drum_side_length_m = 0.3;
     s.simulation.duration_s = 20.0;
     let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
@@ -821,8 +830,22 @@ fn direct_narrow_phase_matches_parry() {
 #[test]
 fn direct_top_of_sea_state_4_on_the_beam_takes_the_rope_out_of_a_worn_groove_not_the_standard_one()
 {
-    let base = crate::common::scene("scenes/contact/ss4-hs2.5-beam-55kN-no-ahc-contact.toml");
-    assert_eq!(base.simulation.line_solver, LineSolver::Direct);
+    top_of_sea_state_4(Solver::Direct);
+}
+
+#[test]
+fn galpha_top_of_sea_state_4_on_the_beam_takes_the_rope_out_of_a_worn_groove_not_the_standard_one()
+{
+    top_of_sea_state_4(Solver::GenAlpha);
+}
+
+fn top_of_sea_state_4(solver: Solver) {
+    let rel = "scenes/contact/ss4-hs2.5-beam-55kN-no-ahc-contact.toml";
+    assert_eq!(
+        crate::common::scene(rel).simulation.line_solver,
+        LineSolver::Direct
+    );
+    let base = contact_scene(rel, solver);
     assert_eq!(base.sheave.groove_depth_ratio, 1.5, "the standard groove");
     let seeds = [1u64, 2, 3, 4];
     let run = |depth: f64, seed: u64| {
@@ -841,7 +864,7 @@ fn direct_top_of_sea_state_4_on_the_beam_takes_the_rope_out_of_a_worn_groove_not
     for &seed in &seeds {
         let (e, worst, lip) = run(0.3, seed);
         eprintln!(
-            "Hs 2.5 m beam, worn groove, seed {seed}: {e:?}, max lateral {worst:.4} m (lip {lip:.4} m)"
+            "Hs 2.5 m beam ({solver:?}), worn groove, seed {seed}: {e:?}, max lateral {worst:.4} m (lip {lip:.4} m)"
         );
         if e["escape_events"] >= 1.0 {
             worn_out += 1;
@@ -852,7 +875,7 @@ fn direct_top_of_sea_state_4_on_the_beam_takes_the_rope_out_of_a_worn_groove_not
         }
         let (e, worst, lip) = run(1.5, seed);
         eprintln!(
-            "Hs 2.5 m beam, standard groove, seed {seed}: {e:?}, max lateral {worst:.4} m (lip {lip:.4} m)"
+            "Hs 2.5 m beam ({solver:?}), standard groove, seed {seed}: {e:?}, max lateral {worst:.4} m (lip {lip:.4} m)"
         );
         if e["escape_events"] >= 1.0 {
             standard_out += 1;
@@ -863,7 +886,7 @@ fn direct_top_of_sea_state_4_on_the_beam_takes_the_rope_out_of_a_worn_groove_not
         );
     }
     eprintln!(
-        "worn groove let go on {worn_out} of 4 seeds, the standard one on {standard_out} of 4"
+        "{solver:?}: worn groove let go on {worn_out} of 4 seeds, the standard one on {standard_out} of 4"
     );
     assert!(
         worn_out >= 3,
