@@ -20,10 +20,10 @@ pub enum LineSolver {
     /// Euler in one block-tridiagonal solve per step (exact and O(N);
     /// `crate::solver::implicit`); rapier integrates the bodies.
     Direct,
-    /// The line (segments and load below a given top) integrated by its own
-    /// second-order generalized-α scheme with Newton iterations
-    /// (`crate::solver::galpha`); the bushings are force elements and rapier
-    /// keeps the world.
+    /// The line, and with `[contact]` the rope over the sheave, its contact
+    /// with the wheel and the drum, integrated by its own second-order
+    /// generalized-α scheme with Newton iterations (`crate::solver::galpha`);
+    /// the bushings are force elements and rapier keeps the world.
     GeneralizedAlpha,
 }
 

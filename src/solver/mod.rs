@@ -1,9 +1,10 @@
 //! How the rope's bodies are stepped, behind one seam, [`RopeSolver`]:
 //! rapier's iterative joints ([`rapier::RapierJoints`]) or the implicit solve of
 //! the whole chain ([`implicit::ImplicitLine`], on [`chain::DirectChain`]), or the
-//! line's second-order generalized-α solve ([`galpha::GenAlphaLine`]). A new
-//! solver is one more implementation; a new term of the implicit solve (a second
-//! sheave) goes in `chain/`.
+//! whole chain's second-order generalized-α solve ([`galpha::GenAlphaLine`]). A
+//! new solver is one more implementation; a new term of a solve (a second
+//! sheave) goes in `chain/` and `galpha/` (a contact term beside `wheel.rs`, a
+//! scalar unknown beside `drum.rs`).
 
 pub mod chain;
 pub mod galpha;
@@ -57,6 +58,17 @@ pub trait RopeSolver {
     }
     /// Brakes (`on`) or frees the wheel in the solve, when it holds the wheel.
     fn brake_wheel(&mut self, _on: bool) {}
+    /// The velocity (m/s, at its origin) and angular velocity (rad/s) that the
+    /// kinematic body `body` will have at the end of the next step, when its
+    /// driver knows them (the ship's motion for the sheave's mount); a solve
+    /// that follows the body uses them in place of the step's mean.
+    fn give_velocity(
+        &mut self,
+        _body: rapier3d_f64::prelude::RigidBodyHandle,
+        _v: nalgebra::Vector3<f64>,
+        _w: nalgebra::Vector3<f64>,
+    ) {
+    }
     /// Figures of the whole run so far for the summary (the steps a solve that
     /// chooses its own step took).
     fn figures(&self) -> Vec<(&'static str, f64)> {

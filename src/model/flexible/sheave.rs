@@ -106,11 +106,50 @@ pub struct SheaveStation {
     /// The drum motor's speed command for the next step, when the direct solve
     /// drives the drum.
     drum_command_rad_s: f64,
+    /// The mount's velocity and angular velocity at the end of the next step
+    /// (the ship's), for a solve that follows it.
+    mount_velocity: (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>),
 }
 
 /// Rotation of the ship frame, R = R_y(θ)·R_x(φ) (as [`ShipState::rotation`]).
 pub fn ship_rotation(st: &ShipState) -> Rotation {
     Rotation::from_rotation_y(st.pitch[0]) * Rotation::from_rotation_x(st.roll[0])
+}
+
+/// The ship frame's angular velocity (world, rad/s): ω = θ̇·e_y + φ̇·R_y(θ)·e_x
+/// for R = R_y(θ)·R_x(φ).
+pub fn ship_angular_velocity(st: &ShipState) -> nalgebra::Vector3<f64> {
+    let (sp, cp) = st.pitch[0].sin_cos();
+    nalgebra::Vector3::new(0.0, st.pitch[1], 0.0)
+        + nalgebra::Vector3::new(cp, 0.0, -sp) * st.roll[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angular velocity against the rotation's central difference:
+    /// (R(t + δ)·R(t − δ)⁻¹) as a rotation vector over 2δ, to 1e-8 rad/s.
+    #[test]
+    fn ship_angular_velocity_is_the_rotations_rate() {
+        let at = |t: f64| ShipState {
+            heave: [0.0; 3],
+            pitch: [0.1 * (0.7 * t).sin(), 0.07 * (0.7 * t).cos(), 0.0],
+            roll: [
+                0.2 * (0.45 * t + 0.3).sin(),
+                0.09 * (0.45 * t + 0.3).cos(),
+                0.0,
+            ],
+        };
+        for t in [0.0, 1.3, 4.0] {
+            let d = 1e-5;
+            let r = ship_rotation(&at(t + d)) * ship_rotation(&at(t - d)).inverse();
+            let v = r.to_scaled_axis() / (2.0 * d);
+            let w = ship_angular_velocity(&at(t));
+            let err = (nalgebra::Vector3::new(v.x, v.y, v.z) - w).norm();
+            assert!(err < 1e-8, "t {t}: {err:e} rad/s off ({w:?})");
+        }
+    }
 }
 
 impl SheaveStation {
@@ -166,6 +205,7 @@ impl SheaveStation {
             escapes: vec![],
             out_of_groove: false,
             drum_command_rad_s: 0.0,
+            mount_velocity: (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
         };
         (contact, world)
     }
@@ -208,6 +248,14 @@ impl SheaveStation {
             ));
         }
         let rot = ship_rotation(st);
+        // The ship's velocity at the sheave and its rotation rate, ω = θ̇·e_y +
+        // φ̇·R_y(θ)·e_x for R = R_y(θ)·R_x(φ).
+        let k = st.point(&nalgebra::Vector3::new(
+            self.b_local.x,
+            self.b_local.y,
+            self.b_local.z,
+        ));
+        self.mount_velocity = (k.v, ship_angular_velocity(st));
         let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
         self.rig.set_mount_target(world, pose);
         if self.rig.implicit {
@@ -234,6 +282,8 @@ impl SheaveStation {
     /// come out after.
     pub fn step_in(&mut self, rig: &mut Rig, solver: &mut dyn RopeSolver) -> Result<(), String> {
         solver.set_drum_command(self.drum_command_rad_s);
+        let (v, w) = self.mount_velocity;
+        solver.give_velocity(self.rig.mount, v, w);
         solver.step(rig, &mut self.rig.joints)?;
         self.rig.solved_reports = solver.contact_reports();
         if let (Some(dr), Some(t)) = (&mut self.drum, solver.drum_torque_n_m()) {

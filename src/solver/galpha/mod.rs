@@ -100,6 +100,9 @@ pub struct GenAlphaLine {
     given: Vec<Given>,
     g_end: Vec<State>,
     g_now: Vec<State>,
+    /// A given body's velocity and angular velocity at the end of the next
+    /// step, when its driver states them (else the step's mean).
+    given_velocity: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
     /// The user forces on each body at the world step's start (N, N·m).
     ext: Vec<Vector6<f64>>,
     /// The rope's contact with the sheave (first) and a drum's barrel, when

@@ -50,11 +50,18 @@ impl GenAlphaLine {
             let b = &world.bodies[g.handle];
             let (p0, p1) = (b.position(), b.next_position());
             let stated = top_velocity.filter(|_| self.top_given == Some(j));
+            let (v, w) = match self.given_velocity[j].take() {
+                Some(vw) => vw,
+                None => (
+                    stated.unwrap_or_else(|| v3(p1.translation - p0.translation) / h),
+                    v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+                ),
+            };
             g1[j] = State {
                 x: v3(p1.translation),
                 q: nq(p1.rotation),
-                v: stated.unwrap_or_else(|| v3(p1.translation - p0.translation) / h),
-                w: v3((p1.rotation * p0.rotation.inverse()).to_scaled_axis()) / h,
+                v,
+                w,
             };
         }
         for w in &mut self.wheels {
@@ -203,6 +210,17 @@ impl RopeSolver for GenAlphaLine {
 
     fn brake_wheel(&mut self, on: bool) {
         self.brake_sheave(on);
+    }
+
+    fn give_velocity(
+        &mut self,
+        body: RigidBodyHandle,
+        v: nalgebra::Vector3<f64>,
+        w: nalgebra::Vector3<f64>,
+    ) {
+        if let Some(j) = self.given.iter().position(|g| g.handle == body) {
+            self.given_velocity[j] = Some((v, w));
+        }
     }
 
     fn figures(&self) -> Vec<(&'static str, f64)> {
