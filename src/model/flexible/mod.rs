@@ -105,13 +105,18 @@ struct RunParams {
     columns: Vec<(&'static str, &'static str)>,
 }
 
-/// Steps the rig with `solver`; when the solver holds the rope over the sheave,
-/// the contact model's couplings go in and come out around the step.
+/// Steps the rig with `solver`: its set-up, the water's forces unless the
+/// solver computes them itself, the step; when the solver holds the rope over
+/// the sheave, the contact model's couplings go in and come out around it.
 fn step_rig(
     rig: &mut Rig,
     solver: &mut dyn RopeSolver,
     contact: Option<&mut SheaveStation>,
 ) -> Result<(), String> {
+    solver.before_forces(rig);
+    if !solver.owns_hydro() {
+        rig.apply_hydro();
+    }
     match contact {
         Some(c) if solver.holds_sheave() => c.step_in(rig, solver),
         _ => solver.step(rig, &mut []),
@@ -218,10 +223,6 @@ impl<'a> FlexibleSim<'a> {
                         contact
                             .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
                             .expect("no payout while relaxing");
-                        solver.before_forces(&mut rig);
-                        if !solver.owns_hydro() {
-                            rig.apply_hydro();
-                        }
                         step_rig(&mut rig, solver.as_mut(), Some(&mut contact))
                             .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
@@ -348,10 +349,6 @@ impl<'a> FlexibleSim<'a> {
                     V3::new(d.v[0], d.v[1], d.v[2] - speed),
                 )
             }
-        }
-        self.solver.before_forces(&mut self.rig);
-        if !self.solver.owns_hydro() {
-            self.rig.apply_hydro();
         }
         step_rig(&mut self.rig, self.solver.as_mut(), self.contact.as_mut())
             .map_err(|body| solve_failed(t_next, body, self.solver.as_ref(), &self.rig))?;

@@ -123,6 +123,8 @@ impl GenAlphaLine {
             gravity: v3(world.gravity),
             g_end: vec![zero; given.len()],
             g_now: vec![zero; given.len()],
+            g_next: vec![zero; given.len()],
+            g_step: Vec::new(),
             given_velocity: vec![None; given.len()],
             given,
             ext: vec![Vector6::zeros(); n],
@@ -176,6 +178,7 @@ impl GenAlphaLine {
         self.given.push(Given { handle, body: None });
         self.g_end.push(zero);
         self.g_now.push(zero);
+        self.g_next.push(zero);
         self.given_velocity.push(None);
         self.given.len() - 1
     }

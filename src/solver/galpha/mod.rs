@@ -31,6 +31,7 @@ use crate::math::v3;
 use element::{BushingLaw, Hydro, State};
 use scheme::{Scheme, exp_so3};
 use tangent::Factored;
+use tridiag::MAX_SCALARS;
 
 mod attach;
 mod build;
@@ -100,6 +101,10 @@ pub struct GenAlphaLine {
     given: Vec<Given>,
     g_end: Vec<State>,
     g_now: Vec<State>,
+    /// The buffer the next step's given states are written into, and the
+    /// controlled step's buffer of their states at each step's end.
+    g_next: Vec<State>,
+    g_step: Vec<State>,
     /// A given body's velocity and angular velocity at the end of the next
     /// step, when its driver states them (else the step's mean).
     given_velocity: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
@@ -411,7 +416,12 @@ impl GenAlphaLine {
                 self.residual();
             }
             have_residual = false;
-            let phi = self.merit();
+            // The line search's reference (only where it runs).
+            let phi = if self.wheels.is_empty() {
+                0.0
+            } else {
+                self.merit()
+            };
             let touch = self.touching_changed();
             let t = &self.tangents[self.current];
             if !t.ok || self.taut != t.taut || touch {
@@ -438,8 +448,12 @@ impl GenAlphaLine {
             for r in &mut self.work {
                 *r = -*r;
             }
-            let mut ds: Vec<f64> = self.sres.iter().map(|r| -r).collect();
-            self.tangents[self.current].solve(&mut self.work, &mut ds);
+            let mut scalars = [0.0; MAX_SCALARS];
+            let ds = &mut scalars[..self.sres.len()];
+            for (d, r) in ds.iter_mut().zip(&self.sres) {
+                *d = -r;
+            }
+            self.tangents[self.current].solve(&mut self.work, ds);
             let mut size: f64 = 0.0;
             for &i in self.free().iter() {
                 let d = self.work[i];
@@ -455,7 +469,7 @@ impl GenAlphaLine {
                     "the sheave's or the drum's spin (Newton correction not finite)".into(),
                 );
             }
-            size = size.max(self.correct_scalars(&ds, 1.0) * bq);
+            size = size.max(self.correct_scalars(ds, 1.0) * bq);
             self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
             if size < TOLERANCE && !changed {
@@ -466,7 +480,7 @@ impl GenAlphaLine {
                 return Ok(());
             }
             if !self.wheels.is_empty() && !changed {
-                self.line_search(phi, &ds);
+                self.line_search(phi, ds);
                 have_residual = true;
             }
             if !fresh && size > SLOW_CONTRACTION * last {

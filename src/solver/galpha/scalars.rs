@@ -4,36 +4,40 @@
 
 use rapier3d_f64::prelude::*;
 
-use super::wheel::SpinDof;
+use super::DrumTerm;
+use super::wheel::{SpinDof, WheelTerm};
 use super::{GenAlphaLine, ang, lin};
 
 /// Halvings of a Newton correction that raised the residual, at most.
 const MAX_BACKTRACKS: usize = 8;
 
+/// The scalar degrees of freedom: the wheels' spins, then the drum's (a
+/// function of the two fields, so that a caller may hold another field).
+pub(super) fn scalar_dofs<'a>(
+    wheels: &'a mut [WheelTerm],
+    drum: &'a mut Option<DrumTerm>,
+) -> impl Iterator<Item = &'a mut SpinDof> {
+    wheels
+        .iter_mut()
+        .map(|w| &mut w.dof)
+        .chain(drum.iter_mut().map(|d| &mut d.dof))
+}
+
+/// Their values, in that order.
+pub(super) fn scalar_values<'a>(
+    wheels: &'a [WheelTerm],
+    drum: &'a Option<DrumTerm>,
+) -> impl Iterator<Item = SpinDof> + 'a {
+    wheels
+        .iter()
+        .map(|w| w.dof)
+        .chain(drum.iter().map(|d| d.dof))
+}
+
 impl GenAlphaLine {
     /// Every scalar degree of freedom: the wheels' spins, then the drum's.
     pub(super) fn scalar_dofs(&mut self) -> impl Iterator<Item = &mut SpinDof> {
-        self.wheels
-            .iter_mut()
-            .map(|w| &mut w.dof)
-            .chain(self.drum.iter_mut().map(|d| &mut d.dof))
-    }
-
-    /// Their values, in that order.
-    pub(super) fn scalar_values(&self) -> Vec<SpinDof> {
-        self.wheels
-            .iter()
-            .map(|w| w.dof)
-            .chain(self.drum.iter().map(|d| d.dof))
-            .collect()
-    }
-
-    /// Puts back values taken by [`Self::scalar_values`].
-    pub(super) fn set_scalar_values(&mut self, values: &[SpinDof]) {
-        for (d, v) in self.scalar_dofs().zip(values) {
-            *d = *v;
-        }
-        self.place_drum();
+        scalar_dofs(&mut self.wheels, &mut self.drum)
     }
 
     /// Applies `alpha` times the Newton corrections `ds` (in border order) to
@@ -48,8 +52,7 @@ impl GenAlphaLine {
             }
         }
         if let Some(d) = &mut self.drum {
-            d.dof.vd1 += ds[d.border] * alpha;
-            d.dof.advance(&sc, h);
+            d.dof.correct(&sc, h, ds[d.border] * alpha);
             size = size.max((ds[d.border] * alpha).abs() * self.bodies[0].lever_m);
         }
         self.place_drum();
@@ -67,12 +70,7 @@ impl GenAlphaLine {
     pub(super) fn init_drum(&mut self, world: &PhysicsWorld) {
         if let Some(d) = &mut self.drum {
             let m = self.g_end[d.mount_slot];
-            let w = crate::math::v3(world.bodies[d.body].angvel());
-            d.dof = SpinDof {
-                v0: (w - m.w).dot(&d.axle(&m)),
-                ..SpinDof::default()
-            };
-            d.dof.v1 = d.dof.v0;
+            d.dof = SpinDof::spinning(world, d.body, &m, &d.axle(&m));
             self.s0[0] = d.state(&m, 0.0, d.dof.v0);
         }
     }
@@ -81,15 +79,11 @@ impl GenAlphaLine {
     pub(super) fn start_scalars(&mut self) {
         for w in &mut self.wheels {
             if let (Some(j), true) = (w.border, w.free) {
-                w.dof.vd0 = -self.sres[j] / w.inertia();
-                w.dof.a0 = w.dof.vd0;
-                w.dof.vd_prev = w.dof.vd0;
+                w.dof.start(-self.sres[j] / w.inertia());
             }
         }
         if let Some(d) = &mut self.drum {
-            d.dof.vd0 = -self.sres[d.border] / d.inertia_kg_m2();
-            d.dof.a0 = d.dof.vd0;
-            d.dof.vd_prev = d.dof.vd0;
+            d.dof.start(-self.sres[d.border] / d.inertia_kg_m2());
         }
     }
 

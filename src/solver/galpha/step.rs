@@ -9,6 +9,7 @@
 use nalgebra::Vector6;
 
 use super::element::State;
+use super::scalars::{scalar_dofs, scalar_values};
 use super::wheel::SpinDof;
 use super::{GenAlphaLine, ang, lin};
 
@@ -33,23 +34,21 @@ impl GenAlphaLine {
     /// `event_step_s`) or a capsule's touch of the wheel (against the
     /// contact's).
     fn event(&self, h: f64, depth: usize) -> bool {
-        let joint = self.taut != self.saved[depth].taut;
-        let contact = self
-            .wheels
-            .iter()
-            .zip(&self.saved[depth].contact)
-            .any(|(w, c)| h > w.event_step_s && w.contact != *c);
-        (joint && h > self.event_step_s) || contact
+        self.switched(depth).is_some_and(|need| h > need)
     }
 
-    /// The step a switch needs (s): the joints', or the contact's too.
-    fn event_step(&self, depth: usize) -> f64 {
+    /// What switched in the step solved from the start saved at `depth`, as
+    /// the longest step it allows (s): a joint's slack `event_step_s`, a
+    /// capsule's touch of a wheel that wheel's; `None` if nothing switched.
+    fn switched(&self, depth: usize) -> Option<f64> {
+        let joint = (self.taut != self.saved[depth].taut).then_some(self.event_step_s);
         self.wheels
             .iter()
             .zip(&self.saved[depth].contact)
             .filter(|(w, c)| w.contact != **c)
             .map(|(w, _)| w.event_step_s)
-            .fold(self.event_step_s, f64::min)
+            .chain(joint)
+            .reduce(f64::min)
     }
 
     /// Takes the state from the given bodies at `g0` to `g1` over `h`: one
@@ -105,7 +104,7 @@ impl GenAlphaLine {
                 a0: self.a0.clone(),
                 vd_prev: self.vd_prev.clone(),
                 taut: self.taut.clone(),
-                dofs: self.scalar_values(),
+                dofs: scalar_values(&self.wheels, &self.drum).collect(),
                 contact: self.wheels.iter().map(|w| w.contact.clone()).collect(),
             });
             return;
@@ -116,12 +115,11 @@ impl GenAlphaLine {
         k.a0.copy_from_slice(&self.a0);
         k.vd_prev.copy_from_slice(&self.vd_prev);
         k.taut.copy_from_slice(&self.taut);
-        for (d, v) in k.dofs.iter_mut().zip(
-            self.wheels
-                .iter()
-                .map(|w| w.dof)
-                .chain(self.drum.iter().map(|d| d.dof)),
-        ) {
+        for (d, v) in k
+            .dofs
+            .iter_mut()
+            .zip(scalar_values(&self.wheels, &self.drum))
+        {
             *d = v;
         }
         for (c, w) in k.contact.iter_mut().zip(&self.wheels) {
@@ -140,9 +138,10 @@ impl GenAlphaLine {
         for (w, c) in self.wheels.iter_mut().zip(&k.contact) {
             w.contact.copy_from_slice(c);
         }
-        let dofs = std::mem::take(&mut self.saved[depth].dofs);
-        self.set_scalar_values(&dofs);
-        self.saved[depth].dofs = dofs;
+        for (d, v) in scalar_dofs(&mut self.wheels, &mut self.drum).zip(&k.dofs) {
+            *d = *v;
+        }
+        self.place_drum();
     }
 
     /// The converged iterate becomes the state at the step's start.
@@ -229,7 +228,24 @@ impl GenAlphaLine {
         dt: f64,
         tol_m: f64,
     ) -> Result<(), String> {
-        let mut b: Vec<State> = g1.to_vec();
+        let mut b = std::mem::take(&mut self.g_step);
+        let res = self.controlled_in(g0, g1, dt, tol_m, &mut b);
+        self.g_step = b;
+        res
+    }
+
+    /// [`Self::controlled`] with `b` the buffer of the given bodies' states at
+    /// each step's end.
+    fn controlled_in(
+        &mut self,
+        g0: &[State],
+        g1: &[State],
+        dt: f64,
+        tol_m: f64,
+        b: &mut Vec<State>,
+    ) -> Result<(), String> {
+        b.clear();
+        b.extend_from_slice(g1);
         let grid = 1u64 << MAX_LEVEL;
         // The finest level whose step is short enough for a joint to switch in.
         let level_for = |step: f64| {
@@ -252,16 +268,12 @@ impl GenAlphaLine {
             // Exact in binary: every step of a level has the same length.
             self.h = dt / (1u64 << self.level) as f64;
             self.save(0);
-            let res = self.solve_step(&b);
-            let switched = self.taut != self.saved[0].taut
-                || self
-                    .wheels
-                    .iter()
-                    .zip(&self.saved[0].contact)
-                    .any(|(w, c)| w.contact != *c);
-            let event = self.event(self.h, 0);
-            if switched {
-                event_level = level_for(self.event_step(0));
+            let res = self.solve_step(b);
+            let need = self.switched(0);
+            let switched = need.is_some();
+            let event = need.is_some_and(|need| self.h > need);
+            if let Some(need) = need {
+                event_level = level_for(need);
             }
             let ratio = match res {
                 Ok(()) => self.local_error_m() / tol_m,

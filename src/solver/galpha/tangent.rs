@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use super::element::State;
 use super::scheme::{dexp, exp_so3};
 use super::tridiag::{BlockTridiag, Border};
+use super::wheel::WheelTerm;
 use super::{FD_STEP, ForcePair, GenAlphaLine};
 use crate::math::skew;
 
@@ -98,11 +99,6 @@ impl GenAlphaLine {
         let joints = self.laws.len();
         let n = self.bodies.len();
         let scalars = self.sres.len();
-        let touch: Vec<Vec<bool>> = self
-            .wheels
-            .iter()
-            .map(|w| vec![false; w.candidates.len()])
-            .collect();
         let clock = self.counts.world_steps + 1;
         let i = match self.tangents.iter().position(|t| t.h == h) {
             Some(i) => {
@@ -117,7 +113,7 @@ impl GenAlphaLine {
                     joint_blocks: vec![[Matrix6::zeros(); 4]; joints],
                     border: (scalars > 0).then(|| Border::new(n, scalars)),
                     taut: vec![true; joints],
-                    touch,
+                    touch: self.wheels.iter().map(|w| w.now.clone()).collect(),
                     ok: false,
                     h,
                     used: 0,
@@ -177,16 +173,19 @@ impl GenAlphaLine {
         if let Some(b) = self.tan().border.as_mut() {
             b.clear();
         }
-        for k in 0..self.wheels.len() {
-            self.assemble_wheel(k);
+        // Out of `self` while the tangent takes their parts (no copy).
+        let wheels = std::mem::take(&mut self.wheels);
+        for (k, w) in wheels.iter().enumerate() {
+            self.assemble_wheel(k, w);
         }
+        self.wheels = wheels;
         self.assemble_drum();
     }
 
-    /// Wheel k's part: each touching capsule's contact stiffness and damping
-    /// on its diagonal block, and the spin's border row, column and corner.
-    fn assemble_wheel(&mut self, k: usize) {
-        let w = self.wheels[k].clone();
+    /// Wheel k's (`w`'s) part: each touching capsule's contact stiffness and
+    /// damping on its diagonal block, and the spin's border row, column and
+    /// corner. The touches are those of the residual at this iterate.
+    fn assemble_wheel(&mut self, k: usize, w: &WheelTerm) {
         let (sc, h) = (self.scheme, self.h);
         let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
         let mount = self.g_now[w.mount_slot];
@@ -195,10 +194,9 @@ impl GenAlphaLine {
         // velocity by CONTACT_FD_M_S, the position by as much as goes with it.
         let step = CONTACT_FD_M_S * bq / gv;
         let mut corner = w.inertia();
-        for (c, &(i, half)) in w.candidates.iter().enumerate() {
+        self.tan().touch[k].copy_from_slice(&w.now);
+        for (&(i, half), &touching) in w.candidates.iter().zip(&w.now) {
             let s = self.s1[i];
-            let touching = w.touches_any(&s, half, &mount);
-            self.tan().touch[k][c] = touching;
             // A given body's row stays the identity.
             if !touching || !self.bodies[i].free {
                 continue;
@@ -234,7 +232,7 @@ impl GenAlphaLine {
     /// first joint (border row and column), and its corner: inertia, the speed
     /// loop, the joint's stiffness about the axle.
     fn assemble_drum(&mut self) {
-        let Some(d) = self.drum.clone() else {
+        let Some(d) = self.drum.take() else {
             return;
         };
         let (sc, h) = (self.scheme, self.h);
@@ -268,6 +266,7 @@ impl GenAlphaLine {
             b.rows[jb][1] = row;
         }
         b.corner[(jb, jb)] = corner;
+        self.drum = Some(d);
     }
 
     /// Whether the capsules touching the wheel differ from the tangent's.

@@ -3,7 +3,7 @@
 //! once by block LU (the Thomas algorithm) and solved for many right-hand sides:
 //! modified Newton reuses the factors.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix2, Matrix6, Vector2, Vector6};
 
 /// The blocks: `diag[k]`, `upper[k]` (row k, column k + 1) and `lower[k]`
 /// (row k + 1, column k).
@@ -75,53 +75,62 @@ impl BlockTridiag {
     }
 }
 
+/// The most scalar unknowns a border holds: the sheave's spin and the drum's.
+pub(crate) const MAX_SCALARS: usize = 2;
+
 /// Scalar unknowns coupled to the blocks (the wheel's spin, the drum's):
 /// their columns `cols[j]` (∂ of each block row by unknown j), rows `rows[j]`
 /// (its equation's ∂ by each block's unknowns) and the dense `corner`,
 /// solved by the Schur complement on the factored blocks A:
-/// [[A, C], [Rᵀ, D]].
+/// [[A, C], [Rᵀ, D]]. Fixed-size: the corner beyond the scalars in use is the
+/// identity, so nothing is allocated per factorisation or solve.
 #[derive(Debug, Clone)]
 pub(crate) struct Border {
     pub(crate) cols: Vec<Vec<Vector6<f64>>>,
     pub(crate) rows: Vec<Vec<Vector6<f64>>>,
-    pub(crate) corner: nalgebra::DMatrix<f64>,
+    pub(crate) corner: Matrix2<f64>,
     /// A⁻¹·C, and the factors of D − Rᵀ·A⁻¹·C.
     z: Vec<Vec<Vector6<f64>>>,
-    schur: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+    schur: Option<nalgebra::LU<f64, nalgebra::U2, nalgebra::U2>>,
 }
 
 impl Border {
-    /// `m` scalar unknowns beside `n` blocks.
+    /// `m` (at most [`MAX_SCALARS`]) scalar unknowns beside `n` blocks.
     pub(crate) fn new(n: usize, m: usize) -> Border {
-        Border {
+        assert!(m <= MAX_SCALARS, "{m} scalar unknowns");
+        let mut b = Border {
             cols: vec![vec![Vector6::zeros(); n]; m],
             rows: vec![vec![Vector6::zeros(); n]; m],
-            corner: nalgebra::DMatrix::zeros(m, m),
+            corner: Matrix2::zeros(),
             z: vec![vec![Vector6::zeros(); n]; m],
             schur: None,
-        }
+        };
+        b.clear();
+        b
     }
 
     pub(crate) fn clear(&mut self) {
         for c in self.cols.iter_mut().chain(self.rows.iter_mut()) {
             c.fill(Vector6::zeros());
         }
-        self.corner.fill(0.0);
+        self.corner = Matrix2::identity();
+        for j in 0..self.cols.len() {
+            self.corner[(j, j)] = 0.0;
+        }
     }
 
     /// Factors the border on the factored blocks `a`; false if singular.
     pub(crate) fn factor(&mut self, a: &BlockTridiag) -> bool {
-        let m = self.cols.len();
         for (z, c) in self.z.iter_mut().zip(&self.cols) {
             z.copy_from_slice(c);
             a.solve(z);
         }
-        let dot = |r: &[Vector6<f64>], z: &[Vector6<f64>]| -> f64 {
-            r.iter().zip(z).map(|(r, z)| r.dot(z)).sum()
-        };
-        let s = nalgebra::DMatrix::from_fn(m, m, |i, j| {
-            self.corner[(i, j)] - dot(&self.rows[i], &self.z[j])
-        });
+        let mut s = self.corner;
+        for (i, r) in self.rows.iter().enumerate() {
+            for (j, z) in self.z.iter().enumerate() {
+                s[(i, j)] -= r.iter().zip(z).map(|(r, z)| r.dot(z)).sum::<f64>();
+            }
+        }
         if s.iter().any(|x| !x.is_finite()) {
             return false;
         }
@@ -135,26 +144,21 @@ impl Border {
     /// place.
     pub(crate) fn solve(&self, a: &BlockTridiag, rhs: &mut [Vector6<f64>], rs: &mut [f64]) {
         a.solve(rhs);
-        let m = rs.len();
-        let b = nalgebra::DVector::from_fn(m, |i, _| {
-            rs[i]
-                - self.rows[i]
-                    .iter()
-                    .zip(rhs.iter())
-                    .map(|(r, y)| r.dot(y))
-                    .sum::<f64>()
-        });
+        let mut b = Vector2::zeros();
+        for (i, r) in self.rows.iter().enumerate() {
+            b[i] = rs[i] - r.iter().zip(rhs.iter()).map(|(r, y)| r.dot(y)).sum::<f64>();
+        }
         let s = self
             .schur
             .as_ref()
             .and_then(|lu| lu.solve(&b))
-            .unwrap_or_else(|| nalgebra::DVector::from_element(m, f64::NAN));
+            .unwrap_or_else(|| Vector2::repeat(f64::NAN));
         for (j, z) in self.z.iter().enumerate() {
             for (x, zk) in rhs.iter_mut().zip(z) {
                 *x -= zk * s[j];
             }
         }
-        rs.copy_from_slice(s.as_slice());
+        rs.copy_from_slice(&s.as_slice()[..rs.len()]);
     }
 }
 
@@ -233,46 +237,55 @@ mod tests {
         }
     }
 
-    /// The bordered system [[A, C], [Rᵀ, D]] with two scalar unknowns against
-    /// nalgebra's dense LU on the assembled matrix, to round-off.
+    /// The bordered system [[A, C], [Rᵀ, D]] with one and two scalar unknowns
+    /// against nalgebra's dense LU on the assembled matrix, to round-off.
     #[test]
     fn border_matches_dense_lu() {
-        let mut rnd = stream(0.21);
-        let n = 4;
-        let mut t = random(n, &mut rnd);
-        let ms = 2;
-        let mut b = Border::new(n, ms);
-        for j in 0..ms {
-            for k in 0..n {
-                b.cols[j][k] = Vector6::from_fn(|_, _| rnd());
-                b.rows[j][k] = Vector6::from_fn(|_, _| rnd());
+        for ms in 1..=MAX_SCALARS {
+            let mut rnd = stream(0.21);
+            let n = 4;
+            let mut t = random(n, &mut rnd);
+            let mut b = Border::new(n, ms);
+            for j in 0..ms {
+                for k in 0..n {
+                    b.cols[j][k] = Vector6::from_fn(|_, _| rnd());
+                    b.rows[j][k] = Vector6::from_fn(|_, _| rnd());
+                }
             }
-        }
-        b.corner = nalgebra::DMatrix::from_fn(ms, ms, |i, j| if i == j { 15.0 } else { rnd() });
-        let mut d = dense(&t, ms);
-        for j in 0..ms {
-            for k in 0..n {
-                d.view_mut((6 * k, 6 * n + j), (6, 1))
-                    .copy_from(&b.cols[j][k]);
-                d.view_mut((6 * n + j, 6 * k), (1, 6))
-                    .copy_from(&b.rows[j][k].transpose());
+            for i in 0..ms {
+                for j in 0..ms {
+                    b.corner[(i, j)] = if i == j { 15.0 } else { rnd() };
+                }
             }
-        }
-        d.view_mut((6 * n, 6 * n), (ms, ms)).copy_from(&b.corner);
-        let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
-        let rs = [rnd(), rnd()];
-        let want = d.lu().solve(&stacked(&rhs, &rs)).expect("invertible");
-        t.factor_from(0).expect("invertible");
-        assert!(b.factor(&t));
-        let (mut got, mut s) = (rhs.clone(), rs);
-        b.solve(&t, &mut got, &mut s);
-        for (k, g) in got.iter().enumerate() {
-            let w = want.rows(6 * k, 6);
-            assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "block {k}");
-        }
-        for j in 0..ms {
-            let w = want[6 * n + j];
-            assert!((s[j] - w).abs() < 1e-12 * (1.0 + w.abs()), "scalar {j}");
+            let mut d = dense(&t, ms);
+            for j in 0..ms {
+                for k in 0..n {
+                    d.view_mut((6 * k, 6 * n + j), (6, 1))
+                        .copy_from(&b.cols[j][k]);
+                    d.view_mut((6 * n + j, 6 * k), (1, 6))
+                        .copy_from(&b.rows[j][k].transpose());
+                }
+            }
+            d.view_mut((6 * n, 6 * n), (ms, ms))
+                .copy_from(&b.corner.view((0, 0), (ms, ms)));
+            let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
+            let rs: Vec<f64> = (0..ms).map(|_| rnd()).collect();
+            let want = d.lu().solve(&stacked(&rhs, &rs)).expect("invertible");
+            t.factor_from(0).expect("invertible");
+            assert!(b.factor(&t));
+            let (mut got, mut s) = (rhs.clone(), rs.clone());
+            b.solve(&t, &mut got, &mut s);
+            for (k, g) in got.iter().enumerate() {
+                let w = want.rows(6 * k, 6);
+                assert!((g - w).norm() < 1e-12 * (1.0 + w.norm()), "{ms}: block {k}");
+            }
+            for j in 0..ms {
+                let w = want[6 * n + j];
+                assert!(
+                    (s[j] - w).abs() < 1e-12 * (1.0 + w.abs()),
+                    "{ms}: scalar {j}"
+                );
+            }
         }
     }
 }

@@ -34,6 +34,36 @@ pub(super) struct SpinDof {
 }
 
 impl SpinDof {
+    /// At rest at angle 0 but for the spin of `body` about `axle` relative to
+    /// the mount at `m`, read from the world.
+    pub(super) fn spinning(
+        world: &PhysicsWorld,
+        body: RigidBodyHandle,
+        m: &State,
+        axle: &Vector3<f64>,
+    ) -> SpinDof {
+        let v = (crate::math::v3(world.bodies[body].angvel()) - m.w).dot(axle);
+        SpinDof {
+            v0: v,
+            v1: v,
+            ..SpinDof::default()
+        }
+    }
+
+    /// The start's acceleration `vd` (the pseudo-acceleration and the last
+    /// step's with it).
+    pub(super) fn start(&mut self, vd: f64) {
+        self.vd0 = vd;
+        self.a0 = vd;
+        self.vd_prev = vd;
+    }
+
+    /// Applies a Newton correction `d` of the acceleration.
+    pub(super) fn correct(&mut self, sc: &Scheme, h: f64, d: f64) {
+        self.vd1 += d;
+        self.advance(sc, h);
+    }
+
     /// a_n moved for a step of `h` after one of `h_last` (as the bodies').
     pub(super) fn shift(&mut self, sc: &Scheme, h: f64, h_last: f64) {
         self.a0 = sc.shifted(self.a0, self.vd0, self.vd_prev, h, h_last);
@@ -107,6 +137,25 @@ pub(super) struct WheelTerm {
     /// The contacts that pressed at the last world step's end: chain index,
     /// normal and friction force (N).
     pub(super) pressing: Vec<(usize, f64, f64)>,
+    /// (angle about the axle, angular length) of each pressing segment: the
+    /// report's working space.
+    angles: Vec<(f64, f64)>,
+}
+
+/// The rope's velocity relative to the wheel's rim at `p`: the segment at `s`
+/// against the wheel of centre `c` and axle `a` on the mount at `m`, spinning
+/// at `spin` relative to it.
+fn slip_velocity(
+    s: &State,
+    m: &State,
+    c: &Vector3<f64>,
+    a: &Vector3<f64>,
+    spin: f64,
+    p: &Vector3<f64>,
+) -> Vector3<f64> {
+    let rope = s.v + s.w.cross(&(p - s.x));
+    let rim = m.v + m.w.cross(&(p - m.x)) + a.cross(&(p - c)) * spin;
+    rope - rim
 }
 
 /// One touch of a capsule on a profile edge.
@@ -161,18 +210,17 @@ impl WheelTerm {
             segment_length_m,
             report: ContactReport::default(),
             pressing: Vec::with_capacity(n),
+            angles: Vec::with_capacity(n),
         }
     }
 
     /// The spin relative to the mount `m` now, from the world.
     pub(super) fn init_spin(&mut self, world: &PhysicsWorld, m: &State) {
-        let a = self.frame(m).1;
-        let w = crate::math::v3(world.bodies[self.wheel].angvel());
-        self.dof = SpinDof {
-            v0: if self.free { (w - m.w).dot(&a) } else { 0.0 },
-            ..SpinDof::default()
+        self.dof = if self.free {
+            SpinDof::spinning(world, self.wheel, m, &self.frame(m).1)
+        } else {
+            SpinDof::default()
         };
-        self.dof.v1 = self.dof.v0;
     }
 
     /// Gives the wheel its solved spin (with the mount's motion at `m`), before
@@ -297,9 +345,7 @@ impl WheelTerm {
         t: &Touch,
         law: ImpactLaw,
     ) -> Vector3<f64> {
-        let rope = s.v + s.w.cross(&(t.p - s.x));
-        let rim = m.v + m.w.cross(&(t.p - m.x)) + a.cross(&(t.p - c)) * spin;
-        let v = rope - rim;
+        let v = slip_velocity(s, m, c, a, spin, &t.p);
         let vn = v.dot(&t.n);
         let normal =
             (law.stiffness * law.powers(t.depth_m).0 - law.damping_at(t.depth_m) * vn).max(0.0);
@@ -310,25 +356,15 @@ impl WheelTerm {
         t.n * normal - vt * (law.friction * normal / slip)
     }
 
-    /// Records which capsules touch at the states `s` (the chain's); whether
-    /// that changed.
-    pub(super) fn record_contact(&mut self, s: &[State], m: &State) -> bool {
-        let mut changed = false;
-        for c in 0..self.candidates.len() {
-            let (i, half) = self.candidates[c];
-            let t = self.touches_any(&s[i], half, m);
-            changed |= t != self.contact[c];
-            self.contact[c] = t;
-        }
-        changed
-    }
-
-    /// Whether the capsule at `s` touches the wheel (with the mount at `m`).
-    pub(super) fn touches_any(&self, s: &State, half: f64, m: &State) -> bool {
+    /// Records which capsules touch at the states `s` (the chain's).
+    pub(super) fn record_contact(&mut self, s: &[State], m: &State) {
         let (c, a) = self.frame(m);
-        let mut any = false;
-        self.touches(s, half, &c, &a, |_| any = true);
-        any
+        for k in 0..self.candidates.len() {
+            let (i, half) = self.candidates[k];
+            let mut any = false;
+            self.touches(&s[i], half, &c, &a, |_| any = true);
+            self.contact[k] = any;
+        }
     }
 
     /// The spin's residual I·(ṡ + mount's angular acceleration) − torque; zero
@@ -351,8 +387,7 @@ impl WheelTerm {
         if !self.free {
             return 0.0;
         }
-        self.dof.vd1 += ds;
-        self.dof.advance(sc, h);
+        self.dof.correct(sc, h, ds);
         ds.abs() * self.outer_m
     }
 
@@ -368,33 +403,34 @@ impl WheelTerm {
             (e1, a.cross(&e1))
         };
         let mut rep = ContactReport::default();
-        let mut angles = vec![];
+        // The report's working space, kept between steps.
+        let (mut angles, mut pressing) = (
+            std::mem::take(&mut self.angles),
+            std::mem::take(&mut self.pressing),
+        );
+        angles.clear();
+        pressing.clear();
         let mut slip = 0.0;
-        self.pressing.clear();
-        let law = self.law;
+        let (law, spin) = (self.law, self.dof.v1);
         for &(i, half) in &self.candidates {
             let st = &s[i];
             // The slip at the segment's first pressing touch, along the rim.
             let mut pressed: Option<f64> = None;
-            let mut touches = vec![];
-            self.touches(st, half, &c, &a, |t| touches.push(t));
-            for t in &touches {
-                let f = self.pressure(st, m, &c, &a, self.dof.v1, t, law);
+            self.touches(st, half, &c, &a, |t| {
+                let f = self.pressure(st, m, &c, &a, spin, &t, law);
                 let normal = f.dot(&t.n);
                 if normal <= 0.0 {
-                    continue;
+                    return;
                 }
                 if pressed.is_none() {
                     let r = t.p - c;
-                    let rim = m.v + m.w.cross(&(t.p - m.x)) + a.cross(&r) * self.dof.v1;
-                    let rope = st.v + st.w.cross(&(t.p - st.x));
                     let tangent = a.cross(&(r - a * r.dot(&a))).normalize();
-                    pressed = Some((rope - rim).dot(&tangent));
+                    pressed = Some(slip_velocity(st, m, &c, &a, spin, &t.p).dot(&tangent));
                 }
                 rep.force_n -= rapier3d_f64::math::Vector::new(f.x, f.y, f.z);
                 rep.normal_sum_n += normal;
-                self.pressing.push((i, normal, (f - t.n * normal).norm()));
-            }
+                pressing.push((i, normal, (f - t.n * normal).norm()));
+            });
             if let Some(v) = pressed {
                 let p = st.x - c;
                 let radial = p - a * p.dot(&a);
@@ -412,5 +448,6 @@ impl WheelTerm {
             rep.wrap_rad = arc_span(&mut angles);
         }
         self.report = rep;
+        (self.angles, self.pressing) = (angles, pressing);
     }
 }

@@ -43,9 +43,10 @@ impl GenAlphaLine {
                 body.reset_forces(false);
             }
         }
-        // The given bodies at t_{n+1}: their target poses and velocities.
-        let g0 = self.g_end.clone();
-        let mut g1 = g0.clone();
+        // The given bodies at t_{n+1}: their target poses and velocities (into
+        // the buffer of the step before last: nothing allocated per step).
+        let g0 = std::mem::take(&mut self.g_end);
+        let mut g1 = std::mem::take(&mut self.g_next);
         for (j, g) in self.given.iter().enumerate() {
             let b = &world.bodies[g.handle];
             let (p0, p1) = (b.position(), b.next_position());
@@ -64,20 +65,25 @@ impl GenAlphaLine {
                 w,
             };
         }
+        // The mount's angular acceleration about an axle that turns with it,
+        // d(ω·a)/dt over the step.
+        let about = |slot: usize, axle: &dyn Fn(&State) -> Vector3<f64>| {
+            let (m0, m1) = (g0[slot], g1[slot]);
+            (m1.w.dot(&axle(&m1)) - m0.w.dot(&axle(&m0))) / h
+        };
         for w in &mut self.wheels {
-            let (m0, m1) = (g0[w.mount_slot], g1[w.mount_slot]);
-            let (a0, a1) = (w.frame(&m0).1, w.frame(&m1).1);
-            w.mount_accel = (m1.w.dot(&a1) - m0.w.dot(&a0)) / h;
+            w.mount_accel = about(w.mount_slot, &|m| w.frame(m).1);
         }
         if let Some(d) = &mut self.drum {
-            let (m0, m1) = (g0[d.mount_slot], g1[d.mount_slot]);
-            d.mount_accel = (m1.w.dot(&d.axle(&m1)) - m0.w.dot(&d.axle(&m0))) / h;
+            d.mount_accel = about(d.mount_slot, &|m| d.axle(m));
         }
-        match self.tolerance_m {
-            None => self.span(&g0, &g1, h, 0)?,
-            Some(tol) => self.controlled(&g0, &g1, h, tol)?,
-        }
+        let res = match self.tolerance_m {
+            None => self.span(&g0, &g1, h, 0),
+            Some(tol) => self.controlled(&g0, &g1, h, tol),
+        };
+        self.g_next = g0;
         self.g_end = g1;
+        res?;
         self.h = h;
         self.counts.world_steps += 1;
         self.line_slack = self.taut[self.line_from..].iter().filter(|t| !**t).count();
