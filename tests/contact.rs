@@ -997,11 +997,12 @@ both_solvers!(
 /// Tolerance 1.5 %: α is the slope of the spin over 0.15–0.6 s, after the start's
 /// ringing; measured +0.2 % (direct) and +0.8 % (rapier's joints). The ringing
 /// (the legs' axial modes on the 1 kg ends) biases so short a fit: the
-/// generalized-α solve, which does not damp it, gives +1.50 % over 0.15–0.6 s
-/// at dt 2, 1, 0.5 and 0.25 ms alike, +0.05 % over 0.15–1.2 s and −0.07 % over
-/// 0.15–2.4 s; so it is fitted over 0.15–2.4 s, to 0.5 %. (Over 2.4 s the direct
-/// solve gives −4.9 % and rapier's −2.5 %: the losses below grow with the
-/// rope's speed.) Three losses that are not inertia are kept out:
+/// generalized-α solve, which does not damp it, gives +1.51 % over 0.15–0.6 s
+/// (+1.49 % at dt 0.5 ms: not the step), +0.05 % over 0.15–1.2 s and −0.07 %
+/// over 0.15–2.4 s; so it is fitted over 0.15–2.4 s, to 0.5 %. (Over 2.4 s the
+/// direct solve gives −4.86 % and rapier's −2.47 %: the losses below grow with
+/// the rope's speed.) The test prints every solve's three fits. Three losses
+/// that are not inertia are kept out:
 /// - the bending springs' energy, stored where the rope bends onto the wheel and
 ///   shed where it leaves as a straight chain (measured: 4–5 N of the 100 N at
 ///   bending_scale 1e-3; 1e-5 here, as in `wrap_balance`);
@@ -1011,12 +1012,43 @@ both_solvers!(
 ///   direct solve, first order in the step: 2.7 %, 1.3 % and 0.6 % of α at dt 2, 1
 ///   and 0.5 ms with 400 N of ΔT; so dt 1 ms and 100 N here (0.22 m/s at the end).
 fn spin_up(solver: Solver) {
-    let (t, pull, h) = (2000.0, 100.0, 0.001);
-    // The fit's end, and the tolerance (see above).
-    let (t_end, tol) = match solver {
+    // The fit's end and the tolerance asserted (see above); every solve is run
+    // to 2.4 s and its fits over 0.15–0.6, –1.2 and –2.4 s printed.
+    let (asserted, tol) = match solver {
         Solver::GenAlpha => (2.4, 0.005),
         _ => (0.6, 0.015),
     };
+    let (exact, fits) = spin_up_fits(solver, 0.001);
+    let pct = |a: f64| 100.0 * (a / exact - 1.0);
+    let shown: Vec<String> = fits
+        .iter()
+        .map(|(end, a)| format!("0.15–{end} s {a:.5} ({:+.2} %)", pct(*a)))
+        .collect();
+    eprintln!(
+        "spin-up ({solver:?}, dt 1 ms): α expected {exact:.5} rad/s²; fitted over {}",
+        shown.join(", ")
+    );
+    if solver == Solver::GenAlpha {
+        // The short window's bias is the ringing's, not the step's.
+        let (_, fine) = spin_up_fits(solver, 0.0005);
+        eprintln!(
+            "spin-up ({solver:?}, dt 0.5 ms): over 0.15–0.6 s {:+.2} %, over 0.15–2.4 s {:+.2} %",
+            pct(fine[0].1),
+            pct(fine[2].1)
+        );
+    }
+    let alpha = fits.iter().find(|(end, _)| *end == asserted).unwrap().1;
+    assert!(
+        (alpha / exact - 1.0).abs() < tol,
+        "α {alpha:.5} rad/s², expected {exact:.5} rad/s² (ratio {:.4})",
+        alpha / exact
+    );
+}
+
+/// The spin-up of `spin_up` at step `h`: the expected α and the slopes of the
+/// spin fitted from 0.15 s to 0.6, 1.2 and 2.4 s.
+fn spin_up_fits(solver: Solver, h: f64) -> (f64, Vec<(f64, f64)>) {
+    let (t, pull) = (2000.0, 100.0);
     let mut s = pulled_spec(solver, 0.3, true, 1.5, t);
     s.bending_scale = 1e-5;
     s.rope.rotational_damping_n_m_s_rad = 0.0;
@@ -1030,8 +1062,11 @@ fn spin_up(solver: Solver) {
     let m_ends = 2.0;
     let exact = pull * r / (i_wheel + (m_rope + m_ends) * r * r);
     let mut rig = IsolatedSheave::build(&s);
+    let ends = [0.6, 1.2, 2.4];
+    let mut fits = vec![];
     let (mut st, mut sw, mut stt, mut stw, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for k in 0..(t_end / h).round() as usize {
+    let steps = (ends[2] / h).round() as usize;
+    for k in 0..steps {
         let time = (k + 1) as f64 * h;
         let u = (time / 0.05).min(1.0);
         let d = pull * u * u * (3.0 - 2.0 * u);
@@ -1048,19 +1083,11 @@ fn spin_up(solver: Solver) {
             stw += time * w;
             n += 1.0;
         }
+        if let Some(&end) = ends.iter().find(|&&e| k + 1 == (e / h).round() as usize) {
+            fits.push((end, (n * stw - st * sw) / (n * stt - st * st)));
+        }
     }
-    let alpha = (n * stw - st * sw) / (n * stt - st * st);
-    let wheel_only = pull * r / i_wheel;
-    eprintln!(
-        "spin-up ({solver:?}): α {alpha:.5} rad/s², expected {exact:.5} ({:+.2} %; I {i_wheel:.2} kg·m², \
-         rope {m_rope:.2} kg; the wheel alone would give {wheel_only:.5})",
-        100.0 * (alpha / exact - 1.0)
-    );
-    assert!(
-        (alpha / exact - 1.0).abs() < tol,
-        "α {alpha:.5} rad/s², expected {exact:.5} rad/s² (ratio {:.4})",
-        alpha / exact
-    );
+    (exact, fits)
 }
 
 both_solvers!(
