@@ -86,7 +86,7 @@ impl BushingLaw {
         } else {
             rel
         };
-        let theta = a.q * rel.scaled_axis();
+        let theta = a.q * super::scheme::log_so3(&rel);
         let t = -(split(&theta, kt, kb) + split(&(b.w - a.w), ct, cb));
         // The force acts on `a` where it acts on `b` (at b's anchor): with the
         // axial/shear split turning with `a`, that is the gradient of the

@@ -53,8 +53,9 @@ const MAX_ITERATIONS: usize = 60;
 /// After this many iterations the active set is frozen (a joint hovering at
 /// its rest length cannot make the loop cycle).
 const FREEZE_ACTIVE_SET: usize = 12;
-/// Converged when the last correction moved every body by less than this (m,
-/// and rad for rotations).
+/// Converged when the error left after the last correction, estimated from
+/// the iterations' contraction, is below this for every body (m, and rad for
+/// rotations).
 const TOLERANCE: f64 = 1e-10;
 /// The tangent is refreshed when a correction shrinks by less than this factor.
 const SLOW_CONTRACTION: f64 = 0.25;
@@ -408,6 +409,9 @@ impl GenAlphaLine {
         self.update_active_set();
         let mut last = f64::INFINITY;
         let mut fresh = false;
+        // Whether the last two corrections came from the same tangent and
+        // active set, so that their ratio is the iterations' contraction.
+        let mut same_map = false;
         // Whether `work` holds the residual at the iterate (a line search
         // leaves it there).
         let mut have_residual = false;
@@ -443,6 +447,7 @@ impl GenAlphaLine {
                 t.taut.copy_from_slice(&self.taut);
                 t.ok = true;
                 fresh = true;
+                same_map = false;
                 self.counts.factorizations += 1;
             }
             for r in &mut self.work {
@@ -472,7 +477,17 @@ impl GenAlphaLine {
             size = size.max(self.correct_scalars(ds, 1.0) * bq);
             self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
-            if size < TOLERANCE && !changed {
+            // The error left after this correction, from the contraction
+            // θ = |Δ_k|/|Δ_{k−1}| the iterations show: θ/(1 − θ)·|Δ_k|
+            // (Hairer & Wanner, Solving ODEs II, IV.8); |Δ_k| before a rate
+            // is known or where there is none.
+            let theta = size / last;
+            let left = if same_map && theta < 1.0 {
+                size * theta / (1.0 - theta)
+            } else {
+                size
+            };
+            if left < TOLERANCE && !changed {
                 for w in &mut self.wheels {
                     let m = self.g_now[w.mount_slot];
                     w.record_contact(&self.s1, &m);
@@ -488,6 +503,7 @@ impl GenAlphaLine {
             }
             last = size;
             fresh = false;
+            same_map = !changed;
         }
         Err(format!(
             "the line (Newton did not converge in {MAX_ITERATIONS} iterations: last correction \

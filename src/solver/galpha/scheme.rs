@@ -66,9 +66,38 @@ impl Scheme {
     }
 }
 
-/// exp([θ]×) as a unit quaternion.
+/// Below this angle (rad) exp and log on SO(3) take their Taylor series to the
+/// 8th order: the first term left out is below 1e-19 relative, under round-off.
+const SERIES_RAD: f64 = 0.03;
+
+/// exp([θ]×) as a unit quaternion: (cos ½φ, sin(½φ)/φ·θ), φ = |θ|. A step's
+/// rotation increments and the tangent's differences are small angles, which
+/// take the series (no sin or cos).
 pub(crate) fn exp_so3(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_scaled_axis(*theta)
+    let p2 = theta.norm_squared();
+    if p2 < SERIES_RAD * SERIES_RAD {
+        let c = 1.0 - p2 / 8.0 * (1.0 - p2 / 48.0 * (1.0 - p2 / 120.0));
+        let s = 0.5 * (1.0 - p2 / 24.0 * (1.0 - p2 / 80.0 * (1.0 - p2 / 168.0)));
+        let v = theta * s;
+        UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c, v.x, v.y, v.z))
+    } else {
+        UnitQuaternion::from_scaled_axis(*theta)
+    }
+}
+
+/// log of a unit quaternion with w ≥ 0 (the shorter way round) as a rotation
+/// vector: 2·atan(|v|/w)·v/|v|, by its series for small angles.
+pub(crate) fn log_so3(q: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let (w, v) = (q.w, q.imag());
+    let s2 = v.norm_squared();
+    if s2 < (0.5 * SERIES_RAD) * (0.5 * SERIES_RAD) && w > 0.0 {
+        // 2·atan(t)/t·v/w with t = |v|/w.
+        let t2 = s2 / (w * w);
+        let f = 1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 / 9.0)));
+        v * (2.0 * f / w)
+    } else {
+        q.scaled_axis()
+    }
 }
 
 /// The tangent map of the exponential in the spatial (world) trivialisation:
@@ -176,6 +205,24 @@ mod tests {
             (period / exact - 1.0).abs() < 1e-3,
             "period {period} vs {exact}"
         );
+    }
+
+    /// exp and log against nalgebra's (sin, cos, atan2) from 1e-12 rad to
+    /// near π, either side of the series' threshold: within 4e-16 relative.
+    #[test]
+    fn exp_and_log_match_the_closed_forms() {
+        let axis = Vector3::new(0.3, -0.8, 0.5).normalize();
+        for phi in [1e-12, 1e-7, 1e-4, 0.0149, 0.0151, 0.0299, 0.0301, 0.5, 3.1] {
+            let theta = axis * phi;
+            let (q, r) = (exp_so3(&theta), UnitQuaternion::from_scaled_axis(theta));
+            let dq = (q.into_inner() - r.into_inner()).norm();
+            assert!(dq < 4e-16, "exp at {phi}: {dq:e}");
+            let back = log_so3(&r);
+            let rel = (back - theta).norm() / phi;
+            assert!(rel < 4e-15, "log at {phi}: {rel:e}");
+            let rel = (log_so3(&r) - r.scaled_axis()).norm() / phi;
+            assert!(rel < 4e-15, "log against nalgebra's at {phi}: {rel:e}");
+        }
     }
 
     /// dexp against the derivative of the exponential by central differences.
