@@ -102,6 +102,7 @@ fn segment_count(c: &mut Criterion) {
     ] {
         let mut scene = Scene::load(&root.join("scenes/bare/line-1000m-still.toml")).unwrap();
         scene.simulation.duration_s = 0.1;
+        scene.simulation.line_solver = LineSolver::Rapier;
         scene.simulation.substeps = substeps;
         scene.simulation.pgs_iterations = pgs;
         let seg = scene.rope.length_m / n as f64;

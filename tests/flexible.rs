@@ -340,11 +340,16 @@ fn bundled_bare_scene_exists() {
     assert!(root().join("scenes/bare/line-1000m-still.toml").is_file());
 }
 
-/// Convergence on the paper baseline (55 kN, 1000 m, level 3, realistic AHC, 60 s):
-/// halving the segment length from 20 m to 10 m changes the top tension extremes
-/// by less than 2 % (docs/convergence.md has the full study).
+/// Convergence on the paper baseline (55 kN, 1000 m, level 3, realistic AHC, 60 s,
+/// the generalized-α solve): halving the segment length from 20 m to 10 m
+/// changes the top tension's maximum and the load's heave std by less than 2 %
+/// (measured 0.5 % and 0.7 %), its minimum by less than 5 % (measured 4.4 %;
+/// 10 to 5 m: 3.5 %). The minimum is a trough 0.1 s wide (a wave returning from
+/// the load, 26 segments long at 20 m) whose depth the chain's dispersion sets:
+/// it deepens by about 1.2 kN at each halving. rapier's joints and backward
+/// Euler damp that trough, and held it within 2 % (docs/convergence.md).
 #[test]
-fn halving_segment_length_changes_tension_extremes_by_under_2_percent() {
+fn halving_segment_length_moves_the_paper_baseline_little() {
     let extremes = |seg: f64| {
         let mut s = paper_55kn("on", 60.0);
         s.ahc.mode = ahcsim::input::AhcMode::Realistic;
@@ -357,10 +362,16 @@ fn halving_segment_length_changes_tension_extremes_by_under_2_percent() {
         (
             t.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
             t.iter().cloned().fold(f64::INFINITY, f64::min),
+            series.stats()["load_displacement_z_m"].std,
         )
     };
-    let (max20, min20) = extremes(20.0);
-    let (max10, min10) = extremes(10.0);
+    let (max20, min20, z20) = extremes(20.0);
+    let (max10, min10, z10) = extremes(10.0);
+    eprintln!(
+        "segments 20 / 10 m: top max {max20:.0} / {max10:.0} N, min {min20:.0} / {min10:.0} N, \
+         load heave std {z20:.5} / {z10:.5} m"
+    );
     assert!(rel(max20, max10) < 0.02, "max {max20} vs {max10}");
-    assert!(rel(min20, min10) < 0.02, "min {min20} vs {min10}");
+    assert!(rel(z20, z10) < 0.02, "load heave std {z20} vs {z10}");
+    assert!(rel(min20, min10) < 0.05, "min {min20} vs {min10}");
 }

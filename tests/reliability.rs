@@ -34,7 +34,7 @@ fn check_incomplete(dir: &std::path::Path, want: &str) {
     assert!(rows >= 1);
 }
 
-/// A chain the solver cannot hold (50 segments, dt 0.05 s, one substep: within
+/// A chain rapier's joints cannot hold (50 segments, dt 0.05 s, one substep: within
 /// the preflight's segments-per-iteration rule, so only the dynamics show it) stops
 /// at once with exit code 3 and a diagnostic naming time, body and remedy.
 #[test]
@@ -42,8 +42,10 @@ fn a_run_that_goes_unstable_stops_with_a_diagnostic() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root().join("scenes/bare/line-1000m-still.toml"))
         .unwrap()
-        .replace("dt_s = 0.002", "dt_s = 0.05")
-        .replace("substeps = 8", "substeps = 1");
+        .replace(
+            "dt_s = 0.002",
+            "dt_s = 0.05\nline_solver = \"rapier\"\nsubsteps = 1",
+        );
     assert!(text.contains("dt_s = 0.05") && text.contains("substeps = 1"));
     let scene = dir.path().join("unstable.toml");
     std::fs::write(&scene, text).unwrap();
@@ -93,23 +95,36 @@ fn injected_nan_is_caught_within_one_step() {
 }
 
 /// The diagnostic names the solver the scene uses and that solver's settings:
-/// a NaN in a line solved by the implicit chain does not send the user to
-/// rapier's substeps (it used to), and one in rapier's joints does.
+/// a NaN in a line solved by the implicit chain or the generalized-α solve
+/// does not send the user to rapier's substeps (it used to), and one in
+/// rapier's joints does.
 #[test]
 fn a_stop_names_the_solver_in_use() {
-    for (rel, want, not) in [
+    use ahcsim::input::LineSolver;
+    for (rel, solver, want, not) in [
         (
             "scenes/bare/line-1000m-heave-direct.toml",
+            None,
             "implicit line solve",
             "substeps",
         ),
         (
             "scenes/bare/line-1000m-still.toml",
+            None,
+            "generalized-α line solve",
+            "substeps",
+        ),
+        (
+            "scenes/bare/line-1000m-still.toml",
+            Some(LineSolver::Rapier),
             "increase simulation.substeps",
             "implicit",
         ),
     ] {
-        let s = scene(rel);
+        let mut s = scene(rel);
+        if let Some(l) = solver {
+            s.simulation.line_solver = l;
+        }
         let motion = ShipMotion::calm();
         let mut sim = FlexibleSim::from_scene(&s, &motion).unwrap();
         for _ in 0..5 {
@@ -160,9 +175,9 @@ fn sigint_stops_a_run_and_keeps_its_files() {
     assert!(!rrd.with_extension("rrd.partial").exists());
 }
 
-/// The converged tension as the chain gets long: a still 1000 m line cut into 50
-/// and 200 segments holds its static top tension within 2 % at the default 8
-/// substeps; cut into 1000 the solver cannot hold it, and the run stops within its
+/// The converged tension as the chain gets long with rapier's joints: a still
+/// 1000 m line cut into 50 and 200 segments holds its static top tension
+/// within 2 % at 8 substeps; cut into 1000 the solver cannot hold it, and the run stops within its
 /// first steps saying so instead of reporting the unconverged tension (it used to
 /// finish 2000 segments "complete" at 13× the static tension). With 16 substeps
 /// × 4 PGS iterations (the bench's setting) 1000 segments hold it within 2 %.
@@ -170,6 +185,8 @@ fn sigint_stops_a_run_and_keeps_its_files() {
 fn converged_tension_or_a_stop_as_the_chain_gets_long() {
     for (n, pgs) in [(50usize, 1u32), (200, 1), (1000, 1), (1000, 4)] {
         let mut s = scene("scenes/bare/line-1000m-still.toml");
+        s.simulation.line_solver = ahcsim::input::LineSolver::Rapier;
+        s.simulation.substeps = 8;
         if pgs > 1 {
             s.simulation.substeps = 16;
             s.simulation.pgs_iterations = pgs;

@@ -83,7 +83,7 @@ for level in 3 4; do
       name="table5-level$level-${1}kN-${2}m-ahc-$tag"
       common "$name" flexible $level $1 "$2.0" $ahc 0.002 \
         "Table 5: flexible rope, $1 kN, $2 m, level $level sea, AHC $tag" \
-        "substeps = 8                   # with dt 2 ms: stable under snap loads (README)" \
+        'line_solver = "generalized-alpha"  # the default: second order, Newton (README)' \
         "$SEGMENTS" > "$name.toml"
     done
   done

@@ -24,7 +24,8 @@ pub struct Simulation {
     /// Initial swing angle β of the load (rigid model).
     #[serde(default)]
     pub initial_swing_deg: f64,
-    /// rapier substeps per step (flexible model).
+    /// rapier substeps per step (flexible model; the rope's own with
+    /// `line_solver = "rapier"`).
     #[serde(default = "default_substeps")]
     pub substeps: u32,
     /// rapier PGS iterations per substep (flexible model). Iterations are cheaper
@@ -35,7 +36,8 @@ pub struct Simulation {
     /// rapier stabilization (bias-free) iterations per substep (flexible model).
     #[serde(default = "default_stabilization")]
     pub stabilization_iterations: u32,
-    /// How the line's bushings are solved (flexible model).
+    /// How the line's bushings are solved (flexible model); default
+    /// "generalized-alpha".
     #[serde(default)]
     pub line_solver: LineSolver,
     /// Spectral radius at infinite frequency ρ∞ of the generalized-α solve

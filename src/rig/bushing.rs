@@ -13,8 +13,7 @@ use super::body::substep_s;
 #[serde(rename_all = "kebab-case")]
 pub enum LineSolver {
     /// Each bushing is a rapier joint with six force-based motors, solved by
-    /// rapier's PGS with the other constraints.
-    #[default]
+    /// rapier's PGS with the other constraints (the tests' reference path).
     Rapier,
     /// The bushings are force elements, linearised and integrated by backward
     /// Euler in one block-tridiagonal solve per step (exact and O(N);
@@ -23,7 +22,8 @@ pub enum LineSolver {
     /// The line, and with `[contact]` the rope over the sheave, its contact
     /// with the wheel and the drum, integrated by its own second-order
     /// generalized-α scheme with Newton iterations (`crate::solver::galpha`);
-    /// the bushings are force elements and rapier keeps the world.
+    /// the bushings are force elements and rapier keeps the world. The default.
+    #[default]
     GeneralizedAlpha,
 }
 

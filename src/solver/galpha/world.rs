@@ -33,6 +33,16 @@ impl GenAlphaLine {
                 self.s0[i] = Self::read(world, self.bodies[i].handle);
             }
         }
+        let finite = |s: &State| {
+            s.x.iter()
+                .chain(s.v.iter())
+                .chain(s.w.iter())
+                .chain(s.q.coords.iter())
+                .all(|x| x.is_finite())
+        };
+        if let Some(&i) = self.free().iter().find(|&&i| !finite(&self.s0[i])) {
+            return Err(format!("body {i} (its state is not a number)"));
+        }
         // The user forces set for this step (a test's pull), then cleared: the
         // solve holds them, rapier must not apply them again.
         for (i, b) in self.bodies.iter().enumerate() {
@@ -155,6 +165,28 @@ impl GenAlphaLine {
         }
     }
 
+    /// `msg` with a leading "body k" (a chain index) named as the rig's part:
+    /// a line segment, the load, or a body of the rope over the sheave.
+    fn named(&self, rig: &Rig, msg: String) -> String {
+        let Some(rest) = msg.strip_prefix("body ") else {
+            return msg;
+        };
+        let digits = rest.chars().take_while(char::is_ascii_digit).count();
+        let Ok(k) = rest[..digits].parse::<usize>() else {
+            return msg;
+        };
+        let Some(b) = self.bodies.get(k) else {
+            return msg;
+        };
+        let part = match rig.segments.iter().position(|s| s.body == b.handle) {
+            Some(s) => format!("rope segment {s}"),
+            None if b.handle == rig.load => "load".to_string(),
+            None if k < self.line_from => format!("rope over the sheave, body {k}"),
+            None => format!("body {k}"),
+        };
+        format!("{part}{}", &rest[digits..])
+    }
+
     /// The chain index of body `h`, if it is one of the chain's.
     pub fn index_of(&self, h: RigidBodyHandle) -> Option<usize> {
         self.bodies.iter().position(|b| b.handle == h)
@@ -183,7 +215,8 @@ impl RopeSolver for GenAlphaLine {
     }
 
     fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
-        self.step_world(&mut rig.world, rig.top_velocity.map(v3))?;
+        self.step_world(&mut rig.world, rig.top_velocity.map(v3))
+            .map_err(|e| self.named(rig, e))?;
         let n_above = above.len();
         for (k, jt) in above.iter_mut().chain(rig.joints.iter_mut()).enumerate() {
             jt.taut = self.taut[k];
