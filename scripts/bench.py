@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Wall time per simulated second and real-time factor of ahcsim on the bundled
-benchmark scenes, and, where MoorDyn is installed (PyPI `moordyn`), MoorDyn on the
-same vertical line in the same run, with the ratio and the agreement of the
-tension extremes.
+benchmark scenes; with --moordyn, the CPU time of ahcsim's generalized-α solve and
+of MoorDyn (PyPI `moordyn`) on the cross-check's vertical lines, MoorDyn at its
+cheapest internal step within 1 % of its own finest, and ahcsim's error against
+that finest.
 
 Each ahcsim figure is the wall time of one `ahcsim run` process (start-up and
 output included) on a copy of the scene with its duration set here.
@@ -12,12 +13,15 @@ usage: bench.py AHCSIM_BINARY [SECONDS]
 
        bench.py --instructions OLD_BINARY NEW_BINARY [SECONDS]
 
+       bench.py --moordyn BINARY
+
 --compare times two binaries in one run, alternating them scene by scene (REPEATS
 times each, default 5, median kept), for a before/after of a change. On a shared
 machine the runs spread by tens of per cent; --instructions counts the instructions
 each binary executes on the same scenes (valgrind, exact from run to run).
 """
 
+import math
 import os
 import re
 import subprocess
@@ -103,6 +107,9 @@ def compare(old, new, seconds, repeats, measure, what, fmt):
 
 
 def main():
+    if sys.argv[1] == "--moordyn":
+        moordyn_speed(sys.argv[2])
+        return
     if sys.argv[1] == "--instructions":
         seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 2.0
         compare(sys.argv[2], sys.argv[3], seconds, 1, instructions,
@@ -145,53 +152,67 @@ def main():
     per_run = wall * 600.0 / seconds
     print(f"\nEscape-study throughput: two {seconds:g} s runs of {rel} side by side took {wall:.1f} s, "
           f"so about {2 * 3600 / per_run:.0f} runs of 600 s per hour on 2 cores (goal 200)")
-    try:
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-        import moordyn_crosscheck as mc
-    except ImportError as e:
-        print(f"\nMoorDyn not available ({e}): pip install moordyn==2.7.2 for the comparison")
-        return
-    if not hasattr(mc, "TIMES"):
-        # The cross-check's runner was rewritten around its cases and times both
-        # codes itself; this section has not been moved onto it yet.
-        print("\nMoorDyn timing: not in this script any more; the cross-check times both "
-              "codes on every case (docs/moordyn-crosscheck.md, `python3 "
-              "scripts/moordyn_crosscheck.py BINARY OUT.md`)")
-        return
-    # The same vertical line under 120 s of forced heave (0.5 m, 5 s), both codes, each
-    # at its default step and at the cheapest step that keeps its own accuracy
-    # (docs/convergence.md): ahcsim's rapier joints at 5 ms × 2 substeps × 5 PGS
-    # iterations, its direct solver at 20 ms, MoorDyn at dtM 2 ms.
-    mc.DURATION = 120.0
-    amp, period = 0.5, 5.0
-    rows = []
-    with tempfile.TemporaryDirectory() as work:
-        for label, rapier in [("ahcsim, dt 2 ms × 8 substeps", None),
-                              ("ahcsim, dt 5 ms × 2 substeps × 5 PGS", (0.005, 2, 5)),
-                              ("ahcsim, direct solver, dt 20 ms", (0.02, 1, 1, "direct"))]:
-            mc.TIMES["ahcsim"] = 0.0
-            f = mc.figures(*mc.ahcsim_case(binary, work, amp, period, rapier))
-            rows.append((label + " (whole process)", mc.TIMES["ahcsim"], f))
-        for dtm in ["0.0005", "0.002"]:
-            mc.TIMES["moordyn"] = 0.0
-            f = mc.figures(*mc.moordyn_case(work, amp, period, dtm))
-            label = f"MoorDyn {mc.importlib.metadata.version('moordyn')}, dtM {1000 * float(dtm):g} ms (its stepping loop)"
-            rows.append((label, mc.TIMES["moordyn"], f))
-    print(f"\nVertical 1000 m line, 50 segments, {mc.DURATION:g} s of {amp} m / {period} s heave:\n")
-    print("| Code | Wall time | Per simulated s | Top tension max / min (kN) | vs MoorDyn dtM 0.5 ms |")
-    print("|---|---|---|---|---|")
-    ref = rows[3][2]
-    for label, wall, f in rows:
-        # Both extremes relative to MoorDyn's maximum, as in the cross-check.
-        dev = max(abs(f[0] - ref[0]), abs(f[1] - ref[1])) / ref[0]
-        print(f"| {label} | {wall:.2f} s | {1000 * wall / mc.DURATION:.1f} ms | {f[0] / 1e3:.2f} / {f[1] / 1e3:.2f} | {100 * dev:.2f} % |")
-    md_fast = rows[4][1]
-    for k, name in [(1, "rapier joints"), (2, "direct solver")]:
-        print(
-            f"\nahcsim ({name}) / MoorDyn wall time, each at its cheapest accurate step: "
-            f"{rows[k][1] / md_fast:.2f} (target ≤ 0.5); against MoorDyn at dtM 0.5 ms: "
-            f"{rows[k][1] / rows[3][1]:.2f}"
-        )
+    print("\nAgainst MoorDyn at equal accuracy: `python3 scripts/bench.py --moordyn BINARY`")
+
+
+# Cases of the cross-check (scripts/moordyn_crosscheck.py) for the speed at equal
+# accuracy: taut ones, where the issue's target is ahcsim at <= 0.2x MoorDyn's time,
+# and slack ones, where it is no slower than MoorDyn.
+TAUT = ["0.5 m / 5.0 s", "0.5 m / 3.0 s", "H1", "H3"]
+SLACK = ["public", "H6", "H7"]
+# MoorDyn's internal steps tried, finest first: the finest is its reference.
+DTMS = [0.00025, 0.0005, 0.001, 0.002]
+# ahcsim's settings (the cross-check's solver keys) for each kind of case.
+AHCSIM = {"taut": ["galpha-20ms"], "slack": ["galpha-2ms", "galpha-tol"]}
+
+
+def off(f, ref):
+    """The largest error of figures `f` against `ref`: max, mean and heave range
+    relative to themselves, the minimum relative to the maximum (it is 0 or near it
+    where the line goes slack)."""
+    errs = [abs(f[k] / ref[k] - 1) for k in ("max", "mean", "range")]
+    return max(errs + [abs(f["min"] - ref["min"]) / ref["max"]])
+
+
+def moordyn_speed(binary):
+    """CPU per simulated second of MoorDyn at its cheapest internal step within 1 % of
+    its own finest (`DTMS`), and of ahcsim's generalized-α solve, on the cross-check's
+    cases; ahcsim's time is its whole process (start-up, CSV of every 2 ms step),
+    MoorDyn's its stepping loop called from Python every 2 ms."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import moordyn_crosscheck as mc
+
+    print("| Case | MoorDyn dtM (cheapest within 1 % of its 0.25 ms) | MoorDyn CPU per s | "
+          "ahcsim setting | ahcsim CPU per s | ahcsim off MoorDyn 0.25 ms | ahcsim / MoorDyn time |")
+    print("|---|---|---|---|---|---|---|")
+    ratios = {"taut": [], "slack": []}
+    for kind, keys in (("taut", TAUT), ("slack", SLACK)):
+        for key in keys:
+            dur = mc.CASE[key].duration
+            runs = []
+            for dtm in DTMS:
+                figs, _, cpu = mc.moordyn_run(key, dtm)
+                if not all(map(math.isfinite, (figs["max"], figs["min"]))):
+                    break
+                runs.append((dtm, figs, cpu))
+            ref = runs[0][1]
+            dtm, _, md_cpu = [r for r in runs if off(r[1], ref) < 0.01][-1]
+            for sk in AHCSIM[kind]:
+                figs, stop, _, cpu = mc.ahcsim_run(binary, sk, key)
+                if figs is None:
+                    print(f"| {key} | {1e3 * dtm:g} ms | {1e3 * md_cpu / dur:.1f} ms | "
+                          f"{mc.SOLVER[sk][1]} | stopped: {stop} | | |")
+                    continue
+                ratios[kind].append(cpu / md_cpu)
+                print(f"| {key} ({kind}) | {1e3 * dtm:g} ms | {1e3 * md_cpu / dur:.1f} ms | "
+                      f"{mc.SOLVER[sk][1]} | {1e3 * cpu / dur:.1f} ms | "
+                      f"{100 * off(figs, ref):.2f} % | {cpu / md_cpu:.2f} |")
+    for kind, target in (("taut", "≤ 0.2"), ("slack", "≤ 1")):
+        r = ratios[kind]
+        if r:
+            print(f"\n{kind} cases: ahcsim / MoorDyn CPU time {min(r):.2f}–{max(r):.2f} "
+                  f"(target {target})")
+
 
 if __name__ == "__main__":
     main()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Segment-length convergence study on the paper baseline (55 kN, 1000 m, level 3),
 # 60 s at dt = 2 ms: tension extremes and load heave range against segment length
-# and solver substeps, with the realistic AHC (wire taut) and with AHC off (slack and snap).
+# and rapier's substeps (line_solver = "rapier"), with the realistic AHC (wire taut) and with AHC off (slack and snap).
 # usage: scripts/convergence.sh AHCSIM_BINARY > docs/convergence.md
 set -euo pipefail
 bin=$1
@@ -19,7 +19,7 @@ for mode in realistic off; do
         -e "s/^fine_length_m = 20.0/fine_length_m = $1.0/" \
         -e "s/^coarse_length_m = 20.0/coarse_length_m = $1.0/" \
         -e "s/^mode = \"ideal\"/mode = \"$mode\"/" \
-        -e "s/^substeps = 8 .*/substeps = $2/" \
+        -e "s/^line_solver = \"generalized-alpha\".*/line_solver = \"rapier\"\nsubsteps = $2/" \
         -e "s#../../assets#$PWD/assets#" "$base" > "$tmp/s.toml"
     start=$(date +%s.%N)
     # A run that stops on numerical trouble still writes its (incomplete) summary.

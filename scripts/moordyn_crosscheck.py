@@ -471,7 +471,7 @@ def ahcsim_run(binary, solver_key, key):
     case = CASE[key]
     _, _, dt, line_solver, _ = SOLVER[solver_key]
     if line_solver is None:
-        solver = "substeps = 8\npgs_iterations = 1"
+        solver = 'line_solver = "rapier"\nsubsteps = 8\npgs_iterations = 1'
     else:
         # The implicit solves have no PGS iterations (a scene that sets them is
         # refused); ρ∞ is the default (0.8).

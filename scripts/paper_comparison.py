@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Writes docs/paper-comparison.md from the paper sweeps' results.
 
-usage: paper_comparison.py TABLE2_DIR LOADS_DIR LENGTHS_DIR > docs/paper-comparison.md
-(the output folders of `ahcsim sweep scenes/paper/sweep-table2.toml`,
-`sweep-table5-loads.toml` and `sweep-table5-lengths.toml`).
+usage: paper_comparison.py TABLE2_DIR LOADS_DIR LENGTHS_DIR CZ_DIR > docs/paper-comparison.md
+(the output folders of `ahcsim sweep` on scenes/sweeps/paper-table2.toml,
+paper-table5-loads.toml, paper-table5-lengths.toml and paper-cz-sensitivity.toml).
+Every figure it writes comes from those results; the prose between the tables is
+scripts/paper_comparison_notes.md.
 """
 
 import json
@@ -50,15 +52,87 @@ def level(params):
     return "4" if "level4" in params["sea.record"] else "3"
 
 
+def span(q, name):
+    return q[name]["max"] - q[name]["min"]
+
+
+def trends(w, rows):
+    """The paper's trends, measured on the Table 5 runs `rows`
+    ((level, kN, length, mode) -> result)."""
+    w("- **Trends the paper states, in these 600 s runs** (the 60 s versions are tested in "
+      "`tests/paper_trends.rs`):")
+    cut = {}
+    for (lv, kn, length, mode), r in rows.items():
+        off = rows.get((lv, kn, length, "off"))
+        if mode == "realistic" and off:
+            cut.setdefault(lv, []).append(
+                1 - span(r["quantities"], "load_displacement_z_m")
+                / span(off["quantities"], "load_displacement_z_m"))
+    every = all(c > 0 for cs in cut.values() for c in cs)
+    parts = [f"by {100 * min(cs):.0f}–{100 * max(cs):.0f} % in the level {lv} sea"
+             for lv, cs in sorted(cut.items())]
+    w(f"  - *AHC cuts load displacement.* {'It does, in every case' if every else 'Not in every case'}: "
+      f"against no AHC the realistic AHC narrows the load's displacement range "
+      f"{' and '.join(parts)}.")
+    peaks = {}
+    for lv in ("3", "4"):
+        for mode in ("off", "realistic"):
+            ks = [rows.get((lv, kn, 1000, mode)) for kn in (25, 55, 85)]
+            if all(ks):
+                peaks[(lv, mode)] = [k["quantities"]["rope_tension_n"]["max"] / 1e3 for k in ks]
+    holds = [k for k, v in peaks.items() if v[0] < v[1] < v[2]]
+    fails = [k for k in peaks if k not in holds]
+    say = lambda ks: ", ".join(
+        f"{'without' if m == 'off' else 'with'} AHC at level {lv} ("
+        + ", ".join(f"{x:.0f}" for x in peaks[(lv, m)]) + " kN)" for lv, m in sorted(ks))
+    line = "  - *A heavier load gives a larger peak tension* (25/55/85 kN at 1000 m)."
+    if holds:
+        line += f" It holds {say(holds)}."
+    if fails:
+        line += (f" It does not {say(fails)}: there the peak is a snap, and snaps depend on "
+                 "how close each load's T0 lies to the record's energy.")
+    w(line)
+    worse = [all(span(rows[("4",) + k[1:]]["quantities"], q) > span(rows[k]["quantities"], q)
+                 for q in ("load_displacement_z_m", "load_velocity_z_m_s"))
+             for k in rows if k[0] == "3" and ("4",) + k[1:] in rows]
+    w(f"  - *Sea state 4 is worse than 3.* In load displacement and velocity range: in "
+      f"{sum(worse)} of the {len(worse)} cases.\n")
+
+
+def cz_table(w, runs):
+    """The C_z sensitivity table from the paper-cz-sensitivity sweep's `runs`."""
+    w("| C_z | AHC | load displacement (m) | max load velocity (m/s) | tension (kN) | "
+      "compensation efficiency (1 − σ_load/σ_B) | slack fraction |")
+    w("|---|---|---|---|---|---|---|")
+    key = lambda r: (float(r["params"]["load.drag_coefficient_z"]), r["params"]["ahc.mode"] != "realistic")
+    for r in sorted(runs, key=key):
+        q, m, p = r["quantities"], r["metrics"], r["params"]
+        w(f"| {float(p['load.drag_coefficient_z']):g} | {p['ahc.mode']} | "
+          f"{rng(q, 'load_displacement_z_m')} | {q['load_velocity_z_m_s']['max']:.2f} | "
+          f"{rng(q, 'rope_tension_n', 1e-3, 1)} | {m['compensation_efficiency_std']:+.2f} | "
+          f"{m.get('slack_fraction', 0):.3f} |")
+    w("")
+    by = {(float(r["params"]["load.drag_coefficient_z"]), r["params"]["ahc.mode"]): r for r in runs}
+    lo, hi = by.get((0.02, "realistic")), by.get((1.0, "realistic"))
+    if lo and hi:
+        peak = lambda r: r["quantities"]["rope_tension_n"]["max"] / 1e3
+        eff = lambda r: r["metrics"]["compensation_efficiency_std"]
+        w(f"With a cube's heave drag (C_z = 1) the peak tension under AHC is {peak(hi):.0f} kN "
+          f"against {peak(lo):.0f} kN at the paper's 0.02 ({100 * (1 - peak(hi) / peak(lo)):.0f} % "
+          f"lower), and the compensation works (efficiency {eff(hi):+.2f} against {eff(lo):+.2f}).")
+        w("")
+
+
 def main():
-    t2, loads, lengths = (load(d) for d in sys.argv[1:4])
+    t2, loads, lengths, cz = (load(d) for d in sys.argv[1:5])
     out = []
     w = out.append
     w("# ahcsim beside Xie et al. (2023), Tables 2 and 5\n")
-    w("Regenerate: run `ahcsim sweep` on `scenes/paper/sweep-table2.toml`, "
-      "`sweep-table5-loads.toml` and `sweep-table5-lengths.toml`, then "
-      "`scripts/paper_comparison.py` on the three output folders. Every ahcsim figure "
-      "below comes from those runs (600 s, the bundled stand-in records).\n")
+    w("Regenerate: run `ahcsim sweep` on `scenes/sweeps/paper-table2.toml`, "
+      "`paper-table5-loads.toml`, `paper-table5-lengths.toml` and "
+      "`paper-cz-sensitivity.toml`, then `scripts/paper_comparison.py` on the four output "
+      "folders. Every ahcsim figure below comes from those runs (600 s, the bundled "
+      "stand-in records) and is computed by the script.\n")
     w("## What differs before any number is compared\n")
     w("- **Wave records.** The paper's level 3 and level 4 records are unpublished. Ours "
       "are synthesized P–M records (Hs 0.9 m and 1.7 m) chosen to have the paper's "
@@ -75,10 +149,13 @@ def main():
       "0 kN, so the wire went slack. We show the realistic controller (sensor delay "
       "50 ms, PID + feed-forward, 2 m/s and 2 m/s² winch limits) and no AHC. Our ideal "
       "AHC in follow-wave mode holds the load exactly still, which no real system does.")
-    w("- **Rope model.** The rope hangs from B in 20 m segments; the sheave and drum "
-      "bodies and the 0.1 m segments at the sheave are not built yet. The paper's load "
-      "heave drag is tiny (C_z = 0.02 on 7.07 m²), which leaves the axial resonance "
-      "almost undamped. That is the main reason our no-AHC runs show large snap loads.\n")
+    w("- **Rope model.** These runs hang the rope from B in 20 m segments, solved by the "
+      "default generalized-α solve at dt 2 ms (second order, no numerical damping of the "
+      "load's axial mode), without the contact model: `[contact]` builds the sheave, the "
+      "drum and the 0.1 m segments over them (docs/contact.md), but the paper scenes do "
+      "not use it. The paper's load heave drag is tiny (C_z = 0.02 on 7.07 m²), which "
+      "leaves the axial resonance almost undamped. That is the main reason our no-AHC "
+      "runs show large snap loads.\n")
 
     w("## Table 2: rigid rope, 55 kN, 1000 m, no AHC\n")
     w("| Sea | Source | Load displacement (m) | Load velocity (m/s) | Load acceleration (m/s²) | Tension (kN) |")
@@ -124,7 +201,14 @@ def main():
               f"{rng(q, 'load_velocity_z_m_s')} | {rng(q, 'load_acceleration_z_m_s2', 1, 1)} | "
               f"{rng(q, 'rope_tension_n', 1e-3, 0)} | {m.get('slack_fraction', 0):.3f} |")
     w("")
-    w(open(os.path.join(os.path.dirname(__file__), "paper_comparison_notes.md")).read())
+    notes = open(os.path.join(os.path.dirname(__file__), "paper_comparison_notes.md")).read()
+    reading, cz_text = notes.split("<!-- trends -->")
+    cz_head, cz_tail = cz_text.split("<!-- cz table -->")
+    w(reading.rstrip("\n"))
+    trends(w, rows)
+    w(cz_head.strip("\n") + "\n")
+    cz_table(w, cz)
+    w(cz_tail.strip("\n"))
     print("\n".join(out))
 
 

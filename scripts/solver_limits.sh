@@ -36,7 +36,8 @@ for ss in 8 32 128; do
       -e 's/^fine_length_m = 20.0/fine_length_m = 0.25/' \
       -e 's/^fine_span_m = 0.0/fine_span_m = 20.0/' \
       -e 's/^growth_ratio = 1.0/growth_ratio = 1.3/' \
-      -e "s/^substeps = 8/substeps = $ss/" scenes/bare/line-1000m-still.toml > "$tmp/g.toml"
+      -e "s/^water_density_kg_m3 = 1025.0$/&\nline_solver = \"rapier\"\nsubsteps = $ss/" \
+      scenes/bare/line-1000m-still.toml > "$tmp/g.toml"
   "$bin" run "$tmp/g.toml" --out "$tmp/g$ss" > /dev/null 2>&1 || true
   echo "| still line graded from 0.25 m, $ss substeps | $(summary "$tmp/g$ss") |"
 done
