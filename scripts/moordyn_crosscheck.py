@@ -613,7 +613,9 @@ EXPECTED_FAIL = {
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
     ("galpha-tol", "0.5 m / 1.5 s"): GA_LATERAL,
-    ("galpha-tol", "1.5 m / 1.5 s"): GA_VIOLENT,
+    # ("galpha-tol", "1.5 m / 1.5 s") passes since stop 28's Newton stopping rule
+    # (max -7 %, mean 0.1 %, range -4 %): the case is sensitive (GA_VIOLENT), so a
+    # change of the solve can move it across its tolerance either way.
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
 # load heave range (m), in steady state.

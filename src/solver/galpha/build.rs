@@ -150,6 +150,8 @@ impl GenAlphaLine {
             line_slack: 0,
             sres: vec![],
             counts: Counts::default(),
+            newton_tol: super::TOLERANCE,
+            rate: 0.0,
             tmaps: vec![Matrix3::identity(); n],
             event_step_s: if omega_max > 0.0 {
                 2.0 / omega_max

@@ -153,6 +153,12 @@ pub struct GenAlphaLine {
     sres: Vec<f64>,
     /// Counts over the run.
     pub counts: Counts,
+    /// Newton stops when the error left is below this (m, rad): `TOLERANCE`
+    /// (a test tightens it to compare with the converged solution).
+    newton_tol: f64,
+    /// The slowest contraction of the Newton iterations in the last step that
+    /// showed one (the least the next step's estimate assumes).
+    rate: f64,
     /// A step longer than this (s) in which a joint turns slack or taut is
     /// redone as halves: 2/ω of the line's stiffest axial mode, 2·√(k/m).
     event_step_s: f64,
@@ -412,6 +418,8 @@ impl GenAlphaLine {
         // Whether the last two corrections came from the same tangent and
         // active set, so that their ratio is the iterations' contraction.
         let mut same_map = false;
+        // The slowest contraction seen in this step.
+        let mut slowest: f64 = 0.0;
         // Whether `work` holds the residual at the iterate (a line search
         // leaves it there).
         let mut have_residual = false;
@@ -479,15 +487,25 @@ impl GenAlphaLine {
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
             // The error left after this correction, from the contraction
             // θ = |Δ_k|/|Δ_{k−1}| the iterations show: θ/(1 − θ)·|Δ_k|
-            // (Hairer & Wanner, Solving ODEs II, IV.8); |Δ_k| before a rate
-            // is known or where there is none.
+            // (Hairer & Wanner, Solving ODEs II, IV.8), θ no less than the
+            // slowest contraction of the last step (one fast correction does
+            // not promise the next: a test found a step stopped 3e-9 m short
+            // on its own θ); |Δ_k| before a rate is known or where there is
+            // none.
             let theta = size / last;
+            if same_map {
+                slowest = slowest.max(theta);
+            }
+            let theta = theta.max(self.rate);
             let left = if same_map && theta < 1.0 {
                 size * theta / (1.0 - theta)
             } else {
                 size
             };
-            if left < TOLERANCE && !changed {
+            if left < self.newton_tol && !changed {
+                if slowest > 0.0 {
+                    self.rate = slowest;
+                }
                 for w in &mut self.wheels {
                     let m = self.g_now[w.mount_slot];
                     w.record_contact(&self.s1, &m);

@@ -344,4 +344,72 @@ mod tests {
             assert!((s.v - v(t0 + tau)).norm() < 1e-9, "v at {tau}");
         }
     }
+
+    use super::super::TOLERANCE;
+    use crate::env::vessel::ShipMotion;
+    use crate::input::{LineSolver, Scene};
+    use crate::model::flexible::FlexibleSim;
+    use crate::solver::galpha::GenAlphaLine;
+
+    /// The solve of the bundled heaving line's rig, its bodies kicked across
+    /// and along (the same in every call).
+    fn kicked_line() -> (FlexibleSim<'static>, GenAlphaLine) {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut scene =
+            Scene::load(&root.join("scenes/bare/line-1000m-heave-direct.toml")).unwrap();
+        scene.simulation.line_solver = LineSolver::GeneralizedAlpha;
+        let scene: &'static Scene = Box::leak(Box::new(scene));
+        let motion: &'static ShipMotion = Box::leak(Box::new(ShipMotion::calm()));
+        let mut sim = FlexibleSim::from_scene(scene, motion).unwrap();
+        let line = GenAlphaLine::new(&sim.rig, sim.rig.galpha);
+        for (k, s) in sim.rig.segments.iter().enumerate() {
+            let v = 0.05 * (k as f64 * 0.7).sin();
+            sim.rig.world.bodies[s.body]
+                .set_linvel(rapier3d_f64::math::Vector::new(v, 0.3 * v, -v), true);
+        }
+        (sim, line)
+    }
+
+    /// Where Newton stops, the error the contraction estimate leaves is near
+    /// the tolerance: from the same state, steps (dt 20 ms, a kicked line)
+    /// stopped at `TOLERANCE` end within 3·`TOLERANCE` of the same steps
+    /// iterated to 1e-13 (every body's position and rotation), and took fewer
+    /// iterations. Measured: at most 1.6e-10 m over the six steps; there the
+    /// kept tangent's contraction went from 7.6e-4 to 0.53 at the last
+    /// correction (3.1e-10, then 1.7e-10 m), which no estimate from the
+    /// earlier ones foresees. Catches an estimate that stops early: on its own
+    /// step's θ alone (not the last step's slowest) one step stopped 2.9e-9 m
+    /// short.
+    #[test]
+    fn newton_stops_within_its_tolerance_of_the_converged_step() {
+        for warm in [0usize, 3, 10, 20, 40, 80] {
+            let (mut a, mut la) = kicked_line();
+            let (mut b, mut lb) = kicked_line();
+            for _ in 0..warm {
+                la.step_world(&mut a.rig.world, None).unwrap();
+                lb.step_world(&mut b.rig.world, None).unwrap();
+            }
+            lb.newton_tol = 1e-13;
+            let (ia, ib) = (la.counts.newton_iterations, lb.counts.newton_iterations);
+            la.step_world(&mut a.rig.world, None).unwrap();
+            lb.step_world(&mut b.rig.world, None).unwrap();
+            let (na, nb) = (
+                la.counts.newton_iterations - ia,
+                lb.counts.newton_iterations - ib,
+            );
+            let mut worst: f64 = 0.0;
+            for (x, y) in la.s1.iter().zip(&lb.s1) {
+                worst = worst.max((x.x - y.x).norm()).max(x.q.angle_to(&y.q));
+            }
+            eprintln!(
+                "after {warm} steps: {na} iterations to {TOLERANCE:e}, {nb} to 1e-13; \
+                       positions within {worst:.2e}"
+            );
+            assert!(
+                worst < 3.0 * TOLERANCE,
+                "after {warm} steps: {worst:e} m from the converged step"
+            );
+            assert!(na < nb, "after {warm} steps: {na} iterations against {nb}");
+        }
+    }
 }
