@@ -68,6 +68,14 @@ impl ShipState {
         ]
     }
 
+    /// The ship frame's angular velocity (world axes, rad/s): the axial vector
+    /// of Ṙ·Rᵀ, from [`Self::rotation`].
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        let [r, rd, _] = self.rotation();
+        let w = rd * r.transpose();
+        Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)])
+    }
+
     /// Kinematics of a point fixed in the ship frame at `local` (the homogeneous
     /// transform of Eq 3 and its time derivatives, Eq 5).
     pub fn point(&self, local: &Vector3<f64>) -> PointKinematics {
@@ -300,6 +308,37 @@ impl ShipMotion {
         match &self.source {
             Source::Spectral { sea, .. } => Some(sea),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angular velocity against the attitude's central difference:
+    /// R(t + δ)·R(t − δ)ᵀ as a rotation vector over 2δ, to 1e-8 rad/s.
+    #[test]
+    fn angular_velocity_is_the_attitudes_rate() {
+        let at = |t: f64| ShipState {
+            heave: [0.0; 3],
+            pitch: [0.1 * (0.7 * t).sin(), 0.07 * (0.7 * t).cos(), 0.0],
+            roll: [
+                0.2 * (0.45 * t + 0.3).sin(),
+                0.09 * (0.45 * t + 0.3).cos(),
+                0.0,
+            ],
+        };
+        for t in [0.0, 1.3, 4.0] {
+            let d = 1e-5;
+            let r = at(t + d).rotation()[0] * at(t - d).rotation()[0].transpose();
+            // Through the quaternion: its log is exact at small angles (the
+            // rotation matrix's goes through acos of its trace).
+            let q = nalgebra::UnitQuaternion::from_matrix(&r);
+            let v = q.scaled_axis() / (2.0 * d);
+            let w = at(t).angular_velocity();
+            let err = (v - w).norm();
+            assert!(err < 1e-8, "t {t}: {err:e} rad/s off ({w:?})");
         }
     }
 }

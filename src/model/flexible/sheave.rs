@@ -116,42 +116,6 @@ pub fn ship_rotation(st: &ShipState) -> Rotation {
     Rotation::from_rotation_y(st.pitch[0]) * Rotation::from_rotation_x(st.roll[0])
 }
 
-/// The ship frame's angular velocity (world, rad/s): ω = θ̇·e_y + φ̇·R_y(θ)·e_x
-/// for R = R_y(θ)·R_x(φ).
-pub fn ship_angular_velocity(st: &ShipState) -> nalgebra::Vector3<f64> {
-    let (sp, cp) = st.pitch[0].sin_cos();
-    nalgebra::Vector3::new(0.0, st.pitch[1], 0.0)
-        + nalgebra::Vector3::new(cp, 0.0, -sp) * st.roll[1]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The angular velocity against the rotation's central difference:
-    /// (R(t + δ)·R(t − δ)⁻¹) as a rotation vector over 2δ, to 1e-8 rad/s.
-    #[test]
-    fn ship_angular_velocity_is_the_rotations_rate() {
-        let at = |t: f64| ShipState {
-            heave: [0.0; 3],
-            pitch: [0.1 * (0.7 * t).sin(), 0.07 * (0.7 * t).cos(), 0.0],
-            roll: [
-                0.2 * (0.45 * t + 0.3).sin(),
-                0.09 * (0.45 * t + 0.3).cos(),
-                0.0,
-            ],
-        };
-        for t in [0.0, 1.3, 4.0] {
-            let d = 1e-5;
-            let r = ship_rotation(&at(t + d)) * ship_rotation(&at(t - d)).inverse();
-            let v = r.to_scaled_axis() / (2.0 * d);
-            let w = ship_angular_velocity(&at(t));
-            let err = (nalgebra::Vector3::new(v.x, v.y, v.z) - w).norm();
-            assert!(err < 1e-8, "t {t}: {err:e} rad/s off ({w:?})");
-        }
-    }
-}
-
 impl SheaveStation {
     /// Builds the rope over the sheave of `station`, the ship in the state `st0`,
     /// the winch payout `payout0_m` and the line's static top tension `tension_n`,
@@ -211,7 +175,7 @@ impl SheaveStation {
     }
 
     fn world_point(st: &ShipState, local: Vector) -> Vector {
-        let k = st.point(&nalgebra::Vector3::new(local.x, local.y, local.z));
+        let k = st.point(&crate::math::v3(local));
         Vector::new(k.p.x, k.p.y, k.p.z)
     }
 
@@ -248,15 +212,11 @@ impl SheaveStation {
             ));
         }
         let rot = ship_rotation(st);
-        // The ship's velocity at the sheave and its rotation rate, ω = θ̇·e_y +
-        // φ̇·R_y(θ)·e_x for R = R_y(θ)·R_x(φ).
-        let k = st.point(&nalgebra::Vector3::new(
-            self.b_local.x,
-            self.b_local.y,
-            self.b_local.z,
-        ));
-        self.mount_velocity = (k.v, ship_angular_velocity(st));
-        let pose = Pose::from_parts(Self::world_point(st, self.b_local), rot);
+        // The sheave's point of the ship: its position, and its velocity and
+        // the ship's rotation rate for a solve that follows the mount.
+        let k = st.point(&crate::math::v3(self.b_local));
+        self.mount_velocity = (k.v, st.angular_velocity());
+        let pose = Pose::from_parts(Vector::new(k.p.x, k.p.y, k.p.z), rot);
         self.rig.set_mount_target(world, pose);
         if self.rig.implicit {
             self.rig.clear_forces(world);

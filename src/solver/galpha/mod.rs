@@ -195,6 +195,47 @@ pub struct Counts {
     pub factorizations: u64,
 }
 
+/// Where in the chain a step of the solve broke down.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// The body of this chain index.
+    Body(usize),
+    /// The sheave's or the drum's spin (the scalar unknowns).
+    Spins,
+    /// The line as a whole.
+    Line,
+}
+
+/// A step of the solve that broke down: where, and how (the text after the
+/// part's name, e.g. " (the Newton tangent is singular)").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Breakdown {
+    /// Where.
+    pub part: Part,
+    /// How, with the step's halvings.
+    pub detail: String,
+}
+
+impl Breakdown {
+    fn at(part: Part, what: impl std::fmt::Display) -> Breakdown {
+        Breakdown {
+            part,
+            detail: format!(" ({what})"),
+        }
+    }
+}
+
+impl std::fmt::Display for Breakdown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.part {
+            Part::Body(k) => write!(f, "body {k}")?,
+            Part::Spins => write!(f, "the sheave's or the drum's spin")?,
+            Part::Line => write!(f, "the line")?,
+        }
+        f.write_str(&self.detail)
+    }
+}
+
 fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z))
 }
@@ -378,7 +419,7 @@ impl GenAlphaLine {
 
     /// One step: Newton on the residual at t_{n+1}, the given bodies at
     /// `ends` then. An error names the body where it broke down and how.
-    fn solve_step(&mut self, ends: &[State]) -> Result<(), String> {
+    fn solve_step(&mut self, ends: &[State]) -> Result<(), Breakdown> {
         let (sc, h) = (self.scheme, self.h);
         let bq = sc.beta * sc.da() * h * h;
         self.select_tangent(h);
@@ -447,10 +488,11 @@ impl GenAlphaLine {
                 };
                 let t = &mut self.tangents[self.current];
                 t.factor_from(start).map_err(|k| match k {
-                    usize::MAX => "the sheave's or the drum's spin (the Newton tangent's \
-                                   Schur complement is singular)"
-                        .to_string(),
-                    k => format!("body {k} (the Newton tangent is singular)"),
+                    usize::MAX => Breakdown::at(
+                        Part::Spins,
+                        "the Newton tangent's Schur complement is singular",
+                    ),
+                    k => Breakdown::at(Part::Body(k), "the Newton tangent is singular"),
                 })?;
                 t.taut.copy_from_slice(&self.taut);
                 t.ok = true;
@@ -471,16 +513,14 @@ impl GenAlphaLine {
             for &i in self.free().iter() {
                 let d = self.work[i];
                 if d.iter().any(|x| !x.is_finite()) {
-                    return Err(format!("body {i} (Newton correction not finite)"));
+                    return Err(Breakdown::at(Part::Body(i), "Newton correction not finite"));
                 }
                 self.vd1[i] += d;
                 size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
                 self.advance(i);
             }
             if ds.iter().any(|x| !x.is_finite()) {
-                return Err(
-                    "the sheave's or the drum's spin (Newton correction not finite)".into(),
-                );
+                return Err(Breakdown::at(Part::Spins, "Newton correction not finite"));
             }
             size = size.max(self.correct_scalars(ds, 1.0) * bq);
             self.counts.newton_iterations += 1;
@@ -523,9 +563,12 @@ impl GenAlphaLine {
             fresh = false;
             same_map = !changed;
         }
-        Err(format!(
-            "the line (Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
-             {last:.1e} m)"
+        Err(Breakdown::at(
+            Part::Line,
+            format!(
+                "Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
+                 {last:.1e} m"
+            ),
         ))
     }
 }

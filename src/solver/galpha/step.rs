@@ -11,7 +11,7 @@ use nalgebra::Vector6;
 use super::element::State;
 use super::scalars::{scalar_dofs, scalar_values};
 use super::wheel::SpinDof;
-use super::{GenAlphaLine, ang, lin};
+use super::{Breakdown, GenAlphaLine, ang, lin};
 
 /// The state at a step's start, kept while the step may be redone shorter.
 #[derive(Debug, Clone)]
@@ -62,7 +62,7 @@ impl GenAlphaLine {
         g1: &[State],
         h: f64,
         depth: u32,
-    ) -> Result<(), String> {
+    ) -> Result<(), Breakdown> {
         self.h = h;
         self.save(depth as usize);
         let res = self.solve_step(g1);
@@ -76,7 +76,10 @@ impl GenAlphaLine {
                     self.commit();
                     Ok(())
                 }
-                Err(e) => Err(format!("{e}, with the step halved {MAX_HALVINGS} times")),
+                Err(mut e) => {
+                    e.detail += &format!(", with the step halved {MAX_HALVINGS} times");
+                    Err(e)
+                }
             };
         }
         self.restore(depth as usize);
@@ -227,7 +230,7 @@ impl GenAlphaLine {
         g1: &[State],
         dt: f64,
         tol_m: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), Breakdown> {
         let mut b = std::mem::take(&mut self.g_step);
         let res = self.controlled_in(g0, g1, dt, tol_m, &mut b);
         self.g_step = b;
@@ -243,7 +246,7 @@ impl GenAlphaLine {
         dt: f64,
         tol_m: f64,
         b: &mut Vec<State>,
-    ) -> Result<(), String> {
+    ) -> Result<(), Breakdown> {
         b.clear();
         b.extend_from_slice(g1);
         let grid = 1u64 << MAX_LEVEL;
@@ -296,8 +299,9 @@ impl GenAlphaLine {
                 self.level = level.min(MAX_LEVEL);
                 continue;
             }
-            if let Err(e) = res {
-                return Err(format!("{e}, with the step at dt/{grid}"));
+            if let Err(mut e) = res {
+                e.detail += &format!(", with the step at dt/{grid}");
+                return Err(e);
             }
             self.over_tolerance += u64::from(ratio > 1.0);
             self.commit();

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 use super::element::State;
-use super::{GenAlphaLine, nq, rq};
+use super::{Breakdown, GenAlphaLine, Part, nq, rq};
 use crate::contact::ContactReport;
 use crate::math::{to_vector, v3};
 use crate::rig::{Rig, RopeJoint};
@@ -21,7 +21,7 @@ impl GenAlphaLine {
         &mut self,
         world: &mut PhysicsWorld,
         top_velocity: Option<Vector3<f64>>,
-    ) -> Result<(), String> {
+    ) -> Result<(), Breakdown> {
         let h = world.integration_parameters.dt;
         self.h = h;
         if !self.started {
@@ -41,7 +41,7 @@ impl GenAlphaLine {
                 .all(|x| x.is_finite())
         };
         if let Some(&i) = self.free().iter().find(|&&i| !finite(&self.s0[i])) {
-            return Err(format!("body {i} (its state is not a number)"));
+            return Err(Breakdown::at(Part::Body(i), "its state is not a number"));
         }
         // The user forces set for this step (a test's pull), then cleared: the
         // solve holds them, rapier must not apply them again.
@@ -165,26 +165,20 @@ impl GenAlphaLine {
         }
     }
 
-    /// `msg` with a leading "body k" (a chain index) named as the rig's part:
-    /// a line segment, the load, or a body of the rope over the sheave.
-    fn named(&self, rig: &Rig, msg: String) -> String {
-        let Some(rest) = msg.strip_prefix("body ") else {
-            return msg;
+    /// `e` with its body named as the rig's part: a line segment, the load,
+    /// or a body of the rope over the sheave.
+    fn named(&self, rig: &Rig, e: Breakdown) -> String {
+        let Part::Body(k) = e.part else {
+            return e.to_string();
         };
-        let digits = rest.chars().take_while(char::is_ascii_digit).count();
-        let Ok(k) = rest[..digits].parse::<usize>() else {
-            return msg;
-        };
-        let Some(b) = self.bodies.get(k) else {
-            return msg;
-        };
-        let part = match rig.segments.iter().position(|s| s.body == b.handle) {
+        let h = self.bodies[k].handle;
+        let part = match rig.segments.iter().position(|s| s.body == h) {
             Some(s) => format!("rope segment {s}"),
-            None if b.handle == rig.load => "load".to_string(),
+            None if h == rig.load => "load".to_string(),
             None if k < self.line_from => format!("rope over the sheave, body {k}"),
             None => format!("body {k}"),
         };
-        format!("{part}{}", &rest[digits..])
+        format!("{part}{}", e.detail)
     }
 
     /// The chain index of body `h`, if it is one of the chain's.
