@@ -15,12 +15,19 @@ usage: bench.py AHCSIM_BINARY [SECONDS]
 
        bench.py --moordyn BINARY
 
---compare times two binaries in one run, alternating them scene by scene (REPEATS
+       bench.py --counts BINARY [BINARY ...]
+
+       bench.py --segments BINARY
+
+--counts gives each binary's Newton iterations and factorisations on the
+generalized-α scenes; --segments the generalized-α solve's cost per segment past
+the start. --compare times two binaries in one run, alternating them scene by scene (REPEATS
 times each, default 5, median kept), for a before/after of a change. On a shared
 machine the runs spread by tens of per cent; --instructions counts the instructions
 each binary executes on the same scenes (valgrind, exact from run to run).
 """
 
+import json
 import math
 import os
 import re
@@ -106,7 +113,77 @@ def compare(old, new, seconds, repeats, measure, what, fmt):
                   f"| {100 * spread[old]:.0f} %, {100 * spread[new]:.0f} % |")
 
 
+def solver_counts(binaries, seconds):
+    """The generalized-α solve's Newton iterations and tangent factorisations
+    (the summary's `line_solver_*`) on the two contact scenes over `seconds`, and
+    on the cross-check's public slack case (120 s at dt 2 ms), for each binary."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import moordyn_crosscheck as mc
+
+    print("| Case | " + " | ".join(f"`{b}` iterations / factorisations" for b in binaries) + " |")
+    print("|---|" + "---|" * len(binaries))
+    keys = ("line_solver_newton_iterations", "line_solver_factorizations")
+    for name, rel, solver in SCENES:
+        if solver != "generalized-alpha":
+            continue
+        cells = []
+        for b in binaries:
+            with tempfile.TemporaryDirectory() as work:
+                run_scene(b, rel, seconds, work, solver=solver)
+                out = os.path.join(work, os.path.basename(rel), "summary.json")
+                with open(out) as f:
+                    m = json.load(f)["metrics"]
+            cells.append(" / ".join(f"{m[k]:.0f}" for k in keys))
+        print(f"| {name}, {seconds:g} s | " + " | ".join(cells) + " |")
+    cells = []
+    for b in binaries:
+        figs, stop, _, _ = mc.ahcsim_run(b, "galpha-2ms", "public")
+        cells.append(stop or " / ".join(f"{figs['solver'][k]:.0f}" for k in keys))
+    print("| the cross-check's public case, generalized-α at dt 2 ms | " + " | ".join(cells) + " |")
+
+
+# The segments of the heaving 1000 m line (`cargo bench -- segments-generalized-alpha`)
+# and the two durations whose difference is the cost past the start.
+SEGMENT_RUNS = [(50, 1.0, 201.0), (1000, 1.0, 21.0), (10_000, 1.0, 5.0)]
+
+
+def segments(binary):
+    """CPU per segment per simulated second of the generalized-α solve on the
+    heaving 1000 m line at dt 20 ms, from the difference of two run lengths (so
+    without the start-up and the first second's tangent refreshes)."""
+    import resource
+    rel = "scenes/bare/line-1000m-heave-direct.toml"
+    print("| Segments | CPU, shorter run | CPU, longer run | µs per segment per simulated s past the start |")
+    print("|---|---|---|---|")
+    for n, short, long_ in SEGMENT_RUNS:
+        cpu = []
+        for secs in (short, long_):
+            with open(os.path.join(ROOT, rel)) as f:
+                text = f.read()
+            seg = 1000.0 / n
+            text = re.sub(r"(?m)^line_solver = .*$", 'line_solver = "generalized-alpha"', text)
+            text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {secs}", text, count=1)
+            text = re.sub(r"(?m)^(fine|coarse)_length_m = .*$", rf"\1_length_m = {seg}", text)
+            with tempfile.TemporaryDirectory() as work:
+                scene = os.path.join(work, "s.toml")
+                with open(scene, "w") as f:
+                    f.write(text)
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                subprocess.run([binary, "run", scene, "--out", os.path.join(work, "r")],
+                               check=True, capture_output=True)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        per = (cpu[1] - cpu[0]) / (long_ - short) / n * 1e6
+        print(f"| {n} | {cpu[0]:.2f} s ({short:g} s) | {cpu[1]:.2f} s ({long_:g} s) | {per:.1f} |")
+
+
 def main():
+    if sys.argv[1] == "--counts":
+        solver_counts(sys.argv[2:], 30.0)
+        return
+    if sys.argv[1] == "--segments":
+        segments(sys.argv[2])
+        return
     if sys.argv[1] == "--moordyn":
         moordyn_speed(sys.argv[2])
         return
