@@ -228,7 +228,7 @@ def main():
         wall = time.perf_counter() - start
     per_run = wall * 600.0 / seconds
     print(f"\nEscape-study throughput: two {seconds:g} s runs of {rel} side by side took {wall:.1f} s, "
-          f"so about {2 * 3600 / per_run:.0f} runs of 600 s per hour on 2 cores (goal 200)")
+          f"so about {2 * 3600 / per_run:.0f} runs of 600 s per hour on 2 cores (issue 18: 1000)")
     print("\nAgainst MoorDyn at equal accuracy: `python3 scripts/bench.py --moordyn BINARY`")
 
 

@@ -13,6 +13,8 @@ usage: crosscheck_by_hand.py AHCSIM_BINARY CASE [options]
   --dtm S     MoorDyn's internal step (default 0.0005)
   --top-hung  the load a box hung by its top face in both (MoorDyn's Body)
   --rot-drag  MoorDyn Body's rotational C_D·A (m^5, default 0; ahcsim has none)
+  --ei NM2    MoorDyn's bending stiffness EI (N·m²; default the wire's E·πd⁴/64,
+              7206 N·m², as ahcsim's bushings by Eq 12)
   --sway M    the top's sway for CASE "sway" (default 0.3)
   --tol M     ahcsim's simulation.step_tolerance_m (default none: every step dt)
   --out S     ahcsim's output interval (default its dt)
@@ -39,6 +41,7 @@ ap.add_argument("--seg", type=float, default=xc.SEG)
 ap.add_argument("--dtm", type=float, default=xc.DTM)
 ap.add_argument("--top-hung", action="store_true")
 ap.add_argument("--rot-drag", type=float, default=0.0)
+ap.add_argument("--ei", type=float, default=xc.EI)
 ap.add_argument("--sway", type=float, default=0.3)
 ap.add_argument("--tol", type=float, default=None)
 ap.add_argument("--out", type=float, default=None)
@@ -52,10 +55,10 @@ if a.case == "sway":
 else:
     case = xc.CASE[a.case]
 # The same wire: its BA = c·20 m whatever the segments.
-case = case._replace(rope=case.rope._replace(c_joint=case.rope.c_joint * 20.0 / a.seg),
-                     hung="top" if a.top_hung else case.hung)
+case = case._replace(seg=a.seg, hung="top" if a.top_hung else case.hung)
 xc.CASE[case.key] = case
-xc.LATERAL, xc.SEG, xc.KEEP, xc.OUT_DT = a.lateral, a.seg, a.keep, a.out
+xc.LATERAL, xc.KEEP, xc.OUT_DT = a.lateral, a.keep, a.out
+xc.EI = a.ei
 xc.MD_BODY = xc.MD_BODY.replace("|0 {ca}", f"|{a.rot_drag:g} {{ca}}")
 xc.SOLVER["by-hand"] = ("by-hand", "by hand", a.dt, "generalized-alpha", [])
 if a.tol is not None:

@@ -60,7 +60,10 @@ D = 0.032
 AREA = 8.0425e-4
 E = 1.4e11
 EA = E * AREA  # 1.126e8 N
-SEG = 20.0  # segment length (m), both codes
+SEG = 20.0  # segment length (m), both codes (a case may set its own: Case.seg)
+# The wire's bending stiffness (N m^2) in both codes: ahcsim's bushings have Eq 12's
+# E·πR⁴/(4L) per joint, MoorDyn's line type EI.
+EI = E * math.pi * D**4 / 64.0
 RHO, G = 1025.0, 9.81
 DT = 0.002  # MoorDyn's coupling step, and the sampling of both codes' histories
 DTM = 0.0005  # MoorDyn's internal step
@@ -85,9 +88,11 @@ Load = collections.namedtuple("Load", "mass volume ca cds")
 # amplitude, period, ramp (s; 0: the forcing starts at full amplitude at t = 0),
 # duration, and how the line holds the load: "centre" (a point load: MoorDyn's
 # Point) or "top" (a rigid box hung by its top face, HANG m above its centre:
-# MoorDyn's Body with the line's end on a point of it, ahcsim's default).
-Case = collections.namedtuple("Case", "key group length rope load amp period ramp duration hung",
-                              defaults=("centre",))
+# MoorDyn's Body with the line's end on a point of it, ahcsim's default); the
+# segment length of both codes (m) and MoorDyn's internal step (s).
+Case = collections.namedtuple(
+    "Case", "key group length rope load amp period ramp duration hung seg dtm",
+    defaults=("centre", SEG, DTM))
 HANG = 0.75
 
 
@@ -172,7 +177,7 @@ ahcsim cross-check: vertical wire with a load
 ---------------------- LINE TYPES -----------------------------------
 TypeName   Diam    Mass/m     EA        BA/-zeta    EI    Cd     Ca    CdAx    CaAx
 (name)     (m)     (kg/m)     (N)       (N-s/-)     (-)   (-)    (-)   (-)     (-)
-wire       {d}   {mu}        {ea:.6e}  {ba:.6e}    0     {cn}    0.0   {ct}     0.0
+wire       {d}   {mu}        {ea:.6e}  {ba:.6e}    {ei:.6e}     {cn}    0.0   {ct}     0.0
 {bodies}---------------------- POINTS --------------------------------
 ID   Attachment  X     Y     Z       Mass      Volume   CdA     Ca
 (#)  (-)         (m)   (m)   (m)     (kg)      (m^3)    (m^2)   (-)
@@ -234,10 +239,12 @@ def forcing(case, tau):
     return case.amp * shape, case.amp * rate, LATERAL * shape, LATERAL * rate
 
 
-def moordyn_run(key, dtm=DTM):
-    """The case in MoorDyn at internal step `dtm`: (figures, wall s, CPU s)."""
+def moordyn_run(key, dtm=None):
+    """The case in MoorDyn at internal step `dtm` (default the case's): (figures,
+    wall s, CPU s)."""
     case = CASE[key]
-    n_seg = round(case.length / SEG)
+    dtm = dtm or case.dtm
+    n_seg = round(case.length / case.seg)
     w_load, w_rope = submerged_weights(case)
     stretch = (w_load * case.length + 0.5 * w_rope * case.length**2) / EA
     load = dict(z_load=-(case.length + stretch), mass=case.load.mass,
@@ -249,7 +256,7 @@ def moordyn_run(key, dtm=DTM):
     else:
         bodies, load_point = "", MD_POINT_LOAD.format(**load)
     text = MD_INPUT.format(
-        d=D, mu=case.rope.mu, ea=EA, ba=case.rope.c_joint * SEG, cn=case.rope.cn,
+        d=D, mu=case.rope.mu, ea=EA, ba=case.rope.c_joint * SEG, ei=EI, cn=case.rope.cn,
         ct=case.rope.ct, bodies=bodies, load_point=load_point, length=case.length,
         segments=n_seg, dtm=f"{dtm:g}", rho=RHO, g=G,
     )
@@ -290,7 +297,7 @@ def moordyn_run(key, dtm=DTM):
             if tau >= t_from - 1e-9 and i % 5 == 4:
                 r = [moordyn.GetLineNodePos(line, k) for k in range(n_seg + 1)]
                 min_strain = min(min_strain,
-                                 min(math.dist(r[k], r[k + 1]) for k in range(n_seg)) / SEG - 1)
+                                 min(math.dist(r[k], r[k + 1]) for k in range(n_seg)) / case.seg - 1)
         moordyn.Close(s)
         wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     out = hist.figures(case)
@@ -340,9 +347,9 @@ def reference_build(folder):
 def reference_run(ref_binary, key, mode, dt):
     """The case's axial chain in one discretization at step `dt`: its figures."""
     c = CASE[key]
-    args = [mode, c.length, c.rope.mu, EA, c.rope.ct, c.rope.c_joint, c.load.mass,
-            c.load.volume, c.load.ca, c.load.cds, c.amp, c.period, c.ramp, c.duration, dt,
-            SEG]
+    args = [mode, c.length, c.rope.mu, EA, c.rope.ct, c.rope.c_joint * SEG / c.seg,
+            c.load.mass, c.load.volume, c.load.ca, c.load.cds, c.amp, c.period, c.ramp,
+            c.duration, dt, c.seg]
     p = subprocess.run([ref_binary, *map(str, args)], capture_output=True, text=True,
                        check=True)
     hist = History()
@@ -354,7 +361,8 @@ def reference_run(ref_binary, key, mode, dt):
 
 # The cases whose axial chain is the same (the top-hung ones are their point
 # twins in 1-D): the reference runs once for each such problem.
-AXIAL_TWIN = {c.key: next(d.key for d in CASES if d[2:9] == c[2:9]) for c in CASES}
+AXIAL_TWIN = {c.key: next(d.key for d in CASES if d[2:9] == c[2:9] and d.seg == c.seg)
+              for c in CASES}
 
 
 def reference_gap_and_change(refs, f):
@@ -480,7 +488,7 @@ def ahcsim_run(binary, solver_key, key):
         duration=case.duration, dt=dt, out_dt=OUT_DT or dt, g=G, rho=RHO, solver=solver,
         amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
         area=AREA, mu=case.rope.mu, length=case.length, cn=case.rope.cn, ct=case.rope.ct,
-        seg=SEG, ba=case.rope.c_joint * SEG, hang=HANG if case.hung == "top" else 0.0,
+        seg=case.seg, ba=case.rope.c_joint * SEG, hang=HANG if case.hung == "top" else 0.0,
         mass=case.load.mass, volume=case.load.volume,
         cd=case.load.cds / DRAG_AREA, s=DRAG_AREA, ca=case.load.ca,
     )
@@ -564,13 +572,13 @@ FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range lo
 AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
                "lateral_amplitude_m = 0): first-order backward Euler in the snaps")
 # Measured by hand (the notes).
-GA_LATERAL = ("slack, seeded: the lateral response of the 20 m segments differs; with no "
-              "lateral seed it agrees within 0.1 % (run by hand), and MoorDyn's own max and "
-              "range change by 9 % from 20 to 10 m segments (run by hand)")
-GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: with the 1 mm seed the "
-              "run at dt 0.5 ms is off as well (max -8.5 %, mean +3.8 %, range -5.0 %), with no "
-              "seed at 0.5 ms it agrees within 0.6 % (run by hand): the lateral response, as on "
-              "0.5 m / 1.5 s; with no seed at dt 2 ms max -24 %: the step")
+GA_LATERAL = ("slack, seeded: the lateral response, which the segments set in both codes "
+              "(by hand, both with the wire's EI: within 2.6 / 0.0 / 3.7 % at 5 m segments, "
+              "off again at 2.5 m, ahcsim's max +30 %; the last section)")
+GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: chaotic in both codes, "
+              "at 5 m segments each code's figures move by 7-17 % with its own step; with no "
+              "seed (a plane motion) at dt 0.5 ms it agrees within 0.6 % (by hand, the last "
+              "section)")
 GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
                  "of the step (a step in which a joint turns slack or taut is redone as "
                  "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
@@ -585,7 +593,8 @@ EXPECTED_FAIL = {
     ("direct-2ms", "1.5 m / 1.5 s"): BE_SNAP,
     ("direct-20ms", "0.5 m / 1.5 s"): BE_SNAP,
     ("direct-20ms", "1.5 m / 3.0 s"): BE_SNAP,
-    ("direct-20ms", "1.5 m / 1.5 s"): BE_SNAP,
+    # ("direct-20ms", "1.5 m / 1.5 s") passes since MoorDyn has the wire's bending
+    # stiffness (stop 29: its max 677.6 -> 575.9 kN).
     # Found when the minimum was first measured on its own scale (it had been divided
     # by the maximum): taut, but the minimum is first-order in dt (NOTES).
     ("direct-20ms", "0.5 m / 3.0 s"): "taut; the minimum tension is off by an error linear in "
@@ -612,10 +621,11 @@ EXPECTED_FAIL = {
     ("galpha-20ms", "0.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
+    ("galpha-20ms", "H4"): GA_SLACK_20MS,
     ("galpha-tol", "0.5 m / 1.5 s"): GA_LATERAL,
-    # ("galpha-tol", "1.5 m / 1.5 s") passes since stop 28's Newton stopping rule
-    # (max -7 %, mean 0.1 %, range -4 %): the case is sensitive (GA_VIOLENT), so a
-    # change of the solve can move it across its tolerance either way.
+    # Passed from stop 28's Newton stopping rule until MoorDyn had the wire's bending
+    # stiffness (stop 29): the case is chaotic (GA_VIOLENT).
+    ("galpha-tol", "1.5 m / 1.5 s"): GA_VIOLENT,
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
 # load heave range (m), in steady state.
@@ -670,7 +680,7 @@ def main():
     # MoorDyn once per case (shared by every solver's row) and again at half its
     # step (its own convergence); ahcsim once per solver and case. The costliest
     # runs first, so that the pool's workers finish together.
-    todo = [("md", c.key, dtm) for c in CASES for dtm in (DTM, DTM / 2)]
+    todo = [("md", c.key, dtm) for c in CASES for dtm in (c.dtm, c.dtm / 2)]
     todo += [("ref", k, (mode, dt)) for k in sorted(set(AXIAL_TWIN.values()))
              for mode in (0, 1) for dt in REF_DT]
     todo += [("ah", c, key) for key, *_, cases in SOLVER.values() for c in cases]
@@ -698,8 +708,9 @@ def main():
                 continue
             if job[0] == "md":
                 figs, wall, cpu = fut.result()
-                (md if job[2] == DTM else half)[job[1]] = figs
-                name = "moordyn" if job[2] == DTM else "moordyn-half"
+                own = job[2] == CASE[job[1]].dtm
+                (md if own else half)[job[1]] = figs
+                name = "moordyn" if own else "moordyn-half"
                 text = f"MoorDyn dtM {job[2] * 1e3:g} ms, {job[1]}: {fmt_figs(figs)}"
             else:
                 figs, why, wall, cpu = fut.result()
@@ -769,11 +780,12 @@ def job_cost(job):
     cost per metre-second measured for each code."""
     case = CASE[job[1]]
     if job[0] == "md":
-        per = 0.4 * DTM / job[2]
+        per = 0.4 * DTM / job[2] * SEG / case.seg
     elif job[0] == "ref":
         per = 0.03 * REF_DT[0] / job[2][1]
     else:
         per = {"rapier": 5.0, "galpha-2ms": 1.5, "direct-2ms": 0.5}.get(job[2], 0.1)
+        per *= SEG / case.seg
     return per * case.length * case.duration
 
 
@@ -804,8 +816,10 @@ def write_doc(out_md, rows, md, half, ahc, kinds, times, elapsed, jobs, summary,
             "coupled top point), so that a lateral motion grows from the same seed in both "
             "codes and not from round-off in one of them.\n\n"
             "Both codes model the same line and load: 20 m segments (ahcsim: rigid capsules "
-            "on 6-DOF bushings; MoorDyn: lumped nodes), the same EA = "
-            f"{EA:.4g} N, mass per metre, normal drag ½ρC_n·d·l·|v_n|v_n and tangential drag "
+            "on 6-DOF bushings; MoorDyn: lumped nodes), the same "
+            f"EA = {EA:.4g} N, the same bending stiffness EI = E·πd⁴/64 = {EI:.0f} N·m² "
+            "(MoorDyn's line type EI; ahcsim's bushings, Eq 12's E·πR⁴/(4L) per joint), mass "
+            "per metre, normal drag ½ρC_n·d·l·|v_n|v_n and tangential drag "
             "½ρC_t·πd·l·|v_t|v_t, no added mass on the rope in either code (MoorDyn Ca = "
             "CaAx = 0; ahcsim has none), the same axial dashpot BA = c·20 m (MoorDyn: BA/l "
             "on each segment; ahcsim `rope.damping.axial_n_s`: BA over each joint's elastic "
@@ -1164,7 +1178,7 @@ def notes(md, half, ahc, kinds, refs):
         "the solve takes dt/2^k, one to three levels finer where the local error estimate (β − 1/6)·h²·|Δv̇| "
         "is above the tolerance): it passes every taut and near-resonance case as dt 20 ms "
         f"does, and {len(slack) - len(tol_bad)} of the {len(slack)} slack cases, all but "
-        + ", ".join(tol_bad) + f" (seeded, those fail at dt 2 ms, and at a fixed 0.5 ms by hand). CPU per simulated "
+        + ", ".join(tol_bad) + f" (seeded; they fail at dt 2 ms as well: the last section). CPU per simulated "
         f"second on the slack cases: {1e3 * cpu('galpha-tol', slack):.0f} ms, against "
         f"{1e3 * cpu('galpha-2ms', slack):.0f} ms at a fixed dt 2 ms; on the taut ones "
         f"{1e3 * cpu('galpha-tol', taut):.1f} ms against {1e3 * cpu('galpha-20ms', taut):.1f} ms "
@@ -1190,7 +1204,10 @@ def notes(md, half, ahc, kinds, refs):
         "and ahcsim with no lateral seed agrees with MoorDyn on 0.5 m / 1.5 s within 0.1 %. "
         "(4) The reported tension of a slack joint left out its dashpot's pull.\n\n"
         "**What is left.** 1.5 m / 1.5 s (the top at 2.6 g), seeded: the lateral response "
-        "as on 0.5 m / 1.5 s below, not the step. Seeded at dt 0.5 ms it is off as well (max "
+        "as on 0.5 m / 1.5 s below, not the step. The wire's bending stiffness in MoorDyn "
+        "(stop 29; before, MoorDyn had none) moved MoorDyn's max from 677.6 to 575.9 kN and "
+        "its mean from 85.5 to 87.4 kN at these 20 m segments. Against MoorDyn with no "
+        "bending stiffness (by hand, before stop 29): seeded at dt 0.5 ms it was off as well (max "
         "−8.5 %, mean +3.8 %, range −5.0 %); with no lateral seed at 0.5 ms −0.6 %, +0.2 %, "
         "+0.1 %, and at dt 2 ms max −24 %, mean −1.5 %, range −2.2 % (by hand, "
         "`scripts/crosscheck_by_hand.py`, `--lateral 0`). It is also sensitive: two runs of "
@@ -1198,18 +1215,37 @@ def notes(md, half, ahc, kinds, refs):
         "(a fixed 0.25 ms step against dt 2 ms with the step chosen to 1e-8 m, by hand; 0.5 "
         "against 0.25 ms: 8e-7 m, then 6e-5 m), so the "
         "step's error in the taut spells between the snaps, which a local error control lets "
-        "through, moves its peaks. "
-        "0.5 m / 1.5 s, seeded: the line's lateral "
-        "response. With no seed it agrees within 0.1 %; seeded, the load's lateral offset is "
+        "through, moves its peaks. At 5 m segments, both codes with the wire's bending "
+        "stiffness (by hand), each code's own figures move by 7–17 % with its step: MoorDyn's "
+        "max and heave range 624.9 kN and 13.13 m at dtM 0.1 ms, 616.9 kN and 14.56 m at "
+        "0.05 ms; ahcsim's 580.6 kN and 16.13 m at dt 1 ms, 608.2 kN and 13.60 m at 0.5 ms "
+        "(mean 86.2 and 88.5 kN against MoorDyn's 89.0 and 85.9): chaotic at that "
+        "resolution. "
+        "0.5 m / 1.5 s, seeded: the line's lateral response, which the segment length sets "
+        "in both codes. The load's lateral offset is "
         f"{1e3 * md['0.5 m / 1.5 s']['lateral']:.0f} mm in MoorDyn and "
         + (f"{1e3 * ga[2]['0.5 m / 1.5 s']['lateral']:.0f}" if ga[2]['0.5 m / 1.5 s'] else "—")
-        + " mm in ahcsim, and both codes' figures move with the segment length (by hand, "
-        "with 10 m segments in both: MoorDyn's max 217.6 kN and range 2.46 m, 9 % above its "
-        "own at 20 m; ahcsim's 234.7 kN, 2.745 m): a parametric lateral response that 20 m "
-        "segments do not resolve in either code. The same shows on a taut line swayed 0.3 m "
+        + " mm in ahcsim. By hand (`scripts/crosscheck_by_hand.py BINARY \"0.5 m / 1.5 s\" "
+        "--seg L --dtm S --dt S`; both codes with the wire's bending stiffness, max kN / "
+        "heave range m, MoorDyn / ahcsim): 20 m 199.3 / 2.261 and 228.4 / 2.516 (dtM 0.5 ms, "
+        "dt 2 ms); 10 m 215.5 / 2.396 and 234.7 / 2.745 (0.25 ms, 2 ms); 5 m 230.3 / 2.628 "
+        "and 236.3 / 2.726 (0.1 ms, 2 ms; at 0.05 ms and 1 ms 228.4 / 2.627 and 236.4 / "
+        "2.722): within the issue's slack tolerances there (+2.6 %, mean +0.0 %, +3.7 %); "
+        "2.5 m 234.5 / 2.669 and 304.7 / 4.634 (0.05 ms, 1 ms; ahcsim 309.9 / 4.734 at "
+        "0.5 ms, 306.3 / 4.679 at 0.25 ms). MoorDyn's figures move steadily towards about "
+        "235 kN; ahcsim's reach them at 5 m and part again at 2.5 m, converged in its step "
+        "there: a defect of ahcsim's chain at short segments until shown otherwise, "
+        "cause not shown. With no bending stiffness MoorDyn's line has no resolved answer: at "
+        "5 m 375 / 8.38 (dtM 0.1 ms) and 402 / 7.99 (0.05 ms). With no lateral seed at 5 m, "
+        "MoorDyn (215.0 / 2.264) agrees with the 1-D references (215.2 / 2.264 in both "
+        "discretizations at 20, 10 and 5 m, RK4 at 0.02 ms); ahcsim does not (230.5 / 2.616 "
+        "at dt 1 ms): its line leaves the vertical plane from round-off (the load's offset "
+        "across the seed's plane 1e-17 m at 5 s, 1e-5 m at 19 s, 0.13 m at most), and its "
+        "heave parts from the references' at t = 19.4 s, in a slack spell. "
+        "The same segment dependence shows on a taut line swayed 0.3 m "
         "at the top at 1.5 s (by hand): the load's sway with 20 / 10 / 5 m segments is 19.2 / "
-        "13.7 / 11.95 mm in ahcsim (11.1 mm at 2.5 m) and 2.9 / 5.2 / 7.4 mm in MoorDyn (at "
-        "2.5 m and dtM 0.05 ms MoorDyn's run blew up), both moving to about 10–11 mm. H4 is "
+        "13.7 / 11.95 mm in ahcsim (11.1 mm at 2.5 m) and 2.9 / 5.2 / 7.4 mm in MoorDyn (then with no "
+        "bending stiffness; at 2.5 m and dtM 0.05 ms its run blew up), both moving to about 10–11 mm. H4 is "
         "chaotic: the 1-D references' figures change with the step of a converged RK4 (the "
         "table above), so its tolerance carries that change. A slack top-hung case is not "
         "gated for the same reason: on H5 hung by its top face MoorDyn's Body gives a heave "

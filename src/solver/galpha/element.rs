@@ -3,7 +3,9 @@
 //! water's buoyancy and drag (Eq 8, Morison) on one. The integrator takes their
 //! tangents by differentiating these functions.
 
-use nalgebra::{UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+use crate::math::skew;
 
 use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::rig::bushing::Bushing;
@@ -58,6 +60,18 @@ impl BushingLaw {
         (pb - pa).dot(&(a.q * self.axis_a))
     }
 
+    /// The relative rotation of `b` from `a` away from rest, as a world
+    /// rotation vector (the shorter way round; rad).
+    fn bend(&self, a: &State, b: &State) -> Vector3<f64> {
+        let rel = a.q.inverse() * b.q * self.rest_inv;
+        let rel = if rel.w < 0.0 {
+            UnitQuaternion::new_unchecked(-rel.into_inner())
+        } else {
+            rel
+        };
+        a.q * super::scheme::log_so3(&rel)
+    }
+
     /// The generalized forces (force, moment about the centre of mass) on `a`
     /// and on `b`. `taut`: the axial spring is engaged (else only the slack
     /// dashpot acts along the rope).
@@ -78,15 +92,7 @@ impl BushingLaw {
             ux * along + (u - ux) * across
         };
         let f = -(split(&delta, kx, ks) + split(&ddelta, cx, cs));
-        // Relative rotation away from rest, as a world rotation vector (the
-        // shorter way round).
-        let rel = a.q.inverse() * b.q * self.rest_inv;
-        let rel = if rel.w < 0.0 {
-            UnitQuaternion::new_unchecked(-rel.into_inner())
-        } else {
-            rel
-        };
-        let theta = a.q * super::scheme::log_so3(&rel);
+        let theta = self.bend(a, b);
         let t = -(split(&theta, kt, kb) + split(&(b.w - a.w), ct, cb));
         // The force acts on `a` where it acts on `b` (at b's anchor): with the
         // axial/shear split turning with `a`, that is the gradient of the
@@ -98,6 +104,97 @@ impl BushingLaw {
             Vector6::new(f.x, f.y, f.z, mb.x, mb.y, mb.z),
         )
     }
+}
+
+/// A bushing's forces differentiated at a state of its two bodies: `k[p][q]`
+/// by body q's position and rotation (a world rotation vector φ applied as
+/// exp(φ)·q), `c[p][q]` by its linear and angular velocity, of the generalized
+/// force on body p (p, q: 0 the upper, 1 the lower). 6×6 blocks in the order
+/// of [`State`]'s motion (N/m, N/rad, N·s/m, N·m·s/rad …).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct JointJacobian {
+    pub(crate) k: [[Matrix6<f64>; 2]; 2],
+    pub(crate) c: [[Matrix6<f64>; 2]; 2],
+}
+
+impl BushingLaw {
+    /// The derivatives of [`BushingLaw::forces`] at (`a`, `b`), in closed
+    /// form: the axial direction turning with `a`, the relative rotation's log
+    /// through the inverse of SO(3)'s left Jacobian, the moment arms moving
+    /// with the bodies (every term of the forces' linearisation).
+    pub(crate) fn jacobian(&self, a: &State, b: &State, taut: bool) -> JointJacobian {
+        let i3 = Matrix3::identity();
+        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
+        let n = a.q * self.axis_a;
+        let delta = (b.x + rb) - (a.x + ra);
+        let p = ra + delta;
+        let dd = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&p));
+        let [kx, ks, kt, kb] = self.k;
+        let [cx, cs, ct, cb] = self.c;
+        let (kx, cx) = if taut { (kx, cx) } else { (0.0, self.slack_c) };
+        let nn = n * n.transpose();
+        let split = |along: f64, across: f64| i3 * across + nn * (along - across);
+        // ∂(split·u)/∂φ_a through the axis n turning with `a`.
+        let turn = |along: f64, across: f64, u: &Vector3<f64>| {
+            -((i3 * n.dot(u) + n * u.transpose()) * skew(&n)) * (along - across)
+        };
+        let (sk, sc, st, sw) = (split(kx, ks), split(cx, cs), split(kt, kb), split(ct, cb));
+        let f = -(sk * delta + sc * dd);
+        let theta = self.bend(a, b);
+        let wr = b.w - a.w;
+        let jinv = left_jacobian_inv(&theta);
+        let (sra, srb, sp, swa) = (skew(&ra), skew(&rb), skew(&p), skew(&a.w));
+        // The force f on b, and the moment t, by each variable.
+        let df = [
+            [sk - sc * swa, -(sk * sra + turn(kx, ks, &delta) + turn(cx, cs, &dd))],
+            [-sk + sc * swa, sk * srb + sc * (skew(&b.w) - swa) * srb],
+        ];
+        let dfv = [[sc, -sc * sp], [-sc, sc * srb]];
+        let z = Matrix3::zeros();
+        let dt = [
+            [z, st * (skew(&theta) + jinv) - turn(kt, kb, &theta) - turn(ct, cb, &wr)],
+            [z, -st * jinv],
+        ];
+        let dtw = [[z, sw], [z, -sw]];
+        // The lever p by each body's position and rotation.
+        let dp = [[-i3, z], [i3, -srb]];
+        let sf = skew(&f);
+        let mut out = JointJacobian {
+            k: [[Matrix6::zeros(); 2]; 2],
+            c: [[Matrix6::zeros(); 2]; 2],
+        };
+        for q in 0..2 {
+            for v in 0..2 {
+                // Forces on b: (f, rb × f + t); on a: (−f, −(p × f + t)).
+                let (f_k, t_k, f_c, t_c) = (df[q][v], dt[q][v], dfv[q][v], dtw[q][v]);
+                let arm_b = if q == 1 && v == 1 { sf * srb } else { z };
+                let put = |m: &mut Matrix6<f64>, lin: Matrix3<f64>, ang: Matrix3<f64>| {
+                    m.fixed_view_mut::<3, 3>(0, 3 * v).copy_from(&lin);
+                    m.fixed_view_mut::<3, 3>(3, 3 * v).copy_from(&ang);
+                };
+                put(&mut out.k[1][q], f_k, srb * f_k + t_k + arm_b);
+                put(&mut out.k[0][q], -f_k, sf * dp[q][v] - sp * f_k - t_k);
+                put(&mut out.c[1][q], f_c, srb * f_c + t_c);
+                put(&mut out.c[0][q], -f_c, -sp * f_c - t_c);
+            }
+        }
+        out
+    }
+}
+
+/// The inverse of SO(3)'s left Jacobian at θ (world axes): log(exp(ψ)·R) ≈
+/// log(R) + J⁻¹(log R)·ψ; I − ½[θ]× + (1/φ² − (1 + cos φ)/(2φ·sin φ))·[θ]×²,
+/// φ = |θ|, by its series for small angles.
+fn left_jacobian_inv(theta: &Vector3<f64>) -> Matrix3<f64> {
+    let p2 = theta.norm_squared();
+    let s = skew(theta);
+    let c = if p2 < 1e-6 {
+        1.0 / 12.0 + p2 / 720.0
+    } else {
+        let p = p2.sqrt();
+        1.0 / p2 - (1.0 + p.cos()) / (2.0 * p * p.sin())
+    };
+    Matrix3::identity() - s * 0.5 + s * s * c
 }
 
 /// What the water does to a body.
@@ -156,6 +253,73 @@ impl Hydro {
                 Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
             }
         }
+    }
+}
+
+impl Hydro {
+    /// A rope segment's water force differentiated at `s`, in closed form: by
+    /// its rotation (a world rotation vector, as [`JointJacobian`]; the axis
+    /// and the Gauss points turning with it) and by its velocity and angular
+    /// velocity, as 6×6 blocks (k, c). None for the other bodies (their
+    /// tangent is taken by differences) and for a segment with its centre dry.
+    pub(crate) fn jacobian(&self, s: &State) -> Option<(Matrix6<f64>, Matrix6<f64>)> {
+        let Hydro::Segment {
+            water,
+            drag,
+            length_m,
+        } = *self
+        else {
+            return None;
+        };
+        if s.x.z > water.surface_z {
+            return None;
+        }
+        let i3 = Matrix3::identity();
+        let axis = s.q * Vector3::y();
+        let (d, pi) = (drag.diameter_m, std::f64::consts::PI);
+        let half = length_m / 2.0;
+        let (kn, kt) = (
+            0.5 * water.rho * drag.cn * d * half,
+            0.5 * water.rho * drag.ct * pi * d * half,
+        );
+        // d(|u|·u)/du.
+        let quad = |u: &Vector3<f64>| {
+            let n = u.norm();
+            if n > 0.0 {
+                i3 * n + u * u.transpose() / n
+            } else {
+                Matrix3::zeros()
+            }
+        };
+        let aa = axis * axis.transpose();
+        let (mut k, mut c) = (Matrix6::zeros(), Matrix6::zeros());
+        for sign in [-1.0, 1.0] {
+            let r = axis * (sign * GAUSS * length_m);
+            let v = s.v + s.w.cross(&r);
+            let vt = axis * v.dot(&axis);
+            let vn = v - vt;
+            let f = -vn * (kn * vn.norm()) - vt * (kt * vt.norm());
+            let (dn, dt) = (quad(&vn) * kn, quad(&vt) * kt);
+            // f by the point's velocity, through the split along the axis.
+            let by_v = -(dn * (i3 - aa) + dt * aa);
+            let sr = skew(&r);
+            // The rotation turns the axis (da = −[a]φ), the point (dr = −[r]φ)
+            // and so the point's velocity (−[ω][r]φ).
+            let dvel = -skew(&s.w) * sr;
+            let dvt = aa * dvel - (i3 * axis.dot(&v) + axis * v.transpose()) * skew(&axis);
+            let by_rot = -(dn * (dvel - dvt) + dt * dvt);
+            let by_w = -(by_v * sr);
+            let put = |m: &mut Matrix6<f64>, col: usize, df: Matrix3<f64>, extra: Matrix3<f64>| {
+                let lin = m.fixed_view::<3, 3>(0, col) + df;
+                m.fixed_view_mut::<3, 3>(0, col).copy_from(&lin);
+                let ang = m.fixed_view::<3, 3>(3, col) + sr * df + extra;
+                m.fixed_view_mut::<3, 3>(3, col).copy_from(&ang);
+            };
+            put(&mut k, 3, by_rot, skew(&f) * sr);
+            put(&mut c, 0, by_v, Matrix3::zeros());
+            put(&mut c, 3, by_w, Matrix3::zeros());
+        }
+        Some((k, c))
     }
 }
 
@@ -250,6 +414,94 @@ mod tests {
                     "gap {gap}, axis {axis}: {moment} vs {dv}"
                 );
             }
+        }
+    }
+
+    /// `s` moved by `h` along variable `col` of (position, rotation exp(φ)·q,
+    /// velocity, angular velocity), three each.
+    fn nudged(s: &State, col: usize, h: f64) -> State {
+        let mut st = *s;
+        let mut e = Vector3::zeros();
+        e[col % 3] = h;
+        match col / 3 {
+            0 => st.x += e,
+            1 => st.q = super::super::scheme::exp_so3(&e) * st.q,
+            2 => st.v += e,
+            _ => st.w += e,
+        }
+        st
+    }
+
+    /// The closed-form Jacobian is the forces' own derivative: central
+    /// differences of [`BushingLaw::forces`] along each position, rotation
+    /// (exp(φ)·q), velocity and angular velocity, bent, twisted, taut and
+    /// slack, moving; within 1e-6 of each block's largest entry (the
+    /// differences' own error at step 1e-6 is about 1e-10 of it).
+    #[test]
+    fn bushing_jacobian_is_the_forces_derivative() {
+        let mut l = law();
+        l.k = [5.6e6, 1.6e6, 3.0e3, 7.0e3];
+        l.c = [1.0e3, 1.0e3, 50.0, 20.0];
+        for (gap, taut) in [(0.02, true), (-0.5, false), (-0.2, true)] {
+            let (a, b) = pair(gap);
+            let j = l.jacobian(&a, &b, taut);
+            let h = 1e-6;
+            for q in 0..2 {
+                for col in 0..12 {
+                    let moved = |sign: f64| {
+                        let mut s = [a, b];
+                        s[q] = nudged(&s[q], col, sign * h);
+                        l.forces(&s[0], &s[1], taut)
+                    };
+                    let (up, down) = (moved(1.0), moved(-1.0));
+                    for p in 0..2 {
+                        let fd = |u: (Vector6<f64>, Vector6<f64>), d: (Vector6<f64>, Vector6<f64>)| {
+                            if p == 0 { (u.0 - d.0) / (2.0 * h) } else { (u.1 - d.1) / (2.0 * h) }
+                        };
+                        let want = fd(up, down);
+                        let m = if col < 6 { &j.k[p][q] } else { &j.c[p][q] };
+                        let got = m.column(col % 6).into_owned();
+                        let scale = m.amax().max(1.0);
+                        assert!(
+                            (got - want).amax() < 1e-6 * scale,
+                            "gap {gap}: force on {p} by body {q}'s variable {col}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The segment's water Jacobian is its force's derivative (central
+    /// differences along rotation, velocity and angular velocity; position
+    /// moves nothing under water), spinning and sliding; 1e-6 of each block.
+    #[test]
+    fn water_jacobian_is_the_forces_derivative() {
+        let water = Water {
+            rho: 1025.0,
+            g: 9.81,
+            surface_z: 0.0,
+        };
+        let drag = RopeDrag {
+            diameter_m: 0.032,
+            cn: 1.2,
+            ct: 0.008,
+        };
+        let hydro = Hydro::Segment {
+            water,
+            drag,
+            length_m: 20.0,
+        };
+        let (a, _) = pair(0.02);
+        let (k, c) = hydro.jacobian(&a).expect("under water");
+        let h = 1e-6;
+        for col in 0..12 {
+            let moved = |sign: f64| hydro.force(&nudged(&a, col, sign * h));
+            let want = (moved(1.0) - moved(-1.0)) / (2.0 * h);
+            let m = if col < 6 { &k } else { &c };
+            let got = m.column(col % 6).into_owned();
+            let scale = m.amax().max(1.0);
+            assert!((got - want).amax() < 1e-6 * scale, "variable {col}: {got} vs {want}");
         }
     }
 

@@ -11,8 +11,10 @@
 //!
 //! The tangent is consistent: each element's forces differentiated at the
 //! iterate (every geometric-stiffness term, the axis turning with the upper
-//! body) by forward differences of its force function, times the tangent map of
-//! the rotation update. Modified Newton keeps the factored tangent while the
+//! body; the bushings' and the segments' water in closed form, the contacts,
+//! the load's water and the drum by differences of their force functions),
+//! the world inertia turning with its body, times the tangent map of the
+//! rotation update. Modified Newton keeps the factored tangent while the
 //! iterations contract fast, across steps, and refreshes it when they do not or
 //! when the active set changed. The matrix is block tridiagonal (one 6×6 block
 //! row per body) with a border for the wheel's spin, factored in O(N).
@@ -153,7 +155,8 @@ pub struct GenAlphaLine {
     sres: Vec<f64>,
     /// Counts over the run.
     pub counts: Counts,
-    /// Newton stops when the error left is below this (m, rad): `TOLERANCE`
+    /// Newton stops when the error left is below this (m: a body's translation,
+    /// and its rotation's RMS motion of its mass, [`GenAlphaLine::turned_m`]): `TOLERANCE`
     /// (a test tightens it to compare with the converged solution).
     newton_tol: f64,
     /// The slowest contraction of the Newton iterations in the last step that
@@ -267,6 +270,15 @@ impl GenAlphaLine {
     fn inertia(&self, i: usize, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
         let r = q.to_rotation_matrix();
         r.matrix() * self.bodies[i].inertia_local * r.matrix().transpose()
+    }
+
+    /// How far a rotation `dphi` (world, rad) of body i moves its mass, RMS:
+    /// √(δφᵀ·I·δφ / m) (m). A rope segment's torsion moves its surface, its
+    /// bending its ends: each weighed by the inertia about that axis.
+    pub(super) fn turned_m(&self, i: usize, dphi: &Vector3<f64>) -> f64 {
+        let b = &self.bodies[i];
+        let l = self.s1[i].q.inverse() * dphi;
+        (l.dot(&(b.inertia_local * l)) / b.mass_kg).sqrt()
     }
 
     /// Gravity, the water and the user forces on body i at state s.
@@ -516,7 +528,9 @@ impl GenAlphaLine {
                     return Err(Breakdown::at(Part::Body(i), "Newton correction not finite"));
                 }
                 self.vd1[i] += d;
-                size = size.max(lin(&d).norm() * bq).max(ang(&d).norm() * bq);
+                size = size
+                    .max(lin(&d).norm() * bq)
+                    .max(self.turned_m(i, &(ang(&d) * bq)));
                 self.advance(i);
             }
             if ds.iter().any(|x| !x.is_finite()) {

@@ -377,13 +377,15 @@ mod tests {
     /// Where Newton stops, the error the contraction estimate leaves is near
     /// the tolerance: from the same state, steps (dt 20 ms, a kicked line)
     /// stopped at `TOLERANCE` end within 3·`TOLERANCE` of the same steps
-    /// iterated to 1e-13 (every body's position and rotation), and took fewer
-    /// iterations. Measured: at most 1.6e-10 m over the six steps; there the
-    /// kept tangent's contraction went from 7.6e-4 to 0.53 at the last
-    /// correction (3.1e-10, then 1.7e-10 m), which no estimate from the
-    /// earlier ones foresees. Catches an estimate that stops early: on its own
-    /// step's θ alone (not the last step's slowest) one step stopped 2.9e-9 m
-    /// short.
+    /// iterated to 1e-13 (every body's position, and its rotation as the RMS
+    /// motion of its mass, `turned_m`), and took fewer iterations. Measured:
+    /// at most 2.8e-11 m over the six steps. With rotations taken in radians a
+    /// segment's torsion (its spin about its own axis, held by m·r²/2 and the
+    /// bushing's torsion) was left 1.1e-9 rad short in one step, where the
+    /// kept tangent stopped contracting at 2e-9 rad after the stop: a motion of
+    /// the wire's surface of 2e-11 m. Without the last step's slowest
+    /// contraction in the estimate, a step stops no earlier than the converged
+    /// one's count (the iterations' assertion fails after 3 steps).
     #[test]
     fn newton_stops_within_its_tolerance_of_the_converged_step() {
         for warm in [0usize, 3, 10, 20, 40, 80] {
@@ -402,8 +404,9 @@ mod tests {
                 lb.counts.newton_iterations - ib,
             );
             let mut worst: f64 = 0.0;
-            for (x, y) in la.s1.iter().zip(&lb.s1) {
-                worst = worst.max((x.x - y.x).norm()).max(x.q.angle_to(&y.q));
+            for (i, (x, y)) in la.s1.iter().zip(&lb.s1).enumerate() {
+                let turn = (x.q * y.q.inverse()).scaled_axis();
+                worst = worst.max((x.x - y.x).norm()).max(lb.turned_m(i, &turn));
             }
             eprintln!(
                 "after {warm} steps: {na} iterations to {TOLERANCE:e}, {nb} to 1e-13; \

@@ -1,7 +1,8 @@
 //! The Newton tangent of the generalized-α solve: each element's forces
-//! differentiated at the iterate by forward differences, times ∂x/∂v̇ = β′h²
-//! (rotations through dexp) and ∂v/∂v̇ = γ′h; the joints' parts cached, so an
-//! active-set change redoes only the joints that changed.
+//! differentiated at the iterate (the bushings' and the segments' water by
+//! their closed-form Jacobians, the rest by forward differences), times
+//! ∂x/∂v̇ = β′h² (rotations through dexp) and ∂v/∂v̇ = γ′h; the joints' parts
+//! cached, so an active-set change redoes only the joints that changed.
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -9,7 +10,7 @@ use super::element::State;
 use super::scheme::{dexp, exp_so3};
 use super::tridiag::{BlockTridiag, Border};
 use super::wheel::WheelTerm;
-use super::{FD_STEP, ForcePair, GenAlphaLine};
+use super::{FD_STEP, ForcePair, GenAlphaLine, ang};
 use crate::math::skew;
 
 /// `s` moved along coordinate `j` of its motion: by `dx` in position (j < 3)
@@ -154,14 +155,30 @@ impl GenAlphaLine {
             m.fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(Matrix3::identity() * self.bodies[i].mass_kg));
             let gyro = skew(&s.w) * iw - skew(&(iw * s.w));
-            m.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(iw + gyro * self.dv_dvdot()));
-            let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
-            let base = own(&s);
-            for j in 0..6 {
-                let (d, _) = self.column(&own, &s, &self.tmaps[i], j, &base, FD_STEP);
-                let mut col = m.column_mut(j);
-                col -= d;
+            // The world inertia turning with the body: d(R·I·Rᵀ·u)/dφ =
+            // (I·[u]× − [I·u]×) for u = ω̇ and, inside ω × Iω, u = ω.
+            let wd = ang(&self.vd1[i]);
+            let turn = |u: &Vector3<f64>| iw * skew(u) - skew(&(iw * u));
+            let turning = (turn(&wd) + skew(&s.w) * turn(&s.w)) * self.tmaps[i];
+            let (sc, h) = (self.scheme, self.h);
+            m.fixed_view_mut::<3, 3>(3, 3).copy_from(
+                &(iw + gyro * self.dv_dvdot() + turning * (sc.beta * sc.da() * h * h)),
+            );
+            if let Some((k, c)) = self.bodies[i].hydro.jacobian(&s) {
+                // Weight and the user's force are constant: the water's alone.
+                let (sc, h) = (self.scheme, self.h);
+                let mut kt = k;
+                let rot = k.fixed_view::<6, 3>(0, 3) * self.tmaps[i];
+                kt.fixed_view_mut::<6, 3>(0, 3).copy_from(&rot);
+                m -= kt * (sc.beta * sc.da() * h * h) + c * self.dv_dvdot();
+            } else {
+                let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
+                let base = own(&s);
+                for j in 0..6 {
+                    let (d, _) = self.column(&own, &s, &self.tmaps[i], j, &base, FD_STEP);
+                    let mut col = m.column_mut(j);
+                    col -= d;
+                }
             }
             self.tan().matrix.diag[i] += m;
         }
@@ -305,37 +322,30 @@ impl GenAlphaLine {
         (c(fp.0, base.0), c(fp.1, base.1))
     }
 
-    /// Joint k's part of the tangent at the iterate (see `joint_blocks`).
+    /// Joint k's part of the tangent at the iterate (see `joint_blocks`), from
+    /// the bushing's closed-form Jacobian: ∂F/∂v̇ = K·diag(I, T)·β′h² + C·γ′h
+    /// (T each body's tangent map).
     fn joint_tangent(&self, k: usize) -> [Matrix6<f64>; 4] {
-        let (law, taut) = (self.laws[k], self.taut[k]);
-        let (sa, sb) = (self.s1[k], self.s1[k + 1]);
-        let base = law.forces(&sa, &sb, taut);
-        let mut out = [Matrix6::zeros(); 4];
-        // Unknowns of the upper body (if free), then of the lower (if free).
-        if self.bodies[k].free {
-            let f = |st: &State| law.forces(st, &sb, taut);
-            for j in 0..6 {
-                let (da, db) = self.column(&f, &sa, &self.tmaps[k], j, &base, FD_STEP);
-                out[0].set_column(j, &-da);
-                out[1].set_column(j, &-db);
-            }
-        }
-        if self.bodies[k + 1].free {
-            let f = |st: &State| law.forces(&sa, st, taut);
-            for j in 0..6 {
-                let (da, db) = self.column(&f, &sb, &self.tmaps[k + 1], j, &base, FD_STEP);
-                out[2].set_column(j, &-da);
-                out[3].set_column(j, &-db);
-            }
-        }
-        // A given body's row stays the identity.
-        if !self.bodies[k].free {
-            out[2] = Matrix6::zeros();
-        }
-        if !self.bodies[k + 1].free {
-            out[1] = Matrix6::zeros();
-        }
-        out
+        let (sc, h) = (self.scheme, self.h);
+        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let j = self.laws[k].jacobian(&self.s1[k], &self.s1[k + 1], self.taut[k]);
+        let block = |p: usize, q: usize| {
+            let mut m = j.k[p][q];
+            let t = self.tmaps[k + q];
+            let rot = m.fixed_view::<6, 3>(0, 3) * t;
+            m.fixed_view_mut::<6, 3>(0, 3).copy_from(&rot);
+            -(m * bq + j.c[p][q] * gv)
+        };
+        let (free_a, free_b) = (self.bodies[k].free, self.bodies[k + 1].free);
+        let zero = Matrix6::zeros();
+        // Unknowns of the upper body (if free), then of the lower (if free); a
+        // given body's row stays the identity.
+        [
+            if free_a { block(0, 0) } else { zero },
+            if free_a && free_b { block(1, 0) } else { zero },
+            if free_a && free_b { block(0, 1) } else { zero },
+            if free_b { block(1, 1) } else { zero },
+        ]
     }
 
     /// Adds `sign` × joint k's cached blocks to the tangent.

@@ -26,6 +26,11 @@ impl GenAlphaLine {
         self.h = h;
         if !self.started {
             self.start(world, top_velocity);
+            // The chain's free bodies are this solve's: rapier's pipeline
+            // leaves them (and their colliders and joints) out.
+            for &i in self.free().iter() {
+                world.bodies[self.bodies[i].handle].set_enabled(false);
+            }
         } else {
             // The world's state, which is this solve's own unless something
             // set it between steps (a test's kick).
