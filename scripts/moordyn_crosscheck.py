@@ -456,6 +456,9 @@ SOLVER = {s[0]: s for s in SOLVERS}
 KEEP = None
 # ahcsim's output interval there (s), or None: its dt.
 OUT_DT = None
+# rapier's joints' [simulation] lines by solver key, where not 8 substeps and 1 PGS
+# iteration (scripts/dt_study.py).
+RAPIER_SETTINGS = {}
 # Scene lines a solver adds to [simulation] (its step control).
 SOLVER_EXTRA = {"galpha-tol": f"\nstep_tolerance_m = {STEP_TOL!r}"}
 # The step sweep behind the notes' statement on the order of the implicit solvers:
@@ -479,7 +482,8 @@ def ahcsim_run(binary, solver_key, key):
     case = CASE[key]
     _, _, dt, line_solver, _ = SOLVER[solver_key]
     if line_solver is None:
-        solver = 'line_solver = "rapier"\nsubsteps = 8\npgs_iterations = 1'
+        solver = RAPIER_SETTINGS.get(
+            solver_key, 'line_solver = "rapier"\nsubsteps = 8\npgs_iterations = 1')
     else:
         # The implicit solves have no PGS iterations (a scene that sets them is
         # refused); ρ∞ is the default (0.8).

@@ -153,6 +153,7 @@ impl GenAlphaLine {
             newton_tol: super::TOLERANCE,
             rate: 0.0,
             tmaps: vec![Matrix3::identity(); n],
+            iw: vec![Matrix3::zeros(); n],
             event_step_s: if omega_max > 0.0 {
                 2.0 / omega_max
             } else {

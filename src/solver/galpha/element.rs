@@ -62,6 +62,7 @@ impl BushingLaw {
 
     /// The relative rotation of `b` from `a` away from rest, as a world
     /// rotation vector (the shorter way round; rad).
+    #[inline(always)]
     fn bend(&self, a: &State, b: &State) -> Vector3<f64> {
         let rel = a.q.inverse() * b.q * self.rest_inv;
         let rel = if rel.w < 0.0 {

@@ -180,6 +180,8 @@ pub struct GenAlphaLine {
     /// Each body's rotation-update tangent map at the iterate (the assembly's
     /// working space).
     tmaps: Vec<Matrix3<f64>>,
+    /// Each body's world inertia at the last residual's iterate (kg·m²).
+    iw: Vec<Matrix3<f64>>,
 }
 
 /// What the solve did over a run.
@@ -273,12 +275,11 @@ impl GenAlphaLine {
     }
 
     /// How far a rotation `dphi` (world, rad) of body i moves its mass, RMS:
-    /// √(δφᵀ·I·δφ / m) (m). A rope segment's torsion moves its surface, its
-    /// bending its ends: each weighed by the inertia about that axis.
+    /// √(δφᵀ·I·δφ / m) (m), I at the last residual's iterate. A rope segment's
+    /// torsion moves its surface, its bending its ends: each weighed by the
+    /// inertia about that axis.
     pub(super) fn turned_m(&self, i: usize, dphi: &Vector3<f64>) -> f64 {
-        let b = &self.bodies[i];
-        let l = self.s1[i].q.inverse() * dphi;
-        (l.dot(&(b.inertia_local * l)) / b.mass_kg).sqrt()
+        (dphi.dot(&(self.iw[i] * dphi)) / self.bodies[i].mass_kg).sqrt()
     }
 
     /// Gravity, the water and the user forces on body i at state s.
@@ -299,6 +300,7 @@ impl GenAlphaLine {
             }
             let s = self.s1[i];
             let iw = self.inertia(i, &s.q);
+            self.iw[i] = iw;
             let vd = self.vd1[i];
             let m = self.bodies[i].mass_kg;
             let l = lin(&vd) * m;

@@ -87,6 +87,7 @@ pub(crate) fn exp_so3(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// log of a unit quaternion with w ≥ 0 (the shorter way round) as a rotation
 /// vector: 2·atan(|v|/w)·v/|v|, by its series for small angles.
+#[inline]
 pub(crate) fn log_so3(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let (w, v) = (q.w, q.imag());
     let s2 = v.norm_squared();
