@@ -147,13 +147,19 @@ impl BushingLaw {
         let (sra, srb, sp, swa) = (skew(&ra), skew(&rb), skew(&p), skew(&a.w));
         // The force f on b, and the moment t, by each variable.
         let df = [
-            [sk - sc * swa, -(sk * sra + turn(kx, ks, &delta) + turn(cx, cs, &dd))],
+            [
+                sk - sc * swa,
+                -(sk * sra + turn(kx, ks, &delta) + turn(cx, cs, &dd)),
+            ],
             [-sk + sc * swa, sk * srb + sc * (skew(&b.w) - swa) * srb],
         ];
         let dfv = [[sc, -sc * sp], [-sc, sc * srb]];
         let z = Matrix3::zeros();
         let dt = [
-            [z, st * (skew(&theta) + jinv) - turn(kt, kb, &theta) - turn(ct, cb, &wr)],
+            [
+                z,
+                st * (skew(&theta) + jinv) - turn(kt, kb, &theta) - turn(ct, cb, &wr),
+            ],
             [z, -st * jinv],
         ];
         let dtw = [[z, sw], [z, -sw]];
@@ -456,9 +462,14 @@ mod tests {
                     };
                     let (up, down) = (moved(1.0), moved(-1.0));
                     for p in 0..2 {
-                        let fd = |u: (Vector6<f64>, Vector6<f64>), d: (Vector6<f64>, Vector6<f64>)| {
-                            if p == 0 { (u.0 - d.0) / (2.0 * h) } else { (u.1 - d.1) / (2.0 * h) }
-                        };
+                        let fd =
+                            |u: (Vector6<f64>, Vector6<f64>), d: (Vector6<f64>, Vector6<f64>)| {
+                                if p == 0 {
+                                    (u.0 - d.0) / (2.0 * h)
+                                } else {
+                                    (u.1 - d.1) / (2.0 * h)
+                                }
+                            };
                         let want = fd(up, down);
                         let m = if col < 6 { &j.k[p][q] } else { &j.c[p][q] };
                         let got = m.column(col % 6).into_owned();
@@ -502,7 +513,10 @@ mod tests {
             let m = if col < 6 { &k } else { &c };
             let got = m.column(col % 6).into_owned();
             let scale = m.amax().max(1.0);
-            assert!((got - want).amax() < 1e-6 * scale, "variable {col}: {got} vs {want}");
+            assert!(
+                (got - want).amax() < 1e-6 * scale,
+                "variable {col}: {got} vs {want}"
+            );
         }
     }
 

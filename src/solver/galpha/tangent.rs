@@ -161,9 +161,8 @@ impl GenAlphaLine {
             let turn = |u: &Vector3<f64>| iw * skew(u) - skew(&(iw * u));
             let turning = (turn(&wd) + skew(&s.w) * turn(&s.w)) * self.tmaps[i];
             let (sc, h) = (self.scheme, self.h);
-            m.fixed_view_mut::<3, 3>(3, 3).copy_from(
-                &(iw + gyro * self.dv_dvdot() + turning * (sc.beta * sc.da() * h * h)),
-            );
+            m.fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&(iw + gyro * self.dv_dvdot() + turning * (sc.beta * sc.da() * h * h)));
             if let Some((k, c)) = self.bodies[i].hydro.jacobian(&s) {
                 // Weight and the user's force are constant: the water's alone.
                 let (sc, h) = (self.scheme, self.h);
