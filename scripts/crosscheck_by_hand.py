@@ -10,11 +10,11 @@ usage: crosscheck_by_hand.py AHCSIM_BINARY CASE [options]
   --dt S      ahcsim's step (default 0.002), generalized-alpha
   --lateral M the lateral seed of both codes (default the cross-check's 1 mm)
   --seg M     segment length of both codes (default 20; the wire's BA kept)
-  --dtm S     MoorDyn's internal step (default 0.0005)
+  --dtm S     MoorDyn's internal step (default the case's, 0.0005)
   --top-hung  the load a box hung by its top face in both (MoorDyn's Body)
   --rot-drag  MoorDyn Body's rotational C_D·A (m^5, default 0; ahcsim has none)
   --ei NM2    MoorDyn's bending stiffness EI (N·m²; default the wire's E·πd⁴/64,
-              7206 N·m², as ahcsim's bushings by Eq 12)
+              7206 N·m², as ahcsim's bushings by Eq 12; 0 as before stop 29)
   --sway M    the top's sway for CASE "sway" (default 0.3)
   --tol M     ahcsim's simulation.step_tolerance_m (default none: every step dt)
   --out S     ahcsim's output interval (default its dt)
@@ -38,7 +38,7 @@ ap.add_argument("case")
 ap.add_argument("--dt", type=float, default=0.002)
 ap.add_argument("--lateral", type=float, default=xc.LATERAL)
 ap.add_argument("--seg", type=float, default=xc.SEG)
-ap.add_argument("--dtm", type=float, default=xc.DTM)
+ap.add_argument("--dtm", type=float, default=None)
 ap.add_argument("--top-hung", action="store_true")
 ap.add_argument("--rot-drag", type=float, default=0.0)
 ap.add_argument("--ei", type=float, default=xc.EI)
@@ -65,6 +65,7 @@ if a.tol is not None:
     xc.SOLVER_EXTRA["by-hand"] = f"\nstep_tolerance_m = {a.tol!r}"
 
 md = xc.moordyn_run(case.key, a.dtm)[0]
+a.dtm = a.dtm or case.dtm
 ah, why, wall, cpu = xc.ahcsim_run(a.binary, "by-hand", case.key)
 if ah is None:
     sys.exit(f"ahcsim: {why}")

@@ -297,7 +297,8 @@ def moordyn_run(key, dtm=None):
             if tau >= t_from - 1e-9 and i % 5 == 4:
                 r = [moordyn.GetLineNodePos(line, k) for k in range(n_seg + 1)]
                 min_strain = min(min_strain,
-                                 min(math.dist(r[k], r[k + 1]) for k in range(n_seg)) / case.seg - 1)
+                                 min(math.dist(r[k], r[k + 1]) for k in range(n_seg))
+                                 / (case.length / n_seg) - 1)
         moordyn.Close(s)
         wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     out = hist.figures(case)
@@ -580,7 +581,7 @@ GA_LATERAL = ("slack, seeded: the lateral response, which the segments set in bo
               "(by hand, both with the wire's EI: within 2.6 / 0.0 / 3.7 % at 5 m segments, "
               "off again at 2.5 m, ahcsim's max +30 %; the last section)")
 GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: chaotic in both codes, "
-              "at 5 m segments each code's figures move by 7-17 % with its own step; with no "
+              "at 5 m segments each code's heave range moves by 11-16 % with its own step; with no "
               "seed (a plane motion) at dt 0.5 ms it agrees within 0.6 % (by hand, the last "
               "section)")
 GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8 ms, a fifth "
@@ -1220,7 +1221,7 @@ def notes(md, half, ahc, kinds, refs):
         "against 0.25 ms: 8e-7 m, then 6e-5 m), so the "
         "step's error in the taut spells between the snaps, which a local error control lets "
         "through, moves its peaks. At 5 m segments, both codes with the wire's bending "
-        "stiffness (by hand), each code's own figures move by 7–17 % with its step: MoorDyn's "
+        "stiffness (by hand), each code's own heave range moves by 11–16 % with its step (its max by 1.3 and 4.8 %, its mean by 3.5 and 2.7 %): MoorDyn's "
         "max and heave range 624.9 kN and 13.13 m at dtM 0.1 ms, 616.9 kN and 14.56 m at "
         "0.05 ms; ahcsim's 580.6 kN and 16.13 m at dt 1 ms, 608.2 kN and 13.60 m at 0.5 ms "
         "(mean 86.2 and 88.5 kN against MoorDyn's 89.0 and 85.9): chaotic at that "

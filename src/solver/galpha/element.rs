@@ -267,19 +267,21 @@ impl Hydro {
     /// A rope segment's water force differentiated at `s`, in closed form: by
     /// its rotation (a world rotation vector, as [`JointJacobian`]; the axis
     /// and the Gauss points turning with it) and by its velocity and angular
-    /// velocity, as 6×6 blocks (k, c). None for the other bodies (their
-    /// tangent is taken by differences) and for a segment with its centre dry.
+    /// velocity, as 6×6 blocks (k, c); zero where the water does nothing (a
+    /// dry body); None for the load (its tangent is taken by differences).
     pub(crate) fn jacobian(&self, s: &State) -> Option<(Matrix6<f64>, Matrix6<f64>)> {
-        let Hydro::Segment {
-            water,
-            drag,
-            length_m,
-        } = *self
-        else {
-            return None;
+        let zero = Some((Matrix6::zeros(), Matrix6::zeros()));
+        let (water, drag, length_m) = match *self {
+            Hydro::None => return zero,
+            Hydro::Load { .. } => return None,
+            Hydro::Segment {
+                water,
+                drag,
+                length_m,
+            } => (water, drag, length_m),
         };
         if s.x.z > water.surface_z {
-            return None;
+            return zero;
         }
         let i3 = Matrix3::identity();
         let axis = s.q * Vector3::y();
@@ -442,42 +444,70 @@ mod tests {
     /// The closed-form Jacobian is the forces' own derivative: central
     /// differences of [`BushingLaw::forces`] along each position, rotation
     /// (exp(φ)·q), velocity and angular velocity, bent, twisted, taut and
-    /// slack, moving; within 1e-6 of each block's largest entry (the
-    /// differences' own error at step 1e-6 is about 1e-10 of it).
+    /// slack, moving, with and without a rest rotation. The forces are linear
+    /// in the stiffnesses and dashpots, so each is tested alone (and all
+    /// together): no term hides under a larger one. Within 1e-6 of each 3×3
+    /// sub-block's largest entry, plus the differences' round-off (1e-13 of
+    /// the largest force over the step).
     #[test]
     fn bushing_jacobian_is_the_forces_derivative() {
-        let mut l = law();
-        l.k = [5.6e6, 1.6e6, 3.0e3, 7.0e3];
-        l.c = [1.0e3, 1.0e3, 50.0, 20.0];
-        for (gap, taut) in [(0.02, true), (-0.5, false), (-0.2, true)] {
-            let (a, b) = pair(gap);
-            let j = l.jacobian(&a, &b, taut);
-            let h = 1e-6;
-            for q in 0..2 {
-                for col in 0..12 {
-                    let moved = |sign: f64| {
-                        let mut s = [a, b];
-                        s[q] = nudged(&s[q], col, sign * h);
-                        l.forces(&s[0], &s[1], taut)
-                    };
-                    let (up, down) = (moved(1.0), moved(-1.0));
-                    for p in 0..2 {
-                        let fd =
-                            |u: (Vector6<f64>, Vector6<f64>), d: (Vector6<f64>, Vector6<f64>)| {
-                                if p == 0 {
-                                    (u.0 - d.0) / (2.0 * h)
-                                } else {
-                                    (u.1 - d.1) / (2.0 * h)
-                                }
-                            };
-                        let want = fd(up, down);
-                        let m = if col < 6 { &j.k[p][q] } else { &j.c[p][q] };
-                        let got = m.column(col % 6).into_owned();
-                        let scale = m.amax().max(1.0);
-                        assert!(
-                            (got - want).amax() < 1e-6 * scale,
-                            "gap {gap}: force on {p} by body {q}'s variable {col}: {got} vs {want}"
-                        );
+        let mut all = law();
+        all.k = [5.6e6, 1.6e6, 3.0e3, 7.0e3];
+        all.c = [2.0e3, 1.0e3, 50.0, 20.0];
+        all.slack_c = 3.0e3;
+        let mut laws = vec![all];
+        for i in 0..9 {
+            let mut one = all;
+            one.k = [0.0; 4];
+            one.c = [0.0; 4];
+            one.slack_c = 0.0;
+            match i {
+                0..4 => one.k[i] = all.k[i],
+                4..8 => one.c[i - 4] = all.c[i - 4],
+                _ => one.slack_c = all.slack_c,
+            }
+            laws.push(one);
+        }
+        let turned = UnitQuaternion::from_scaled_axis(Vector3::new(0.1, -0.05, 0.2)).inverse();
+        let rested: Vec<BushingLaw> = laws
+            .iter()
+            .map(|l| BushingLaw {
+                rest_inv: turned,
+                ..*l
+            })
+            .collect();
+        for law in laws.into_iter().chain(rested) {
+            for (gap, taut) in [(0.02, true), (-0.5, false), (-0.2, true)] {
+                let (a, b) = pair(gap);
+                let j = law.jacobian(&a, &b, taut);
+                let (fa, fb) = law.forces(&a, &b, taut);
+                let h = 1e-6;
+                let floor = 1e-13 * fa.amax().max(fb.amax()) / h;
+                for q in 0..2 {
+                    for col in 0..12 {
+                        let moved = |sign: f64| {
+                            let mut s = [a, b];
+                            s[q] = nudged(&s[q], col, sign * h);
+                            law.forces(&s[0], &s[1], taut)
+                        };
+                        let (up, down) = (moved(1.0), moved(-1.0));
+                        for p in 0..2 {
+                            let want =
+                                if p == 0 { up.0 - down.0 } else { up.1 - down.1 } / (2.0 * h);
+                            let m = if col < 6 { &j.k[p][q] } else { &j.c[p][q] };
+                            let c0 = 3 * ((col % 6) / 3);
+                            for r0 in [0, 3] {
+                                let block = m.fixed_view::<3, 3>(r0, c0).amax();
+                                let got = m.fixed_view::<3, 1>(r0, col % 6);
+                                let err = (got - want.fixed_rows::<3>(r0)).amax();
+                                assert!(
+                                    err <= 1e-6 * block + floor,
+                                    "gap {gap}: rows {r0}.. of the force on {p} by body {q}'s \
+                                     variable {col}: {got} vs {}",
+                                    want.fixed_rows::<3>(r0)
+                                );
+                            }
+                        }
                     }
                 }
             }

@@ -56,8 +56,8 @@ const MAX_ITERATIONS: usize = 60;
 /// its rest length cannot make the loop cycle).
 const FREEZE_ACTIVE_SET: usize = 12;
 /// Converged when the error left after the last correction, estimated from
-/// the iterations' contraction, is below this for every body (m, and rad for
-/// rotations).
+/// the iterations' contraction, is below this for every body (m: translations,
+/// and rotations as the RMS motion of the body's mass, `turned_m`).
 const TOLERANCE: f64 = 1e-10;
 /// The tangent is refreshed when a correction shrinks by less than this factor.
 const SLOW_CONTRACTION: f64 = 0.25;

@@ -27,7 +27,9 @@ impl GenAlphaLine {
         if !self.started {
             self.start(world, top_velocity);
             // The chain's free bodies are this solve's: rapier's pipeline
-            // leaves them (and their colliders and joints) out.
+            // leaves them (and their colliders and joints) out. rapier then
+            // no longer counts their colliders' mass: the solve took each
+            // body's mass and inertia when it was built.
             for &i in self.free().iter() {
                 world.bodies[self.bodies[i].handle].set_enabled(false);
             }
