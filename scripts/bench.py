@@ -48,16 +48,19 @@ SCENES = [
 ]
 
 
-def run_scene(binary, rel, seconds, workdir, prefix=(), solver=None):
+def run_scene(binary, rel, seconds, workdir, prefix=(), solver=None, edits=()):
     """Wall time of `ahcsim run` on a copy of scene `rel` lasting `seconds` (with
-    `line_solver = solver` if given), run under the command `prefix` (e.g.
-    valgrind) if given; and the finished process."""
+    `line_solver = solver` if given, and each (pattern, replacement) of `edits`
+    applied to its lines), run under the command `prefix` (e.g. valgrind) if
+    given; and the finished process."""
     src = os.path.join(ROOT, rel)
     with open(src) as f:
         text = f.read()
     text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {seconds}", text, count=1)
     if solver:
         text = re.sub(r"(?m)^line_solver = .*$", f'line_solver = "{solver}"', text, count=1)
+    for pattern, replacement in edits:
+        text = re.sub(f"(?m){pattern}", replacement, text)
     # Keep relative paths (records) valid: write the copy beside the original.
     copy = os.path.join(os.path.dirname(src), f".bench-{os.getpid()}.toml")
     with open(copy, "w") as f:
@@ -72,12 +75,12 @@ def run_scene(binary, rel, seconds, workdir, prefix=(), solver=None):
         os.remove(copy)
 
 
-def cpu_seconds(binary, rel, seconds, workdir, solver=None):
+def cpu_seconds(binary, rel, seconds, workdir, solver=None, edits=()):
     """CPU time (user + system) of one `ahcsim run`: less disturbed than wall time by
     other work on a shared machine."""
     import resource
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    run_scene(binary, rel, seconds, workdir, solver=solver)
+    run_scene(binary, rel, seconds, workdir, solver=solver, edits=edits)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
@@ -151,28 +154,15 @@ def segments(binary):
     """CPU per segment per simulated second of the generalized-α solve on the
     heaving 1000 m line at dt 20 ms, from the difference of two run lengths (so
     without the start-up and the first second's tangent refreshes)."""
-    import resource
     rel = "scenes/bare/line-1000m-heave-direct.toml"
     print("| Segments | CPU, shorter run | CPU, longer run | µs per segment per simulated s past the start |")
     print("|---|---|---|---|")
     for n, short, long_ in SEGMENT_RUNS:
+        edits = [(r"^(fine|coarse)_length_m = .*$", rf"\1_length_m = {1000.0 / n}")]
         cpu = []
         for secs in (short, long_):
-            with open(os.path.join(ROOT, rel)) as f:
-                text = f.read()
-            seg = 1000.0 / n
-            text = re.sub(r"(?m)^line_solver = .*$", 'line_solver = "generalized-alpha"', text)
-            text = re.sub(r"(?m)^duration_s = .*$", f"duration_s = {secs}", text, count=1)
-            text = re.sub(r"(?m)^(fine|coarse)_length_m = .*$", rf"\1_length_m = {seg}", text)
             with tempfile.TemporaryDirectory() as work:
-                scene = os.path.join(work, "s.toml")
-                with open(scene, "w") as f:
-                    f.write(text)
-                before = resource.getrusage(resource.RUSAGE_CHILDREN)
-                subprocess.run([binary, "run", scene, "--out", os.path.join(work, "r")],
-                               check=True, capture_output=True)
-                after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpu.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+                cpu.append(cpu_seconds(binary, rel, secs, work, "generalized-alpha", edits))
         per = (cpu[1] - cpu[0]) / (long_ - short) / n * 1e6
         print(f"| {n} | {cpu[0]:.2f} s ({short:g} s) | {cpu[1]:.2f} s ({long_:g} s) | {per:.1f} |")
 

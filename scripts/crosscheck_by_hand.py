@@ -64,8 +64,8 @@ xc.SOLVER["by-hand"] = ("by-hand", "by hand", a.dt, "generalized-alpha", [])
 if a.tol is not None:
     xc.SOLVER_EXTRA["by-hand"] = f"\nstep_tolerance_m = {a.tol!r}"
 
-md = xc.moordyn_run(case.key, a.dtm)[0]
 a.dtm = a.dtm or case.dtm
+md = xc.moordyn_run(case.key, a.dtm)[0]
 ah, why, wall, cpu = xc.ahcsim_run(a.binary, "by-hand", case.key)
 if ah is None:
     sys.exit(f"ahcsim: {why}")

@@ -73,38 +73,72 @@ impl BushingLaw {
         a.q * super::scheme::log_so3(&rel)
     }
 
+    /// The pair's geometry and rates at (`a`, `b`), shared by the forces and
+    /// their Jacobian.
+    #[inline(always)]
+    fn geometry(&self, a: &State, b: &State, taut: bool) -> PairGeometry {
+        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
+        let delta = (b.x + rb) - (a.x + ra);
+        let p = ra + delta;
+        // The velocity of b's anchor relative to the point of `a` there: what
+        // the dashpot resists (zero in a rigid motion of the pair, and its force's
+        // power never positive).
+        let dd = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&p));
+        let [kx, ks, kt, kb] = self.k;
+        let [cx, cs, ct, cb] = self.c;
+        let (kx, cx) = if taut { (kx, cx) } else { (0.0, self.slack_c) };
+        PairGeometry {
+            ra,
+            rb,
+            n: a.q * self.axis_a,
+            delta,
+            p,
+            dd,
+            k: [kx, ks, kt, kb],
+            c: [cx, cs, ct, cb],
+        }
+    }
+
     /// The generalized forces (force, moment about the centre of mass) on `a`
     /// and on `b`. `taut`: the axial spring is engaged (else only the slack
     /// dashpot acts along the rope).
     pub(crate) fn forces(&self, a: &State, b: &State, taut: bool) -> (Vector6<f64>, Vector6<f64>) {
-        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
-        let x = a.q * self.axis_a;
-        let delta = (b.x + rb) - (a.x + ra);
-        // The velocity of b's anchor relative to the point of `a` there: what
-        // the dashpot resists (zero in a rigid motion of the pair, and its force's
-        // power never positive).
-        let ddelta = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&(ra + delta)));
-        let [kx, ks, kt, kb] = self.k;
-        let [cx, cs, ct, cb] = self.c;
-        let (kx, cx) = if taut { (kx, cx) } else { (0.0, self.slack_c) };
+        let g = self.geometry(a, b, taut);
+        let (x, [kx, ks, kt, kb], [cx, cs, ct, cb]) = (g.n, g.k, g.c);
         // K·I + (k_axis − K)·x·xᵀ applied to u.
         let split = |u: &Vector3<f64>, along: f64, across: f64| {
             let ux = x * x.dot(u);
             ux * along + (u - ux) * across
         };
-        let f = -(split(&delta, kx, ks) + split(&ddelta, cx, cs));
+        let f = -(split(&g.delta, kx, ks) + split(&g.dd, cx, cs));
         let theta = self.bend(a, b);
         let t = -(split(&theta, kt, kb) + split(&(b.w - a.w), ct, cb));
         // The force acts on `a` where it acts on `b` (at b's anchor): with the
         // axial/shear split turning with `a`, that is the gradient of the
         // potential ½·δᵀ·K(x)·δ and keeps the pair's moment balanced.
-        let mb = rb.cross(&f) + t;
-        let ma = -((ra + delta).cross(&f) + t);
+        let mb = g.rb.cross(&f) + t;
+        let ma = -(g.p.cross(&f) + t);
         (
             Vector6::new(-f.x, -f.y, -f.z, ma.x, ma.y, ma.z),
             Vector6::new(f.x, f.y, f.z, mb.x, mb.y, mb.z),
         )
     }
+}
+
+/// A bushing's two bodies at a state: the anchors' arms `ra`, `rb` (world, m),
+/// the axis `n` (the upper body's), the gap `delta` between the anchors, the
+/// lever `p` = ra + delta from a's centre to b's anchor, the anchors' relative
+/// velocity `dd`, and the gains in use (axial, shear, torsion, bending; the
+/// axial ones the slack dashpot's where the joint is slack).
+struct PairGeometry {
+    ra: Vector3<f64>,
+    rb: Vector3<f64>,
+    n: Vector3<f64>,
+    delta: Vector3<f64>,
+    p: Vector3<f64>,
+    dd: Vector3<f64>,
+    k: [f64; 4],
+    c: [f64; 4],
 }
 
 /// A bushing's forces differentiated at a state of its two bodies: `k[p][q]`
@@ -125,14 +159,16 @@ impl BushingLaw {
     /// with the bodies (every term of the forces' linearisation).
     pub(crate) fn jacobian(&self, a: &State, b: &State, taut: bool) -> JointJacobian {
         let i3 = Matrix3::identity();
-        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
-        let n = a.q * self.axis_a;
-        let delta = (b.x + rb) - (a.x + ra);
-        let p = ra + delta;
-        let dd = (b.v + b.w.cross(&rb)) - (a.v + a.w.cross(&p));
-        let [kx, ks, kt, kb] = self.k;
-        let [cx, cs, ct, cb] = self.c;
-        let (kx, cx) = if taut { (kx, cx) } else { (0.0, self.slack_c) };
+        let PairGeometry {
+            ra,
+            rb,
+            n,
+            delta,
+            p,
+            dd,
+            k: [kx, ks, kt, kb],
+            c: [cx, cs, ct, cb],
+        } = self.geometry(a, b, taut);
         let nn = n * n.transpose();
         let split = |along: f64, across: f64| i3 * across + nn * (along - across);
         // ∂(split·u)/∂φ_a through the axis n turning with `a`.
@@ -224,6 +260,36 @@ pub(crate) enum Hydro {
 /// Gauss–Legendre points of two-point quadrature on [−½, ½].
 const GAUSS: f64 = 0.288_675_134_594_812_9; // 1 / (2√3)
 
+/// The Morison drag on half a segment of `length_m` at its Gauss point `sign`
+/// (±1), the segment at `s` with its axis `axis` and the drag's normal and
+/// tangential gains `(kn, kt)` (N·s²/m²): the point's arm from the centre, its
+/// velocity, that velocity's normal and tangential parts, and the force (N).
+#[inline(always)]
+fn gauss_drag(
+    s: &State,
+    axis: &Vector3<f64>,
+    length_m: f64,
+    (kn, kt): (f64, f64),
+    sign: f64,
+) -> [Vector3<f64>; 5] {
+    let r = axis * (sign * GAUSS * length_m);
+    let v = s.v + s.w.cross(&r);
+    let vt = axis * v.dot(axis);
+    let vn = v - vt;
+    let f = -vn * (kn * vn.norm()) - vt * (kt * vt.norm());
+    [r, v, vn, vt, f]
+}
+
+/// The gains (kn, kt) of [`gauss_drag`] for half a segment of `length_m`:
+/// ½ρ·C_n·d·l/2 and ½ρ·C_t·πd·l/2.
+fn drag_gains(water: &Water, drag: &RopeDrag, length_m: f64) -> (f64, f64) {
+    let (d, pi, half) = (drag.diameter_m, std::f64::consts::PI, length_m / 2.0);
+    (
+        0.5 * water.rho * drag.cn * d * half,
+        0.5 * water.rho * drag.ct * pi * d * half,
+    )
+}
+
 impl Hydro {
     /// The generalized force on a body at `s`.
     pub(crate) fn force(&self, s: &State) -> Vector6<f64> {
@@ -241,14 +307,9 @@ impl Hydro {
                 let (d, pi) = (drag.diameter_m, std::f64::consts::PI);
                 let buoy = water.rho * water.g * pi * d * d / 4.0 * length_m;
                 let mut out = Vector6::new(0.0, 0.0, buoy, 0.0, 0.0, 0.0);
-                let half = length_m / 2.0;
+                let gains = drag_gains(&water, &drag, length_m);
                 for sign in [-1.0, 1.0] {
-                    let r = axis * (sign * GAUSS * length_m);
-                    let v = s.v + s.w.cross(&r);
-                    let vt = axis * v.dot(&axis);
-                    let vn = v - vt;
-                    let f = -vn * (0.5 * water.rho * drag.cn * d * half * vn.norm())
-                        - vt * (0.5 * water.rho * drag.ct * pi * d * half * vt.norm());
+                    let [r, _, _, _, f] = gauss_drag(s, &axis, length_m, gains, sign);
                     let m = r.cross(&f);
                     out += Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
                 }
@@ -285,12 +346,8 @@ impl Hydro {
         }
         let i3 = Matrix3::identity();
         let axis = s.q * Vector3::y();
-        let (d, pi) = (drag.diameter_m, std::f64::consts::PI);
-        let half = length_m / 2.0;
-        let (kn, kt) = (
-            0.5 * water.rho * drag.cn * d * half,
-            0.5 * water.rho * drag.ct * pi * d * half,
-        );
+        let gains = drag_gains(&water, &drag, length_m);
+        let (kn, kt) = gains;
         // d(|u|·u)/du.
         let quad = |u: &Vector3<f64>| {
             let n = u.norm();
@@ -303,11 +360,7 @@ impl Hydro {
         let aa = axis * axis.transpose();
         let (mut k, mut c) = (Matrix6::zeros(), Matrix6::zeros());
         for sign in [-1.0, 1.0] {
-            let r = axis * (sign * GAUSS * length_m);
-            let v = s.v + s.w.cross(&r);
-            let vt = axis * v.dot(&axis);
-            let vn = v - vt;
-            let f = -vn * (kn * vn.norm()) - vt * (kt * vt.norm());
+            let [r, v, vn, vt, f] = gauss_drag(s, &axis, length_m, gains, sign);
             let (dn, dt) = (quad(&vn) * kn, quad(&vt) * kt);
             // f by the point's velocity, through the split along the axis.
             let by_v = -(dn * (i3 - aa) + dt * aa);
@@ -429,16 +482,12 @@ mod tests {
     /// `s` moved by `h` along variable `col` of (position, rotation exp(φ)·q,
     /// velocity, angular velocity), three each.
     fn nudged(s: &State, col: usize, h: f64) -> State {
-        let mut st = *s;
-        let mut e = Vector3::zeros();
-        e[col % 3] = h;
-        match col / 3 {
-            0 => st.x += e,
-            1 => st.q = super::super::scheme::exp_so3(&e) * st.q,
-            2 => st.v += e,
-            _ => st.w += e,
-        }
-        st
+        let (j, dx, dv) = if col < 6 {
+            (col, h, 0.0)
+        } else {
+            (col - 6, 0.0, h)
+        };
+        super::super::tangent::perturbed(s, j, dx, dv, &Matrix3::identity())
     }
 
     /// The closed-form Jacobian is the forces' own derivative: central

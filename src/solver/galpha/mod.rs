@@ -435,7 +435,7 @@ impl GenAlphaLine {
     /// `ends` then. An error names the body where it broke down and how.
     fn solve_step(&mut self, ends: &[State]) -> Result<(), Breakdown> {
         let (sc, h) = (self.scheme, self.h);
-        let bq = sc.beta * sc.da() * h * h;
+        let bq = self.dx_dvdot();
         self.select_tangent(h);
         self.set_given(ends);
         // The pseudo-acceleration a_n stands for v̇ at t_n + (α_m − α_f)·h

@@ -16,7 +16,7 @@ use crate::math::skew;
 /// `s` moved along coordinate `j` of its motion: by `dx` in position (j < 3)
 /// or rotation exp(dx·T·e)·q (j ≥ 3, T the rotation update's tangent map), and
 /// by `dv` in the matching velocity.
-fn perturbed(s: &State, j: usize, dx: f64, dv: f64, t: &Matrix3<f64>) -> State {
+pub(super) fn perturbed(s: &State, j: usize, dx: f64, dv: f64, t: &Matrix3<f64>) -> State {
     let mut p = *s;
     let e = |i: usize| Vector3::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
     if j < 3 {
@@ -149,8 +149,8 @@ impl GenAlphaLine {
                 self.tan().matrix.diag[i] = Matrix6::identity();
                 continue;
             }
-            let s = self.s1[i];
-            let iw = self.inertia(i, &s.q);
+            // The residual's iterate is this one: its world inertia.
+            let (s, iw) = (self.s1[i], self.iw[i]);
             let mut m = Matrix6::zeros();
             m.fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(Matrix3::identity() * self.bodies[i].mass_kg));
@@ -160,16 +160,11 @@ impl GenAlphaLine {
             let wd = ang(&self.vd1[i]);
             let turn = |u: &Vector3<f64>| iw * skew(u) - skew(&(iw * u));
             let turning = (turn(&wd) + skew(&s.w) * turn(&s.w)) * self.tmaps[i];
-            let (sc, h) = (self.scheme, self.h);
             m.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(iw + gyro * self.dv_dvdot() + turning * (sc.beta * sc.da() * h * h)));
+                .copy_from(&(iw + gyro * self.dv_dvdot() + turning * self.dx_dvdot()));
             if let Some((k, c)) = self.bodies[i].hydro.jacobian(&s) {
                 // Weight and the user's force are constant: the water's alone.
-                let (sc, h) = (self.scheme, self.h);
-                let mut kt = k;
-                let rot = k.fixed_view::<6, 3>(0, 3) * self.tmaps[i];
-                kt.fixed_view_mut::<6, 3>(0, 3).copy_from(&rot);
-                m -= kt * (sc.beta * sc.da() * h * h) + c * self.dv_dvdot();
+                m -= self.by_vdot(&k, &c, &self.tmaps[i]);
             } else {
                 let own = |st: &State| (self.own_force(i, st), Vector6::zeros());
                 let base = own(&s);
@@ -202,8 +197,7 @@ impl GenAlphaLine {
     /// damping on its diagonal block, and the spin's border row, column and
     /// corner. The touches are those of the residual at this iterate.
     fn assemble_wheel(&mut self, k: usize, w: &WheelTerm) {
-        let (sc, h) = (self.scheme, self.h);
-        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
         let mount = self.g_now[w.mount_slot];
         let spin = w.dof.v1;
         // The friction turns on the scale of v_s: the difference moves the
@@ -251,8 +245,7 @@ impl GenAlphaLine {
         let Some(d) = self.drum.take() else {
             return;
         };
-        let (sc, h) = (self.scheme, self.h);
-        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
         let m = self.g_now[d.mount_slot];
         let a = d.axle(&m);
         let a6 = Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z);
@@ -300,6 +293,23 @@ impl GenAlphaLine {
         self.scheme.gamma * self.scheme.da() * self.h
     }
 
+    /// ∂x/∂v̇ = β′h² with β′ = β·∂a/∂v̇ (rotations through the tangent map).
+    pub(super) fn dx_dvdot(&self) -> f64 {
+        let (sc, h) = (self.scheme, self.h);
+        sc.beta * sc.da() * h * h
+    }
+
+    /// ∂F/∂v̇ of a body's unknowns from a force's derivatives `k` by the body's
+    /// position and rotation and `c` by its velocities (6×6, as
+    /// [`super::element::JointJacobian`]'s): K·diag(I, T)·β′h² + C·γ′h, `t` the
+    /// body's tangent map.
+    fn by_vdot(&self, k: &Matrix6<f64>, c: &Matrix6<f64>, t: &Matrix3<f64>) -> Matrix6<f64> {
+        let mut kt = *k;
+        let rot = k.fixed_view::<6, 3>(0, 3) * t;
+        kt.fixed_view_mut::<6, 3>(0, 3).copy_from(&rot);
+        kt * self.dx_dvdot() + c * self.dv_dvdot()
+    }
+
     /// ∂F/∂v̇ along unknown j of a body at `s` for a force function `f` (its
     /// forces on two bodies), by one forward difference along the direction
     /// the unknown moves the state: ∂x/∂v̇ = β′h² (rotations through the
@@ -314,8 +324,7 @@ impl GenAlphaLine {
         base: &ForcePair,
         step: f64,
     ) -> ForcePair {
-        let (sc, h) = (self.scheme, self.h);
-        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
+        let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
         let fp = f(&perturbed(s, j, step, step * gv / bq, t));
         let c = |p: Vector6<f64>, b: Vector6<f64>| (p - b) * (bq / step);
         (c(fp.0, base.0), c(fp.1, base.1))
@@ -325,16 +334,8 @@ impl GenAlphaLine {
     /// the bushing's closed-form Jacobian: ∂F/∂v̇ = K·diag(I, T)·β′h² + C·γ′h
     /// (T each body's tangent map).
     fn joint_tangent(&self, k: usize) -> [Matrix6<f64>; 4] {
-        let (sc, h) = (self.scheme, self.h);
-        let (bq, gv) = (sc.beta * sc.da() * h * h, self.dv_dvdot());
         let j = self.laws[k].jacobian(&self.s1[k], &self.s1[k + 1], self.taut[k]);
-        let block = |p: usize, q: usize| {
-            let mut m = j.k[p][q];
-            let t = self.tmaps[k + q];
-            let rot = m.fixed_view::<6, 3>(0, 3) * t;
-            m.fixed_view_mut::<6, 3>(0, 3).copy_from(&rot);
-            -(m * bq + j.c[p][q] * gv)
-        };
+        let block = |p: usize, q: usize| -self.by_vdot(&j.k[p][q], &j.c[p][q], &self.tmaps[k + q]);
         let (free_a, free_b) = (self.bodies[k].free, self.bodies[k + 1].free);
         let zero = Matrix6::zeros();
         // Unknowns of the upper body (if free), then of the lower (if free); a
