@@ -301,7 +301,7 @@ impl GenAlphaLine {
 
     /// ∂F/∂v̇ of a body's unknowns from a force's derivatives `k` by the body's
     /// position and rotation and `c` by its velocities (6×6, as
-    /// [`super::element::JointJacobian`]'s): K·diag(I, T)·β′h² + C·γ′h, `t` the
+    /// the bushing's `JointJacobian`'s): K·diag(I, T)·β′h² + C·γ′h, `t` the
     /// body's tangent map.
     fn by_vdot(&self, k: &Matrix6<f64>, c: &Matrix6<f64>, t: &Matrix3<f64>) -> Matrix6<f64> {
         let mut kt = *k;
