@@ -41,10 +41,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = [
     ("bare 1000 m line, 50 segments, still", "scenes/bare/line-1000m-still.toml", None),
     ("paper 55 kN / 1000 m / level 3, ideal AHC", "scenes/paper/table5-level3-55kN-1000m-ahc-on.toml", None),
-    ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact", "scenes/contact/ss3-55kN-ahc-contact.toml", None),
+    ("55 kN / 1000 m / sea state 3, ideal AHC, sheave contact (generalized-α, no mass scaling)", "scenes/contact/ss3-55kN-ahc-contact.toml", None),
     ("the same with the drum modelled (sheave and drum contact)", "scenes/contact/ss3-55kN-ahc-drum-contact.toml", None),
-    ("sheave contact, generalized-α solve (no mass scaling)", "scenes/contact/ss3-55kN-ahc-contact.toml", "generalized-alpha"),
-    ("sheave and drum contact, generalized-α solve", "scenes/contact/ss3-55kN-ahc-drum-contact.toml", "generalized-alpha"),
+    ("sheave contact, the direct solve (backward Euler, mass-scaled)", "scenes/contact/ss3-55kN-ahc-contact.toml", "direct"),
+    ("sheave and drum contact, the direct solve", "scenes/contact/ss3-55kN-ahc-drum-contact.toml", "direct"),
 ]
 
 
@@ -127,7 +127,8 @@ def solver_counts(binaries, seconds):
     print("|---|" + "---|" * len(binaries))
     keys = ("line_solver_newton_iterations", "line_solver_factorizations")
     for name, rel, solver in SCENES:
-        if solver != "generalized-alpha":
+        # The contact scenes as bundled (the generalized-α solve).
+        if solver is not None or "scenes/contact/" not in rel:
             continue
         cells = []
         for b in binaries:

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The contact scenes' tables of docs/contact.md ("Scenes"): every scene in
-scenes/contact/ run as bundled (direct solve, dt 2 ms), at dt 1 and 5 ms, and with
-rapier's solve at dt 2 ms. Each run is one `ahcsim run` process, one at a time
+scenes/contact/ run as bundled (the generalized-α solve, dt 2 ms), at dt 1 and 5 ms,
+and with the direct solve and rapier's at dt 2 ms. Each run is one `ahcsim run` process, one at a time
 (the wall times are comparable). Prints a Markdown table.
 
 usage: contact_scenes.py AHCSIM_BINARY [SCENE_NAME ...]
@@ -17,7 +17,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CASES = [("direct", "0.002"), ("direct", "0.001"), ("direct", "0.005"), ("rapier", "0.002")]
+CASES = [("generalized-alpha", "0.002"), ("generalized-alpha", "0.001"),
+         ("generalized-alpha", "0.005"), ("direct", "0.002"), ("rapier", "0.002")]
 
 
 def run(binary, rel, solver, dt, work):

@@ -810,20 +810,21 @@ fn direct_narrow_phase_matches_parry() {
 
 /// At the top of sea state 4 (Hs 2.5 m) with the seas on the beam, no AHC, the
 /// ship rolls to 14° while the line unloads to about 40 kN as it heaves up; 30 s
-/// of seeds 1–4 (after a 5 s start-up ramp), the scene's direct solve.
+/// of seeds 1–4 (after a 5 s start-up ramp), with each solve.
 /// Statement over seeds: the worn groove (0.3·d, lip 15.3 mm) lets the rope go
 /// on at least 3 of the 4 seeds, not only near slack; the standard
 /// groove (1.5·d, lip 31.2 mm) holds it on at least 3 of 4, and on every seed
 /// the roll carries the rope past half its lip.
 /// Reference: an escape study of this sea, 12 seeds × 60 s (docs/contact.md):
-/// the worn groove let go on 12 of 12 (Wilson 95 % 0.76–1.00), the standard one
-/// on 1 of 12 (seed 7; 0.015–0.35), whose rope rose to 20–37 mm (0.64–1.18 of
-/// its lip). One seed's outcome is itself a knife-edge (seed 11 came within
-/// 0.1 mm of the standard lip, seed 9 0.4 mm past the worn one): the bounds of
+/// with the generalized-α solve the worn groove let go on 11 of 12 (Wilson 95 %
+/// 0.65–0.99; the direct solve 12 of 12), the standard one on 1 of 12 (seed 7
+/// in both; 0.015–0.35), whose rope rose to 18–35 mm (0.58–1.12 of its lip;
+/// direct 20–37 mm). One seed's outcome is itself a knife-edge (seed 9 came to
+/// 1 mm of the worn lip, 0.4 mm past it in the direct solve): the bounds of
 /// 3 of 4 let any one seed flip either way, and fail only if the escape
 /// probability leaves its measured interval (a worn groove that holds on 2 of 4,
 /// a standard one that lets go on 2 of 4). Half the lip: the smallest rise of
-/// the 12 seeds was 0.64 of it.
+/// the 12 seeds was 0.58 of it.
 /// Bug caught: a roll that does not reach the rope on the wheel (no climb), a
 /// groove depth that does not set the lip, an escape criterion that never fires
 /// or fires on a rope that stays in the groove.
@@ -843,7 +844,7 @@ fn top_of_sea_state_4(solver: Solver) {
     let rel = "scenes/contact/ss4-hs2.5-beam-55kN-no-ahc-contact.toml";
     assert_eq!(
         crate::common::scene(rel).simulation.line_solver,
-        LineSolver::Direct
+        LineSolver::GeneralizedAlpha
     );
     let base = contact_scene(rel, solver);
     assert_eq!(base.sheave.groove_depth_ratio, 1.5, "the standard groove");

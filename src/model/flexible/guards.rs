@@ -25,15 +25,19 @@ pub(super) fn solve_failed(
     solver: &dyn crate::solver::RopeSolver,
     rig: &crate::rig::Rig,
 ) -> Error {
+    let why = if body.contains(crate::solver::galpha::NEWTON_STALLED) {
+        "its Newton iterations stopped contracting at the shortest step it takes, on a \
+         contact or slack switch it cannot step through (with [contact], most often the \
+         rope over the sheave re-tensioning after slack, or riding a groove's lip: \
+         docs/contact.md, \"Not done yet\")"
+    } else {
+        "a state is not a number or a segment turned through more than the step can follow"
+    };
     Error::Numerical {
         time_s,
         body,
         quantity: format!("{} broke down", solver.name()),
-        hint: format!(
-            "a state is not a number or a segment turned through more than the step can \
-             follow: {}",
-            solver.remedy(rig)
-        ),
+        hint: format!("{why}: {}", solver.remedy(rig)),
     }
 }
 

@@ -1,6 +1,6 @@
 //! Ship and top motion: start-up ramp shocks and the ship's bounds.
 
-use crate::env::vessel::ShipMotion;
+use crate::env::vessel::{MotionStepper, ShipMotion};
 use crate::input::a_frame_points;
 use crate::input::{Scene, SeaSource, TopMotion};
 
@@ -32,7 +32,19 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     // and without the ramp.
     let b = a_frame_points(&s.a_frame).1;
     let full = motion.clone().with_ramp(0.0);
-    let accel = |t: f64, ramped: bool| -> f64 {
+    // The motion's own peak over the run, or over 10 minutes of a sea for a shorter
+    // run (a short run need not show the sea's character); the ramp's at each step.
+    // Both at even times: the ship's harmonics turned by a phasor per sample
+    // (`MotionStepper`), not a sin_cos each.
+    let window = match (&s.bare_line, s.sea.source) {
+        (None, SeaSource::Spectrum) => duration.max(600.0),
+        _ => duration,
+    };
+    let n = ((window / 0.05).ceil() as usize).min(200_000);
+    let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
+    let mut full_steps = MotionStepper::new(window / n as f64);
+    let mut ramped_steps = MotionStepper::new(ramp.min(duration) / m as f64);
+    let mut accel = |t: f64, ramped: bool| -> f64 {
         match &s.bare_line {
             Some(l) => {
                 let w = std::f64::consts::TAU / l.period_s;
@@ -46,23 +58,15 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
                 let gdd = (6.0 - 12.0 * u) / (ramp * ramp);
                 a * (gdd * x.sin() + 2.0 * gd * w * x.cos() - g * w * w * x.sin())
             }
-            None if ramped => motion.state(t).point(&b).a.z,
-            None => full.state(t).point(&b).a.z,
+            None if ramped => motion.state_stepped(&mut ramped_steps, t).point(&b).a.z,
+            None => full.state_stepped(&mut full_steps, t).point(&b).a.z,
         }
     };
-    // The motion's own peak over the run, or over 10 minutes of a sea for a shorter
-    // run (a short run need not show the sea's character).
-    let window = match (&s.bare_line, s.sea.source) {
-        (None, SeaSource::Spectrum) => duration.max(600.0),
-        _ => duration,
-    };
     let mut peak = 0.0f64;
-    let n = ((window / 0.05).ceil() as usize).min(200_000);
     for i in 0..=n {
         peak = peak.max(accel(window * i as f64 / n as f64, false).abs());
     }
     let mut worst = (0.0f64, 0.0);
-    let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
     for i in 0..=m {
         let t = ramp.min(duration) * i as f64 / m as f64;
         let a = accel(t, true).abs();
@@ -97,9 +101,10 @@ pub(super) fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let dt = s.simulation.output_interval_s.min(0.05);
     let n = ((s.simulation.duration_s / dt).ceil() as usize).min(2_000_000);
     let (mut angle, mut heave, mut accel) = ((0.0f64, 0.0, ""), (0.0f64, 0.0), (0.0f64, 0.0));
+    let mut steps = MotionStepper::new(dt);
     for i in 0..=n {
         let t = (i as f64 * dt).min(s.simulation.duration_s);
-        let st = motion.state(t);
+        let st = motion.state_stepped(&mut steps, t);
         for (x, name) in [(st.pitch[0], "pitch"), (st.roll[0], "roll")] {
             if x.abs() > angle.0 {
                 angle = (x.abs(), t, name);

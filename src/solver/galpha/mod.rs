@@ -52,6 +52,9 @@ use wheel::WheelTerm;
 
 /// Newton iterations of a step before it is given up.
 const MAX_ITERATIONS: usize = 60;
+/// How a step whose Newton iterations ran out is reported (the diagnostics
+/// name its likely cause from it).
+pub(crate) const NEWTON_STALLED: &str = "Newton did not converge";
 /// After this many iterations the active set is frozen (a joint hovering at
 /// its rest length cannot make the loop cycle).
 const FREEZE_ACTIVE_SET: usize = 12;
@@ -582,8 +585,7 @@ impl GenAlphaLine {
         Err(Breakdown::at(
             Part::Line,
             format!(
-                "Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
-                 {last:.1e} m"
+                "{NEWTON_STALLED} in {MAX_ITERATIONS} iterations: last correction {last:.1e} m"
             ),
         ))
     }

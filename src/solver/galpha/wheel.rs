@@ -348,7 +348,7 @@ impl WheelTerm {
         let v = slip_velocity(s, m, c, a, spin, &t.p);
         let vn = v.dot(&t.n);
         let normal =
-            (law.stiffness * law.powers(t.depth_m).0 - law.damping_at(t.depth_m) * vn).max(0.0);
+            smooth_max0(law.stiffness * law.powers(t.depth_m).0 - law.damping_at(t.depth_m) * vn);
         let vt = v - t.n * vn;
         // Smooth for Newton: viscous below v_s, Coulomb above (within
         // ½·(v_s/|v_t|)² of μN; 2·10⁻⁴ at 50 mm/s of sliding).
@@ -419,7 +419,9 @@ impl WheelTerm {
             self.touches(st, half, &c, &a, |t| {
                 let f = self.pressure(st, m, &c, &a, spin, &t, law);
                 let normal = f.dot(&t.n);
-                if normal <= 0.0 {
+                // Pressing: beyond the clamp's smoothing (a capsule leaving
+                // fast keeps a fraction of a newton).
+                if normal <= CLAMP_N {
                     return;
                 }
                 if pressed.is_none() {
@@ -450,4 +452,14 @@ impl WheelTerm {
         self.report = rep;
         (self.angles, self.pressing) = (angles, pressing);
     }
+}
+
+/// The width of the contact's smoothed clamp (N): about 10⁻⁴ of a 0.1 m
+/// segment's share of the wrap force at the baseline's tension.
+const CLAMP_N: f64 = 1.0;
+
+/// max(f, 0) smoothed over [`CLAMP_N`]: (f + √(f² + CLAMP_N²))/2, so that the
+/// residual is differentiable where a contact's damping outweighs its spring.
+fn smooth_max0(f: f64) -> f64 {
+    0.5 * (f + (f * f + CLAMP_N * CLAMP_N).sqrt())
 }

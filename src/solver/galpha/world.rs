@@ -200,9 +200,16 @@ impl RopeSolver for GenAlphaLine {
     }
 
     fn remedy(&self, _rig: &Rig) -> String {
-        "reduce simulation.dt_s; check the load, the wire and the segment plan \
-         (rope.segments) for values far from a LARS"
-            .into()
+        let base = "reduce simulation.dt_s; check the load, the wire and the segment plan \
+                    (rope.segments) for values far from a LARS";
+        if self.wheels.is_empty() {
+            base.into()
+        } else {
+            format!(
+                "{base}; with [contact], line_solver = \"direct\" steps the same chain by \
+                 backward Euler (first order, the rope over the sheave mass-scaled)"
+            )
+        }
     }
 
     fn exact(&self) -> bool {
