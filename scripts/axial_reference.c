@@ -18,8 +18,13 @@
  * ramp (none if ramp = 0); exact static start; segments of SEG m (default 20),
  * d = 32 mm, rho = 1025, g = 9.81.
  *
+ * PRE (optional, default 1): the amplitude is PRE·A until t = 40 s and comes down
+ * to A over the next 10 s (a smoothstep): a start on another branch of a
+ * response that has more than one (0.5 m / 1.5 s with PRE 1.2 stays on the high
+ * one that 0.6 m reaches: docs/moordyn-crosscheck.md).
+ *
  * build: cc -O2 -o axial_reference scripts/axial_reference.c -lm
- * usage: axial_reference MODE L m' EA C_t c M V C_A C_DS A T RAMP DURATION DT [SEG]
+ * usage: axial_reference MODE L m' EA C_t c M V C_A C_DS A T RAMP DURATION DT [SEG [PRE]]
  *   e.g. H5: axial_reference 1 2500 4.0 1.1259e8 0.008 1061.2 6500 3.375 1 7.07 1.2 3.0 10 120 1e-4
  *   (c: the dashpot of an SEG-long joint, BA/SEG)
  * prints every 2 ms: t (s), top tension (N: the line's force on the top point,
@@ -32,7 +37,7 @@
 #include <stdlib.h>
 
 static int nm; /* masses below the prescribed top */
-static double amp, period, ramp, c, *cj, *m, *w, *k, *rest, *drag;
+static double amp, period, ramp, pre = 1, c, *cj, *m, *w, *k, *rest, *drag;
 
 static void top(double t, double *z, double *v) {
   double g = 1, gd = 0, om = 2 * M_PI / period;
@@ -41,8 +46,17 @@ static void top(double t, double *z, double *v) {
     g = 3 * u * u - 2 * u * u * u;
     gd = (6 * u - 6 * u * u) / ramp;
   }
-  *z = amp * g * sin(om * t);
-  *v = amp * (gd * sin(om * t) + g * om * cos(om * t));
+  /* The amplitude's factor f: PRE until 40 s, a smoothstep down to 1 by 50 s. */
+  double f = pre, fd = 0;
+  if (t >= 50) {
+    f = 1;
+  } else if (t > 40) {
+    double u = (t - 40) / 10;
+    f = pre + (1 - pre) * (3 * u * u - 2 * u * u * u);
+    fd = (1 - pre) * (6 * u - 6 * u * u) / 10;
+  }
+  *z = amp * f * g * sin(om * t);
+  *v = amp * (f * (gd * sin(om * t) + g * om * cos(om * t)) + fd * g * sin(om * t));
 }
 
 /* Tension of spring j (between mass j-1, or the top, and mass j); x is depth. */
@@ -65,8 +79,8 @@ static void deriv(double t, const double *x, const double *v, double *dx, double
 }
 
 int main(int argc, char **argv) {
-  if (argc != 16 && argc != 17) {
-    fprintf(stderr, "usage: %s MODE L mu EA Ct c M V Ca CdS A T RAMP DURATION DT [SEG]\n", argv[0]);
+  if (argc < 16 || argc > 18) {
+    fprintf(stderr, "usage: %s MODE L mu EA Ct c M V Ca CdS A T RAMP DURATION DT [SEG [PRE]]\n", argv[0]);
     return 2;
   }
   int mode = atoi(argv[1]);
@@ -79,6 +93,7 @@ int main(int argc, char **argv) {
   double dur = atof(argv[14]), dt = atof(argv[15]);
   const double rho = 1025, g = 9.81, d = 0.032;
   double seg = argc > 16 ? atof(argv[16]) : 20.0;
+  pre = argc > 17 ? atof(argv[17]) : 1.0;
   int n = (int)lround(L / seg);
   double l = L / n, wr = (mu - rho * M_PI * d * d / 4) * g, wl = (M - rho * V) * g;
   double tdrag = 0.5 * rho * ct * M_PI * d, ma = M + ca * rho * V;

@@ -577,11 +577,13 @@ FIRST_ORDER = ("taut near the resonance; the minimum high and the heave range lo
 AXIAL_SLACK = ("slack; fails as well with no lateral seed (run by hand with "
                "lateral_amplitude_m = 0): first-order backward Euler in the snaps")
 # Measured by hand (the notes).
-GA_LATERAL = ("slack, seeded: the lateral response, which the segments set in both codes; "
-              "refined, they agree (by hand, both with the wire's EI: within 2.6 / 0.0 / 3.7 % "
-              "at 5 m and 2.1 / 0.0 / 0.5 % at 1.25 m segments; MoorDyn's max 199.3 kN at "
-              "20 m, 231.1 at 1.25 m, ahcsim's 228.4 and 235.8), but ahcsim is off at 2 and "
-              "2.5 m (max +65 % at 2 m, converged in its step; the last section)")
+GA_LATERAL = ("slack, seeded, and bistable: the purely axial problem has a high branch "
+              "beside the low one from rest (1-D references started on it: 377–409 kN, heave "
+              "range 5.9–8.2 m, against 206–215 kN, 2.1–2.3 m), and the codes' 3-D runs can "
+              "land on either; refined, both land low and agree (by hand: within 2.6 / 0.0 / "
+              "3.7 % at 5 m and 2.1 / 0.0 / 0.5 % at 1.25 m segments; MoorDyn's max 199.3 kN at "
+              "20 m and 231.1 at 1.25 m, ahcsim's 228.4 and 235.8), ahcsim high at 1.75, 2 and "
+              "2.5 m; the last section)")
 GA_VIOLENT = ("slack with violent snaps (the top at 2.6 g), seeded: chaotic in both codes, "
               "at 5 m segments each code's heave range moves by 11-16 % with its own step; with no "
               "seed (a plane motion) at dt 0.5 ms it agrees within 0.6 % (by hand, the last "
@@ -591,9 +593,10 @@ GA_SLACK_20MS = ("slack at dt 20 ms: a snap's wave crosses a 20 m segment in 3.8
                  "halves down to 2.5 ms, and where Newton fails down to 1/64; the run "
                  "completes); the public case passes at the same dt with the step chosen to a tolerance (its rows)")
 EXPECTED_FAIL = {
-    ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance; cause not shown: "
-    "rapier's slack dashpot is a velocity motor solved per substep, not checked to damp "
-    "as MoorDyn's does",
+    ("rapier", "0.5 m / 1.5 s"): "slack 22 % below the axial resonance, and bistable: "
+    "rapier's joints land on the high branch of the axial response (the 1-D references "
+    "started on it: 377–409 kN, heave range 5.9–8.2 m; the last section), MoorDyn on the "
+    "low one",
     ("rapier", "1.5 m / 1.5 s"): "violent slack and snap (the top's acceleration 2.6 g); "
     "cause not shown",
     ("direct-2ms", "1.5 m / 3.0 s"): BE_SNAP,
@@ -608,9 +611,9 @@ EXPECTED_FAIL = {
     "the step (first-order backward Euler; the step sweep in the notes)",
     # Since the lateral seed (it passed without one).
     ("direct-2ms", "0.5 m / 1.5 s"): "slack; passes with no lateral seed (run by hand). Seeded, "
-    "the line's lateral motion grows to a similar size in both codes (the load's offset in the "
-    "table) and the direct solver's peak and heave range come out high: the lateral motion "
-    "changes the axial response differently in the two codes; cause not shown",
+    "the direct solver lands on the high branch of this bistable case (the 1-D references "
+    "started on it: 377–409 kN, heave range 5.9–8.2 m; the last section), MoorDyn on the "
+    "low one",
     # The held-out set.
     ("direct-20ms", "H1"): FIRST_ORDER,
     ("direct-20ms", "H2"): FIRST_ORDER,
@@ -1228,8 +1231,8 @@ def notes(md, half, ahc, kinds, refs):
         "0.05 ms; ahcsim's 580.6 kN and 16.13 m at dt 1 ms, 608.2 kN and 13.60 m at 0.5 ms "
         "(mean 86.2 and 88.5 kN against MoorDyn's 89.0 and 85.9): chaotic at that "
         "resolution. "
-        "0.5 m / 1.5 s, seeded: the line's lateral response, which the segment length sets "
-        "in both codes. The load's lateral offset is "
+        "0.5 m / 1.5 s, seeded: bistable (below), and at 20 m segments MoorDyn far from its "
+        "own refined answer. The load's lateral offset is "
         f"{1e3 * md['0.5 m / 1.5 s']['lateral']:.0f} mm in MoorDyn and "
         + (f"{1e3 * ga[2]['0.5 m / 1.5 s']['lateral']:.0f}" if ga[2]['0.5 m / 1.5 s'] else "—")
         + " mm in ahcsim. By hand (`scripts/crosscheck_by_hand.py BINARY \"0.5 m / 1.5 s\" "
@@ -1240,25 +1243,28 @@ def notes(md, half, ahc, kinds, refs):
         "2.722): within the issue's slack tolerances there (+2.6 %, mean +0.0 %, +3.7 %); "
         "2.5 m 234.5 / 2.669 and 304.7 / 4.634 (0.05 ms, 1 ms; MoorDyn at 0.025 ms 231.7 / "
         "2.661; ahcsim 309.9 / 4.734 at 0.5 ms and 306.3 / 4.679 at 0.25 ms with a build "
-        "of stop 29 before its stopping rule's change, and 366.8 / 5.139 at 1 ms with this "
-        "version); 1.25 m (stop 30) 231.1 / 2.683 and 235.8 / 2.669 (dtM 0.01 ms, dt 1 ms; "
-        "+2.1 %, mean −0.0 %, −0.5 %; the load's lateral offset 592 and 199 mm). MoorDyn's "
-        "figures move steadily towards about 231 kN and are converged in its step at 2.5 m; "
-        "ahcsim's reach them at 5 m and 1.25 m, and at 3 m (236.1 / 2.734, dt 1 ms). Between, "
-        "at 2 m (stop 30, this version) MoorDyn gives 229.9 / 2.598 (dtM 0.02 ms) and ahcsim "
-        "379.8 / 7.76 at dt 1 ms, 374.3 / 7.77 at 0.5 ms, 376.6 / 7.77 at 0.25 ms: converged "
-        "in its step, and the same with ρ∞ = 0.5 (372.7 / 7.76), with a tenth of the shear "
-        "modulus (378.1 / 7.75), with 20 times the joints' rotational dashpot (377.1 / 7.90), "
-        "and without the dashpot in slack (372.2 / 8.37, the load's lateral offset then "
-        "0.18 m against 1.29 m). The purely axial 1-D references give 215.2 / 2.264 at 2, 2.5 "
-        "and 5 m; ahcsim with no lateral seed at 2 m 381.5 / 6.34, the load's lateral offset "
-        "0.0 mm, where the references are the whole answer, and on the taut 0.5 m / 3 s case "
-        "at 2 m it equals them (137.9 / 37.53 / 87.22 kN, 1.786 m, as at 20 m). So in slack "
-        "spells at 2–2.5 m segments ahcsim's chain itself answers wrongly (its load heaves "
-        "three times as far, with little or none of it lateral at the load): a defect of "
-        "ahcsim's slack joints, its cause not yet found (the next thing to look at: the "
-        "slack joint's capsules overlap along the upper body's axis, and its shear and "
-        "bending springs then act about the overlapped anchors). With no bending stiffness MoorDyn's line has no resolved answer: at "
+        "of stop 29 before its stopping rule's change, and 366.8 / 5.139 at 1 ms with stop 29's "
+        "and stop 30's); 1.25 m (stop 30) 231.1 / 2.683 and 235.8 / 2.669 (dtM 0.01 ms, dt 1 ms; "
+        "+2.1 %, mean −0.0 %, −0.5 %; the load's lateral offset 592 and 199 mm); 2 m 229.9 / "
+        "2.598 and 379.8 / 7.76 (dtM 0.02 ms, dt 1 ms). ahcsim alone at dt 1 ms (stop 30): "
+        "1.5 m 239.2 / 2.680, 1.75 m 399.7 / 7.19, 2.25 m 233.4 / 2.639, 3 m 236.1 / 2.734, "
+        "4 m 235.8 / 2.720; at 2 m 374.3 / 7.77 at 0.5 ms and 376.6 / 7.77 at 0.25 ms, the "
+        "same with ρ∞ = 0.5, a tenth of the shear modulus, 20 times the rotational dashpot, "
+        "without the dashpot in slack (372.2 / 8.37, the load's lateral offset 0.18 m) and "
+        "with no lateral seed (381.5 / 6.34, the load not moving sideways). Not scattered "
+        "round one answer but two: the 0.5 m / 1.5 s case is bistable. The purely axial 1-D "
+        "references (`scripts/axial_reference.c`) from rest give 215.2 / 2.264 at 2, 2.5 "
+        "and 5 m (206 / 2.07 over 49.5–90 s of a 90 s run); at A = 0.6 m they jump to 451 kN "
+        "/ 8.48 m; driven at 0.6 m until 40 s and brought down to 0.5 m by 50 s (its last "
+        "argument PRE = 1.2) they stay on that high branch, 377.2 / 5.90 (ahcsim's "
+        "discretization) and 407.5 / 8.09 (MoorDyn's) at 20 m, 407.3 / 8.16 and 408.8 / 8.07 "
+        "at 2 m, over 100–150 s. ahcsim at 1.75–2.5 m (and rapier's joints at 20 m, 384 / "
+        "5.97 in the table) lands on the high branch, MoorDyn and the references from rest on "
+        "the low one; which one a 3-D run reaches depends on its transient, not on an error "
+        "of either code that this shows. The taut 0.5 m / 3 s case at 2 m equals the "
+        "references (137.9 / 37.53 / 87.22 kN, 1.786 m). What is left: a gate that names the "
+        "branch (or a case away from the jump). "
+        "With no bending stiffness MoorDyn's line has no resolved answer: at "
         "5 m 375 / 8.38 (dtM 0.1 ms) and 402 / 7.99 (0.05 ms). With no lateral seed at 5 m, "
         "MoorDyn (215.0 / 2.264) agrees with the 1-D references (215.2 / 2.264 in both "
         "discretizations at 20, 10 and 5 m, RK4 at 0.02 ms); ahcsim does not (230.5 / 2.616 "
