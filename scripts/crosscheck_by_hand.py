@@ -19,6 +19,11 @@ usage: crosscheck_by_hand.py AHCSIM_BINARY CASE [options]
   --tol M     ahcsim's simulation.step_tolerance_m (default none: every step dt)
   --out S     ahcsim's output interval (default its dt)
   --keep DIR  copy ahcsim's run (timeseries.csv, summary.json) to DIR (new)
+  --set 'OLD=>NEW'  replace OLD by NEW in ahcsim's scene (repeatable; \n a new
+              line), e.g. 'in_slack = true=>in_slack = false',
+              'shear_n_s_m = 1000.0=>shear_n_s_m = 0.0',
+              '{solver}=>{solver}\nrho_infinity = 0.5'
+  --ahcsim-only  skip MoorDyn (its columns then read —)
 e.g. crosscheck_by_hand.py $CARGO_TARGET_DIR/release/ahcsim "1.5 m / 1.5 s" --lateral 0 --dt 0.0005
 """
 import argparse
@@ -46,6 +51,8 @@ ap.add_argument("--sway", type=float, default=0.3)
 ap.add_argument("--tol", type=float, default=None)
 ap.add_argument("--out", type=float, default=None)
 ap.add_argument("--keep", default=None)
+ap.add_argument("--set", action="append", default=[])
+ap.add_argument("--ahcsim-only", action="store_true")
 a = ap.parse_args()
 
 if a.case == "sway":
@@ -64,17 +71,26 @@ xc.SOLVER["by-hand"] = ("by-hand", "by hand", a.dt, "generalized-alpha", [])
 if a.tol is not None:
     xc.SOLVER_EXTRA["by-hand"] = f"\nstep_tolerance_m = {a.tol!r}"
 
+for edit in a.set:
+    old, new = edit.replace("\\n", "\n").split("=>")
+    if old not in xc.SCENE:
+        sys.exit(f"--set: {old!r} is not in ahcsim's scene")
+    xc.SCENE = xc.SCENE.replace(old, new)
+
 a.dtm = a.dtm or case.dtm
-md = xc.moordyn_run(case.key, a.dtm)[0]
+nan = float("nan")
+md = (dict.fromkeys(("max", "min", "mean", "range", "lateral"), nan) if a.ahcsim_only
+      else xc.moordyn_run(case.key, a.dtm)[0])
 ah, why, wall, cpu = xc.ahcsim_run(a.binary, "by-hand", case.key)
 if ah is None:
     sys.exit(f"ahcsim: {why}")
 print(f"{case.key}: MoorDyn (dtM {a.dtm * 1e3:g} ms) / ahcsim (dt {a.dt * 1e3:g} ms), "
       f"segments {a.seg:g} m, seed {a.lateral * 1e3:g} mm" + (", top-hung" if a.top_hung else "")
-      + (f", tolerance {a.tol:g} m" if a.tol is not None else "") + f"; ahcsim {cpu:.1f} s CPU")
+      + (f", tolerance {a.tol:g} m" if a.tol is not None else "")
+      + "".join(f", set {e!r}" for e in a.set) + f"; ahcsim {cpu:.1f} s CPU")
 for f, scale, unit in (("max", 1e3, "kN"), ("min", 1e3, "kN"), ("mean", 1e3, "kN"),
                        ("range", 1.0, "m"), ("lateral", 1e-3, "mm")):
-    rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] else ""
+    rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] and md[f] == md[f] else ""
     print(f"  {f:8s} {md[f] / scale:10.4g} / {ah[f] / scale:10.4g} {unit}{rel}")
 for k, v in sorted(ah["solver"].items()):
     print(f"  {k} {v:g}")

@@ -294,6 +294,22 @@ impl ShipMotion {
         self.ramped(ShipState { heave, pitch, roll }, t)
     }
 
+    /// The states at t = i·h for i = 0 … n, each t no later than `end` (s): even
+    /// samples, the harmonics turned by a phasor each ([`MotionStepper`]), a
+    /// clipped last one exact.
+    pub fn sampled(
+        &self,
+        h: f64,
+        n: usize,
+        end: f64,
+    ) -> impl Iterator<Item = (f64, ShipState)> + '_ {
+        let mut stepper = MotionStepper::new(h);
+        (0..=n).map(move |i| {
+            let t = (i as f64 * h).min(end);
+            (t, self.state_stepped(&mut stepper, t))
+        })
+    }
+
     /// Wave elevation at O (for a record: its heave column).
     pub fn wave_elevation(&self, t: f64) -> f64 {
         match &self.source {

@@ -22,6 +22,11 @@ pub trait RopeSolver {
     fn name(&self) -> &'static str;
     /// The settings to change when this solver fails on `rig`.
     fn remedy(&self, rig: &Rig) -> String;
+    /// After [`RopeSolver::step`] failed: the likely cause, where the solver
+    /// knows one (None: a state it cannot use, the diagnostics' default).
+    fn likely_cause(&self) -> Option<String> {
+        None
+    }
     /// Whether each step is solved exactly (no iterations that may not converge).
     fn exact(&self) -> bool;
     /// Before a step's forces are applied: what the solver must set up first (the

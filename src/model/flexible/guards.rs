@@ -25,14 +25,9 @@ pub(super) fn solve_failed(
     solver: &dyn crate::solver::RopeSolver,
     rig: &crate::rig::Rig,
 ) -> Error {
-    let why = if body.contains(crate::solver::galpha::NEWTON_STALLED) {
-        "its Newton iterations stopped contracting at the shortest step it takes, on a \
-         contact or slack switch it cannot step through (with [contact], most often the \
-         rope over the sheave re-tensioning after slack, or riding a groove's lip: \
-         docs/contact.md, \"Not done yet\")"
-    } else {
-        "a state is not a number or a segment turned through more than the step can follow"
-    };
+    let why = solver.likely_cause().unwrap_or_else(|| {
+        "a state is not a number or a segment turned through more than the step can follow".into()
+    });
     Error::Numerical {
         time_s,
         body,

@@ -183,11 +183,8 @@ pub(super) fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let dt = s.simulation.output_interval_s.min(0.05);
     let n = (s.simulation.duration_s / dt).ceil() as usize;
     let (mut lo, mut hi) = ((0.0, 0.0), (0.0, 0.0));
-    // Even samples: the harmonics turned by a phasor each (`MotionStepper`).
-    let mut steps = crate::env::vessel::MotionStepper::new(dt);
-    for i in 0..=n {
-        let t = (i as f64 * dt).min(s.simulation.duration_s);
-        let z = motion.state_stepped(&mut steps, t).point(&b).p.z - rest;
+    for (t, st) in motion.sampled(dt, n, s.simulation.duration_s) {
+        let z = st.point(&b).p.z - rest;
         if z > hi.0 {
             hi = (z, t);
         }

@@ -1,6 +1,6 @@
 //! Ship and top motion: start-up ramp shocks and the ship's bounds.
 
-use crate::env::vessel::{MotionStepper, ShipMotion};
+use crate::env::vessel::ShipMotion;
 use crate::input::a_frame_points;
 use crate::input::{Scene, SeaSource, TopMotion};
 
@@ -28,52 +28,46 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
         return;
     }
     let duration = s.simulation.duration_s;
-    // Vertical acceleration of the driven point (B, or the bare line's top), with
-    // and without the ramp.
     let b = a_frame_points(&s.a_frame).1;
     let full = motion.clone().with_ramp(0.0);
+    // The vertical acceleration of the driven point (B, or the bare line's top)
+    // at t = 0, h, … k·h, with or without the ramp.
+    let accel = |ramped: bool, h: f64, k: usize| -> Vec<(f64, f64)> {
+        match &s.bare_line {
+            Some(l) => (0..=k)
+                .map(|i| {
+                    let t = i as f64 * h;
+                    (
+                        t,
+                        sinusoid_accel(l.amplitude_m, l.period_s, ramped.then_some(ramp), t),
+                    )
+                })
+                .collect(),
+            None => {
+                let m = if ramped { motion } else { &full };
+                m.sampled(h, k, f64::INFINITY)
+                    .map(|(t, st)| (t, st.point(&b).a.z))
+                    .collect()
+            }
+        }
+    };
     // The motion's own peak over the run, or over 10 minutes of a sea for a shorter
     // run (a short run need not show the sea's character); the ramp's at each step.
-    // Both at even times: the ship's harmonics turned by a phasor per sample
-    // (`MotionStepper`), not a sin_cos each.
     let window = match (&s.bare_line, s.sea.source) {
         (None, SeaSource::Spectrum) => duration.max(600.0),
         _ => duration,
     };
     let n = ((window / 0.05).ceil() as usize).min(200_000);
+    let peak = accel(false, window / n as f64, n)
+        .iter()
+        .fold(0.0f64, |m, &(_, a)| m.max(a.abs()));
     let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
-    let mut full_steps = MotionStepper::new(window / n as f64);
-    let mut ramped_steps = MotionStepper::new(ramp.min(duration) / m as f64);
-    let mut accel = |t: f64, ramped: bool| -> f64 {
-        match &s.bare_line {
-            Some(l) => {
-                let w = std::f64::consts::TAU / l.period_s;
-                let (a, x) = (l.amplitude_m, w * t);
-                if !ramped || t >= ramp {
-                    return -a * w * w * x.sin();
-                }
-                let u = t / ramp;
-                let g = 3.0 * u * u - 2.0 * u * u * u;
-                let gd = (6.0 * u - 6.0 * u * u) / ramp;
-                let gdd = (6.0 - 12.0 * u) / (ramp * ramp);
-                a * (gdd * x.sin() + 2.0 * gd * w * x.cos() - g * w * w * x.sin())
-            }
-            None if ramped => motion.state_stepped(&mut ramped_steps, t).point(&b).a.z,
-            None => full.state_stepped(&mut full_steps, t).point(&b).a.z,
-        }
-    };
-    let mut peak = 0.0f64;
-    for i in 0..=n {
-        peak = peak.max(accel(window * i as f64 / n as f64, false).abs());
-    }
-    let mut worst = (0.0f64, 0.0);
-    for i in 0..=m {
-        let t = ramp.min(duration) * i as f64 / m as f64;
-        let a = accel(t, true).abs();
-        if a > worst.0 {
-            worst = (a, t);
-        }
-    }
+    let worst = accel(true, ramp.min(duration) / m as f64, m)
+        .into_iter()
+        .fold(
+            (0.0f64, 0.0),
+            |w, (t, a)| if a.abs() > w.0 { (a.abs(), t) } else { w },
+        );
     let limit = RAMP_SHOCK_FACTOR * peak.max(MIN_SHOCK_M_S2);
     if worst.0 > limit {
         p.push((
@@ -89,6 +83,24 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     }
 }
 
+/// The vertical acceleration at `t` of a top heaving `amplitude` m at
+/// `period` s, grown over `ramp` s by the smoothstep 3u² − 2u³ (none: at full
+/// amplitude from t = 0).
+fn sinusoid_accel(amplitude: f64, period: f64, ramp: Option<f64>, t: f64) -> f64 {
+    let w = std::f64::consts::TAU / period;
+    let x = w * t;
+    match ramp {
+        Some(r) if t < r => {
+            let u = t / r;
+            let g = 3.0 * u * u - 2.0 * u * u * u;
+            let gd = (6.0 * u - 6.0 * u * u) / r;
+            let gdd = (6.0 - 12.0 * u) / (r * r);
+            amplitude * (gdd * x.sin() + 2.0 * gd * w * x.cos() - g * w * w * x.sin())
+        }
+        _ => -amplitude * w * w * x.sin(),
+    }
+}
+
 /// The most the ship may accelerate the A-frame tip B (2 g): no ship moves
 /// harder.
 pub const MAX_SHIP_ACCEL_M_S2: f64 = 2.0 * 9.81;
@@ -101,10 +113,7 @@ pub(super) fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let dt = s.simulation.output_interval_s.min(0.05);
     let n = ((s.simulation.duration_s / dt).ceil() as usize).min(2_000_000);
     let (mut angle, mut heave, mut accel) = ((0.0f64, 0.0, ""), (0.0f64, 0.0), (0.0f64, 0.0));
-    let mut steps = MotionStepper::new(dt);
-    for i in 0..=n {
-        let t = (i as f64 * dt).min(s.simulation.duration_s);
-        let st = motion.state_stepped(&mut steps, t);
+    for (t, st) in motion.sampled(dt, n, s.simulation.duration_s) {
         for (x, name) in [(st.pitch[0], "pitch"), (st.roll[0], "roll")] {
             if x.abs() > angle.0 {
                 angle = (x.abs(), t, name);

@@ -154,6 +154,7 @@ impl GenAlphaLine {
             rate: 0.0,
             tmaps: vec![Matrix3::identity(); n],
             iw: vec![Matrix3::zeros(); n],
+            stalled: false,
             event_step_s: if omega_max > 0.0 {
                 2.0 / omega_max
             } else {

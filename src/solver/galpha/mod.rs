@@ -52,9 +52,6 @@ use wheel::WheelTerm;
 
 /// Newton iterations of a step before it is given up.
 const MAX_ITERATIONS: usize = 60;
-/// How a step whose Newton iterations ran out is reported (the diagnostics
-/// name its likely cause from it).
-pub(crate) const NEWTON_STALLED: &str = "Newton did not converge";
 /// After this many iterations the active set is frozen (a joint hovering at
 /// its rest length cannot make the loop cycle).
 const FREEZE_ACTIVE_SET: usize = 12;
@@ -185,6 +182,8 @@ pub struct GenAlphaLine {
     tmaps: Vec<Matrix3<f64>>,
     /// Each body's world inertia at the last residual's iterate (kg·m²).
     iw: Vec<Matrix3<f64>>,
+    /// Whether the last step that broke down did so with Newton stalled.
+    stalled: bool,
 }
 
 /// What the solve did over a run.
@@ -222,6 +221,9 @@ pub struct Breakdown {
     pub part: Part,
     /// How, with the step's halvings.
     pub detail: String,
+    /// Newton ran out of iterations without diverging (its corrections stopped
+    /// contracting), rather than meeting a state it cannot use.
+    pub stalled: bool,
 }
 
 impl Breakdown {
@@ -229,6 +231,7 @@ impl Breakdown {
         Breakdown {
             part,
             detail: format!(" ({what})"),
+            stalled: false,
         }
     }
 }
@@ -582,11 +585,15 @@ impl GenAlphaLine {
             fresh = false;
             same_map = !changed;
         }
-        Err(Breakdown::at(
-            Part::Line,
-            format!(
-                "{NEWTON_STALLED} in {MAX_ITERATIONS} iterations: last correction {last:.1e} m"
-            ),
-        ))
+        Err(Breakdown {
+            stalled: true,
+            ..Breakdown::at(
+                Part::Line,
+                format!(
+                    "Newton did not converge in {MAX_ITERATIONS} iterations: last correction \
+                     {last:.1e} m"
+                ),
+            )
+        })
     }
 }

@@ -419,4 +419,26 @@ mod tests {
             assert!(na < nb, "after {warm} steps: {na} iterations against {nb}");
         }
     }
+
+    /// A step whose Newton iterations cannot reach their tolerance (here 0) is
+    /// reported as stalled, and the solver then names that as the likely
+    /// cause; a state that is not a number is not a stall.
+    #[test]
+    fn a_stalled_newton_is_reported_as_such() {
+        use crate::solver::RopeSolver;
+        let (mut sim, mut line) = kicked_line();
+        line.newton_tol = 0.0;
+        let e = line.step(&mut sim.rig, &mut []).unwrap_err();
+        assert!(e.contains("Newton did not converge"), "{e}");
+        let cause = line.likely_cause().expect("a cause");
+        assert!(cause.contains("stopped contracting"), "{cause}");
+
+        let (mut sim, mut line) = kicked_line();
+        let body = sim.rig.segments[3].body;
+        sim.rig.world.bodies[body]
+            .set_linvel(rapier3d_f64::math::Vector::new(f64::NAN, 0.0, 0.0), true);
+        let e = line.step(&mut sim.rig, &mut []).unwrap_err();
+        assert!(e.contains("not a number"), "{e}");
+        assert_eq!(line.likely_cause(), None);
+    }
 }

@@ -212,6 +212,21 @@ impl RopeSolver for GenAlphaLine {
         }
     }
 
+    fn likely_cause(&self) -> Option<String> {
+        self.stalled.then(|| {
+            let contact = if self.wheels.is_empty() {
+                ""
+            } else {
+                " (with [contact], most often the rope over the sheave re-tensioning after \
+                 slack, or riding a groove's lip: docs/contact.md, \"Not done yet\")"
+            };
+            format!(
+                "its Newton iterations stopped contracting at the shortest step it takes, on a \
+                 contact or slack switch it cannot step through{contact}"
+            )
+        })
+    }
+
     fn exact(&self) -> bool {
         true
     }
@@ -224,7 +239,10 @@ impl RopeSolver for GenAlphaLine {
 
     fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String> {
         self.step_world(&mut rig.world, rig.top_velocity.map(v3))
-            .map_err(|e| self.named(rig, e))?;
+            .map_err(|e| {
+                self.stalled = e.stalled;
+                self.named(rig, e)
+            })?;
         let n_above = above.len();
         for (k, jt) in above.iter_mut().chain(rig.joints.iter_mut()).enumerate() {
             jt.taut = self.taut[k];
