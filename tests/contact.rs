@@ -454,6 +454,50 @@ fn coupled_still(solver: Solver) {
     assert!(c.rig.max_lateral_on_wheel_m(world) < 0.1 * c.rig.geometry.lip_offset_m());
 }
 
+/// The generalized-α solve starts the rope over the sheave from its statics
+/// (src/solver/galpha/statics.rs), not from the rig's layout: in a still sea
+/// nothing moves after t = 0. The layout alone (the rope on the groove but not
+/// pressed into it) gave no contact at t = 0, a line-top tension 1.0 % above
+/// its t = 0 value 2 ms later, and a wave down the line that set the 20 s
+/// sea state 3 run's load-tension extremes (measured on the build before).
+/// Tolerances: the contact resultant against the wrap's tension formula
+/// 2·T·sin(θ/2) to 5 % (the wrap θ is resolved to a segment's angle on the
+/// wheel, 0.15 rad here: half of it moves the formula by 3 %); nothing changes by more than 0.02 % over the first
+/// 0.2 s, the time the line's axial wave takes to the load and back (0.19 s).
+#[test]
+fn galpha_contact_run_starts_in_static_equilibrium() {
+    let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", Solver::GenAlpha);
+    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    let motion = ahcsim::env::vessel::ShipMotion::calm();
+    let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
+    let at = |sim: &ahcsim::model::flexible::FlexibleSim| {
+        let c = sim.contact.as_ref().unwrap();
+        let report = c.rig.contact(&sim.rig.world);
+        (
+            sim.rig.axial(0).tension_n,
+            report.force_n.length(),
+            report.wrap_rad,
+        )
+    };
+    let (t0, f0, wrap0) = at(&sim);
+    let resultant = 2.0 * t0 * (wrap0 / 2.0).sin();
+    eprintln!(
+        "at t = 0: line top {t0:.0} N, contact {f0:.0} N over {wrap0:.4} rad (2·T·sin(θ/2) {resultant:.0} N)"
+    );
+    assert!(
+        (f0 / resultant - 1.0).abs() < 0.05,
+        "contact {f0:.0} N at t = 0 against 2·T·sin(θ/2) = {resultant:.0} N"
+    );
+    let mut worst: f64 = 0.0;
+    for _ in 0..100 {
+        sim.step().unwrap();
+        let (t, f, _) = at(&sim);
+        worst = worst.max((t / t0 - 1.0).abs()).max((f / f0 - 1.0).abs());
+    }
+    eprintln!("largest change of the line-top tension or the contact over 0.2 s: {worst:.2e}");
+    assert!(worst < 2e-4, "the rope moved after t = 0: {worst:.2e}");
+}
+
 /// A winch stroke beyond the rope the contact model holds stops the run with a
 /// model-limit error (exit code 3), not with a rope run off the wheel.
 #[test]

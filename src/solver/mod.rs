@@ -36,6 +36,13 @@ pub trait RopeSolver {
     /// sheave when they are in this solve, else empty. An error names the body at
     /// which the solve broke down.
     fn step(&mut self, rig: &mut Rig, above: &mut [RopeJoint]) -> Result<(), String>;
+    /// Before t = 0: brings the rope the solve holds to its static equilibrium
+    /// with the given bodies held, at rest, where the rig lays it out by
+    /// geometry (the rope over the sheave); whether it did (a solve that does
+    /// not starts from the layout). An error names where it broke down.
+    fn settle(&mut self, _rig: &mut Rig) -> Result<bool, String> {
+        Ok(false)
+    }
     /// Slack joints of the line in the last step.
     fn slack_joints(&self, rig: &Rig) -> usize;
     /// Whether the solve computes the water's forces on the line itself (then

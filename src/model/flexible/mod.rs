@@ -212,12 +212,22 @@ impl<'a> FlexibleSim<'a> {
                     }
                     LineSolver::Rapier => Box::new(RapierJoints { sheave: true }),
                 };
-                // With the drum: dynamic relaxation before t = 0 (as line codes do
-                // for their initial conditions). The solver starts cold, and on the
-                // long drum-side chain its first steps would run rope over the free
-                // wheel. Wheel braked, drum held, ship at its t = 0 state.
+                // The rope over the sheave from its statics: the rig lays it
+                // out by geometry, and its first steps would release that.
                 let mut contact = contact;
-                if station.rig.drum.is_some() {
+                let settled = solver
+                    .settle(&mut rig)
+                    .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
+                if settled {
+                    // The t = 0 sample's contact: the statics'.
+                    contact.rig.solved_reports = solver.contact_reports();
+                }
+                // With the drum, where the solve did not settle the rope: dynamic
+                // relaxation before t = 0 (as line codes do for their initial
+                // conditions). The solver starts cold, and on the long drum-side
+                // chain its first steps would run rope over the free wheel. Wheel
+                // braked, drum held, ship at its t = 0 state.
+                if station.rig.drum.is_some() && !settled {
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), true);
                     for _ in 0..RELAX_STEPS {
                         contact

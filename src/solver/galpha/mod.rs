@@ -43,6 +43,7 @@ pub(crate) mod scheme;
 mod step;
 use step::Saved;
 mod scalars;
+mod statics;
 mod tangent;
 mod tridiag;
 mod wheel;

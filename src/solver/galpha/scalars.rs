@@ -10,6 +10,11 @@ use super::{GenAlphaLine, ang, lin};
 
 /// Halvings of a Newton correction that raised the residual, at most.
 const MAX_BACKTRACKS: usize = 8;
+/// Armijo's sufficient decrease: a step of α times the Newton correction is
+/// taken when the merit ‖r‖² fell to (1 − 2·c·α) of its value, the Newton
+/// direction's slope being −2‖r‖² (Nocedal & Wright, Numerical Optimization,
+/// Alg. 3.1, c = 10⁻⁴ as there).
+const ARMIJO: f64 = 1e-4;
 
 /// The scalar degrees of freedom: the wheels' spins, then the drum's (a
 /// function of the two fields, so that a caller may hold another field).
@@ -124,7 +129,7 @@ impl GenAlphaLine {
         self.residual();
         let mut alpha = 1.0;
         for _ in 0..MAX_BACKTRACKS {
-            if self.merit() <= phi {
+            if self.merit() <= phi * (1.0 - 2.0 * ARMIJO * alpha) {
                 return;
             }
             alpha *= 0.5;

@@ -99,7 +99,7 @@ impl GenAlphaLine {
     }
 
     /// Keeps the step's start at `depth` (no allocation after the first time).
-    fn save(&mut self, depth: usize) {
+    pub(super) fn save(&mut self, depth: usize) {
         if self.saved.len() <= depth {
             self.saved.push(Saved {
                 s0: self.s0.clone(),
@@ -131,7 +131,7 @@ impl GenAlphaLine {
     }
 
     /// Puts back the step's start kept at `depth`.
-    fn restore(&mut self, depth: usize) {
+    pub(super) fn restore(&mut self, depth: usize) {
         let k = &self.saved[depth];
         self.s0.copy_from_slice(&k.s0);
         self.vd0.copy_from_slice(&k.vd0);
@@ -148,7 +148,7 @@ impl GenAlphaLine {
     }
 
     /// The converged iterate becomes the state at the step's start.
-    fn commit(&mut self) {
+    pub(super) fn commit(&mut self) {
         self.counts.steps += 1;
         self.shortest_s = self.shortest_s.min(self.h);
         self.h_last = self.h;

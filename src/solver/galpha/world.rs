@@ -213,6 +213,15 @@ impl RopeSolver for GenAlphaLine {
     }
 
     fn likely_cause(&self) -> Option<String> {
+        // Only the statics before t = 0 break down before the first step.
+        if !self.started {
+            return Some(
+                "the rope over the sheave, the line and the load found no static equilibrium \
+                 near where the rig laid them out at t = 0, or the relaxation's steps could \
+                 not reach it (docs/contact.md, \"Start-up shocks\")"
+                    .into(),
+            );
+        }
         self.stalled.then(|| {
             let contact = if self.wheels.is_empty() {
                 ""
@@ -249,6 +258,17 @@ impl RopeSolver for GenAlphaLine {
         }
         debug_assert_eq!(n_above + rig.joints.len(), self.taut.len());
         Ok(())
+    }
+
+    fn settle(&mut self, rig: &mut Rig) -> Result<bool, String> {
+        // A drum's rope does not settle this way: the drum scenes relax with
+        // the drum held instead (src/model/flexible/mod.rs).
+        if self.wheels.is_empty() || self.drum.is_some() {
+            return Ok(false);
+        }
+        self.settle_world(&mut rig.world)
+            .map(|_| true)
+            .map_err(|e| self.named(rig, e))
     }
 
     fn slack_joints(&self, _rig: &Rig) -> usize {

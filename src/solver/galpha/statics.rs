@@ -1,0 +1,129 @@
+//! The rope's static equilibrium before t = 0, where the rig lays it out by
+//! geometry alone (the rope over the sheave: on the groove but not pressed into
+//! it, each joint stretched by the same tension, no shear in the joints that
+//! carry the tension round the wheel). Left so, the first steps release those
+//! forces as a shock: a start-up peak in the tension, a wave down the line and
+//! a lateral kick that the statistics would count.
+//!
+//! The solve is dynamic relaxation with kinetic damping (OrcaFlex's and
+//! MoorDyn's way to their initial conditions, and Chrono's `DoStaticRelaxing`):
+//! steps of this scheme far longer than the rope's periods, each from rest
+//! with the given bodies held at their t = 0 poses, so that each step is, in
+//! the limit, a Newton step on the static balance F(x) = 0 (the inertia a
+//! regularisation of it). The rounds stop when a step moves no body by more
+//! than [`SETTLED_M`].
+
+use nalgebra::{Vector3, Vector6};
+use rapier3d_f64::prelude::*;
+
+use super::element::State;
+use super::{Breakdown, GenAlphaLine, Part, rq};
+use crate::math::to_vector;
+
+/// The relaxation's step (s): long against every period of the rope over the
+/// sheave (its 0.1 m joints' axial period is ~0.1 ms), short enough for Newton
+/// from rest where a contact engages.
+const STEP_S: f64 = 0.05;
+/// The longest step (s), to which it doubles after each round that converges:
+/// long against the load's heave and the line's pendulum, so that the last
+/// rounds are Newton steps on the statics alone.
+const LONGEST_S: f64 = 1e4;
+/// The most rounds.
+const MAX_ROUNDS: usize = 200;
+/// The shortest step tried where Newton fails (s).
+const SHORTEST_S: f64 = 1e-5;
+/// Settled when no body's centre (or the RMS motion of its mass in a
+/// rotation) moves more than this in a round (m).
+pub(super) const SETTLED_M: f64 = 1e-9;
+
+impl GenAlphaLine {
+    /// Brings the chain in `world` to its static equilibrium with the given
+    /// bodies held where they are, and leaves it there at rest (the world's
+    /// bodies moved and their velocities zero). The rounds taken.
+    pub fn settle_world(&mut self, world: &mut PhysicsWorld) -> Result<usize, Breakdown> {
+        self.start(world, None);
+        let rest = |s: &State| State {
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            ..*s
+        };
+        let ends: Vec<State> = self.g_end.iter().map(rest).collect();
+        let counts = self.counts;
+        let mut h = STEP_S;
+        let mut settled = None;
+        for round in 1..=MAX_ROUNDS {
+            self.at_rest();
+            self.h = h;
+            self.h_last = h;
+            self.save(0);
+            if self.solve_step(&ends).is_err() {
+                self.restore(0);
+                h *= 0.5;
+                if h < SHORTEST_S {
+                    break;
+                }
+                continue;
+            }
+            let moved = self
+                .free()
+                .iter()
+                .map(|&i| {
+                    let (a, b) = (&self.s0[i], &self.s1[i]);
+                    let turn = (b.q * a.q.inverse()).scaled_axis();
+                    (b.x - a.x).norm().max(self.turned_m(i, &turn))
+                })
+                .fold(0.0, f64::max);
+            self.commit();
+            h = (2.0 * h).min(LONGEST_S);
+            if moved < SETTLED_M {
+                settled = Some(round);
+                break;
+            }
+        }
+        self.at_rest();
+        // The contact at t = 0 as the steps report it.
+        self.s1.copy_from_slice(&self.s0);
+        for w in &mut self.wheels {
+            let m = self.g_end[w.mount_slot];
+            w.finish(&self.s1, &m);
+        }
+        // The counts are the dynamics'; the statics are not time steps.
+        self.counts = counts;
+        self.h_last = 0.0;
+        self.started = false;
+        for &i in self.free().iter() {
+            let (b, s) = (&self.bodies[i], &self.s0[i]);
+            let body = &mut world.bodies[b.handle];
+            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
+            body.set_linvel(Vector::ZERO, false);
+            body.set_angvel(Vector::ZERO, false);
+        }
+        settled.ok_or_else(|| {
+            Breakdown::at(
+                Part::Line,
+                format!(
+                    "the statics before t = 0 did not settle in {MAX_ROUNDS} rounds of \
+                     relaxation"
+                ),
+            )
+        })
+    }
+
+    /// Every free body and scalar unknown at rest: no velocity, acceleration or
+    /// pseudo-acceleration.
+    fn at_rest(&mut self) {
+        for &i in self.free().iter() {
+            self.s0[i].v = Vector3::zeros();
+            self.s0[i].w = Vector3::zeros();
+            self.vd0[i] = Vector6::zeros();
+            self.a0[i] = Vector6::zeros();
+            self.vd_prev[i] = Vector6::zeros();
+        }
+        for d in self.scalar_dofs() {
+            d.v0 = 0.0;
+            d.vd0 = 0.0;
+            d.a0 = 0.0;
+            d.vd_prev = 0.0;
+        }
+    }
+}
