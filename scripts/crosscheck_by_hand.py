@@ -28,6 +28,7 @@ e.g. crosscheck_by_hand.py $CARGO_TARGET_DIR/release/ahcsim "1.5 m / 1.5 s" --la
 """
 import argparse
 import importlib.util
+import math
 import os
 import sys
 
@@ -90,7 +91,7 @@ print(f"{case.key}: MoorDyn (dtM {a.dtm * 1e3:g} ms) / ahcsim (dt {a.dt * 1e3:g}
       + "".join(f", set {e!r}" for e in a.set) + f"; ahcsim {cpu:.1f} s CPU")
 for f, scale, unit in (("max", 1e3, "kN"), ("min", 1e3, "kN"), ("mean", 1e3, "kN"),
                        ("range", 1.0, "m"), ("lateral", 1e-3, "mm")):
-    rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] and md[f] == md[f] else ""
+    rel = f" ({100 * (ah[f] / md[f] - 1):+.1f} %)" if md[f] and not math.isnan(md[f]) else ""
     print(f"  {f:8s} {md[f] / scale:10.4g} / {ah[f] / scale:10.4g} {unit}{rel}")
 for k, v in sorted(ah["solver"].items()):
     print(f"  {k} {v:g}")

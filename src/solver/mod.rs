@@ -22,8 +22,9 @@ pub trait RopeSolver {
     fn name(&self) -> &'static str;
     /// The settings to change when this solver fails on `rig`.
     fn remedy(&self, rig: &Rig) -> String;
-    /// After [`RopeSolver::step`] failed: the likely cause, where the solver
-    /// knows one (None: a state it cannot use, the diagnostics' default).
+    /// After [`RopeSolver::step`] or [`RopeSolver::settle`] failed: the likely
+    /// cause, where the solver knows one (None: a state it cannot use, the
+    /// diagnostics' default).
     fn likely_cause(&self) -> Option<String> {
         None
     }

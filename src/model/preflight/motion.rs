@@ -32,22 +32,19 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let full = motion.clone().with_ramp(0.0);
     // The vertical acceleration of the driven point (B, or the bare line's top)
     // at t = 0, h, … k·h, with or without the ramp.
-    let accel = |ramped: bool, h: f64, k: usize| -> Vec<(f64, f64)> {
+    let accel = |ramped: bool, h: f64, k: usize| -> Box<dyn Iterator<Item = (f64, f64)> + '_> {
         match &s.bare_line {
-            Some(l) => (0..=k)
-                .map(|i| {
-                    let t = i as f64 * h;
-                    (
-                        t,
-                        sinusoid_accel(l.amplitude_m, l.period_s, ramped.then_some(ramp), t),
-                    )
-                })
-                .collect(),
+            Some(l) => Box::new((0..=k).map(move |i| {
+                let t = i as f64 * h;
+                let r = ramped.then_some(ramp);
+                (t, sinusoid_accel(l.amplitude_m, l.period_s, r, t))
+            })),
             None => {
                 let m = if ramped { motion } else { &full };
-                m.sampled(h, k, f64::INFINITY)
-                    .map(|(t, st)| (t, st.point(&b).a.z))
-                    .collect()
+                Box::new(
+                    m.sampled(h, k, f64::INFINITY)
+                        .map(|(t, st)| (t, st.point(&b).a.z)),
+                )
             }
         }
     };
@@ -58,16 +55,11 @@ pub(super) fn ramp_shock(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
         _ => duration,
     };
     let n = ((window / 0.05).ceil() as usize).min(200_000);
-    let peak = accel(false, window / n as f64, n)
-        .iter()
-        .fold(0.0f64, |m, &(_, a)| m.max(a.abs()));
+    let peak = accel(false, window / n as f64, n).fold(0.0f64, |m, (_, a)| m.max(a.abs()));
     let m = ((ramp.min(duration) / s.simulation.dt_s).ceil() as usize).clamp(10, 20_000);
-    let worst = accel(true, ramp.min(duration) / m as f64, m)
-        .into_iter()
-        .fold(
-            (0.0f64, 0.0),
-            |w, (t, a)| if a.abs() > w.0 { (a.abs(), t) } else { w },
-        );
+    let worst = accel(true, ramp.min(duration) / m as f64, m).fold((0.0f64, 0.0), |w, (t, a)| {
+        if a.abs() > w.0 { (a.abs(), t) } else { w }
+    });
     let limit = RAMP_SHOCK_FACTOR * peak.max(MIN_SHOCK_M_S2);
     if worst.0 > limit {
         p.push((

@@ -17,8 +17,7 @@ use nalgebra::{Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::element::State;
-use super::{Breakdown, GenAlphaLine, Part, rq};
-use crate::math::to_vector;
+use super::{Breakdown, GenAlphaLine, Part};
 
 /// The relaxation's step (s): long against every period of the rope over the
 /// sheave (its 0.1 m joints' axial period is ~0.1 ms), short enough for Newton
@@ -34,13 +33,13 @@ const MAX_ROUNDS: usize = 200;
 const SHORTEST_S: f64 = 1e-5;
 /// Settled when no body's centre (or the RMS motion of its mass in a
 /// rotation) moves more than this in a round (m).
-pub(super) const SETTLED_M: f64 = 1e-9;
+const SETTLED_M: f64 = 1e-9;
 
 impl GenAlphaLine {
     /// Brings the chain in `world` to its static equilibrium with the given
     /// bodies held where they are, and leaves it there at rest (the world's
-    /// bodies moved and their velocities zero). The rounds taken.
-    pub fn settle_world(&mut self, world: &mut PhysicsWorld) -> Result<usize, Breakdown> {
+    /// bodies moved and their velocities zero).
+    pub fn settle_world(&mut self, world: &mut PhysicsWorld) -> Result<(), Breakdown> {
         self.start(world, None);
         let rest = |s: &State| State {
             v: Vector3::zeros(),
@@ -50,8 +49,8 @@ impl GenAlphaLine {
         let ends: Vec<State> = self.g_end.iter().map(rest).collect();
         let counts = self.counts;
         let mut h = STEP_S;
-        let mut settled = None;
-        for round in 1..=MAX_ROUNDS {
+        let mut settled = false;
+        for _ in 0..MAX_ROUNDS {
             self.at_rest();
             self.h = h;
             self.h_last = h;
@@ -76,37 +75,27 @@ impl GenAlphaLine {
             self.commit();
             h = (2.0 * h).min(LONGEST_S);
             if moved < SETTLED_M {
-                settled = Some(round);
+                settled = true;
                 break;
             }
         }
         self.at_rest();
         // The contact at t = 0 as the steps report it.
-        self.s1.copy_from_slice(&self.s0);
         for w in &mut self.wheels {
-            let m = self.g_end[w.mount_slot];
-            w.finish(&self.s1, &m);
+            w.finish(&self.s0, &self.g_end[w.mount_slot]);
         }
         // The counts are the dynamics'; the statics are not time steps.
         self.counts = counts;
         self.h_last = 0.0;
         self.started = false;
-        for &i in self.free().iter() {
-            let (b, s) = (&self.bodies[i], &self.s0[i]);
-            let body = &mut world.bodies[b.handle];
-            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
-            body.set_linvel(Vector::ZERO, false);
-            body.set_angvel(Vector::ZERO, false);
+        self.write_back(world, &self.s0);
+        if settled {
+            return Ok(());
         }
-        settled.ok_or_else(|| {
-            Breakdown::at(
-                Part::Line,
-                format!(
-                    "the statics before t = 0 did not settle in {MAX_ROUNDS} rounds of \
-                     relaxation"
-                ),
-            )
-        })
+        Err(Breakdown::at(
+            Part::Line,
+            format!("the statics before t = 0 did not settle in {MAX_ROUNDS} rounds of relaxation"),
+        ))
     }
 
     /// Every free body and scalar unknown at rest: no velocity, acceleration or

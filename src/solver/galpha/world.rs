@@ -134,14 +134,20 @@ impl GenAlphaLine {
         if let Some(d) = &self.drum {
             d.write(world, &self.s1[0], true);
         }
+        self.write_back(world, &self.s1);
+        Ok(())
+    }
+
+    /// Gives the world's chain bodies the free bodies' `states` (pose and
+    /// velocities).
+    pub(super) fn write_back(&self, world: &mut PhysicsWorld, states: &[State]) {
         for &i in self.free().iter() {
-            let (b, s) = (&self.bodies[i], &self.s1[i]);
+            let (b, s) = (&self.bodies[i], &states[i]);
             let body = &mut world.bodies[b.handle];
             body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
             body.set_linvel(to_vector(&s.v), false);
             body.set_angvel(to_vector(&s.w), false);
         }
-        Ok(())
     }
 
     /// Each joint's axial spring is engaged (taut) after the last step, in the
@@ -267,7 +273,7 @@ impl RopeSolver for GenAlphaLine {
             return Ok(false);
         }
         self.settle_world(&mut rig.world)
-            .map(|_| true)
+            .map(|()| true)
             .map_err(|e| self.named(rig, e))
     }
 
