@@ -251,9 +251,10 @@ fn realistic_ahc_respects_winch_limits() {
     );
 }
 
-/// The winch drum as a rapier body (`drum.body`), AHC off, ship still: the motor
-/// holds the line's pull, torque = T·r (statics, 1 %), and the drum creeps less
-/// than 1 mm in 10 s.
+/// The winch drum as a body (`drum.body`, in the generalized-α solve), AHC off,
+/// ship still: the motor holds the line's pull, torque = T·r (statics, 1 %), and
+/// the drum pays out the speed and payout loops' steady error T·r²/(G·K_p)
+/// (their closed form, 2 %; about 0.2 mm) and no more.
 #[test]
 fn drum_body_holds_the_line_with_torque_t_r() {
     let mut s = paper_55kn("off", 10.0);
@@ -277,6 +278,13 @@ fn drum_body_holds_the_line_with_torque_t_r() {
         tension * r
     );
     assert!(creep < 1e-3, "creep {creep} m");
+    let gains = ahcsim::rig::drum::SPEED_GAIN_N_M_S_RAD * ahcsim::rig::drum::POSITION_GAIN;
+    let (last, want) = (*c("payout_m").last().unwrap(), tension * r * r / gains);
+    eprintln!("drum body: payout at 10 s {last:.4e} m, T·r²/(G·K_p) {want:.4e} m");
+    assert!(
+        rel(last, want) < 0.02,
+        "payout {last} m, closed form {want} m"
+    );
 }
 
 /// With the drum body, ideal AHC still cuts the load heave range by 90 % (the

@@ -283,6 +283,22 @@ fn still_line_kicked_sideways_never_gains_energy() {
 /// velocity, the controller's timing, the payout's integral).
 #[test]
 fn realistic_ahc_baseline_converges_at_second_order() {
+    realistic_ahc_converges(false);
+}
+
+/// The same with the winch drum as a body (`drum.body`): its angle an unknown
+/// of the solve, the motor's speed and payout loops closed on the iterate.
+///
+/// Catches: the payout loop read at the step's start and held over it (order
+/// 1.0: 0.202709 / 0.208427 / 0.211265 m on a development build), the drum
+/// stepped by rapier apart from the line, pulled by the last step's tension
+/// (order 1.0 on the previous build).
+#[test]
+fn realistic_ahc_with_the_drum_body_converges_at_second_order() {
+    realistic_ahc_converges(true);
+}
+
+fn realistic_ahc_converges(drum_body: bool) {
     let figures = |dt: f64| {
         let mut s = crate::common::scene("scenes/paper/table5-level3-55kN-1000m-ahc-on.toml");
         s.simulation.duration_s = 60.0;
@@ -291,6 +307,7 @@ fn realistic_ahc_baseline_converges_at_second_order() {
         s.simulation.line_solver = LineSolver::GeneralizedAlpha;
         s.ahc.mode = ahcsim::control::AhcMode::Realistic;
         s.ahc.sample_period_s = 0.004;
+        s.drum.body = drum_body;
         let (series, err) = ahcsim::model::run::run(&s, &ShipMotion::from_scene(&s).unwrap());
         assert!(err.is_none(), "dt {dt}: {err:?}");
         let col = |n| series.column(n).unwrap();
@@ -316,7 +333,7 @@ fn realistic_ahc_baseline_converges_at_second_order() {
         .collect();
     let order = ((f[0][0] - f[1][0]) / (f[1][0] - f[2][0])).abs().log2();
     eprintln!(
-        "realistic AHC baseline, dt 4/2/1 ms: load heave std {:.6} / {:.6} / {:.6} m (order {order:.2}); \
+        "realistic AHC baseline (drum body {drum_body}), dt 4/2/1 ms: load heave std {:.6} / {:.6} / {:.6} m (order {order:.2}); \
          tension {:.1}–{:.1} / {:.1}–{:.1} / {:.1}–{:.1} kN; efficiency {:.4} / {:.4} / {:.4}",
         f[0][0],
         f[1][0],

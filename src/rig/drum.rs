@@ -22,6 +22,47 @@ pub const SPEED_GAIN_N_M_S_RAD: f64 = 2.0e6;
 /// Payout-error gain of the outer loop, K_p (1/s).
 pub const POSITION_GAIN: f64 = 50.0;
 
+/// The winch's command to a drum that a solve drives, for the next world step:
+/// the commanded line speed as the drum's spin, and the payout still to make up
+/// at the step's start as its angle, which the payout loop closes (its gain
+/// [`POSITION_GAIN`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DrumCommand {
+    /// Commanded spin (rad/s, positive paying out).
+    pub speed_rad_s: f64,
+    /// Commanded angle less the drum's at the step's start (rad).
+    pub lag_rad: f64,
+    /// The payout loop's gain (1/s).
+    pub position_gain: f64,
+}
+
+impl DrumCommand {
+    /// The speed loop's target with the payout loop read at the step's start
+    /// (rad/s), for a solve that holds it over the step.
+    pub fn held_rad_s(&self) -> f64 {
+        self.speed_rad_s + self.position_gain * self.lag_rad
+    }
+}
+
+/// The winch drum as a body of its own (`drum.body`), for a solve that takes it
+/// in: its rapier body (on an axle along world Y, fixed in the world), the line's
+/// top that its payout lowers, and its drive.
+#[derive(Debug, Clone, Copy)]
+pub struct DrumHold {
+    /// The drum body.
+    pub body: RigidBodyHandle,
+    /// The line's top (kinematic), which the payout lowers.
+    pub top: RigidBodyHandle,
+    /// Radius the rope runs at (m).
+    pub radius_m: f64,
+    /// Rotational inertia of drum and drive (kg·m²).
+    pub inertia_kg_m2: f64,
+    /// The motor's torque per unit speed error (N·m·s/rad).
+    pub speed_gain_n_m_s_rad: f64,
+    /// The motor's torque limit (N·m).
+    pub max_torque_n_m: f64,
+}
+
 /// The winch drum as a body of its own (without the rope wound on it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrumBodySpec {
@@ -55,8 +96,10 @@ pub struct WinchDrum {
     last_speed_m_s: f64,
     /// Line acceleration over the last step (m/s²).
     pub accel_m_s2: f64,
-    /// The motor's torque over the last step when the direct solve drives the
-    /// drum ([`SpinDrive`](crate::solver::chain::SpinDrive)), along the axle; rapier's motor is not used then.
+    /// The motor's torque on the drum over the last step along the axle (N·m),
+    /// when a solve drives the drum (the direct solve's
+    /// [`SpinDrive`](crate::solver::chain::SpinDrive), the generalized-α
+    /// solve's drum); rapier's motor is not used then.
     pub direct_torque_n_m: Option<f64>,
 }
 
@@ -136,6 +179,30 @@ impl WinchDrum {
         (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m
     }
 
+    /// The winch's command to the drum for a solve that drives it: the
+    /// commanded line speed `speed_m_s` and payout `payout_m` as the drum's
+    /// spin and angle (from now).
+    pub fn drum_command(&self, payout_m: f64, speed_m_s: f64) -> DrumCommand {
+        DrumCommand {
+            speed_rad_s: speed_m_s / self.radius_m,
+            lag_rad: (payout_m - self.payout_m()) / self.radius_m,
+            position_gain: POSITION_GAIN,
+        }
+    }
+
+    /// This drum of `spec` for a solve that takes it in, lowering the line's
+    /// `top`.
+    pub fn hold(&self, top: RigidBodyHandle, spec: &DrumBodySpec) -> DrumHold {
+        DrumHold {
+            body: self.body,
+            top,
+            radius_m: self.radius_m,
+            inertia_kg_m2: spec.inertia_kg_m2,
+            speed_gain_n_m_s_rad: self.speed_gain,
+            max_torque_n_m: spec.max_torque_n_m,
+        }
+    }
+
     /// Before a step: asks the motor for the commanded line speed `speed_m_s`,
     /// corrected towards the commanded payout `payout_m`.
     pub fn command(&self, world: &mut PhysicsWorld, payout_m: f64, speed_m_s: f64) {
@@ -166,6 +233,11 @@ impl WinchDrum {
         self.last_speed_m_s = v;
     }
 
+    /// Rope paid out at t = 0 (m).
+    pub fn payout0_m(&self) -> f64 {
+        self.payout0_m
+    }
+
     /// Rope paid out (m).
     pub fn payout_m(&self) -> f64 {
         self.payout0_m + self.angle[0] * self.radius_m
@@ -185,7 +257,7 @@ impl WinchDrum {
     /// (`WinchState::torque_n_m`): negative while it holds against the line.
     pub fn motor_torque_n_m(&self, world: &PhysicsWorld) -> f64 {
         if let Some(t) = self.direct_torque_n_m {
-            return -t;
+            return t;
         }
         world
             .impulse_joints

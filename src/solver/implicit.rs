@@ -79,9 +79,9 @@ impl RopeSolver for ImplicitLine {
         self.sheave
     }
 
-    fn set_drum_command(&mut self, target_rad_s: f64) {
+    fn set_drum_command(&mut self, command: super::DrumCommand) {
         if let Some(d) = self.chain.drive_mut() {
-            d.target_rad_s = target_rad_s;
+            d.target_rad_s = command.held_rad_s();
         }
     }
 

@@ -11,7 +11,10 @@ pub mod galpha;
 pub mod implicit;
 pub mod rapier;
 
+use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
+
 use crate::contact::ContactReport;
+pub use crate::rig::drum::{DrumCommand, DrumHold};
 use crate::rig::{Rig, RopeJoint};
 
 /// A solver of the rope's bushings. One step of a run calls
@@ -56,9 +59,15 @@ pub trait RopeSolver {
     fn holds_sheave(&self) -> bool {
         false
     }
-    /// The drum motor's speed command for the next step (rad/s), when the solve
-    /// drives the drum.
-    fn set_drum_command(&mut self, _target_rad_s: f64) {}
+    /// The winch's command to the drum for the next step, when the solve drives
+    /// the drum.
+    fn set_drum_command(&mut self, _command: DrumCommand) {}
+    /// Before the first step: takes the drum `drum` into the solve (its angle
+    /// an unknown, the line's top lowered by its payout); whether it did (else
+    /// rapier steps the drum).
+    fn hold_drum(&mut self, _world: &mut PhysicsWorld, _drum: &DrumHold) -> bool {
+        false
+    }
     /// The drum motor's torque over the last step along the axle (N·m), when the
     /// solve drives the drum.
     fn drum_torque_n_m(&self) -> Option<f64> {
@@ -77,7 +86,7 @@ pub trait RopeSolver {
     /// that follows the body uses them in place of the step's mean.
     fn give_velocity(
         &mut self,
-        _body: rapier3d_f64::prelude::RigidBodyHandle,
+        _body: RigidBodyHandle,
         _v: nalgebra::Vector3<f64>,
         _w: nalgebra::Vector3<f64>,
     ) {

@@ -67,6 +67,9 @@ pub struct FlexibleSim<'a> {
     pub contact: Option<SheaveStation>,
     /// The winch drum as a rapier body, when the scene has `drum.body`.
     pub drum: Option<WinchDrum>,
+    /// Whether the solver drives that drum (its angle an unknown of the line's
+    /// solve, the top lowered by its payout) rather than rapier.
+    drum_held: bool,
     /// Steps taken.
     pub steps: u64,
     /// The load's vertical speed on the last step (m/s) and its change rate
@@ -188,7 +191,7 @@ impl<'a> FlexibleSim<'a> {
         // the rest position.
         let d0 = top.at(0.0, top_z);
         let ws = controller.update(dt_s, d0.p[2] - rest[2], d0.v[2], static_top);
-        let (mut rig, solver, contact) = match (&sheave, &top) {
+        let (mut rig, mut solver, contact) = match (&sheave, &top) {
             // One world: the rope over the sheave, and the line hanging from it.
             (Some(station), TopDrive::Ship { .. }) => {
                 let (contact, world) =
@@ -254,14 +257,16 @@ impl<'a> FlexibleSim<'a> {
             }
         };
         let top_tension = rig.static_tension_n[0];
-        let drum = match (&top, drum_body) {
-            (TopDrive::Ship { .. }, Some(d)) => Some(WinchDrum::build(
-                &mut rig.world,
-                &d,
-                ws.payout_m,
-                ws.speed_m_s,
-            )),
-            _ => None,
+        // The drum body: the line's solve takes it in where it can (its angle
+        // an unknown with the line's), else rapier steps it.
+        let (drum, drum_held) = match (&top, drum_body) {
+            (TopDrive::Ship { .. }, Some(d)) => {
+                let dr = WinchDrum::build(&mut rig.world, &d, ws.payout_m, ws.speed_m_s);
+                let held =
+                    contact.is_none() && solver.hold_drum(&mut rig.world, &dr.hold(rig.top, &d));
+                (Some(dr), held)
+            }
+            _ => (None, false),
         };
         // The start-up check catches rapier's iterations not converging on a long
         // chain; the implicit solve is exact each step, so a departure from statics
@@ -288,6 +293,7 @@ impl<'a> FlexibleSim<'a> {
             top_speed: 0.0,
             contact,
             drum,
+            drum_held,
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
             now: d0,
@@ -326,6 +332,13 @@ impl<'a> FlexibleSim<'a> {
         // With a drum body the controller's payout is a command to its motor, and
         // the rope moves with the drum.
         let payout = match &self.drum {
+            // The top's target is where the drum stood at t = 0: the solve
+            // lowers it by the drum's turn since.
+            Some(dr) if self.drum_held => {
+                let c = dr.drum_command(ws.payout_m, ws.speed_m_s);
+                self.solver.set_drum_command(c);
+                dr.payout0_m()
+            }
             Some(dr) => {
                 dr.command(&mut self.rig.world, ws.payout_m, ws.speed_m_s);
                 dr.pull(&mut self.rig.world, self.top_tension);
@@ -351,6 +364,7 @@ impl<'a> FlexibleSim<'a> {
             }
             None => {
                 let speed = match &self.drum {
+                    Some(_) if self.drum_held => 0.0,
                     Some(dr) => dr.speed_m_s(&self.rig.world),
                     None => ws.speed_m_s,
                 };
@@ -364,6 +378,9 @@ impl<'a> FlexibleSim<'a> {
             .map_err(|body| solve_failed(t_next, body, self.solver.as_ref(), &self.rig))?;
         self.slack = self.solver.slack_joints(&self.rig);
         if let Some(dr) = &mut self.drum {
+            if self.drum_held {
+                dr.direct_torque_n_m = self.solver.drum_torque_n_m();
+            }
             dr.after_step(&self.rig.world, self.p.dt);
         }
         self.steps += 1;

@@ -16,7 +16,7 @@ use crate::env::vessel::ShipState;
 use crate::input::OnEscape;
 use crate::rig::sheave::{SheaveRope, SheaveRopeSpec};
 use crate::rig::{Rig, WinchDrum};
-use crate::solver::RopeSolver;
+use crate::solver::{DrumCommand, RopeSolver};
 
 /// The sheave contact model's parameters, lowered from a scene with `[contact]`
 /// ([`crate::model::lower::sheave_station`]): the rope over the sheave as built
@@ -103,9 +103,9 @@ pub struct SheaveStation {
     /// Escapes so far (one per spell out of the groove).
     pub escapes: Vec<EscapeEvent>,
     out_of_groove: bool,
-    /// The drum motor's speed command for the next step, when the direct solve
+    /// The winch's command to the drum for the next step, when the solve
     /// drives the drum.
-    drum_command_rad_s: f64,
+    drum_command: DrumCommand,
     /// The mount's velocity and angular velocity at the end of the next step
     /// (the ship's), for a solve that follows it.
     mount_velocity: (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>),
@@ -168,7 +168,7 @@ impl SheaveStation {
             on_escape: c.on_escape,
             escapes: vec![],
             out_of_groove: false,
-            drum_command_rad_s: 0.0,
+            drum_command: DrumCommand::default(),
             mount_velocity: (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
         };
         (contact, world)
@@ -225,7 +225,7 @@ impl SheaveStation {
             // The winch: a speed loop on the commanded line speed, corrected by
             // the payout error, turns the drum (the motor's torque limit holds).
             Some(dr) if self.rig.implicit => {
-                self.drum_command_rad_s = dr.speed_command_rad_s(run, speed_m_s);
+                self.drum_command = dr.drum_command(run, speed_m_s);
             }
             Some(dr) => dr.command(world, run, speed_m_s),
             // Paying out moves the drum-side end towards the sheave.
@@ -241,7 +241,7 @@ impl SheaveStation {
     /// command goes in before, its contact reports and the drum motor's torque
     /// come out after.
     pub fn step_in(&mut self, rig: &mut Rig, solver: &mut dyn RopeSolver) -> Result<(), String> {
-        solver.set_drum_command(self.drum_command_rad_s);
+        solver.set_drum_command(self.drum_command);
         let (v, w) = self.mount_velocity;
         solver.give_velocity(self.rig.mount, v, w);
         solver.step(rig, &mut self.rig.joints)?;

@@ -1,11 +1,12 @@
-//! Puts the rope over the sheave into the generalized-α solve: its bodies and
-//! joints ahead of the line's, and its contact with the wheel.
+//! Puts the rope over the sheave into the generalized-α solve (its bodies and
+//! joints ahead of the line's, and its contact with the wheel), or a winch drum
+//! that lowers the line's top.
 
 use rapier3d_f64::prelude::*;
 
 use super::GenAlphaLine;
 use super::build::line_bodies;
-use super::drum::DrumTerm;
+use super::drum::{DrumTerm, Placement};
 use super::element::Hydro;
 use super::wheel::WheelTerm;
 use crate::contact::GrooveProfile;
@@ -13,6 +14,7 @@ use crate::math::v3;
 use crate::rig::bushing::Bushing;
 use crate::rig::sheave::SheaveRope;
 use crate::rig::{GenAlphaSpec, Rig};
+use crate::solver::DrumHold;
 
 impl GenAlphaLine {
     /// The solve of the rope over the sheave `sheave` (end A, its segments, end
@@ -120,15 +122,18 @@ impl GenAlphaLine {
             assert_eq!(handles[0], d.body, "the drum is the chain's first body");
             let mount = GenAlphaLine::read(world, sheave.mount);
             let drum = GenAlphaLine::read(world, d.body);
-            s.drum = Some(DrumTerm::new(
+            s.drum = Some(DrumTerm::turning(
                 d.body,
                 scalars,
                 slot,
                 &mount,
                 &drum,
-                d.spec.inertia_kg_m2,
-                d.spec.speed_gain_n_m_s,
-                d.spec.max_torque_n_m,
+                s.bodies[0].lever_m,
+                [
+                    d.spec.inertia_kg_m2,
+                    d.spec.speed_gain_n_m_s,
+                    d.spec.max_torque_n_m,
+                ],
             ));
             scalars += 1;
             s.bodies[0].free = false;
@@ -136,5 +141,30 @@ impl GenAlphaLine {
         }
         s.sres = vec![0.0; scalars];
         s
+    }
+
+    /// Takes the drum `d` in (see [`crate::solver::RopeSolver::hold_drum`]):
+    /// the line's top, the chain's body 0, lowered from its given motion by
+    /// the drum's payout; the drum's body out of rapier's pipeline. Only for a
+    /// line with no sheave or drum in the solve, before the first step.
+    pub(super) fn hold_hoist(&mut self, world: &mut PhysicsWorld, d: &DrumHold) -> bool {
+        let top = self.given.iter().position(|g| g.body == Some(0));
+        let (Some(slot), true) = (top, self.wheels.is_empty() && self.drum.is_none()) else {
+            return false;
+        };
+        if self.started || self.bodies[0].handle != d.top {
+            return false;
+        }
+        let placement = Placement::Hoisting {
+            radius_m: d.radius_m,
+            dir: -nalgebra::Vector3::z(),
+            drum: d.body,
+            rot0: super::nq(*world.bodies[d.body].rotation()),
+        };
+        let motor = [d.inertia_kg_m2, d.speed_gain_n_m_s_rad, d.max_torque_n_m];
+        self.drum = Some(DrumTerm::new(d.top, placement, 0, slot, d.radius_m, motor));
+        self.sres = vec![0.0; 1];
+        world.bodies[d.body].set_enabled(false);
+        true
     }
 }

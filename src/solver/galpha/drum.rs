@@ -1,35 +1,60 @@
-//! The winch drum in the generalized-α solve: the chain's first body, turning
-//! on its axle relative to its mount (the ship), driven by the winch motor's
-//! speed loop with its torque limit and pulled by the rope's first joint. Its
-//! angle relative to the mount is a scalar unknown of the scheme (a border row
-//! and column of the tangent, as the sheave's spin); the body's pose and
-//! velocity follow from it and the mount's motion.
+//! The winch drum in the generalized-α solve, driven by the winch motor's speed
+//! loop (with its payout loop and torque limit) and pulled by the rope's first
+//! joint. Its angle relative to its mount is a scalar unknown of the scheme (a
+//! border row and column of the tangent, as the sheave's spin); the chain's
+//! first body follows from it and a given motion, in one of two ways
+//! ([`Placement`]).
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::element::State;
 use super::wheel::SpinDof;
+use crate::solver::DrumCommand;
+
+/// How the chain's first body follows the drum's angle.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Placement {
+    /// It is the drum, with the rope wound on it (`contact.drum`): it turns on
+    /// its axle, its centre and its rotation at angle 0 held in the mount's
+    /// frame.
+    Turning {
+        centre_local: Vector3<f64>,
+        rot_local: UnitQuaternion<f64>,
+    },
+    /// It is the line's top (`drum.body` without `[contact]`): lowered from its
+    /// given motion by the rope paid out, r·angle along `dir` (world, unit).
+    /// The drum is a rapier body of its own, `drum`, on an axle along world Y
+    /// fixed in the world, `rot0` its rotation at angle 0.
+    Hoisting {
+        radius_m: f64,
+        dir: Vector3<f64>,
+        drum: RigidBodyHandle,
+        rot0: UnitQuaternion<f64>,
+    },
+}
 
 /// The drum as a scalar unknown of the solve.
 #[derive(Debug, Clone)]
 pub(super) struct DrumTerm {
-    /// The drum body (the chain's body 0).
+    /// The chain's body 0 (the drum, or the line's top).
     pub(super) body: RigidBodyHandle,
+    pub(super) placement: Placement,
     /// Its index among the solve's scalar unknowns.
     pub(super) border: usize,
-    /// The mount, as a given body of the solve (its slot there).
+    /// The given body the placement follows (its slot there): the drum's mount,
+    /// or the top's own given motion.
     pub(super) mount_slot: usize,
-    /// The drum's centre, and its rotation at angle 0, in the mount's frame.
-    centre_local: Vector3<f64>,
-    rot_local: UnitQuaternion<f64>,
+    /// How far body 0's anchor moves per radian (m): a correction's size.
+    pub(super) rim_m: f64,
     /// Polar moment of inertia of drum and drive (kg·m²).
     inertia_kg_m2: f64,
     /// The motor: torque per unit speed error (N·m·s/rad), and its limit (N·m).
     gain_n_m_s: f64,
     max_torque_n_m: f64,
-    /// Commanded speed relative to the mount (rad/s), set before each step.
-    pub(super) target_rad_s: f64,
+    /// The winch's command for the world step, and the angle it was given at.
+    command: DrumCommand,
+    commanded_at_rad: f64,
     /// The angle relative to the mount (rad, from its start) and its rates.
     pub(super) dof: SpinDof,
     /// The mount's angular acceleration about the axle over the world step
@@ -38,78 +63,149 @@ pub(super) struct DrumTerm {
 }
 
 impl DrumTerm {
-    /// The drum `body` on a mount at `m` now, its index `border` among the
-    /// scalar unknowns.
+    /// The drum `body` on a mount at `m` now (the rope wound on it), its
+    /// index `border` among the scalar unknowns; `rim_m` its anchor's lever.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn new(
+    pub(super) fn turning(
         body: RigidBodyHandle,
         border: usize,
         mount_slot: usize,
         m: &State,
         drum: &State,
-        inertia_kg_m2: f64,
-        gain_n_m_s: f64,
-        max_torque_n_m: f64,
+        rim_m: f64,
+        motor: [f64; 3],
+    ) -> DrumTerm {
+        let placement = Placement::Turning {
+            centre_local: m.q.inverse() * (drum.x - m.x),
+            rot_local: m.q.inverse() * drum.q,
+        };
+        DrumTerm::new(body, placement, border, mount_slot, rim_m, motor)
+    }
+
+    /// `motor`: inertia (kg·m²), speed gain (N·m·s/rad), torque limit (N·m).
+    pub(super) fn new(
+        body: RigidBodyHandle,
+        placement: Placement,
+        border: usize,
+        mount_slot: usize,
+        rim_m: f64,
+        [inertia_kg_m2, gain_n_m_s, max_torque_n_m]: [f64; 3],
     ) -> DrumTerm {
         DrumTerm {
             body,
+            placement,
             border,
             mount_slot,
-            centre_local: m.q.inverse() * (drum.x - m.x),
-            rot_local: m.q.inverse() * drum.q,
+            rim_m,
             inertia_kg_m2,
             gain_n_m_s,
             max_torque_n_m,
-            target_rad_s: 0.0,
+            command: DrumCommand::default(),
+            commanded_at_rad: 0.0,
             dof: SpinDof::default(),
             mount_accel: 0.0,
         }
     }
 
-    /// The axle (world) with the mount at `m`.
+    /// The axle (world) with the mount at `m`, when the mount turns it (a
+    /// hoisting drum's mount is fixed: zero).
     pub(super) fn axle(&self, m: &State) -> Vector3<f64> {
-        m.q * (self.rot_local * Vector3::y())
+        match self.placement {
+            Placement::Turning { rot_local, .. } => m.q * (rot_local * Vector3::y()),
+            Placement::Hoisting { .. } => Vector3::zeros(),
+        }
     }
 
-    /// The drum body's state with the mount at `m`, at the angle `x` and
-    /// spin `v` relative to it.
+    /// Body 0's motion per unit of the angle (the generalized force's
+    /// weights): its rope's moment about the axle, or its pull along `dir`
+    /// times the radius.
+    pub(super) fn lever(&self, m: &State) -> Vector6<f64> {
+        match self.placement {
+            Placement::Turning { .. } => {
+                let a = self.axle(m);
+                Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z)
+            }
+            Placement::Hoisting { radius_m, dir, .. } => {
+                let d = dir * radius_m;
+                Vector6::new(d.x, d.y, d.z, 0.0, 0.0, 0.0)
+            }
+        }
+    }
+
+    /// Body 0's state with the mount at `m`, at the angle `x` and spin `v`
+    /// relative to it.
     pub(super) fn state(&self, m: &State, x: f64, v: f64) -> State {
-        let c = m.x + m.q * self.centre_local;
-        let turn = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), x);
-        State {
-            x: c,
-            q: m.q * self.rot_local * turn,
-            v: m.v + m.w.cross(&(c - m.x)),
-            w: m.w + self.axle(m) * v,
+        match self.placement {
+            Placement::Turning {
+                centre_local,
+                rot_local,
+            } => {
+                let c = m.x + m.q * centre_local;
+                let turn = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), x);
+                State {
+                    x: c,
+                    q: m.q * rot_local * turn,
+                    v: m.v + m.w.cross(&(c - m.x)),
+                    w: m.w + self.axle(m) * v,
+                }
+            }
+            Placement::Hoisting { radius_m, dir, .. } => State {
+                x: m.x + dir * (radius_m * x),
+                v: m.v + dir * (radius_m * v),
+                ..*m
+            },
         }
     }
 
-    /// The motor's torque along the axle at the spin `v` relative to the
-    /// mount (N·m): the speed loop, held at its limit.
-    pub(super) fn motor_n_m(&self, v: f64) -> f64 {
-        (self.gain_n_m_s * (self.target_rad_s - v)).clamp(-self.max_torque_n_m, self.max_torque_n_m)
+    /// The drum's spin relative to its mount at `m`, read from the world.
+    pub(super) fn spin_in(&self, world: &PhysicsWorld, m: &State) -> f64 {
+        match self.placement {
+            Placement::Turning { .. } => {
+                (crate::math::v3(world.bodies[self.body].angvel()) - m.w).dot(&self.axle(m))
+            }
+            Placement::Hoisting { drum, .. } => world.bodies[drum].angvel().y,
+        }
     }
 
-    /// ∂(motor torque)/∂v: −gain inside the limit, 0 at it.
-    pub(super) fn motor_slope(&self, v: f64) -> f64 {
-        if (self.gain_n_m_s * (self.target_rad_s - v)).abs() < self.max_torque_n_m {
-            -self.gain_n_m_s
-        } else {
-            0.0
-        }
+    /// The winch's command for the next world step (the angle now its
+    /// reference).
+    pub(super) fn set_command(&mut self, c: DrumCommand) {
+        self.command = c;
+        self.commanded_at_rad = self.dof.x1;
+    }
+
+    /// The speed loop's error at the angle `x` and spin `v` (rad/s): the
+    /// command's speed plus the payout loop's correction, which closes on the
+    /// angle over the step, less the spin.
+    fn error(&self, x: f64, v: f64) -> f64 {
+        let turned = x - self.commanded_at_rad;
+        self.command.speed_rad_s + self.command.position_gain * (self.command.lag_rad - turned) - v
+    }
+
+    /// The motor's torque along the axle at the iterate (N·m): the speed
+    /// loop, held at its limit.
+    pub(super) fn motor_n_m(&self) -> f64 {
+        (self.gain_n_m_s * self.error(self.dof.x1, self.dof.v1))
+            .clamp(-self.max_torque_n_m, self.max_torque_n_m)
     }
 
     /// The spin's residual I·(ṡ + the mount's angular acceleration) − motor −
     /// the rope's torque `rope_n_m` along the axle.
     pub(super) fn residual(&self, rope_n_m: f64) -> f64 {
-        self.inertia_kg_m2 * (self.dof.vd1 + self.mount_accel)
-            - self.motor_n_m(self.dof.v1)
-            - rope_n_m
+        self.inertia_kg_m2 * (self.dof.vd1 + self.mount_accel) - self.motor_n_m() - rope_n_m
     }
 
-    /// ∂(residual)/∂ṡ before the rope's share, for ∂v/∂ṡ = `gv`.
-    pub(super) fn inertia(&self, gv: f64) -> f64 {
-        self.inertia_kg_m2 - self.motor_slope(self.dof.v1) * gv
+    /// ∂(residual)/∂ṡ before the rope's share, for ∂v/∂ṡ = `gv` and ∂x/∂ṡ =
+    /// `bq`: the inertia, and the motor inside its limit (0 at it).
+    pub(super) fn inertia(&self, gv: f64, bq: f64) -> f64 {
+        let inside =
+            (self.gain_n_m_s * self.error(self.dof.x1, self.dof.v1)).abs() < self.max_torque_n_m;
+        let motor = if inside {
+            self.gain_n_m_s * (gv + self.command.position_gain * bq)
+        } else {
+            0.0
+        };
+        self.inertia_kg_m2 + motor
     }
 
     /// The inertia alone (kg·m²).
@@ -117,17 +213,47 @@ impl DrumTerm {
         self.inertia_kg_m2
     }
 
-    /// Gives the drum body its state `s` (before rapier steps it on its axle,
-    /// and after, in place of rapier's).
+    /// Gives body 0 its state `s` (`pose`: and its pose; else its velocities
+    /// only, before rapier steps a turning drum on its axle), and a hoisting
+    /// drum's body its angle and spin.
     pub(super) fn write(&self, world: &mut PhysicsWorld, s: &State, pose: bool) {
-        let b = &mut world.bodies[self.body];
-        b.set_linvel(crate::math::to_vector(&s.v), false);
-        b.set_angvel(crate::math::to_vector(&s.w), false);
-        if pose {
-            b.set_position(
-                Pose::from_parts(crate::math::to_vector(&s.x), super::rq(&s.q)),
-                false,
-            );
+        let set = |world: &mut PhysicsWorld, h: RigidBodyHandle, s: &State| {
+            let b = &mut world.bodies[h];
+            b.set_linvel(crate::math::to_vector(&s.v), false);
+            b.set_angvel(crate::math::to_vector(&s.w), false);
+            if pose {
+                b.set_position(
+                    Pose::from_parts(crate::math::to_vector(&s.x), super::rq(&s.q)),
+                    false,
+                );
+            }
+        };
+        match self.placement {
+            Placement::Turning { .. } => set(world, self.body, s),
+            Placement::Hoisting { drum, rot0, .. } => {
+                if !pose {
+                    return;
+                }
+                set(world, self.body, s);
+                let b = &world.bodies[drum];
+                let turn = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), self.dof.x1);
+                let d = State {
+                    x: crate::math::v3(b.translation()),
+                    q: turn * rot0,
+                    v: Vector3::zeros(),
+                    w: Vector3::y() * self.dof.v1,
+                };
+                set(world, drum, &d);
+            }
+        }
+    }
+
+    /// Bodies and joints of the world that are the drum's own, beside the
+    /// chain (a hoisting drum and its fixed mount, its axle).
+    pub(super) fn own_bodies_joints(&self) -> (usize, usize) {
+        match self.placement {
+            Placement::Turning { .. } => (0, 0),
+            Placement::Hoisting { .. } => (2, 1),
         }
     }
 }

@@ -117,7 +117,7 @@ pub struct GenAlphaLine {
     /// The rope's contact with the sheave (first) and a drum's barrel, when
     /// the chain runs over them.
     wheels: Vec<WheelTerm>,
-    /// The drum, when it is the chain's first body.
+    /// The drum, when the chain's first body follows it.
     drum: Option<DrumTerm>,
     /// The first joint of the line (those before it are the rope over the
     /// sheave), for the slack count.
@@ -322,12 +322,12 @@ impl GenAlphaLine {
             if self.bodies[k + 1].free {
                 self.work[k + 1] -= fb;
             }
-            // The drum takes the first joint's moment about its axle.
+            // The drum takes the first joint's pull on body 0, through its lever.
             if k == 0
                 && let Some(d) = &self.drum
             {
-                let a = d.axle(&self.g_now[d.mount_slot]);
-                self.sres[d.border] = d.residual(a.dot(&ang(&fa)));
+                let lever = d.lever(&self.g_now[d.mount_slot]);
+                self.sres[d.border] = d.residual(lever.dot(&fa));
             }
         }
         for k in 0..self.wheels.len() {

@@ -58,13 +58,13 @@ impl GenAlphaLine {
         }
         if let Some(d) = &mut self.drum {
             d.dof.correct(&sc, h, ds[d.border] * alpha);
-            size = size.max((ds[d.border] * alpha).abs() * self.bodies[0].lever_m);
+            size = size.max((ds[d.border] * alpha).abs() * d.rim_m);
         }
         self.place_drum();
         size
     }
 
-    /// The drum body's state at the iterate, from its angle and the mount's.
+    /// Body 0's state at the iterate, from the drum's angle and the mount's.
     pub(super) fn place_drum(&mut self) {
         if let Some(d) = &self.drum {
             self.s1[0] = d.state(&self.g_now[d.mount_slot], d.dof.x1, d.dof.v1);
@@ -75,7 +75,12 @@ impl GenAlphaLine {
     pub(super) fn init_drum(&mut self, world: &PhysicsWorld) {
         if let Some(d) = &mut self.drum {
             let m = self.g_end[d.mount_slot];
-            d.dof = SpinDof::spinning(world, d.body, &m, &d.axle(&m));
+            let v = d.spin_in(world, &m);
+            d.dof = SpinDof {
+                v0: v,
+                v1: v,
+                ..SpinDof::default()
+            };
             self.s0[0] = d.state(&m, 0.0, d.dof.v0);
         }
     }
@@ -113,7 +118,7 @@ impl GenAlphaLine {
             .map(|r| r * r)
             .sum();
         let drum = self.drum.as_ref().map_or(0.0, |d| {
-            let r = self.sres[d.border] / d.inertia_kg_m2() * self.bodies[0].lever_m;
+            let r = self.sres[d.border] / d.inertia_kg_m2() * d.rim_m;
             r * r
         });
         bodies + wheels + drum

@@ -206,7 +206,7 @@ impl GenAlphaLine {
             .chain(
                 self.drum
                     .iter()
-                    .map(|d| c * (d.dof.vd1 - d.dof.vd0).abs() * self.bodies[0].lever_m),
+                    .map(|d| c * (d.dof.vd1 - d.dof.vd0).abs() * d.rim_m),
             )
             .fold(0.0, f64::max);
         self.free()

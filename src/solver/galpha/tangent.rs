@@ -247,8 +247,7 @@ impl GenAlphaLine {
         };
         let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
         let m = self.g_now[d.mount_slot];
-        let a = d.axle(&m);
-        let a6 = Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z);
+        let a6 = d.lever(&m);
         let (law, taut) = (self.laws[0], self.taut[0]);
         let (s0, s1) = (self.s1[0], self.s1[1]);
         let base = law.forces(&s0, &s1, taut);
@@ -267,7 +266,7 @@ impl GenAlphaLine {
         let turned = d.state(&m, d.dof.x1 + FD_STEP, d.dof.v1 + FD_STEP * gv / bq);
         let (fa, fb) = law.forces(&turned, &s1, taut);
         let col = -(fb - base.1) * (bq / FD_STEP);
-        let corner = d.inertia(gv) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
+        let corner = d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
         let free = self.bodies[1].free;
         let b = self.tan().border.as_mut().expect("a border for the drum");
         if free {

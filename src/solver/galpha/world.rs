@@ -5,12 +5,13 @@
 use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
+use super::drum::DrumTerm;
 use super::element::State;
 use super::{Breakdown, GenAlphaLine, Part, nq, rq};
 use crate::contact::ContactReport;
 use crate::math::{to_vector, v3};
 use crate::rig::{Rig, RopeJoint};
-use crate::solver::RopeSolver;
+use crate::solver::{DrumCommand, DrumHold, RopeSolver};
 
 impl GenAlphaLine {
     /// Steps `world` by its dt: the chain by this solve, the rest by rapier.
@@ -113,9 +114,13 @@ impl GenAlphaLine {
         // solve's state. A world of the chain alone (no other body, joint or
         // collider) has nothing for rapier's pipeline to do: the given bodies
         // are moved to their targets here (a fifth of the step's cost).
-        let alone = world.bodies.len() == self.bodies.len()
+        let (bodies, joints) = self
+            .drum
+            .as_ref()
+            .map_or((0, 0), DrumTerm::own_bodies_joints);
+        let alone = world.bodies.len() == self.bodies.len() + bodies
             && world.colliders.is_empty()
-            && world.impulse_joints.is_empty();
+            && world.impulse_joints.len() == joints;
         if alone {
             for g in &self.given {
                 let b = &mut world.bodies[g.handle];
@@ -285,14 +290,18 @@ impl RopeSolver for GenAlphaLine {
         !self.wheels.is_empty()
     }
 
-    fn set_drum_command(&mut self, target_rad_s: f64) {
+    fn set_drum_command(&mut self, command: DrumCommand) {
         if let Some(d) = &mut self.drum {
-            d.target_rad_s = target_rad_s;
+            d.set_command(command);
         }
     }
 
+    fn hold_drum(&mut self, world: &mut PhysicsWorld, drum: &DrumHold) -> bool {
+        self.hold_hoist(world, drum)
+    }
+
     fn drum_torque_n_m(&self) -> Option<f64> {
-        self.drum.as_ref().map(|d| d.motor_n_m(d.dof.v1))
+        self.drum.as_ref().map(DrumTerm::motor_n_m)
     }
 
     fn contact_reports(&self) -> [Option<ContactReport>; 2] {
