@@ -660,6 +660,49 @@ fn escape_study_stops_on_the_interval_width() {
     assert!(out.join("escape_study.md").is_file() && out.join("escape_study.csv").is_file());
 }
 
+/// The drum as a body of its own (`drum.body`) driving the rope's drum-side end
+/// over the sheave, in the generalized-α solve: the sea state 3 contact scene
+/// with realistic AHC at its own sample period (4 ms), 30 s at dt 2 and 1 ms.
+/// The drum's angle is an unknown of the solve, its speed and payout loops
+/// closed on the iterate: the load heave std at 2 ms is within 0.5 % of the
+/// 1 ms one (measured 0.004747 m at both, and at 0.5 ms). And the AHC through
+/// the drum holds the load: its heave std under 10 % of B's.
+///
+/// Catches: the drum stepped by rapier apart from the solve, pulled by the last
+/// step's tension and its payout loop read at the step's start (2.0 % apart on
+/// the previous build: 0.004561 / 0.004654 m), a contact model's own drum
+/// command overwriting the drum body's (the payout drifted at the motor's
+/// steady speed error, 10 mm/s, on a development build).
+#[test]
+fn galpha_drum_body_over_the_sheave_converges() {
+    let figures = |dt: f64| {
+        let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", Solver::GenAlpha);
+        s.simulation.duration_s = 30.0;
+        s.simulation.dt_s = dt;
+        s.ahc.mode = ahcsim::input::AhcMode::Realistic;
+        s.ahc.sample_period_s = 0.004;
+        s.drum.body = true;
+        let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
+        assert!(err.is_none(), "dt {dt}: {err:?}");
+        let std = |n: &str| {
+            let x = series.column(n).unwrap();
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+        };
+        (std("load_displacement_z_m"), std("b_heave_m"))
+    };
+    let ((z2, b), (z1, _)) = (figures(0.002), figures(0.001));
+    eprintln!(
+        "drum body over the sheave: load heave std {z2:.6} / {z1:.6} m at dt 2 / 1 ms (B's {b:.4} m)"
+    );
+    assert!(
+        (z2 / z1 - 1.0).abs() < 0.005,
+        "{z2} m at 2 ms, {z1} m at 1 ms"
+    );
+    assert!(z1 < 0.1 * b, "load heave std {z1} m, B's {b} m");
+}
+
 both_solvers!(
     drum_winds_and_unwinds_over_the_ahc_stroke,
     direct_drum_winds_and_unwinds_over_the_ahc_stroke,

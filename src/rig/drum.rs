@@ -45,14 +45,20 @@ impl DrumCommand {
 }
 
 /// The winch drum as a body of its own (`drum.body`), for a solve that takes it
-/// in: its rapier body (on an axle along world Y, fixed in the world), the line's
-/// top that its payout lowers, and its drive.
+/// in: its rapier body (on an axle along world Y, fixed in the world), the
+/// rope's end that its payout moves, and its drive.
 #[derive(Debug, Clone, Copy)]
 pub struct DrumHold {
     /// The drum body.
     pub body: RigidBodyHandle,
-    /// The line's top (kinematic), which the payout lowers.
-    pub top: RigidBodyHandle,
+    /// The rope's drum-side end (kinematic: the line's top, or the contact
+    /// model's drum-side end), which the payout moves from its given motion.
+    pub end: RigidBodyHandle,
+    /// The direction (unit) paying out moves the end, in `frame`'s axes (none:
+    /// the world's).
+    pub dir: [f64; 3],
+    /// The body whose axes `dir` is in (the sheave's mount).
+    pub frame: Option<RigidBodyHandle>,
     /// Radius the rope runs at (m).
     pub radius_m: f64,
     /// Rotational inertia of drum and drive (kg·m²).
@@ -190,12 +196,20 @@ impl WinchDrum {
         }
     }
 
-    /// This drum of `spec` for a solve that takes it in, lowering the line's
-    /// `top`.
-    pub fn hold(&self, top: RigidBodyHandle, spec: &DrumBodySpec) -> DrumHold {
+    /// This drum of `spec` for a solve that takes it in, moving the rope's
+    /// `end` along `dir` in `frame`'s axes ([`DrumHold`]).
+    pub fn hold(
+        &self,
+        spec: &DrumBodySpec,
+        end: RigidBodyHandle,
+        dir: [f64; 3],
+        frame: Option<RigidBodyHandle>,
+    ) -> DrumHold {
         DrumHold {
             body: self.body,
-            top,
+            end,
+            dir,
+            frame,
             radius_m: self.radius_m,
             inertia_kg_m2: spec.inertia_kg_m2,
             speed_gain_n_m_s_rad: self.speed_gain,

@@ -259,11 +259,17 @@ impl<'a> FlexibleSim<'a> {
         let top_tension = rig.static_tension_n[0];
         // The drum body: the line's solve takes it in where it can (its angle
         // an unknown with the line's), else rapier steps it.
+        let mut contact = contact;
         let (drum, drum_held) = match (&top, drum_body) {
             (TopDrive::Ship { .. }, Some(d)) => {
                 let dr = WinchDrum::build(&mut rig.world, &d, ws.payout_m, ws.speed_m_s);
-                let held =
-                    contact.is_none() && solver.hold_drum(&mut rig.world, &dr.hold(rig.top, &d));
+                let held = match &mut contact {
+                    Some(c) => c.hold_end(&mut rig.world, solver.as_mut(), &dr, &d),
+                    None => {
+                        let down = dr.hold(&d, rig.top, [0.0, 0.0, -1.0], None);
+                        solver.hold_drum(&mut rig.world, &down)
+                    }
+                };
                 (Some(dr), held)
             }
             _ => (None, false),
@@ -332,12 +338,16 @@ impl<'a> FlexibleSim<'a> {
         // With a drum body the controller's payout is a command to its motor, and
         // the rope moves with the drum.
         let payout = match &self.drum {
-            // The top's target is where the drum stood at t = 0: the solve
-            // lowers it by the drum's turn since.
+            // The solve moves the rope's end by the drum's turn: the top's
+            // target is where it was at t = 0 (the contact model's end is told
+            // so, and checks the stroke on the drum's payout).
             Some(dr) if self.drum_held => {
                 let c = dr.drum_command(ws.payout_m, ws.speed_m_s);
                 self.solver.set_drum_command(c);
-                dr.payout0_m()
+                match self.contact {
+                    Some(_) => dr.payout_m(),
+                    None => dr.payout0_m(),
+                }
             }
             Some(dr) => {
                 dr.command(&mut self.rig.world, ws.payout_m, ws.speed_m_s);

@@ -109,6 +109,10 @@ pub struct SheaveStation {
     /// The mount's velocity and angular velocity at the end of the next step
     /// (the ship's), for a solve that follows it.
     mount_velocity: (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>),
+    /// Whether a solve moves the drum-side end by a drum body's payout (then
+    /// its target is its t = 0 place on the ship, and its velocity there).
+    end_held: bool,
+    end_velocity: nalgebra::Vector3<f64>,
 }
 
 /// Rotation of the ship frame, R = R_y(θ)·R_x(φ) (as [`ShipState::rotation`]).
@@ -169,6 +173,8 @@ impl SheaveStation {
             escapes: vec![],
             out_of_groove: false,
             drum_command: DrumCommand::default(),
+            end_held: false,
+            end_velocity: nalgebra::Vector3::zeros(),
             mount_velocity: (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
         };
         (contact, world)
@@ -228,10 +234,15 @@ impl SheaveStation {
                 self.drum_command = dr.drum_command(run, speed_m_s);
             }
             Some(dr) => dr.command(world, run, speed_m_s),
-            // Paying out moves the drum-side end towards the sheave.
+            // Paying out moves the drum-side end towards the sheave (where a
+            // solve holds the drum body, it moves the end from its t = 0 place).
             None => {
-                let a = self.rig.ends_local[0] + self.span_dir * run;
-                self.rig.set_end_target(world, 0, pose.transform_point(a));
+                let a =
+                    self.rig.ends_local[0] + self.span_dir * if self.end_held { 0.0 } else { run };
+                let p = pose.transform_point(a);
+                self.rig.set_end_target(world, 0, p);
+                let arm = crate::math::v3(p) - k.p;
+                self.end_velocity = k.v + st.angular_velocity().cross(&arm);
             }
         }
         Ok(())
@@ -241,15 +252,40 @@ impl SheaveStation {
     /// command goes in before, its contact reports and the drum motor's torque
     /// come out after.
     pub fn step_in(&mut self, rig: &mut Rig, solver: &mut dyn RopeSolver) -> Result<(), String> {
-        solver.set_drum_command(self.drum_command);
+        if self.drum.is_some() {
+            solver.set_drum_command(self.drum_command);
+        }
         let (v, w) = self.mount_velocity;
         solver.give_velocity(self.rig.mount, v, w);
+        if self.end_held {
+            let zero = nalgebra::Vector3::zeros();
+            solver.give_velocity(self.rig.ends[0], self.end_velocity, zero);
+        }
         solver.step(rig, &mut self.rig.joints)?;
         self.rig.solved_reports = solver.contact_reports();
         if let (Some(dr), Some(t)) = (&mut self.drum, solver.drum_torque_n_m()) {
             dr.direct_torque_n_m = Some(t);
         }
         Ok(())
+    }
+
+    /// The drum body `dr` of `spec` for `solver` to take in, moving the rope's
+    /// drum-side end along the span (not with a drum of the contact model's
+    /// own); whether it did.
+    pub fn hold_end(
+        &mut self,
+        world: &mut PhysicsWorld,
+        solver: &mut dyn RopeSolver,
+        dr: &WinchDrum,
+        spec: &crate::rig::drum::DrumBodySpec,
+    ) -> bool {
+        if self.drum.is_some() {
+            return false;
+        }
+        let dir = [self.span_dir.x, self.span_dir.y, self.span_dir.z];
+        let hold = dr.hold(spec, self.rig.ends[0], dir, Some(self.rig.mount));
+        self.end_held = solver.hold_drum(world, &hold);
+        self.end_held
     }
 
     /// Brakes the wheel (`on`) or frees it: in rapier, and in `solver` if it holds

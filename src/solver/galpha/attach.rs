@@ -144,26 +144,33 @@ impl GenAlphaLine {
     }
 
     /// Takes the drum `d` in (see [`crate::solver::RopeSolver::hold_drum`]):
-    /// the line's top, the chain's body 0, lowered from its given motion by
-    /// the drum's payout; the drum's body out of rapier's pipeline. Only for a
-    /// line with no sheave or drum in the solve, before the first step.
+    /// the rope's drum-side end, the chain's body 0, moved from its given
+    /// motion by the drum's payout; the drum's body out of rapier's pipeline.
+    /// Only where no drum is in the solve yet, before the first step.
     pub(super) fn hold_hoist(&mut self, world: &mut PhysicsWorld, d: &DrumHold) -> bool {
-        let top = self.given.iter().position(|g| g.body == Some(0));
-        let (Some(slot), true) = (top, self.wheels.is_empty() && self.drum.is_none()) else {
+        let slot = |h: RigidBodyHandle| self.given.iter().position(|g| g.handle == h);
+        let (Some(end), frame) = (slot(d.end), d.frame.map(slot)) else {
             return false;
         };
-        if self.started || self.bodies[0].handle != d.top {
+        let ok = !self.started && self.drum.is_none() && self.bodies[0].handle == d.end;
+        if !ok || frame == Some(None) {
             return false;
         }
         let placement = Placement::Hoisting {
             radius_m: d.radius_m,
-            dir: -nalgebra::Vector3::z(),
+            dir: nalgebra::Vector3::from(d.dir).normalize(),
+            frame: frame.flatten(),
             drum: d.body,
             rot0: super::nq(*world.bodies[d.body].rotation()),
         };
         let motor = [d.inertia_kg_m2, d.speed_gain_n_m_s_rad, d.max_torque_n_m];
-        self.drum = Some(DrumTerm::new(d.top, placement, 0, slot, d.radius_m, motor));
-        self.sres = vec![0.0; 1];
+        let border = self.sres.len();
+        self.drum = Some(DrumTerm::new(
+            d.end, placement, border, end, d.radius_m, motor,
+        ));
+        self.sres.push(0.0);
+        // The factored tangents have no row for the drum.
+        self.tangents.clear();
         world.bodies[d.body].set_enabled(false);
         true
     }

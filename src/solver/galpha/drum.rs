@@ -22,13 +22,16 @@ pub(super) enum Placement {
         centre_local: Vector3<f64>,
         rot_local: UnitQuaternion<f64>,
     },
-    /// It is the line's top (`drum.body` without `[contact]`): lowered from its
-    /// given motion by the rope paid out, r·angle along `dir` (world, unit).
-    /// The drum is a rapier body of its own, `drum`, on an axle along world Y
-    /// fixed in the world, `rot0` its rotation at angle 0.
+    /// It is the rope's drum-side end (`drum.body`: the line's top, or the
+    /// contact model's drum-side end): moved from its given motion by the rope
+    /// paid out, r·angle along `dir` (unit) in the frame of the given body
+    /// `frame` (the sheave's mount; none: world axes). The drum is a rapier body
+    /// of its own, `drum`, on an axle along world Y fixed in the world, `rot0`
+    /// its rotation at angle 0.
     Hoisting {
         radius_m: f64,
         dir: Vector3<f64>,
+        frame: Option<usize>,
         drum: RigidBodyHandle,
         rot0: UnitQuaternion<f64>,
     },
@@ -116,25 +119,40 @@ impl DrumTerm {
         }
     }
 
+    /// A hoisting drum's payout direction (world) and its frame's angular
+    /// velocity, the given bodies at `given`.
+    fn payout_dir(&self, given: &[State]) -> (Vector3<f64>, Vector3<f64>) {
+        match self.placement {
+            Placement::Hoisting {
+                dir,
+                frame: Some(f),
+                ..
+            } => (given[f].q * dir, given[f].w),
+            Placement::Hoisting { dir, .. } => (dir, Vector3::zeros()),
+            Placement::Turning { .. } => (Vector3::zeros(), Vector3::zeros()),
+        }
+    }
+
     /// Body 0's motion per unit of the angle (the generalized force's
-    /// weights): its rope's moment about the axle, or its pull along `dir`
-    /// times the radius.
-    pub(super) fn lever(&self, m: &State) -> Vector6<f64> {
+    /// weights), the given bodies at `given`: its rope's moment about the
+    /// axle, or its pull along the payout times the radius.
+    pub(super) fn lever(&self, given: &[State]) -> Vector6<f64> {
         match self.placement {
             Placement::Turning { .. } => {
-                let a = self.axle(m);
+                let a = self.axle(&given[self.mount_slot]);
                 Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z)
             }
-            Placement::Hoisting { radius_m, dir, .. } => {
-                let d = dir * radius_m;
+            Placement::Hoisting { radius_m, .. } => {
+                let d = self.payout_dir(given).0 * radius_m;
                 Vector6::new(d.x, d.y, d.z, 0.0, 0.0, 0.0)
             }
         }
     }
 
-    /// Body 0's state with the mount at `m`, at the angle `x` and spin `v`
-    /// relative to it.
-    pub(super) fn state(&self, m: &State, x: f64, v: f64) -> State {
+    /// Body 0's state, the given bodies at `given`, at the angle `x` and spin
+    /// `v` relative to its mount.
+    pub(super) fn state(&self, given: &[State], x: f64, v: f64) -> State {
+        let m = &given[self.mount_slot];
         match self.placement {
             Placement::Turning {
                 centre_local,
@@ -149,11 +167,15 @@ impl DrumTerm {
                     w: m.w + self.axle(m) * v,
                 }
             }
-            Placement::Hoisting { radius_m, dir, .. } => State {
-                x: m.x + dir * (radius_m * x),
-                v: m.v + dir * (radius_m * v),
-                ..*m
-            },
+            Placement::Hoisting { radius_m, .. } => {
+                let (dir, w) = self.payout_dir(given);
+                let arm = dir * (radius_m * x);
+                State {
+                    x: m.x + arm,
+                    v: m.v + w.cross(&arm) + dir * (radius_m * v),
+                    ..*m
+                }
+            }
         }
     }
 

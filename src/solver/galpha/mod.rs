@@ -326,7 +326,7 @@ impl GenAlphaLine {
             if k == 0
                 && let Some(d) = &self.drum
             {
-                let lever = d.lever(&self.g_now[d.mount_slot]);
+                let lever = d.lever(&self.g_now);
                 self.sres[d.border] = d.residual(lever.dot(&fa));
             }
         }

@@ -67,7 +67,7 @@ impl GenAlphaLine {
     /// Body 0's state at the iterate, from the drum's angle and the mount's.
     pub(super) fn place_drum(&mut self) {
         if let Some(d) = &self.drum {
-            self.s1[0] = d.state(&self.g_now[d.mount_slot], d.dof.x1, d.dof.v1);
+            self.s1[0] = d.state(&self.g_now, d.dof.x1, d.dof.v1);
         }
     }
 
@@ -81,7 +81,7 @@ impl GenAlphaLine {
                 v1: v,
                 ..SpinDof::default()
             };
-            self.s0[0] = d.state(&m, 0.0, d.dof.v0);
+            self.s0[0] = d.state(&self.g_end, 0.0, d.dof.v0);
         }
     }
 

@@ -246,8 +246,7 @@ impl GenAlphaLine {
             return;
         };
         let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
-        let m = self.g_now[d.mount_slot];
-        let a6 = d.lever(&m);
+        let a6 = d.lever(&self.g_now);
         let (law, taut) = (self.laws[0], self.taut[0]);
         let (s0, s1) = (self.s1[0], self.s1[1]);
         let base = law.forces(&s0, &s1, taut);
@@ -263,7 +262,11 @@ impl GenAlphaLine {
         }
         // Column and corner: the drum turned by FD_STEP rad and spun by as much
         // as goes with it (γ′h per β′h²), as `column` moves a body.
-        let turned = d.state(&m, d.dof.x1 + FD_STEP, d.dof.v1 + FD_STEP * gv / bq);
+        let turned = d.state(
+            &self.g_now,
+            d.dof.x1 + FD_STEP,
+            d.dof.v1 + FD_STEP * gv / bq,
+        );
         let (fa, fb) = law.forces(&turned, &s1, taut);
         let col = -(fb - base.1) * (bq / FD_STEP);
         let corner = d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
