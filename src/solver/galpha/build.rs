@@ -151,6 +151,7 @@ impl GenAlphaLine {
             sres: vec![],
             counts: Counts::default(),
             newton_tol: super::TOLERANCE,
+            lte_m: 0.0,
             rate: 0.0,
             tmaps: vec![Matrix3::identity(); n],
             iw: vec![Matrix3::zeros(); n],

@@ -119,8 +119,7 @@ pub struct GenAlphaLine {
     wheels: Vec<WheelTerm>,
     /// The drum, when the chain's first body follows it.
     drum: Option<DrumTerm>,
-    /// The first joint of the line (those before it are the rope over the
-    /// sheave), for the slack count.
+    /// The line's first joint (those before it: the rope over the sheave).
     line_from: usize,
     /// The given body whose velocity the rig states (the line's top).
     top_given: Option<usize>,
@@ -156,10 +155,11 @@ pub struct GenAlphaLine {
     sres: Vec<f64>,
     /// Counts over the run.
     pub counts: Counts,
-    /// Newton stops when the error left is below this (m: a body's translation,
-    /// and its rotation's RMS motion of its mass, [`GenAlphaLine::turned_m`]): `TOLERANCE`
-    /// (a test tightens it to compare with the converged solution).
+    /// Newton's tolerance (m: a body's translation, its rotation's RMS motion of its
+    /// mass, `turned_m`) in smooth steps: `TOLERANCE` (a test tightens it).
     newton_tol: f64,
+    /// The last step's local error estimate (m), which raises that tolerance.
+    lte_m: f64,
     /// The slowest contraction of the Newton iterations in the last step that
     /// showed one (the least the next step's estimate assumes).
     rate: f64,
@@ -565,7 +565,7 @@ impl GenAlphaLine {
             } else {
                 size
             };
-            if left < self.newton_tol && !changed {
+            if left < self.stop_tolerance(it) && !changed {
                 if slowest > 0.0 {
                     self.rate = slowest;
                 }

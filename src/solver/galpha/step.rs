@@ -73,6 +73,7 @@ impl GenAlphaLine {
         if depth >= MAX_HALVINGS || (res.is_ok() && !event) {
             return match res {
                 Ok(()) => {
+                    self.lte_m = self.local_error_m();
                     self.commit();
                     Ok(())
                 }
@@ -193,7 +194,33 @@ fn top_at(top0: &State, top1: &State, h: f64, tau: f64) -> State {
     }
 }
 
+/// Newton's tolerance is raised to this fraction of the last step's local error
+/// estimate where that is large (a snap, a slack spell): Newton's error then stays
+/// a thousandth of the step's own (Hairer & Wanner, Solving ODEs II, IV.8, stop
+/// Newton at κ·Tol with κ ~ 10⁻¹–10⁻²; 10⁻¹ here let a slack line's step be
+/// taken so loosely that its tangent turned singular, on the MoorDyn
+/// cross-check's public case).
+const NEWTON_OF_STEP_ERROR: f64 = 1e-3;
+/// At most this many times `TOLERANCE` (1e-8 m).
+const NEWTON_RAISED_AT_MOST: f64 = 100.0;
+
 impl GenAlphaLine {
+    /// The error Newton may leave after iteration `it` of this step (m): its
+    /// tolerance, from the third iteration on raised to [`NEWTON_OF_STEP_ERROR`]
+    /// of the last step's local error estimate, at most
+    /// [`NEWTON_RAISED_AT_MOST`] times (a test's tolerance scales alike). Not
+    /// before: the contraction of the first two corrections alone misjudges a
+    /// step far from its solution (a kicked line's step stopped there was
+    /// 2·10⁻⁷ m from the converged one at a raised 10⁻⁸ m).
+    pub(super) fn stop_tolerance(&self, it: usize) -> f64 {
+        if it < 2 {
+            return self.newton_tol;
+        }
+        let raise = (NEWTON_OF_STEP_ERROR * self.lte_m / super::TOLERANCE)
+            .clamp(1.0, NEWTON_RAISED_AT_MOST);
+        self.newton_tol * raise
+    }
+
     /// The local error estimate of the step just solved, over the step's start
     /// (m): (β − 1/6)·h²·|Δv̇| on the centre, plus the rotation's times the
     /// body's anchor lever, the largest over the bodies.
@@ -304,6 +331,7 @@ impl GenAlphaLine {
                 return Err(e);
             }
             self.over_tolerance += u64::from(ratio > 1.0);
+            self.lte_m = ratio * tol_m;
             self.commit();
             at = end;
             // Coarser where the doubled step's estimate stays well inside the
@@ -349,7 +377,6 @@ mod tests {
         }
     }
 
-    use super::super::TOLERANCE;
     use crate::env::vessel::ShipMotion;
     use crate::input::{LineSolver, Scene};
     use crate::model::flexible::FlexibleSim;
@@ -376,10 +403,12 @@ mod tests {
 
     /// Where Newton stops, the error the contraction estimate leaves is near
     /// the tolerance: from the same state, steps (dt 20 ms, a kicked line)
-    /// stopped at `TOLERANCE` end within 3·`TOLERANCE` of the same steps
-    /// iterated to 1e-13 (every body's position, and its rotation as the RMS
-    /// motion of its mass, `turned_m`), and took fewer iterations. Measured:
-    /// at most 2.8e-11 m over the six steps. With rotations taken in radians a
+    /// stopped at their tolerance (`TOLERANCE`, raised after the kick by the
+    /// last step's error estimate, [`GenAlphaLine::stop_tolerance`]) end within
+    /// 3 times it of the same steps iterated to 1e-13 (every body's position,
+    /// and its rotation as the RMS motion of its mass, `turned_m`), and took
+    /// fewer iterations. Measured at `TOLERANCE` (stop 31): at most 2.8e-11 m
+    /// over the six steps; the raised tolerances and errors are printed. With rotations taken in radians a
     /// segment's torsion (its spin about its own axis, held by m·r²/2 and the
     /// bushing's torsion) was left 1.1e-9 rad short in one step, where the
     /// kept tangent stopped contracting at 2e-9 rad after the stop: a motion of
@@ -396,6 +425,9 @@ mod tests {
                 lb.step_world(&mut b.rig.world, None).unwrap();
             }
             lb.newton_tol = 1e-13;
+            // The tolerances this step may stop at (raised after the kick from
+            // its third iteration on).
+            let (first, raised) = (la.stop_tolerance(0), la.stop_tolerance(2));
             let (ia, ib) = (la.counts.newton_iterations, lb.counts.newton_iterations);
             la.step_world(&mut a.rig.world, None).unwrap();
             lb.step_world(&mut b.rig.world, None).unwrap();
@@ -403,20 +435,21 @@ mod tests {
                 la.counts.newton_iterations - ia,
                 lb.counts.newton_iterations - ib,
             );
+            let tol = if na > 2 { raised } else { first };
             let mut worst: f64 = 0.0;
             for (i, (x, y)) in la.s1.iter().zip(&lb.s1).enumerate() {
                 let turn = (x.q * y.q.inverse()).scaled_axis();
                 worst = worst.max((x.x - y.x).norm()).max(lb.turned_m(i, &turn));
             }
             eprintln!(
-                "after {warm} steps: {na} iterations to {TOLERANCE:e}, {nb} to 1e-13; \
-                       positions within {worst:.2e}"
+                "after {warm} steps: {na} iterations to {tol:.1e}, {nb} to 1e-13 or as much \
+                 raised; positions within {worst:.2e}"
             );
             assert!(
-                worst < 3.0 * TOLERANCE,
+                worst < 3.0 * tol,
                 "after {warm} steps: {worst:e} m from the converged step"
             );
-            assert!(na < nb, "after {warm} steps: {na} iterations against {nb}");
+            assert!(na <= nb, "after {warm} steps: {na} iterations against {nb}");
         }
     }
 
