@@ -627,15 +627,14 @@ EXPECTED_FAIL = {
     ("direct-20ms", "public"): AXIAL_SLACK,
     # The generalized-α solver on the slack cases (issue 18, open).
     ("galpha-2ms", "0.5 m / 1.5 s"): GA_LATERAL,
-    ("galpha-2ms", "1.5 m / 1.5 s"): GA_VIOLENT,
     ("galpha-20ms", "0.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "1.5 m / 1.5 s"): GA_SLACK_20MS,
     ("galpha-20ms", "public"): GA_SLACK_20MS,
-    ("galpha-20ms", "H4"): GA_SLACK_20MS,
     ("galpha-tol", "0.5 m / 1.5 s"): GA_LATERAL,
-    # Passed from stop 28's Newton stopping rule until MoorDyn had the wire's bending
-    # stiffness (stop 29): the case is chaotic (GA_VIOLENT).
-    ("galpha-tol", "1.5 m / 1.5 s"): GA_VIOLENT,
+    # Stop 32 (Newton's tolerance raised in snaps and slack spells): the generalized-α
+    # rows of 1.5 m / 1.5 s at dt 2 ms and with the step to a tolerance, and H4 at
+    # 20 ms, pass; they are chaotic (GA_VIOLENT), so a change at the round-off level
+    # can undo that.
 }
 # The issue's MoorDyn figures for its public case: top tension min and max (N),
 # load heave range (m), in steady state.
@@ -1213,7 +1212,10 @@ def notes(md, half, ahc, kinds, refs):
         "references agree on 1.5 m / 1.5 s within 1.3 % (they differed by 9 % on the range), "
         "and ahcsim with no lateral seed agrees with MoorDyn on 0.5 m / 1.5 s within 0.1 %. "
         "(4) The reported tension of a slack joint left out its dashpot's pull.\n\n"
-        "**What is left.** 1.5 m / 1.5 s (the top at 2.6 g), seeded: the lateral response "
+        "**What is left.** 1.5 m / 1.5 s (the top at 2.6 g), seeded: it passes since stop 32 "
+        "at dt 2 ms and with the step to a tolerance, failed before on the mean (+2.5 %) at "
+        "dt 2 ms; chaotic (below), a pass a change at the round-off level can undo. Its "
+        "differences are the lateral response "
         "as on 0.5 m / 1.5 s below, not the step. The wire's bending stiffness in MoorDyn "
         "(stop 29; before, MoorDyn had none) moved MoorDyn's max from 677.6 to 575.9 kN and "
         "its mean from 85.5 to 87.4 kN at these 20 m segments. Against MoorDyn with no "
