@@ -23,24 +23,47 @@ pub const SPEED_GAIN_N_M_S_RAD: f64 = 2.0e6;
 pub const POSITION_GAIN: f64 = 50.0;
 
 /// The winch's command to a drum that a solve drives, for the next world step:
-/// the commanded line speed as the drum's spin, and the payout still to make up
-/// at the step's start as its angle, which the payout loop closes (its gain
-/// [`POSITION_GAIN`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// the commanded line speed, and the payout still to make up at the step's
+/// start, which the payout loop closes (its gain [`POSITION_GAIN`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrumCommand {
-    /// Commanded spin (rad/s, positive paying out).
-    pub speed_rad_s: f64,
-    /// Commanded angle less the drum's at the step's start (rad).
-    pub lag_rad: f64,
+    /// Commanded line speed (m/s, positive paying out).
+    pub speed_m_s: f64,
+    /// Commanded payout less the drum's at the step's start (m).
+    pub lag_m: f64,
+    /// Radius the rope runs at (m).
+    pub radius_m: f64,
     /// The payout loop's gain (1/s).
     pub position_gain: f64,
 }
 
+impl Default for DrumCommand {
+    /// No motion asked for.
+    fn default() -> Self {
+        DrumCommand {
+            speed_m_s: 0.0,
+            lag_m: 0.0,
+            radius_m: 1.0,
+            position_gain: 0.0,
+        }
+    }
+}
+
 impl DrumCommand {
+    /// The commanded spin (rad/s).
+    pub fn speed_rad_s(&self) -> f64 {
+        self.speed_m_s / self.radius_m
+    }
+
+    /// The payout to make up as the drum's angle (rad).
+    pub fn lag_rad(&self) -> f64 {
+        self.lag_m / self.radius_m
+    }
+
     /// The speed loop's target with the payout loop read at the step's start
-    /// (rad/s), for a solve that holds it over the step.
+    /// (rad/s), for a solve that holds it over the step (and rapier's motor).
     pub fn held_rad_s(&self) -> f64 {
-        self.speed_rad_s + self.position_gain * self.lag_rad
+        (self.speed_m_s + self.position_gain * self.lag_m) / self.radius_m
     }
 }
 
@@ -182,16 +205,16 @@ impl WinchDrum {
     /// The motor's speed command (rad/s relative to the mount): the commanded
     /// line speed `speed_m_s`, corrected towards the commanded payout `payout_m`.
     pub fn speed_command_rad_s(&self, payout_m: f64, speed_m_s: f64) -> f64 {
-        (speed_m_s + POSITION_GAIN * (payout_m - self.payout_m())) / self.radius_m
+        self.drum_command(payout_m, speed_m_s).held_rad_s()
     }
 
-    /// The winch's command to the drum for a solve that drives it: the
-    /// commanded line speed `speed_m_s` and payout `payout_m` as the drum's
-    /// spin and angle (from now).
+    /// The winch's command to the drum: the commanded line speed `speed_m_s`
+    /// and payout `payout_m` (the latter from the drum's payout now).
     pub fn drum_command(&self, payout_m: f64, speed_m_s: f64) -> DrumCommand {
         DrumCommand {
-            speed_rad_s: speed_m_s / self.radius_m,
-            lag_rad: (payout_m - self.payout_m()) / self.radius_m,
+            speed_m_s,
+            lag_m: payout_m - self.payout_m(),
+            radius_m: self.radius_m,
             position_gain: POSITION_GAIN,
         }
     }

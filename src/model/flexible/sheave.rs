@@ -110,7 +110,8 @@ pub struct SheaveStation {
     /// (the ship's), for a solve that follows it.
     mount_velocity: (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>),
     /// Whether a solve moves the drum-side end by a drum body's payout (then
-    /// its target is its t = 0 place on the ship, and its velocity there).
+    /// its target is its t = 0 place on the ship), and that place's velocity
+    /// at the end of the next step (m/s).
     end_held: bool,
     end_velocity: nalgebra::Vector3<f64>,
 }
@@ -236,13 +237,15 @@ impl SheaveStation {
             Some(dr) => dr.command(world, run, speed_m_s),
             // Paying out moves the drum-side end towards the sheave (where a
             // solve holds the drum body, it moves the end from its t = 0 place).
-            None => {
-                let a =
-                    self.rig.ends_local[0] + self.span_dir * if self.end_held { 0.0 } else { run };
-                let p = pose.transform_point(a);
+            None if self.end_held => {
+                let p = pose.transform_point(self.rig.ends_local[0]);
                 self.rig.set_end_target(world, 0, p);
                 let arm = crate::math::v3(p) - k.p;
                 self.end_velocity = k.v + st.angular_velocity().cross(&arm);
+            }
+            None => {
+                let a = self.rig.ends_local[0] + self.span_dir * run;
+                self.rig.set_end_target(world, 0, pose.transform_point(a));
             }
         }
         Ok(())

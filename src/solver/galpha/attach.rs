@@ -157,7 +157,6 @@ impl GenAlphaLine {
             return false;
         }
         let placement = Placement::Hoisting {
-            radius_m: d.radius_m,
             dir: nalgebra::Vector3::from(d.dir).normalize(),
             frame: frame.flatten(),
             drum: d.body,

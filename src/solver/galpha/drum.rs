@@ -24,12 +24,11 @@ pub(super) enum Placement {
     },
     /// It is the rope's drum-side end (`drum.body`: the line's top, or the
     /// contact model's drum-side end): moved from its given motion by the rope
-    /// paid out, r·angle along `dir` (unit) in the frame of the given body
+    /// paid out, r·angle (r the term's `rim_m`) along `dir` (unit) in the frame of the given body
     /// `frame` (the sheave's mount; none: world axes). The drum is a rapier body
     /// of its own, `drum`, on an axle along world Y fixed in the world, `rot0`
     /// its rotation at angle 0.
     Hoisting {
-        radius_m: f64,
         dir: Vector3<f64>,
         frame: Option<usize>,
         drum: RigidBodyHandle,
@@ -48,7 +47,8 @@ pub(super) struct DrumTerm {
     /// The given body the placement follows (its slot there): the drum's mount,
     /// or the top's own given motion.
     pub(super) mount_slot: usize,
-    /// How far body 0's anchor moves per radian (m): a correction's size.
+    /// How far body 0's anchor moves per radian (m): a correction's size, and
+    /// a hoisting drum's radius.
     pub(super) rim_m: f64,
     /// Polar moment of inertia of drum and drive (kg·m²).
     inertia_kg_m2: f64,
@@ -142,8 +142,8 @@ impl DrumTerm {
                 let a = self.axle(&given[self.mount_slot]);
                 Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z)
             }
-            Placement::Hoisting { radius_m, .. } => {
-                let d = self.payout_dir(given).0 * radius_m;
+            Placement::Hoisting { .. } => {
+                let d = self.payout_dir(given).0 * self.rim_m;
                 Vector6::new(d.x, d.y, d.z, 0.0, 0.0, 0.0)
             }
         }
@@ -167,25 +167,23 @@ impl DrumTerm {
                     w: m.w + self.axle(m) * v,
                 }
             }
-            Placement::Hoisting { radius_m, .. } => {
+            Placement::Hoisting { .. } => {
                 let (dir, w) = self.payout_dir(given);
-                let arm = dir * (radius_m * x);
+                let arm = dir * (self.rim_m * x);
                 State {
                     x: m.x + arm,
-                    v: m.v + w.cross(&arm) + dir * (radius_m * v),
+                    v: m.v + w.cross(&arm) + dir * (self.rim_m * v),
                     ..*m
                 }
             }
         }
     }
 
-    /// The drum's spin relative to its mount at `m`, read from the world.
-    pub(super) fn spin_in(&self, world: &PhysicsWorld, m: &State) -> f64 {
+    /// At angle 0, spinning relative to its mount at `m` as the world has it.
+    pub(super) fn start_dof(&self, world: &PhysicsWorld, m: &State) -> SpinDof {
         match self.placement {
-            Placement::Turning { .. } => {
-                (crate::math::v3(world.bodies[self.body].angvel()) - m.w).dot(&self.axle(m))
-            }
-            Placement::Hoisting { drum, .. } => world.bodies[drum].angvel().y,
+            Placement::Turning { .. } => SpinDof::spinning(world, self.body, m, &self.axle(m)),
+            Placement::Hoisting { drum, .. } => SpinDof::at(world.bodies[drum].angvel().y),
         }
     }
 
@@ -201,7 +199,8 @@ impl DrumTerm {
     /// angle over the step, less the spin.
     fn error(&self, x: f64, v: f64) -> f64 {
         let turned = x - self.commanded_at_rad;
-        self.command.speed_rad_s + self.command.position_gain * (self.command.lag_rad - turned) - v
+        let c = &self.command;
+        c.speed_rad_s() + c.position_gain * (c.lag_rad() - turned) - v
     }
 
     /// The motor's torque along the axle at the iterate (N·m): the speed
@@ -239,33 +238,21 @@ impl DrumTerm {
     /// only, before rapier steps a turning drum on its axle), and a hoisting
     /// drum's body its angle and spin.
     pub(super) fn write(&self, world: &mut PhysicsWorld, s: &State, pose: bool) {
-        let set = |world: &mut PhysicsWorld, h: RigidBodyHandle, s: &State| {
-            let b = &mut world.bodies[h];
-            b.set_linvel(crate::math::to_vector(&s.v), false);
-            b.set_angvel(crate::math::to_vector(&s.w), false);
-            if pose {
-                b.set_position(
-                    Pose::from_parts(crate::math::to_vector(&s.x), super::rq(&s.q)),
-                    false,
-                );
-            }
-        };
         match self.placement {
-            Placement::Turning { .. } => set(world, self.body, s),
+            Placement::Turning { .. } => s.put(world, self.body, pose),
             Placement::Hoisting { drum, rot0, .. } => {
                 if !pose {
                     return;
                 }
-                set(world, self.body, s);
-                let b = &world.bodies[drum];
+                s.put(world, self.body, true);
                 let turn = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), self.dof.x1);
                 let d = State {
-                    x: crate::math::v3(b.translation()),
+                    x: crate::math::v3(world.bodies[drum].translation()),
                     q: turn * rot0,
                     v: Vector3::zeros(),
                     w: Vector3::y() * self.dof.v1,
                 };
-                set(world, drum, &d);
+                d.put(world, drum, true);
             }
         }
     }

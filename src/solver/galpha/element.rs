@@ -4,6 +4,8 @@
 //! tangents by differentiating these functions.
 
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
+use rapier3d_f64::math::{Pose, Rotation};
+use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::rig::bushing::Bushing;
@@ -18,6 +20,20 @@ pub(crate) struct State {
     pub(crate) q: UnitQuaternion<f64>,
     pub(crate) v: Vector3<f64>,
     pub(crate) w: Vector3<f64>,
+}
+
+impl State {
+    /// Gives body `h` of `world` these velocities, and this pose when `pose`.
+    pub(crate) fn put(&self, world: &mut PhysicsWorld, h: RigidBodyHandle, pose: bool) {
+        let to = crate::math::to_vector;
+        let body = &mut world.bodies[h];
+        if pose {
+            let q = Rotation::from_xyzw(self.q.i, self.q.j, self.q.k, self.q.w);
+            body.set_position(Pose::from_parts(to(&self.x), q), false);
+        }
+        body.set_linvel(to(&self.v), false);
+        body.set_angvel(to(&self.w), false);
+    }
 }
 
 /// A bushing's parameters in nalgebra's types.

@@ -252,10 +252,6 @@ fn nq(q: rapier3d_f64::math::Rotation) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z))
 }
 
-fn rq(q: &UnitQuaternion<f64>) -> rapier3d_f64::math::Rotation {
-    rapier3d_f64::math::Rotation::from_xyzw(q.i, q.j, q.k, q.w)
-}
-
 fn lin(v: &Vector6<f64>) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2])
 }

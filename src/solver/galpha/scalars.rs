@@ -74,13 +74,7 @@ impl GenAlphaLine {
     /// The drum's spin relative to its mount at the start, from the world.
     pub(super) fn init_drum(&mut self, world: &PhysicsWorld) {
         if let Some(d) = &mut self.drum {
-            let m = self.g_end[d.mount_slot];
-            let v = d.spin_in(world, &m);
-            d.dof = SpinDof {
-                v0: v,
-                v1: v,
-                ..SpinDof::default()
-            };
+            d.dof = d.start_dof(world, &self.g_end[d.mount_slot]);
             self.s0[0] = d.state(&self.g_end, 0.0, d.dof.v0);
         }
     }

@@ -42,7 +42,11 @@ impl SpinDof {
         m: &State,
         axle: &Vector3<f64>,
     ) -> SpinDof {
-        let v = (crate::math::v3(world.bodies[body].angvel()) - m.w).dot(axle);
+        SpinDof::at((crate::math::v3(world.bodies[body].angvel()) - m.w).dot(axle))
+    }
+
+    /// At rest at angle 0 but for the spin `v`.
+    pub(super) fn at(v: f64) -> SpinDof {
         SpinDof {
             v0: v,
             v1: v,

@@ -7,9 +7,9 @@ use rapier3d_f64::prelude::*;
 
 use super::drum::DrumTerm;
 use super::element::State;
-use super::{Breakdown, GenAlphaLine, Part, nq, rq};
+use super::{Breakdown, GenAlphaLine, Part, nq};
 use crate::contact::ContactReport;
-use crate::math::{to_vector, v3};
+use crate::math::v3;
 use crate::rig::{Rig, RopeJoint};
 use crate::solver::{DrumCommand, DrumHold, RopeSolver};
 
@@ -147,11 +147,7 @@ impl GenAlphaLine {
     /// velocities).
     pub(super) fn write_back(&self, world: &mut PhysicsWorld, states: &[State]) {
         for &i in self.free().iter() {
-            let (b, s) = (&self.bodies[i], &states[i]);
-            let body = &mut world.bodies[b.handle];
-            body.set_position(Pose::from_parts(to_vector(&s.x), rq(&s.q)), false);
-            body.set_linvel(to_vector(&s.v), false);
-            body.set_angvel(to_vector(&s.w), false);
+            states[i].put(world, self.bodies[i].handle, true);
         }
     }
 
