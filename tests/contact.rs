@@ -703,6 +703,50 @@ fn galpha_drum_body_over_the_sheave_converges() {
     assert!(z1 < 0.1 * b, "load heave std {z1} m, B's {b} m");
 }
 
+/// The drum scene's start (0.2 s of dynamic relaxation before t = 0, wheel
+/// braked, drum held: it has no statics yet) is taken in steps of at most 2 ms
+/// whatever the scene's dt. Reference: the same scene at half the step, over
+/// its first 3 s: the load tension's extremes within 0.5 % (half the 1 %
+/// issue 18 asks of a 2 ms run against 1 ms; measured 0.19 % on the minimum).
+/// And a scene's dt of 10 ms starts (its 0.5 s run completes).
+///
+/// Catches: a relaxation of 100 steps of the scene's dt (0.1 s at 1 ms: the
+/// 1 ms run's minimum 0.67 % below the 2 ms run's), and its first step at
+/// 10 ms, where Newton failed at t = 0 on the cold layout.
+#[test]
+fn galpha_drum_scene_starts_alike_at_every_step() {
+    let run = |dt: f64, duration: f64| {
+        let mut s = contact_scene(
+            "scenes/contact/ss3-55kN-ahc-drum-contact.toml",
+            Solver::GenAlpha,
+        );
+        s.simulation.duration_s = duration;
+        s.simulation.dt_s = dt;
+        s.simulation.output_interval_s = 0.05;
+        let motion = ahcsim::env::vessel::ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
+        assert!(err.is_none(), "dt {dt}: {err:?}");
+        let st = &series.stats()["load_tension_n"];
+        (st.min, st.max)
+    };
+    let ((min2, max2), (min1, max1)) = (run(0.002, 3.0), run(0.001, 3.0));
+    eprintln!(
+        "drum scene, first 3 s: load tension {min2:.1}-{max2:.1} N at dt 2 ms, \
+         {min1:.1}-{max1:.1} N at 1 ms ({:+.3} %, {:+.3} %)",
+        (min2 / min1 - 1.0) * 100.0,
+        (max2 / max1 - 1.0) * 100.0
+    );
+    assert!(
+        (min2 / min1 - 1.0).abs() < 0.005,
+        "minimum {min2} / {min1} N"
+    );
+    assert!(
+        (max2 / max1 - 1.0).abs() < 0.005,
+        "maximum {max2} / {max1} N"
+    );
+    run(0.01, 0.5);
+}
+
 both_solvers!(
     drum_winds_and_unwinds_over_the_ahc_stroke,
     direct_drum_winds_and_unwinds_over_the_ahc_stroke,

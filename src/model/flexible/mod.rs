@@ -126,9 +126,13 @@ fn step_rig(
     }
 }
 
-/// Steps of dynamic relaxation of the contact model before t = 0 (0.2 s at the
-/// default 2 ms).
-const RELAX_STEPS: usize = 100;
+/// Dynamic relaxation of the contact model with the drum before t = 0 (s), in
+/// steps of at most [`RELAX_STEP_S`] whatever the scene's dt: the start is then
+/// the same at every dt up to it, and a longer dt does not meet the cold
+/// layout's first shock in one step (at dt 10 ms Newton failed there).
+const RELAX_S: f64 = 0.2;
+/// The longest step of that relaxation (s): the bundled scenes' dt.
+const RELAX_STEP_S: f64 = 0.002;
 
 impl<'a> FlexibleSim<'a> {
     /// Builds the run of `spec`. `motion` drives the ship (ignored for a bare
@@ -232,14 +236,24 @@ impl<'a> FlexibleSim<'a> {
                 // braked, drum held, ship at its t = 0 state.
                 if station.rig.drum.is_some() && !settled {
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), true);
-                    for _ in 0..RELAX_STEPS {
+                    let h = dt_s.min(RELAX_STEP_S);
+                    rig.world.integration_parameters.dt = h;
+                    for _ in 0..(RELAX_S / h).round() as usize {
                         contact
                             .prepare(&mut rig.world, &d0.ship, ws.payout_m, 0.0)
                             .expect("no payout while relaxing");
-                        step_rig(&mut rig, solver.as_mut(), Some(&mut contact))
-                            .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
+                        step_rig(&mut rig, solver.as_mut(), Some(&mut contact)).map_err(
+                            |body| {
+                                let body = format!(
+                                    "{body}, in the relaxation before t = 0 (wheel braked, drum \
+                                     held, steps of {h} s)"
+                                );
+                                solve_failed(0.0, body, solver.as_ref(), &rig)
+                            },
+                        )?;
                         contact.after_step(&rig.world, 0.0, &d0.ship, static_top, false);
                     }
+                    rig.world.integration_parameters.dt = dt_s;
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), false);
                 }
                 (rig, solver, Some(contact))

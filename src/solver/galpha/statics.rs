@@ -50,15 +50,18 @@ impl GenAlphaLine {
         let counts = self.counts;
         let mut h = STEP_S;
         let mut settled = false;
+        // The last step's breakdown, when the steps ran short of SHORTEST_S.
+        let mut failed: Option<Breakdown> = None;
         for _ in 0..MAX_ROUNDS {
             self.at_rest();
             self.h = h;
             self.h_last = h;
             self.save(0);
-            if self.solve_step(&ends).is_err() {
+            if let Err(e) = self.solve_step(&ends) {
                 self.restore(0);
                 h *= 0.5;
                 if h < SHORTEST_S {
+                    failed = Some(e);
                     break;
                 }
                 continue;
@@ -92,10 +95,20 @@ impl GenAlphaLine {
         if settled {
             return Ok(());
         }
-        Err(Breakdown::at(
-            Part::Line,
-            format!("the statics before t = 0 did not settle in {MAX_ROUNDS} rounds of relaxation"),
-        ))
+        Err(match failed {
+            Some(mut e) => {
+                e.detail += &format!(
+                    ", in the statics before t = 0, at every step down to {SHORTEST_S:e} s"
+                );
+                e
+            }
+            None => Breakdown::at(
+                Part::Line,
+                format!(
+                    "the statics before t = 0 did not settle in {MAX_ROUNDS} rounds of relaxation"
+                ),
+            ),
+        })
     }
 
     /// Every free body and scalar unknown at rest: no velocity, acceleration or
@@ -114,5 +127,38 @@ impl GenAlphaLine {
             d.a0 = 0.0;
             d.vd_prev = 0.0;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::env::vessel::ShipMotion;
+    use crate::input::Scene;
+    use crate::model::flexible::FlexibleSim;
+    use crate::solver::RopeSolver;
+    use crate::solver::galpha::GenAlphaLine;
+
+    /// Statics that cannot be reached (Newton held to a tolerance of 0, so that
+    /// no step converges) stop with a diagnostic that says so: where, that it
+    /// was the statics before t = 0 and down to what step, and a likely cause
+    /// that names the statics, not the dynamics' slack or groove.
+    #[test]
+    fn statics_that_fail_say_so() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scene = Scene::load(&root.join("scenes/contact/ss3-55kN-ahc-contact.toml")).unwrap();
+        let scene: &'static Scene = Box::leak(Box::new(scene));
+        let motion: &'static ShipMotion = Box::leak(Box::new(ShipMotion::calm()));
+        let mut sim = FlexibleSim::from_scene(scene, motion).unwrap();
+        let station = sim.contact.as_ref().expect("the contact model");
+        let mut line = GenAlphaLine::with_sheave(&sim.rig, &station.rig, sim.rig.galpha);
+        line.newton_tol = 0.0;
+        let e = line.settle_world(&mut sim.rig.world).unwrap_err();
+        let text = e.to_string();
+        eprintln!("{text}");
+        assert!(e.stalled, "{text}");
+        assert!(text.contains("Newton did not converge"), "{text}");
+        assert!(text.contains("statics before t = 0"), "{text}");
+        let cause = line.likely_cause().expect("a cause");
+        assert!(cause.contains("static equilibrium"), "{cause}");
     }
 }
