@@ -10,6 +10,9 @@ usage: held_out_check.py BINARY OUTDIR run [CASES...]     # every job; results
                                                           # kept in OUTDIR/results.json
        held_out_check.py BINARY OUTDIR extra SOLVERKEY CASES...  # e.g. galpha-1ms
        held_out_check.py BINARY OUTDIR report [CASES...]  # tables, also OUTDIR/report.md
+       held_out_check.py BINARY OUTDIR check [CASES...]   # what the gating needs (no
+                                                          # MoorDyn at half its step), the
+                                                          # report, exit 1 if a gated run fails
 Needs the moordyn package (pip install moordyn==2.7.2) and a C compiler.
 """
 import concurrent.futures
@@ -90,11 +93,11 @@ def run(todo):
                   f"cpu {r.get('cpu', 0):.1f} s wall {r.get('wall', 0):.1f} s", flush=True)
 
 
-def cmd_run(keys):
+def cmd_run(keys, half=True):
     todo = []
     for k in keys:
         c = mc.CASE[k]
-        todo += [("md", k, c.dtm), ("md", k, c.dtm / 2)]
+        todo += [("md", k, c.dtm)] + ([("md", k, c.dtm / 2)] if half else [])
         todo += [("ah", k, s) for s in SOLVERS3]
         todo += [("ref", k, (mode, dt)) for mode in (0, 1) for dt in mc.REF_DT]
     # costliest first
@@ -107,8 +110,10 @@ def rel(a, m):
 
 
 def cmd_report(keys):
+    """Prints the tables; returns the gated runs that failed."""
     res = load()
     out = []
+    failed = []
     for k in keys:
         c = mc.CASE[k]
         md = res.get(name("md", k, c.dtm)); hf = res.get(name("md", k, c.dtm / 2))
@@ -152,12 +157,16 @@ def cmd_report(keys):
             tol = mc.tolerances(s, kind)
             if r["figs"] is None:
                 out.append(f"| {s} | FAIL ({r['why']}) | cpu {r['cpu']:.1f} s |")
+                if s in SOLVERS3:
+                    failed.append(f"{k} {s}")
                 continue
             a = r["figs"]
             chk = mc.compare(a, m, tol, band, allow)
             ok = all(v for _, v in chk.values())
             bad = [f for f in mc.FIGURES if not chk[f][1]]
             gated = s in SOLVERS3
+            if gated and not ok:
+                failed.append(f"{k} {s}: " + ",".join(bad))
             status = ("pass" if ok else "FAIL: " + ",".join(bad)) if gated else (
                 "(not gated; would " + ("pass" if ok else "fail: " + ",".join(bad)) + ")")
             out.append(f"| {s} | " + " | ".join(chk[f][0] for f in mc.FIGURES)
@@ -168,6 +177,7 @@ def cmd_report(keys):
     print(text)
     with open(os.path.join(OUT, "report.md"), "w") as f:
         f.write(text + "\n")
+    return failed
 
 
 if __name__ == "__main__":
@@ -181,5 +191,11 @@ if __name__ == "__main__":
     elif what == "extra":
         s = keys[0]
         run([("ah", k, s) for k in keys[1:]])
+    elif what == "check":
+        cmd_run(keys, half=False)
+        failed = cmd_report(keys)
+        if failed:
+            sys.exit("held-out check: FAILED: " + "; ".join(failed))
+        print(f"held-out check: every gated run of {', '.join(keys)} passes")
     else:
         cmd_report(keys)
