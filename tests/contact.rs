@@ -708,18 +708,18 @@ fn galpha_drum_body_over_the_sheave_converges() {
 /// whatever the scene's dt. Reference: the same scene at half the step, over
 /// its first 3 s: the load tension's extremes within 0.5 % (half the 1 %
 /// issue 18 asks of a 2 ms run against 1 ms; measured 0.19 % on the minimum).
-/// And a scene's dt of 10 ms starts (its 0.5 s run completes).
+/// And a scene's dt of 10 ms starts (its 0.5 s run completes); with rapier's
+/// joints, which relax at the scene's dt, so does 5 ms.
 ///
 /// Catches: a relaxation of 100 steps of the scene's dt (0.1 s at 1 ms: the
 /// 1 ms run's minimum 0.67 % below the 2 ms run's), and its first step at
-/// 10 ms, where Newton failed at t = 0 on the cold layout.
+/// 10 ms, where Newton failed at t = 0 on the cold layout; rapier's joints
+/// relaxed at 2 ms and run at 5 ms (the start's convergence check stopped
+/// the run in its first step: top tension 76.8 against 87.0 kN).
 #[test]
 fn galpha_drum_scene_starts_alike_at_every_step() {
-    let run = |dt: f64, duration: f64| {
-        let mut s = contact_scene(
-            "scenes/contact/ss3-55kN-ahc-drum-contact.toml",
-            Solver::GenAlpha,
-        );
+    let run_with = |solver: Solver, dt: f64, duration: f64| {
+        let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-drum-contact.toml", solver);
         s.simulation.duration_s = duration;
         s.simulation.dt_s = dt;
         s.simulation.output_interval_s = 0.05;
@@ -729,6 +729,7 @@ fn galpha_drum_scene_starts_alike_at_every_step() {
         let st = &series.stats()["load_tension_n"];
         (st.min, st.max)
     };
+    let run = |dt: f64, duration: f64| run_with(Solver::GenAlpha, dt, duration);
     let ((min2, max2), (min1, max1)) = (run(0.002, 3.0), run(0.001, 3.0));
     eprintln!(
         "drum scene, first 3 s: load tension {min2:.1}-{max2:.1} N at dt 2 ms, \
@@ -745,6 +746,7 @@ fn galpha_drum_scene_starts_alike_at_every_step() {
         "maximum {max2} / {max1} N"
     );
     run(0.01, 0.5);
+    run_with(Solver::Rapier, 0.005, 0.2);
 }
 
 both_solvers!(

@@ -126,10 +126,13 @@ fn step_rig(
     }
 }
 
-/// Dynamic relaxation of the contact model with the drum before t = 0 (s), in
-/// steps of at most [`RELAX_STEP_S`] whatever the scene's dt: the start is then
-/// the same at every dt up to it, and a longer dt does not meet the cold
-/// layout's first shock in one step (at dt 10 ms Newton failed there).
+/// Dynamic relaxation of the contact model with the drum before t = 0 (s). A
+/// solve that is exact at each step takes it in steps of at most
+/// [`RELAX_STEP_S`] whatever the scene's dt: the start is then the same at
+/// every dt up to it, and a longer dt does not meet the cold layout's first
+/// shock in one step (at dt 10 ms Newton failed there). rapier's iterative
+/// joints take the scene's dt: what they hold still depends on it (relaxed at
+/// 2 ms, the line top lost 12 % in the first 5 ms step).
 const RELAX_S: f64 = 0.2;
 /// The longest step of that relaxation (s): the bundled scenes' dt.
 const RELAX_STEP_S: f64 = 0.002;
@@ -236,7 +239,11 @@ impl<'a> FlexibleSim<'a> {
                 // braked, drum held, ship at its t = 0 state.
                 if station.rig.drum.is_some() && !settled {
                     contact.brake_wheel(&mut rig.world, solver.as_mut(), true);
-                    let h = dt_s.min(RELAX_STEP_S);
+                    let h = if solver.exact() {
+                        dt_s.min(RELAX_STEP_S)
+                    } else {
+                        dt_s
+                    };
                     rig.world.integration_parameters.dt = h;
                     for _ in 0..(RELAX_S / h).round() as usize {
                         contact
