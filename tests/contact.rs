@@ -498,6 +498,123 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
     assert!(worst < 2e-4, "the rope moved after t = 0: {worst:.2e}");
 }
 
+/// The drum scene starts from its statics too (the drum held at its angle, as
+/// a braked wheel's spin, in src/solver/galpha/statics.rs), not from 0.2 s of
+/// relaxation: ship still, AHC off, the contact resultant on the sheave is
+/// the pull of the free rope on either side of it (to 1 %; the reported wrap
+/// is too coarse here for 2·T·sin(θ/2)); T − w·z is the same along the free
+/// span and the leg as at the line's top (frictionless supports; to 0.5 %, the
+/// bending's shear, as `coupled_still`); and nothing moves over the first
+/// 0.2 s (as for the sheave scene).
+#[test]
+fn galpha_drum_contact_run_starts_in_static_equilibrium() {
+    let mut s = contact_scene(
+        "scenes/contact/ss3-55kN-ahc-drum-contact.toml",
+        Solver::GenAlpha,
+    );
+    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    let motion = ahcsim::env::vessel::ShipMotion::calm();
+    let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
+    let at = |sim: &ahcsim::model::flexible::FlexibleSim| {
+        let c = sim.contact.as_ref().unwrap();
+        let report = c.rig.contact(&sim.rig.world);
+        (
+            sim.rig.axial(0).tension_n,
+            report.force_n.length(),
+            report.wrap_rad,
+        )
+    };
+    let (t0, f0, wrap0) = at(&sim);
+    let (c, world) = (sim.contact.as_ref().unwrap(), &sim.rig.world);
+    // The free rope: the span from 3 joints past where it leaves the barrel
+    // to 3 joints before the sheave's tangent point (as laid out), and the
+    // leg from 3 joints past the other one.
+    let drum = c.rig.drum.as_ref().unwrap();
+    let [ta, tb] = c.rig.tangent_joints;
+    let span: Vec<usize> = (drum.span_start_joint + 3..ta.saturating_sub(3)).collect();
+    let leg: Vec<usize> = (tb + 3..c.rig.joints.len()).collect();
+    assert!(
+        span.len() > 5 && leg.len() > 5,
+        "span {span:?}, leg {leg:?}"
+    );
+    let pos = |h: rapier3d_f64::prelude::RigidBodyHandle| {
+        let t = world.bodies[h].translation();
+        nalgebra::Vector3::new(t.x, t.y, t.z)
+    };
+    // T − w·z is the same along the free rope, over the free sheave (no
+    // friction at rest) and the frictionless barrel: against the line's top.
+    let w = s.rope.mass_per_length_kg_m * s.simulation.gravity_m_s2;
+    let z_b = pos(c.rig.ends[1]).z;
+    let mut worst_span: f64 = 0.0;
+    for &k in span.iter().chain(&leg) {
+        let j = &c.rig.joints[k];
+        let z = 0.5 * (pos(j.bushing.upper).z + pos(j.bushing.lower).z);
+        let expected = t0 + w * (z - z_b);
+        worst_span = worst_span.max((c.rig.tension_n(world, k) / expected - 1.0).abs());
+    }
+    // The contact resultant on the sheave against the pull of the rope's two
+    // free ends next to it: T·u on each side (u along the rope, away from the
+    // wheel), less the weight of the rope in between.
+    let pull = |k: usize, toward_upper: bool| {
+        let j = &c.rig.joints[k];
+        let d = pos(j.bushing.upper) - pos(j.bushing.lower);
+        let u = if toward_upper { d } else { -d }.normalize();
+        u * c.rig.tension_n(world, k)
+    };
+    let (ka, kb) = (span[span.len() - 1], leg[0]);
+    let arc = (kb - ka) as f64 * s.contact.as_ref().unwrap().segment_length_m;
+    let weight = nalgebra::Vector3::new(0.0, 0.0, -w * arc);
+    let balance = (pull(ka, true) + pull(kb, false) + weight).norm();
+    let resultant = 2.0 * t0 * (wrap0 / 2.0).sin();
+    eprintln!(
+        "at t = 0: line top {t0:.0} N, contact {f0:.0} N over {wrap0:.4} rad (2·T·sin(θ/2) \
+         {resultant:.0} N, the free ends' pull {balance:.0} N); T − w·z along the free rope \
+         within {worst_span:.2e} of the line top's"
+    );
+    assert!(
+        (f0 / balance - 1.0).abs() < 0.01,
+        "contact {f0:.0} N at t = 0 against the free ends' pull {balance:.0} N"
+    );
+    assert!(worst_span < 5e-3, "T − w·z off by {worst_span:.2e}");
+    // After t = 0 the drum, held in the statics, is driven by its motor,
+    // whose speed and payout loops give no torque at rest: it pays out until
+    // the payout loop's error carries the rope's moment, the droop
+    // M·r/(G·K_p), and the rope then rests again. The rope follows that
+    // droop (its measure over the first 0.1 s, 0.25 % in the line-top
+    // tension), and from 0.1 s to 0.2 s moves no more than 5·10⁻⁴.
+    let (mut worst, mut late): (f64, f64) = (0.0, 0.0);
+    let mut row = [0.0; 4];
+    for k in 0..100 {
+        sim.step().unwrap();
+        let (t, f, _) = at(&sim);
+        let change = (t / t0 - 1.0).abs().max((f / f0 - 1.0).abs());
+        worst = worst.max(change);
+        if k >= 50 {
+            late = late.max(change);
+        }
+        row = sim
+            .contact
+            .as_ref()
+            .unwrap()
+            .drum_row(&sim.rig.world)
+            .unwrap();
+    }
+    let drum = sim.contact.as_ref().unwrap().rig.drum.as_ref().unwrap();
+    let [_, payout, torque, _] = row;
+    let droop = torque * drum.pitch_radius_m
+        / (drum.spec.speed_gain_n_m_s * ahcsim::rig::drum::POSITION_GAIN);
+    eprintln!(
+        "over 0.2 s: the drum paid out {payout:.3e} m (droop {droop:.3e} m at {torque:.0} N·m); \
+         the line-top tension or the contact changed by at most {worst:.2e}, {late:.2e} after 0.1 s"
+    );
+    assert!(
+        (payout / droop - 1.0).abs() < 0.02,
+        "payout {payout} m, droop {droop} m"
+    );
+    assert!(worst < 5e-3, "the rope moved after t = 0: {worst:.2e}");
+    assert!(late < 5e-4, "the rope moved after 0.1 s: {late:.2e}");
+}
+
 /// A winch stroke beyond the rope the contact model holds stops the run with a
 /// model-limit error (exit code 3), not with a rope run off the wheel.
 #[test]
@@ -703,17 +820,21 @@ fn galpha_drum_body_over_the_sheave_converges() {
     assert!(z1 < 0.1 * b, "load heave std {z1} m, B's {b} m");
 }
 
-/// The drum scene's start (0.2 s of dynamic relaxation before t = 0, wheel
-/// braked, drum held: it has no statics yet) is taken in steps of at most 2 ms
-/// whatever the scene's dt. Reference: the same scene at half the step, over
-/// its first 3 s: the load tension's extremes within 0.5 % (half the 1 %
-/// issue 18 asks of a 2 ms run against 1 ms; measured 0.19 % on the minimum).
+/// The drum scene's start is alike whatever the scene's dt: its statics on the
+/// generalized-α solve since stop 33 (before: 0.2 s of dynamic relaxation,
+/// wheel braked, drum held, 100 steps of the scene's dt; the relaxation, which
+/// the direct solve and statics that do not settle still take, now in steps
+/// of at most 2 ms). Reference: the same scene at half the step, over its
+/// first 3 s: the load tension's extremes within 0.5 % (half the 1 % issue 18
+/// asks of a 2 ms run against 1 ms; measured +0.014 % on the minimum, +0.007 %
+/// on the maximum; 0.19 % on the minimum with the relaxation in 2 ms steps).
 /// And a scene's dt of 10 ms starts (its 0.5 s run completes); with rapier's
 /// joints, which relax at the scene's dt, so does 5 ms.
 ///
 /// Catches: a relaxation of 100 steps of the scene's dt (0.1 s at 1 ms: the
 /// 1 ms run's minimum 0.67 % below the 2 ms run's), and its first step at
-/// 10 ms, where Newton failed at t = 0 on the cold layout; rapier's joints
+/// 10 ms, where Newton failed at t = 0 on the cold layout (both with no
+/// statics for the drum); rapier's joints
 /// relaxed at 2 ms and run at 5 ms (the start's convergence check stopped
 /// the run in its first step: top tension 76.8 against 87.0 kN).
 #[test]

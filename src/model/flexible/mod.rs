@@ -232,9 +232,10 @@ impl<'a> FlexibleSim<'a> {
                     // The t = 0 sample's contact: the statics'.
                     contact.rig.solved_reports = solver.contact_reports();
                 }
-                // With the drum, where the solve did not settle the rope: dynamic
-                // relaxation before t = 0 (as line codes do for their initial
-                // conditions). The solver starts cold, and on the long drum-side
+                // With the drum, where the solve did not settle the rope (the
+                // direct and rapier solves; the generalized-α solve's statics
+                // where they fail): dynamic relaxation before t = 0 (as line
+                // codes do for their initial conditions). The solver starts cold, and on the long drum-side
                 // chain its first steps would run rope over the free wheel. Wheel
                 // braked, drum held, ship at its t = 0 state.
                 if station.rig.drum.is_some() && !settled {

@@ -63,6 +63,9 @@ pub(super) struct DrumTerm {
     /// The mount's angular acceleration about the axle over the world step
     /// (rad/s²).
     pub(super) mount_accel: f64,
+    /// Held at its angle (the statics before t = 0): its unknown out of the
+    /// solve, as a braked wheel's spin (residual zero, corner one).
+    pub(super) held: bool,
 }
 
 impl DrumTerm {
@@ -107,6 +110,7 @@ impl DrumTerm {
             commanded_at_rad: 0.0,
             dof: SpinDof::default(),
             mount_accel: 0.0,
+            held: false,
         }
     }
 
@@ -213,12 +217,18 @@ impl DrumTerm {
     /// The spin's residual I·(ṡ + the mount's angular acceleration) − motor −
     /// the rope's torque `rope_n_m` along the axle.
     pub(super) fn residual(&self, rope_n_m: f64) -> f64 {
+        if self.held {
+            return 0.0;
+        }
         self.inertia_kg_m2 * (self.dof.vd1 + self.mount_accel) - self.motor_n_m() - rope_n_m
     }
 
     /// ∂(residual)/∂ṡ before the rope's share, for ∂v/∂ṡ = `gv` and ∂x/∂ṡ =
     /// `bq`: the inertia, and the motor inside its limit (0 at it).
     pub(super) fn inertia(&self, gv: f64, bq: f64) -> f64 {
+        if self.held {
+            return 1.0;
+        }
         let inside =
             (self.gain_n_m_s * self.error(self.dof.x1, self.dof.v1)).abs() < self.max_torque_n_m;
         let motor = if inside {

@@ -56,7 +56,9 @@ impl GenAlphaLine {
                 size = size.max(w.correct(&sc, h, ds[j] * alpha));
             }
         }
-        if let Some(d) = &mut self.drum {
+        if let Some(d) = &mut self.drum
+            && !d.held
+        {
             d.dof.correct(&sc, h, ds[d.border] * alpha);
             size = size.max((ds[d.border] * alpha).abs() * d.rim_m);
         }
@@ -87,7 +89,11 @@ impl GenAlphaLine {
             }
         }
         if let Some(d) = &mut self.drum {
-            d.dof.start(-self.sres[d.border] / d.inertia_kg_m2());
+            d.dof.start(if d.held {
+                0.0
+            } else {
+                -self.sres[d.border] / d.inertia_kg_m2()
+            });
         }
     }
 

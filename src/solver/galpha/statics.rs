@@ -10,8 +10,16 @@
 //! steps of this scheme far longer than the rope's periods, each from rest
 //! with the given bodies held at their t = 0 poses, so that each step is, in
 //! the limit, a Newton step on the static balance F(x) = 0 (the inertia a
-//! regularisation of it). The rounds stop when a step moves no body by more
-//! than [`SETTLED_M`].
+//! regularisation of it). The rounds stop when a step of at least
+//! [`SETTLED_STEP_S`] moves no body by more than [`SETTLED_M`]. A drum is
+//! held at its angle as a braked wheel's spin is (its unknown out of the
+//! solve): its motor's loops have no torque at rest. With the drum the rounds
+//! are many (107 on the sea state 3 drum scene): the rope's creep across the
+//! sheave's plane to the span's fleet angle is held back by the regularised
+//! friction, viscous below its slip speed, so a step moves it in proportion to
+//! its length (docs/contact.md, "Start-up shocks"). `AHCSIM_STATICS_TRACE` set
+//! prints each round: the step, Newton's iterations, the largest move and the
+//! largest force left at rest, and which bodies.
 
 use nalgebra::{Vector3, Vector6};
 use rapier3d_f64::prelude::*;
@@ -31,6 +39,11 @@ const LONGEST_S: f64 = 1e4;
 const MAX_ROUNDS: usize = 200;
 /// The shortest step tried where Newton fails (s).
 const SHORTEST_S: f64 = 1e-5;
+/// Settled only in a step at least this long (s): long against the load's
+/// yaw on the line's torsion (a period of ~130 s on the 1000 m line), the
+/// softest of its modes, so that a step halved after failures, which moves
+/// nothing for being short, does not pass for settled.
+const SETTLED_STEP_S: f64 = 100.0;
 /// Settled when no body's centre (or the RMS motion of its mass in a
 /// rotation) moves more than this in a round (m).
 const SETTLED_M: f64 = 1e-9;
@@ -40,7 +53,12 @@ impl GenAlphaLine {
     /// bodies held where they are, and leaves it there at rest (the world's
     /// bodies moved and their velocities zero).
     pub fn settle_world(&mut self, world: &mut PhysicsWorld) -> Result<(), Breakdown> {
+        // The drum held at its angle, as a braked wheel.
+        if let Some(d) = &mut self.drum {
+            d.held = true;
+        }
         self.start(world, None);
+        let trace = std::env::var_os("AHCSIM_STATICS_TRACE").is_some();
         let rest = |s: &State| State {
             v: Vector3::zeros(),
             w: Vector3::zeros(),
@@ -52,8 +70,12 @@ impl GenAlphaLine {
         let mut settled = false;
         // The last step's breakdown, when the steps ran short of SHORTEST_S.
         let mut failed: Option<Breakdown> = None;
-        for _ in 0..MAX_ROUNDS {
+        for round in 0..MAX_ROUNDS {
             self.at_rest();
+            if trace {
+                self.trace_rest(round, h);
+            }
+            let iters = self.counts.newton_iterations;
             self.h = h;
             self.h_last = h;
             self.save(0);
@@ -66,23 +88,32 @@ impl GenAlphaLine {
                 }
                 continue;
             }
-            let moved = self
+            let (moved, who) = self
                 .free()
                 .iter()
                 .map(|&i| {
                     let (a, b) = (&self.s0[i], &self.s1[i]);
                     let turn = (b.q * a.q.inverse()).scaled_axis();
-                    (b.x - a.x).norm().max(self.turned_m(i, &turn))
+                    ((b.x - a.x).norm().max(self.turned_m(i, &turn)), i)
                 })
-                .fold(0.0, f64::max);
+                .fold((0.0, 0), |m, x| if x.0 > m.0 { x } else { m });
+            if trace {
+                eprintln!(
+                    "statics round {round}: h {h:.3e} s, {} Newton iterations, moved {moved:.3e} m (body {who})",
+                    self.counts.newton_iterations - iters
+                );
+            }
             self.commit();
             h = (2.0 * h).min(LONGEST_S);
-            if moved < SETTLED_M {
+            if moved < SETTLED_M && self.h >= SETTLED_STEP_S {
                 settled = true;
                 break;
             }
         }
         self.at_rest();
+        if let Some(d) = &mut self.drum {
+            d.held = false;
+        }
         // The contact at t = 0 as the steps report it.
         for w in &mut self.wheels {
             w.finish(&self.s0, &self.g_end[w.mount_slot]);
@@ -109,6 +140,61 @@ impl GenAlphaLine {
                 ),
             ),
         })
+    }
+
+    /// Prints the static residual at rest at the state s0 (the largest force
+    /// and body, the merit's root, the scalars' residuals).
+    fn trace_rest(&mut self, round: usize, h: f64) {
+        self.s1.copy_from_slice(&self.s0);
+        for &i in self.free().iter() {
+            self.vd1[i] = Vector6::zeros();
+        }
+        for d in self.scalar_dofs() {
+            d.vd1 = 0.0;
+            d.v1 = 0.0;
+            d.x1 = d.x0;
+        }
+        self.place_drum();
+        self.residual();
+        if round == 0 {
+            for (k, w) in self.wheels.iter().enumerate() {
+                let touching: Vec<usize> = w
+                    .candidates
+                    .iter()
+                    .zip(&w.now)
+                    .filter(|(_, t)| **t)
+                    .map(|(c, _)| c.0)
+                    .collect();
+                eprintln!(
+                    "statics: {} bodies; wheel {k}: candidates {}..={}, touching {:?}",
+                    self.bodies.len(),
+                    w.candidates[0].0,
+                    w.candidates[w.candidates.len() - 1].0,
+                    touching
+                );
+            }
+        }
+        let (mut big, mut who, mut bigm) = (0.0, 0, 0.0);
+        let mut whom_i = 0;
+        for &i in self.free().iter() {
+            let f = super::lin(&self.work[i]).norm();
+            if f > big {
+                (big, who) = (f, i);
+            }
+            let t = super::ang(&self.work[i]).norm();
+            if t > bigm {
+                (bigm, whom_i) = (t, i);
+            }
+        }
+        let sum: Vector3<f64> = self.free().iter().map(|&i| super::lin(&self.work[i])).sum();
+        eprintln!(
+            "statics round {round} at rest (next h {h:.3e}): largest force {big:.3e} N body {who} \
+             ({:?}), largest moment {bigm:.3e} N·m body {whom_i}, sum {:?}, merit^0.5 {:.3e}, scalars {:?}",
+            super::lin(&self.work[who]).as_slice(),
+            sum.as_slice(),
+            self.merit().sqrt(),
+            self.sres
+        );
     }
 
     /// Every free body and scalar unknown at rest: no velocity, acceleration or

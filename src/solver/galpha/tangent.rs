@@ -269,8 +269,12 @@ impl GenAlphaLine {
         );
         let (fa, fb) = law.forces(&turned, &s1, taut);
         let col = -(fb - base.1) * (bq / FD_STEP);
-        let corner = d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
-        let free = self.bodies[1].free;
+        let corner = if d.held {
+            1.0
+        } else {
+            d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP)
+        };
+        let free = self.bodies[1].free && !d.held;
         let b = self.tan().border.as_mut().expect("a border for the drum");
         if free {
             b.cols[jb][1] = col;

@@ -268,14 +268,17 @@ impl RopeSolver for GenAlphaLine {
     }
 
     fn settle(&mut self, rig: &mut Rig) -> Result<bool, String> {
-        // A drum's rope does not settle this way: the drum scenes relax with
-        // the drum held instead (src/model/flexible/mod.rs).
-        if self.wheels.is_empty() || self.drum.is_some() {
+        if self.wheels.is_empty() {
             return Ok(false);
         }
-        self.settle_world(&mut rig.world)
-            .map(|()| true)
-            .map_err(|e| self.named(rig, e))
+        match self.settle_world(&mut rig.world) {
+            Ok(()) => Ok(true),
+            // With the drum, statics that do not settle leave the rope where
+            // they got to, and the model's dynamic relaxation follows
+            // (src/model/flexible/mod.rs).
+            Err(_) if self.drum.is_some() => Ok(false),
+            Err(e) => Err(self.named(rig, e)),
+        }
     }
 
     fn slack_joints(&self, _rig: &Rig) -> usize {
