@@ -14,7 +14,7 @@
 //! [`SETTLED_STEP_S`] moves no body by more than [`SETTLED_M`]. A drum is
 //! held at its angle as a braked wheel's spin is (its unknown out of the
 //! solve): its motor's loops have no torque at rest. With the drum the rounds
-//! are many (107 on the sea state 3 drum scene): the rope's creep across the
+//! are many (79 on the sea state 3 drum scene): the rope's creep across the
 //! sheave's plane to the span's fleet angle is held back by the regularised
 //! friction, viscous below its slip speed, so a step moves it in proportion to
 //! its length (docs/contact.md, "Start-up shocks"). `AHCSIM_STATICS_TRACE` set
@@ -37,6 +37,9 @@ const STEP_S: f64 = 0.05;
 const LONGEST_S: f64 = 1e4;
 /// The most rounds.
 const MAX_ROUNDS: usize = 200;
+/// The most rounds a step is held after its doubling failed, before it is
+/// doubled again.
+const MAX_HOLD: usize = 16;
 /// The shortest step tried where Newton fails (s).
 const SHORTEST_S: f64 = 1e-5;
 /// Settled only in a step at least this long (s): long against the load's
@@ -67,6 +70,10 @@ impl GenAlphaLine {
         let ends: Vec<State> = self.g_end.iter().map(rest).collect();
         let counts = self.counts;
         let mut h = STEP_S;
+        // Rounds to hold h before the next doubling, and that hold after the
+        // next failure: each failure doubles it, a doubled step that
+        // converges clears it.
+        let (mut hold, mut backoff, mut grown) = (0usize, 0usize, false);
         let mut settled = false;
         // The last step's breakdown, when the steps ran short of SHORTEST_S.
         let mut failed: Option<Breakdown> = None;
@@ -81,7 +88,15 @@ impl GenAlphaLine {
             self.save(0);
             if let Err(e) = self.solve_step(&ends) {
                 self.restore(0);
+                if trace {
+                    eprintln!(
+                        "statics round {round}: h {h:.3e} s failed after {} Newton iterations",
+                        self.counts.newton_iterations - iters
+                    );
+                }
                 h *= 0.5;
+                backoff = (2 * backoff).clamp(1, MAX_HOLD);
+                (hold, grown) = (backoff, false);
                 if h < SHORTEST_S {
                     failed = Some(e);
                     break;
@@ -104,7 +119,15 @@ impl GenAlphaLine {
                 );
             }
             self.commit();
-            h = (2.0 * h).min(LONGEST_S);
+            if grown {
+                backoff = 0;
+            }
+            if hold == 0 {
+                h = (2.0 * h).min(LONGEST_S);
+                grown = true;
+            } else {
+                (hold, grown) = (hold - 1, false);
+            }
             if moved < SETTLED_M && self.h >= SETTLED_STEP_S {
                 settled = true;
                 break;
