@@ -190,16 +190,16 @@ impl TimeSeries {
             }
         }
         if let Some((_, w)) = &mut self.sink {
-            let mut line = String::with_capacity(16 * row.len());
+            // Each value formatted straight into the writer's buffer (no string
+            // per value); a write error surfaces at flush().
             for (i, x) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(',');
-                }
-                line.push_str(&format!("{x}"));
+                let _ = if i > 0 {
+                    write!(w, ",{x}")
+                } else {
+                    write!(w, "{x}")
+                };
             }
-            line.push('\n');
-            // A write error surfaces at flush().
-            let _ = w.write_all(line.as_bytes());
+            let _ = w.write_all(b"\n");
         }
         self.rows += 1;
     }

@@ -111,6 +111,15 @@ pub(crate) fn axial_force(b: &Bushing, stretch: f64, rate: f64) -> f64 {
     f.max(0.0)
 }
 
+/// Axial stretch of a rope joint (m): [`joint_axial`]'s, without the rate.
+pub fn joint_stretch(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
+    let b1 = &world.bodies[jt.bushing.upper];
+    let b2 = &world.bodies[jt.bushing.lower];
+    let p1 = b1.position().transform_point(jt.bushing.anchor_upper);
+    let p2 = b2.position().transform_point(jt.bushing.anchor_lower);
+    (p2 - p1).dot(b1.rotation() * jt.bushing.axis_upper)
+}
+
 /// Axial stretch, its rate and the tension of a rope joint.
 pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
     let b1 = &world.bodies[jt.bushing.upper];

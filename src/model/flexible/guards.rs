@@ -3,6 +3,7 @@
 
 use super::FlexibleSim;
 use crate::error::Error;
+use crate::rig::bushing::joint_stretch;
 
 /// A speed no part of the rig reaches unless the integration is unstable.
 const MAX_SPEED_M_S: f64 = 100.0;
@@ -108,7 +109,7 @@ impl FlexibleSim<'_> {
             });
         }
         for (j, jt) in self.rig.joints.iter().enumerate() {
-            let strain = self.rig.axial(j).stretch_m / jt.bushing.elastic_length_m;
+            let strain = joint_stretch(&self.rig.world, jt) / jt.bushing.elastic_length_m;
             if strain > 0.02 {
                 return Err(Error::Numerical {
                     time_s: t,

@@ -74,15 +74,19 @@ impl GenAlphaLine {
                 .flatten()
                 .map(|a| a.length())
                 .fold(0.0, f64::max);
+                let inertia_local =
+                    f * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z)) * f.transpose();
+                let diagonal = (0..3)
+                    .flat_map(|r| (0..3).filter(move |&c| c != r).map(move |c| (r, c)))
+                    .all(|rc| inertia_local[rc] == 0.0);
                 Body {
                     handle: h,
                     free,
                     mass_kg: b.mass(),
                     weight_kg: b.mass() * b.gravity_scale(),
                     lever_m,
-                    inertia_local: f
-                        * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z))
-                        * f.transpose(),
+                    inertia_local,
+                    inertia_diag: diagonal.then(|| inertia_local.diagonal()),
                     hydro,
                 }
             })
@@ -141,6 +145,7 @@ impl GenAlphaLine {
             s1: vec![zero; n],
             theta: vec![Vector3::zeros(); n],
             taut: vec![true; n - 1],
+            arms: vec![Default::default(); n - 1],
             tangents: Vec::new(),
             current: 0,
             work: vec![Vector6::zeros(); n],
@@ -193,16 +198,10 @@ impl GenAlphaLine {
 /// what the water does to each.
 pub(super) fn line_bodies(rig: &Rig, with_top: bool) -> (Vec<RigidBodyHandle>, Vec<Hydro>) {
     let top = with_top.then_some((rig.top, Hydro::None));
-    let segments = rig.segments.iter().map(|s| {
-        (
-            s.body,
-            Hydro::Segment {
-                water: rig.water,
-                drag: rig.rope_drag,
-                length_m: s.length_m,
-            },
-        )
-    });
+    let segments = rig
+        .segments
+        .iter()
+        .map(|s| (s.body, Hydro::segment(rig.water, rig.rope_drag, s.length_m)));
     let load = (
         rig.load,
         Hydro::Load {

@@ -7,6 +7,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::math::{Pose, Rotation};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
+use super::ForcePair;
 use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::rig::bushing::Bushing;
 
@@ -42,7 +43,8 @@ pub(crate) struct BushingLaw {
     anchor_a: Vector3<f64>,
     anchor_b: Vector3<f64>,
     axis_a: Vector3<f64>,
-    rest_inv: UnitQuaternion<f64>,
+    /// The inverse of the rest rotation, where it is not the identity.
+    rest_inv: Option<UnitQuaternion<f64>>,
     /// Stiffness and damping, axial, shear, torsion, bending.
     k: [f64; 4],
     c: [f64; 4],
@@ -62,25 +64,32 @@ impl BushingLaw {
             anchor_a: v(b.anchor_upper),
             anchor_b: v(b.anchor_lower),
             axis_a: v(b.axis_upper),
-            rest_inv: nq(b.rest_rotation).inverse(),
+            rest_inv: Some(nq(b.rest_rotation).inverse())
+                .filter(|r| r.coords != UnitQuaternion::<f64>::identity().coords),
             k: [kx, ks, kt, kb],
             c: [cx, cs, ct, cb],
             slack_c: b.slack_damping_n_s_m,
         }
     }
 
-    /// The stretch along the rope (m) of bodies `a` (upper) and `b`.
-    pub(crate) fn stretch(&self, a: &State, b: &State) -> f64 {
-        let pa = a.x + a.q * self.anchor_a;
-        let pb = b.x + b.q * self.anchor_b;
-        (pb - pa).dot(&(a.q * self.axis_a))
+    /// The anchors' arms, the axis and the gap of bodies `a` (upper) and `b`.
+    #[inline(always)]
+    pub(crate) fn arms(&self, a: &State, b: &State) -> Arms {
+        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
+        Arms {
+            ra,
+            rb,
+            n: a.q * self.axis_a,
+            delta: (b.x + rb) - (a.x + ra),
+        }
     }
 
     /// The relative rotation of `b` from `a` away from rest, as a world
     /// rotation vector (the shorter way round; rad).
     #[inline(always)]
     fn bend(&self, a: &State, b: &State) -> Vector3<f64> {
-        let rel = a.q.inverse() * b.q * self.rest_inv;
+        let rel = a.q.inverse() * b.q;
+        let rel = self.rest_inv.map_or(rel, |r| rel * r);
         let rel = if rel.w < 0.0 {
             UnitQuaternion::new_unchecked(-rel.into_inner())
         } else {
@@ -93,8 +102,13 @@ impl BushingLaw {
     /// their Jacobian.
     #[inline(always)]
     fn geometry(&self, a: &State, b: &State, taut: bool) -> PairGeometry {
-        let (ra, rb) = (a.q * self.anchor_a, b.q * self.anchor_b);
-        let delta = (b.x + rb) - (a.x + ra);
+        self.geometry_at(&self.arms(a, b), a, b, taut)
+    }
+
+    /// [`Self::geometry`] from the pair's [`Arms`] at (`a`, `b`).
+    #[inline(always)]
+    fn geometry_at(&self, arms: &Arms, a: &State, b: &State, taut: bool) -> PairGeometry {
+        let Arms { ra, rb, n, delta } = *arms;
         let p = ra + delta;
         // The velocity of b's anchor relative to the point of `a` there: what
         // the dashpot resists (zero in a rigid motion of the pair, and its force's
@@ -106,7 +120,7 @@ impl BushingLaw {
         PairGeometry {
             ra,
             rb,
-            n: a.q * self.axis_a,
+            n,
             delta,
             p,
             dd,
@@ -119,7 +133,13 @@ impl BushingLaw {
     /// and on `b`. `taut`: the axial spring is engaged (else only the slack
     /// dashpot acts along the rope).
     pub(crate) fn forces(&self, a: &State, b: &State, taut: bool) -> (Vector6<f64>, Vector6<f64>) {
-        let g = self.geometry(a, b, taut);
+        self.forces_at(&self.arms(a, b), a, b, taut)
+    }
+
+    /// [`Self::forces`] from the pair's [`Arms`] at (`a`, `b`).
+    #[inline(always)]
+    pub(crate) fn forces_at(&self, arms: &Arms, a: &State, b: &State, taut: bool) -> ForcePair {
+        let g = self.geometry_at(arms, a, b, taut);
         let (x, [kx, ks, kt, kb], [cx, cs, ct, cb]) = (g.n, g.k, g.c);
         // K·I + (k_axis − K)·x·xᵀ applied to u.
         let split = |u: &Vector3<f64>, along: f64, across: f64| {
@@ -138,6 +158,23 @@ impl BushingLaw {
             Vector6::new(-f.x, -f.y, -f.z, ma.x, ma.y, ma.z),
             Vector6::new(f.x, f.y, f.z, mb.x, mb.y, mb.z),
         )
+    }
+}
+
+/// A bushing's anchor arms `ra`, `rb` from its bodies' centres (world, m), its
+/// axis `n` (the upper body's) and the gap `delta` between the anchors.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Arms {
+    ra: Vector3<f64>,
+    rb: Vector3<f64>,
+    n: Vector3<f64>,
+    delta: Vector3<f64>,
+}
+
+impl Arms {
+    /// The stretch along the rope (m).
+    pub(crate) fn stretch(&self) -> f64 {
+        self.delta.dot(&self.n)
     }
 }
 
@@ -163,11 +200,13 @@ pub(crate) enum Hydro {
     /// Nothing (a body above the water is a segment with its centre dry).
     None,
     /// A rope segment of `length_m` along its local Y: buoyancy at its centre,
-    /// Morison drag at the two Gauss points of its length.
+    /// Morison drag at the two Gauss points of its length; its buoyancy (N)
+    /// and [`drag_gains`] kept ([`Hydro::segment`]).
     Segment {
         water: Water,
-        drag: RopeDrag,
         length_m: f64,
+        buoy_n: f64,
+        gains: (f64, f64),
     },
     /// The load: buoyancy, its added mass's weight given back, and drag per
     /// world axis on its velocity ([`crate::env::hydro::load_force`]).
@@ -208,23 +247,33 @@ fn drag_gains(water: &Water, drag: &RopeDrag, length_m: f64) -> (f64, f64) {
 }
 
 impl Hydro {
+    /// A rope segment of `length_m` in `water` with `drag`.
+    pub(crate) fn segment(water: Water, drag: RopeDrag, length_m: f64) -> Hydro {
+        let (d, pi) = (drag.diameter_m, std::f64::consts::PI);
+        Hydro::Segment {
+            water,
+            length_m,
+            buoy_n: water.rho * water.g * pi * d * d / 4.0 * length_m,
+            gains: drag_gains(&water, &drag, length_m),
+        }
+    }
+
     /// The generalized force on a body at `s`.
     pub(crate) fn force(&self, s: &State) -> Vector6<f64> {
         match *self {
             Hydro::None => Vector6::zeros(),
             Hydro::Segment {
                 water,
-                drag,
                 length_m,
+                buoy_n,
+                gains,
+                ..
             } => {
                 if s.x.z > water.surface_z {
                     return Vector6::zeros();
                 }
                 let axis = s.q * Vector3::y();
-                let (d, pi) = (drag.diameter_m, std::f64::consts::PI);
-                let buoy = water.rho * water.g * pi * d * d / 4.0 * length_m;
-                let mut out = Vector6::new(0.0, 0.0, buoy, 0.0, 0.0, 0.0);
-                let gains = drag_gains(&water, &drag, length_m);
+                let mut out = Vector6::new(0.0, 0.0, buoy_n, 0.0, 0.0, 0.0);
                 for sign in [-1.0, 1.0] {
                     let [r, _, _, _, f] = gauss_drag(s, &axis, length_m, gains, sign);
                     let m = r.cross(&f);
@@ -251,7 +300,7 @@ mod tests {
             anchor_a: Vector3::new(0.0, -10.0, 0.0),
             anchor_b: Vector3::new(0.0, 10.0, 0.0),
             axis_a: -Vector3::y(),
-            rest_inv: UnitQuaternion::identity(),
+            rest_inv: None,
             k: [5.6e6, 1.6e6, 0.0, 0.0],
             c: [1.0e3, 1.0e3, 0.0, 0.0],
             slack_c: 1.0e3,
@@ -378,7 +427,7 @@ mod tests {
         let rested: Vec<BushingLaw> = laws
             .iter()
             .map(|l| BushingLaw {
-                rest_inv: turned,
+                rest_inv: Some(turned),
                 ..*l
             })
             .collect();
@@ -435,11 +484,7 @@ mod tests {
             cn: 1.2,
             ct: 0.008,
         };
-        let hydro = Hydro::Segment {
-            water,
-            drag,
-            length_m: 20.0,
-        };
+        let hydro = Hydro::segment(water, drag, 20.0);
         let (a, _) = pair(0.02);
         let (k, c) = hydro.jacobian(&a).expect("under water");
         let h = 1e-6;

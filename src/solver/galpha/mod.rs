@@ -30,7 +30,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use crate::math::v3;
-use element::{BushingLaw, Hydro, State};
+use element::{Arms, BushingLaw, Hydro, State};
 use scheme::{Scheme, exp_so3};
 use tangent::Factored;
 use tridiag::MAX_SCALARS;
@@ -39,6 +39,7 @@ mod attach;
 mod build;
 mod drum;
 mod element;
+mod residual;
 pub(crate) mod scheme;
 mod step;
 use step::Saved;
@@ -82,6 +83,8 @@ struct Body {
     lever_m: f64,
     /// Inertia about the centre of mass in the body's frame (kg·m²).
     inertia_local: Matrix3<f64>,
+    /// Its diagonal, where the rest of it is zero.
+    inertia_diag: Option<Vector3<f64>>,
     hydro: Hydro,
 }
 
@@ -138,6 +141,8 @@ pub struct GenAlphaLine {
     s1: Vec<State>,
     theta: Vec<Vector3<f64>>,
     taut: Vec<bool>,
+    /// Each joint's arms at the iterate, as the active set's update found them.
+    arms: Vec<Arms>,
     /// Factored tangents, one per step length lately used (a controlled or
     /// halved step returns to its lengths), and the one in use.
     tangents: Vec<Factored>,
@@ -274,7 +279,15 @@ impl GenAlphaLine {
     /// The inertia in world axes at rotation q.
     fn inertia(&self, i: usize, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
         let r = q.to_rotation_matrix();
-        r.matrix() * self.bodies[i].inertia_local * r.matrix().transpose()
+        let r = r.matrix();
+        let Some(d) = self.bodies[i].inertia_diag else {
+            return r * self.bodies[i].inertia_local * r.transpose();
+        };
+        // The same sums in the same order, without the products by the zeros.
+        let rd = Matrix3::from_fn(|a, k| r[(a, k)] * d[k]);
+        Matrix3::from_fn(|a, b| {
+            rd[(a, 0)] * r[(b, 0)] + rd[(a, 1)] * r[(b, 1)] + rd[(a, 2)] * r[(b, 2)]
+        })
     }
 
     /// How far a rotation `dphi` (world, rad) of body i moves its mass, RMS:
@@ -291,77 +304,26 @@ impl GenAlphaLine {
         self.bodies[i].hydro.force(s) + Vector6::new(g.x, g.y, g.z, 0.0, 0.0, 0.0) + self.ext[i]
     }
 
-    /// The residual M·v̇ + ω × Iω − F of every free body at the iterate, into
-    /// `work` (row i for body i; a given body's row is zero), and the scalar
-    /// unknowns' into `sres`.
-    fn residual(&mut self) {
-        let n = self.bodies.len();
-        for i in 0..n {
-            if !self.bodies[i].free {
-                self.work[i] = Vector6::zeros();
-                continue;
-            }
-            let s = self.s1[i];
-            let iw = self.inertia(i, &s.q);
-            self.iw[i] = iw;
-            let vd = self.vd1[i];
-            let m = self.bodies[i].mass_kg;
-            let l = lin(&vd) * m;
-            let a = iw * ang(&vd) + s.w.cross(&(iw * s.w));
-            self.work[i] = Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z) - self.own_force(i, &s);
-        }
-        for k in 0..n - 1 {
-            let (fa, fb) = self.laws[k].forces(&self.s1[k], &self.s1[k + 1], self.taut[k]);
-            if self.bodies[k].free {
-                self.work[k] -= fa;
-            }
-            if self.bodies[k + 1].free {
-                self.work[k + 1] -= fb;
-            }
-            // The drum takes the first joint's pull on body 0, through its lever.
-            if k == 0
-                && let Some(d) = &self.drum
-            {
-                let lever = d.lever(&self.g_now);
-                self.sres[d.border] = d.residual(lever.dot(&fa));
-            }
-        }
-        for k in 0..self.wheels.len() {
-            let mut now = std::mem::take(&mut self.wheels[k].now);
-            let w = &self.wheels[k];
-            let mount = self.g_now[w.mount_slot];
-            let (c, a) = w.frame(&mount);
-            let mut torque = 0.0;
-            for (touch, &(i, half)) in now.iter_mut().zip(&w.candidates) {
-                let (f, t, any) = w.force_in(&self.s1[i], half, &mount, &c, &a, w.dof.v1);
-                *touch = any;
-                if self.bodies[i].free {
-                    self.work[i] -= f;
-                }
-                torque += t;
-            }
-            if let Some(j) = w.border {
-                self.sres[j] = w.residual(torque);
-            }
-            self.wheels[k].now = now;
-        }
-    }
-
     /// The state of body i from v̇_{n+1}.
     fn advance(&mut self, i: usize) {
         let (sc, h) = (self.scheme, self.h);
-        let (s0, vd0, a0, vd1) = (self.s0[i], self.vd0[i], self.a0[i], self.vd1[i]);
-        let a1 = Vector6::from_fn(|r, _| sc.pseudo(vd1[r], vd0[r], a0[r]));
-        let v0 = Vector6::new(s0.v.x, s0.v.y, s0.v.z, s0.w.x, s0.w.y, s0.w.z);
-        let v1 = Vector6::from_fn(|r, _| sc.velocity(h, v0[r], a0[r], a1[r]));
-        let d = Vector6::from_fn(|r, _| sc.increment(h, v0[r], a0[r], a1[r]));
-        self.theta[i] = ang(&d);
+        let s0 = &self.s0[i];
+        let (vd0, a0, vd1) = (&self.vd0[i], &self.a0[i], &self.vd1[i]);
+        let v0 = [s0.v.x, s0.v.y, s0.v.z, s0.w.x, s0.w.y, s0.w.z];
+        let (mut v1, mut d) = ([0.0; 6], [0.0; 6]);
+        for r in 0..6 {
+            let a1 = sc.pseudo(vd1[r], vd0[r], a0[r]);
+            v1[r] = sc.velocity(h, v0[r], a0[r], a1);
+            d[r] = sc.increment(h, v0[r], a0[r], a1);
+        }
+        let turn = Vector3::new(d[3], d[4], d[5]);
         self.s1[i] = State {
-            x: s0.x + lin(&d),
-            q: exp_so3(&ang(&d)) * s0.q,
-            v: lin(&v1),
-            w: ang(&v1),
+            x: s0.x + Vector3::new(d[0], d[1], d[2]),
+            q: exp_so3(&turn) * s0.q,
+            v: Vector3::new(v1[0], v1[1], v1[2]),
+            w: Vector3::new(v1[3], v1[4], v1[5]),
         };
+        self.theta[i] = turn;
     }
 
     /// The free bodies' indices.
@@ -408,18 +370,6 @@ impl GenAlphaLine {
         self.a0.copy_from_slice(&self.vd0);
         self.vd_prev.copy_from_slice(&self.vd0);
         self.started = true;
-    }
-
-    /// Sets the active set from the iterate; whether it changed.
-    fn update_active_set(&mut self) -> bool {
-        let mut changed = false;
-        for k in 0..self.laws.len() {
-            // A joint laid exactly at its rest length counts as taut.
-            let taut = self.laws[k].stretch(&self.s1[k], &self.s1[k + 1]) > -1e-12;
-            changed |= taut != self.taut[k];
-            self.taut[k] = taut;
-        }
-        changed
     }
 
     /// The given bodies at the end of the step being solved: `ends`, in the
@@ -471,6 +421,8 @@ impl GenAlphaLine {
         }
         self.place_drum();
         self.update_active_set();
+        // Whether `arms` holds the joints' arms at the iterate.
+        let mut arms_fresh = true;
         let mut last = f64::INFINITY;
         let mut fresh = false;
         // Whether the last two corrections came from the same tangent and
@@ -483,7 +435,7 @@ impl GenAlphaLine {
         let mut have_residual = false;
         for it in 0..MAX_ITERATIONS {
             if !have_residual {
-                self.residual();
+                self.residual_from(arms_fresh);
             }
             have_residual = false;
             // The line search's reference (only where it runs).
@@ -544,6 +496,7 @@ impl GenAlphaLine {
             size = size.max(self.correct_scalars(ds, 1.0) * bq);
             self.counts.newton_iterations += 1;
             let changed = it < FREEZE_ACTIVE_SET && self.update_active_set();
+            arms_fresh = it < FREEZE_ACTIVE_SET;
             // The error left after this correction, from the contraction
             // θ = |Δ_k|/|Δ_{k−1}| the iterations show: θ/(1 − θ)·|Δ_k|
             // (Hairer & Wanner, Solving ODEs II, IV.8), θ no less than the

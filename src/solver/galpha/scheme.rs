@@ -73,6 +73,7 @@ const SERIES_RAD: f64 = 0.03;
 /// exp([θ]×) as a unit quaternion: (cos ½φ, sin(½φ)/φ·θ), φ = |θ|. A step's
 /// rotation increments and the tangent's differences are small angles, which
 /// take the series (no sin or cos).
+#[inline]
 pub(crate) fn exp_so3(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
     let p2 = theta.norm_squared();
     if p2 < SERIES_RAD * SERIES_RAD {

@@ -41,12 +41,12 @@ impl GenAlphaLine {
                 self.s0[i] = Self::read(world, self.bodies[i].handle);
             }
         }
+        // Component by component (an iterator chain over the 13 numbers cost 3 %
+        // of a slack line's run).
+        let f3 = |v: &Vector3<f64>| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
         let finite = |s: &State| {
-            s.x.iter()
-                .chain(s.v.iter())
-                .chain(s.w.iter())
-                .chain(s.q.coords.iter())
-                .all(|x| x.is_finite())
+            let q = &s.q.coords;
+            f3(&s.x) && f3(&s.v) && f3(&s.w) && f3(&q.xyz()) && q.w.is_finite()
         };
         if let Some(&i) = self.free().iter().find(|&&i| !finite(&self.s0[i])) {
             return Err(Breakdown::at(Part::Body(i), "its state is not a number"));

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use super::{BushingLaw, Hydro, PairGeometry, State, drag_gains, gauss_drag};
+use super::{BushingLaw, Hydro, PairGeometry, State, gauss_drag};
 use crate::math::skew;
 
 /// A bushing's forces differentiated at a state of its two bodies: `k[p][q]`
@@ -113,21 +113,21 @@ impl Hydro {
     /// dry body); None for the load (its tangent is taken by differences).
     pub(crate) fn jacobian(&self, s: &State) -> Option<(Matrix6<f64>, Matrix6<f64>)> {
         let zero = Some((Matrix6::zeros(), Matrix6::zeros()));
-        let (water, drag, length_m) = match *self {
+        let (water, length_m, gains) = match *self {
             Hydro::None => return zero,
             Hydro::Load { .. } => return None,
             Hydro::Segment {
                 water,
-                drag,
                 length_m,
-            } => (water, drag, length_m),
+                gains,
+                ..
+            } => (water, length_m, gains),
         };
         if s.x.z > water.surface_z {
             return zero;
         }
         let i3 = Matrix3::identity();
         let axis = s.q * Vector3::y();
-        let gains = drag_gains(&water, &drag, length_m);
         let (kn, kt) = gains;
         // d(|u|·u)/du.
         let quad = |u: &Vector3<f64>| {
