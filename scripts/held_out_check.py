@@ -8,6 +8,7 @@ are in docs/held-out-check.md.
 
 usage: held_out_check.py BINARY OUTDIR run [CASES...]     # every job; results
                                                           # kept in OUTDIR/results.json
+                                                          # (ahcsim's for this BINARY only)
        held_out_check.py BINARY OUTDIR extra SOLVERKEY CASES...  # e.g. galpha-1ms
        held_out_check.py BINARY OUTDIR report [CASES...]  # tables, also OUTDIR/report.md
        held_out_check.py BINARY OUTDIR check [CASES...]   # what the gating needs (no
@@ -16,6 +17,7 @@ usage: held_out_check.py BINARY OUTDIR run [CASES...]     # every job; results
 Needs the moordyn package (pip install moordyn==2.7.2) and a C compiler.
 """
 import concurrent.futures
+import hashlib
 import json
 import os
 import sys
@@ -43,11 +45,26 @@ mc.SOLVER["galpha-0.5ms"] = ("galpha-0.5ms", "generalized-alpha, dt 0.5 ms", 0.0
 SOLVERS3 = ["galpha-2ms", "galpha-20ms", "galpha-tol"]
 
 
+def binary_sha256():
+    h = hashlib.sha256()
+    with open(BIN, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
 def load():
-    if not os.path.exists(RAW):
-        return {}
-    with open(RAW) as f:
-        return json.load(f)
+    """The results kept in OUTDIR; ahcsim's only where they are this BINARY's
+    (MoorDyn's and the 1-D references' do not depend on it)."""
+    sha = binary_sha256()
+    res = {}
+    if os.path.exists(RAW):
+        with open(RAW) as f:
+            res = json.load(f)
+    if res.get("binary_sha256") != sha:
+        res = {k: v for k, v in res.items() if not k.startswith("ah|")}
+    res["binary_sha256"] = sha
+    return res
 
 
 def save(res):

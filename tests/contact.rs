@@ -454,6 +454,26 @@ fn coupled_still(solver: Solver) {
     assert!(c.rig.max_lateral_on_wheel_m(world) < 0.1 * c.rig.geometry.lip_offset_m());
 }
 
+/// A bundled contact scene on the generalized-α solve with AHC off (run in a
+/// calm sea by the statics tests below).
+fn still_without_ahc(path: &str) -> ahcsim::Scene {
+    let mut s = contact_scene(path, Solver::GenAlpha);
+    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    s
+}
+
+/// The line-top tension (N), the sheave's contact resultant (N) and its wrap
+/// (rad).
+fn top_and_contact(sim: &ahcsim::model::flexible::FlexibleSim) -> (f64, f64, f64) {
+    let c = sim.contact.as_ref().unwrap();
+    let report = c.rig.contact(&sim.rig.world);
+    (
+        sim.rig.axial(0).tension_n,
+        report.force_n.length(),
+        report.wrap_rad,
+    )
+}
+
 /// The generalized-α solve starts the rope over the sheave from its statics
 /// (src/solver/galpha/statics.rs), not from the rig's layout: in a still sea
 /// nothing moves after t = 0. The layout alone (the rope on the groove but not
@@ -466,20 +486,10 @@ fn coupled_still(solver: Solver) {
 /// 0.2 s, the time the line's axial wave takes to the load and back (0.19 s).
 #[test]
 fn galpha_contact_run_starts_in_static_equilibrium() {
-    let mut s = contact_scene("scenes/contact/ss3-55kN-ahc-contact.toml", Solver::GenAlpha);
-    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    let s = still_without_ahc("scenes/contact/ss3-55kN-ahc-contact.toml");
     let motion = ahcsim::env::vessel::ShipMotion::calm();
     let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
-    let at = |sim: &ahcsim::model::flexible::FlexibleSim| {
-        let c = sim.contact.as_ref().unwrap();
-        let report = c.rig.contact(&sim.rig.world);
-        (
-            sim.rig.axial(0).tension_n,
-            report.force_n.length(),
-            report.wrap_rad,
-        )
-    };
-    let (t0, f0, wrap0) = at(&sim);
+    let (t0, f0, wrap0) = top_and_contact(&sim);
     let resultant = 2.0 * t0 * (wrap0 / 2.0).sin();
     eprintln!(
         "at t = 0: line top {t0:.0} N, contact {f0:.0} N over {wrap0:.4} rad (2·T·sin(θ/2) {resultant:.0} N)"
@@ -491,7 +501,7 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
     let mut worst: f64 = 0.0;
     for _ in 0..100 {
         sim.step().unwrap();
-        let (t, f, _) = at(&sim);
+        let (t, f, _) = top_and_contact(&sim);
         worst = worst.max((t / t0 - 1.0).abs()).max((f / f0 - 1.0).abs());
     }
     eprintln!("largest change of the line-top tension or the contact over 0.2 s: {worst:.2e}");
@@ -508,23 +518,10 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
 /// 0.2 s (as for the sheave scene).
 #[test]
 fn galpha_drum_contact_run_starts_in_static_equilibrium() {
-    let mut s = contact_scene(
-        "scenes/contact/ss3-55kN-ahc-drum-contact.toml",
-        Solver::GenAlpha,
-    );
-    s.ahc.mode = ahcsim::input::AhcMode::Off;
+    let s = still_without_ahc("scenes/contact/ss3-55kN-ahc-drum-contact.toml");
     let motion = ahcsim::env::vessel::ShipMotion::calm();
     let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
-    let at = |sim: &ahcsim::model::flexible::FlexibleSim| {
-        let c = sim.contact.as_ref().unwrap();
-        let report = c.rig.contact(&sim.rig.world);
-        (
-            sim.rig.axial(0).tension_n,
-            report.force_n.length(),
-            report.wrap_rad,
-        )
-    };
-    let (t0, f0, wrap0) = at(&sim);
+    let (t0, f0, wrap0) = top_and_contact(&sim);
     let (c, world) = (sim.contact.as_ref().unwrap(), &sim.rig.world);
     // The free rope: the span from 3 joints past where it leaves the barrel
     // to 3 joints before the sheave's tangent point (as laid out), and the
@@ -586,7 +583,7 @@ fn galpha_drum_contact_run_starts_in_static_equilibrium() {
     let mut row = [0.0; 4];
     for k in 0..100 {
         sim.step().unwrap();
-        let (t, f, _) = at(&sim);
+        let (t, f, _) = top_and_contact(&sim);
         let change = (t / t0 - 1.0).abs().max((f / f0 - 1.0).abs());
         worst = worst.max(change);
         if k >= 50 {

@@ -111,22 +111,28 @@ pub(crate) fn axial_force(b: &Bushing, stretch: f64, rate: f64) -> f64 {
     f.max(0.0)
 }
 
-/// Axial stretch of a rope joint (m): [`joint_axial`]'s, without the rate.
-pub fn joint_stretch(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
+/// A rope joint's two anchors (world) and its axis, the upper body's.
+fn anchors(world: &PhysicsWorld, jt: &RopeJoint) -> (Vector, Vector, Vector) {
     let b1 = &world.bodies[jt.bushing.upper];
     let b2 = &world.bodies[jt.bushing.lower];
     let p1 = b1.position().transform_point(jt.bushing.anchor_upper);
     let p2 = b2.position().transform_point(jt.bushing.anchor_lower);
-    (p2 - p1).dot(b1.rotation() * jt.bushing.axis_upper)
+    (p1, p2, b1.rotation() * jt.bushing.axis_upper)
+}
+
+/// Axial stretch of a rope joint (m): [`joint_axial`]'s, without the rate.
+pub fn joint_stretch(world: &PhysicsWorld, jt: &RopeJoint) -> f64 {
+    let (p1, p2, axis) = anchors(world, jt);
+    (p2 - p1).dot(axis)
 }
 
 /// Axial stretch, its rate and the tension of a rope joint.
 pub fn joint_axial(world: &PhysicsWorld, jt: &RopeJoint) -> JointAxial {
-    let b1 = &world.bodies[jt.bushing.upper];
-    let b2 = &world.bodies[jt.bushing.lower];
-    let p1 = b1.position().transform_point(jt.bushing.anchor_upper);
-    let p2 = b2.position().transform_point(jt.bushing.anchor_lower);
-    let axis = b1.rotation() * jt.bushing.axis_upper;
+    let (b1, b2) = (
+        &world.bodies[jt.bushing.upper],
+        &world.bodies[jt.bushing.lower],
+    );
+    let (p1, p2, axis) = anchors(world, jt);
     let v1 = b1.velocity_at_point(p1);
     let v2 = b2.velocity_at_point(p2);
     let stretch = (p2 - p1).dot(axis);

@@ -76,9 +76,7 @@ impl GenAlphaLine {
                 .fold(0.0, f64::max);
                 let inertia_local =
                     f * Matrix3::from_diagonal(&Vector3::new(p.x, p.y, p.z)) * f.transpose();
-                let diagonal = (0..3)
-                    .flat_map(|r| (0..3).filter(move |&c| c != r).map(move |c| (r, c)))
-                    .all(|rc| inertia_local[rc] == 0.0);
+                let diagonal = inertia_local == Matrix3::from_diagonal(&inertia_local.diagonal());
                 Body {
                     handle: h,
                     free,

@@ -9,6 +9,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::element::State;
+use super::scheme::Scheme;
 use super::wheel::SpinDof;
 use crate::solver::DrumCommand;
 
@@ -226,9 +227,6 @@ impl DrumTerm {
     /// ∂(residual)/∂ṡ before the rope's share, for ∂v/∂ṡ = `gv` and ∂x/∂ṡ =
     /// `bq`: the inertia, and the motor inside its limit (0 at it).
     pub(super) fn inertia(&self, gv: f64, bq: f64) -> f64 {
-        if self.held {
-            return 1.0;
-        }
         let inside =
             (self.gain_n_m_s * self.error(self.dof.x1, self.dof.v1)).abs() < self.max_torque_n_m;
         let motor = if inside {
@@ -242,6 +240,26 @@ impl DrumTerm {
     /// The inertia alone (kg·m²).
     pub(super) fn inertia_kg_m2(&self) -> f64 {
         self.inertia_kg_m2
+    }
+
+    /// The spin's acceleration at the start from the start's residual `res`
+    /// (zero while held).
+    pub(super) fn start(&mut self, res: f64) {
+        self.dof.start(if self.held {
+            0.0
+        } else {
+            -res / self.inertia_kg_m2
+        });
+    }
+
+    /// Applies a Newton correction `ds` of ṡ (none while held); returns the
+    /// anchor's travel rate |ds|·r (m/s²).
+    pub(super) fn correct(&mut self, sc: &Scheme, h: f64, ds: f64) -> f64 {
+        if self.held {
+            return 0.0;
+        }
+        self.dof.correct(sc, h, ds);
+        ds.abs() * self.rim_m
     }
 
     /// Gives body 0 its state `s` (`pose`: and its pose; else its velocities

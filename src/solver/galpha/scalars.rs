@@ -56,11 +56,8 @@ impl GenAlphaLine {
                 size = size.max(w.correct(&sc, h, ds[j] * alpha));
             }
         }
-        if let Some(d) = &mut self.drum
-            && !d.held
-        {
-            d.dof.correct(&sc, h, ds[d.border] * alpha);
-            size = size.max((ds[d.border] * alpha).abs() * d.rim_m);
+        if let Some(d) = &mut self.drum {
+            size = size.max(d.correct(&sc, h, ds[d.border] * alpha));
         }
         self.place_drum();
         size
@@ -89,11 +86,7 @@ impl GenAlphaLine {
             }
         }
         if let Some(d) = &mut self.drum {
-            d.dof.start(if d.held {
-                0.0
-            } else {
-                -self.sres[d.border] / d.inertia_kg_m2()
-            });
+            d.start(self.sres[d.border]);
         }
     }
 

@@ -245,6 +245,16 @@ impl GenAlphaLine {
         let Some(d) = self.drum.take() else {
             return;
         };
+        if d.held {
+            // Out of the solve, as a braked wheel: no coupling, corner one.
+            self.tan()
+                .border
+                .as_mut()
+                .expect("a border for the drum")
+                .corner[(d.border, d.border)] = 1.0;
+            self.drum = Some(d);
+            return;
+        }
         let (bq, gv) = (self.dx_dvdot(), self.dv_dvdot());
         let a6 = d.lever(&self.g_now);
         let (law, taut) = (self.laws[0], self.taut[0]);
@@ -269,12 +279,8 @@ impl GenAlphaLine {
         );
         let (fa, fb) = law.forces(&turned, &s1, taut);
         let col = -(fb - base.1) * (bq / FD_STEP);
-        let corner = if d.held {
-            1.0
-        } else {
-            d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP)
-        };
-        let free = self.bodies[1].free && !d.held;
+        let corner = d.inertia(gv, bq) - a6.dot(&(fa - base.0)) * (bq / FD_STEP);
+        let free = self.bodies[1].free;
         let b = self.tan().border.as_mut().expect("a border for the drum");
         if free {
             b.cols[jb][1] = col;
