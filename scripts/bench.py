@@ -11,7 +11,8 @@ output included) on a copy of the scene with its duration set here.
 usage: bench.py AHCSIM_BINARY [SECONDS]
        bench.py --compare OLD_BINARY NEW_BINARY [SECONDS] [REPEATS]
 
-       bench.py --instructions OLD_BINARY NEW_BINARY [SECONDS]
+       bench.py --instructions OLD_BINARY NEW_BINARY [SECONDS]   (also the
+                                     cross-check's slack cases; needs moordyn)
 
        bench.py --moordyn BINARY
 
@@ -183,6 +184,7 @@ def main():
         compare(sys.argv[2], sys.argv[3], seconds, 1, instructions,
                 "instructions executed by `ahcsim run` (valgrind callgrind; start-up and "
                 "output included)", lambda n: f"{n / 1e9:.3f} G")
+        slack_instructions(sys.argv[2], sys.argv[3], seconds)
         return
     if sys.argv[1] == "--compare":
         seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 20.0
@@ -240,6 +242,27 @@ def off(f, ref):
     where the line goes slack)."""
     errs = [abs(f[k] / ref[k] - 1) for k in ("max", "mean", "range")]
     return max(errs + [abs(f["min"] - ref["min"]) / ref["max"]])
+
+
+def slack_instructions(old, new, seconds):
+    """Rows of the before / after table for the cross-check's slack cases
+    (`SLACK`) on the generalized-α solve at dt 2 ms, `seconds` long."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import moordyn_crosscheck as mc
+
+    with tempfile.TemporaryDirectory() as work:
+        for key in SLACK:
+            scene = os.path.join(work, "scene.toml")
+            with open(scene, "w") as f:
+                f.write(mc.scene_text(key, "galpha-2ms", seconds))
+            n = {}
+            for b in (old, new):
+                p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                                    b, "run", scene, "--out", os.path.join(work, f"run-{len(n)}")],
+                                   check=True, capture_output=True, text=True)
+                n[b] = int(re.search(r"Collected : (\d+)", p.stderr).group(1))
+            print(f"| MoorDyn cross-check {key} (slack), generalized-α at dt 2 ms | "
+                  f"{n[old] / 1e9:.3f} G | {n[new] / 1e9:.3f} G | {n[new] / n[old]:.4f} | one run each |")
 
 
 def moordyn_speed(binary):

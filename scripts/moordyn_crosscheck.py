@@ -477,9 +477,9 @@ def children_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def ahcsim_run(binary, solver_key, key):
-    """The case in ahcsim with one solver: (figures or None, stop reason, wall s,
-    CPU s). Every step is written (every 2 ms, as MoorDyn is sampled, at dt 2 ms)."""
+def scene_text(key, solver_key, duration=None):
+    """The case's ahcsim scene with one solver, lasting `duration` (s; default the
+    case's). Every step is written (every 2 ms, as MoorDyn is sampled, at dt 2 ms)."""
     case = CASE[key]
     _, _, dt, line_solver, _ = SOLVER[solver_key]
     if line_solver is None:
@@ -489,14 +489,21 @@ def ahcsim_run(binary, solver_key, key):
         # The implicit solves have no PGS iterations (a scene that sets them is
         # refused); ρ∞ is the default (0.8).
         solver = f'line_solver = "{line_solver}"\nsubsteps = 1' + SOLVER_EXTRA.get(solver_key, "")
-    text = SCENE.format(
-        duration=case.duration, dt=dt, out_dt=OUT_DT or dt, g=G, rho=RHO, solver=solver,
+    return SCENE.format(
+        duration=duration or case.duration, dt=dt, out_dt=OUT_DT or dt, g=G, rho=RHO, solver=solver,
         amp=case.amp, lateral=LATERAL, period=case.period, ramp=case.ramp, d=D, e=E,
         area=AREA, mu=case.rope.mu, length=case.length, cn=case.rope.cn, ct=case.rope.ct,
         seg=case.seg, ba=case.rope.c_joint * SEG, hang=HANG if case.hung == "top" else 0.0,
         mass=case.load.mass, volume=case.load.volume,
         cd=case.load.cds / DRAG_AREA, s=DRAG_AREA, ca=case.load.ca,
     )
+
+
+def ahcsim_run(binary, solver_key, key):
+    """The case in ahcsim with one solver: (figures or None, stop reason, wall s,
+    CPU s), from `scene_text`."""
+    case = CASE[key]
+    text = scene_text(key, solver_key)
     with tempfile.TemporaryDirectory() as wd:
         scene = os.path.join(wd, "scene.toml")
         with open(scene, "w") as f:
