@@ -265,7 +265,7 @@ impl Realistic {
 }
 
 /// AHC mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum AhcMode {
     /// Drum held.
@@ -277,7 +277,7 @@ pub enum AhcMode {
 }
 
 /// Active heave compensation settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Ahc {
     /// Mode.

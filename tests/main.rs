@@ -13,6 +13,7 @@ mod galpha;
 mod line_cases;
 mod paper_trends;
 mod properties;
+mod reference;
 mod reliability;
 mod safety;
 mod scene_errors;

@@ -3,6 +3,7 @@
 
 mod check;
 mod record;
+pub mod reference;
 mod replay;
 mod run;
 

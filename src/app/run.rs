@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use crate::env::vessel::ShipMotion;
 use crate::error::{Error, InputErrors, Result};
 use crate::input::{Model, Scene, scene_hash};
+use crate::model::resolved::resolved_toml;
 use crate::model::summary::{static_tensions, summarize};
 use crate::observe::{RunDir, Summary, table2_markdown};
 
@@ -69,6 +70,7 @@ fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), Str
 pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<RunReport> {
     let motion = ShipMotion::from_scene(scene)?;
     let hash = scene_hash(scene)?;
+    let resolved = resolved_toml(scene)?;
     let run_dir = RunDir::create(dir)?;
     let rrd_path = match record {
         Some(p) => Some(p.to_path_buf()),
@@ -104,7 +106,11 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
     let summary = summarize(scene, &series, &hash, failure.as_ref());
     let md = table2_markdown(&summary);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Other(e.to_string()))?;
-    run_dir.commit(&[("summary.json", json + "\n"), ("summary.md", md)])?;
+    run_dir.commit(&[
+        ("summary.json", json + "\n"),
+        ("summary.md", md),
+        ("scene.resolved.toml", resolved),
+    ])?;
     match failure {
         Some(e) => Err(e),
         None => Ok(RunReport {

@@ -55,7 +55,9 @@ pub fn segment_force(
 }
 
 /// How the load's quadratic drag combines its axes (`load.drag_law`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum DragLaw {
     /// −½ρ·C_i·S_i·|v_i|·v_i on each axis alone: the paper's Eq 8 and 10, the

@@ -3,7 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 /// What a run does when the rope leaves the sheave groove.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum OnEscape {
     /// Record the event and go on.
@@ -16,7 +18,7 @@ pub enum OnEscape {
 /// The rope–sheave contact model: the rope over the grooved sheave as short
 /// capsule segments touching the wheel through rapier contacts, moved by the ship
 /// and the winch payout, with the line hanging from it in the same world.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Contact {
     /// Segment length over the sheave (paper: 0.1 m).

@@ -39,7 +39,7 @@ pub(crate) use text::locate;
 pub use winch::{Drum, Sheave};
 
 /// Which dynamic model a scene runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Model {
     /// The paper's §2 rigid-rope pendulum model (Eq 3–10).
@@ -49,7 +49,7 @@ pub enum Model {
 }
 
 /// A whole scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Short name; also the default run folder name.

@@ -7,7 +7,7 @@ pub use crate::rope::plan::SegmentPlan;
 use super::ship::default_true;
 
 /// The wire rope.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Rope {
     /// Nominal diameter d (paper: 32 mm = 0.032 m).
@@ -52,7 +52,7 @@ fn default_ct() -> f64 {
 }
 
 /// Bushing damping per Table 3, interpreted as physical (force-based) values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BushingDamping {
     /// C11 (Table 3: 1 N·s/mm), the same on every joint whatever its length.
@@ -89,7 +89,7 @@ impl Default for BushingDamping {
 }
 
 /// The underwater load (a box).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Load {
     /// Mass in air.

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Where the sea comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SeaSource {
     /// Superposition of components drawn from a spectrum (Eq 1).
@@ -18,7 +18,7 @@ pub enum SeaSource {
 }
 
 /// Wave spectrum shape.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SpectrumKind {
     /// The paper's Eq 2 (one-parameter P–M in Hs).
@@ -28,7 +28,7 @@ pub enum SpectrumKind {
 }
 
 /// The sea.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sea {
     /// Spectrum, record or calm.
@@ -114,7 +114,7 @@ fn default_heading() -> f64 {
 }
 
 /// How the ship moves in the sea.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum MotionModel {
     /// Through response amplitude operators (heave, pitch, roll).
@@ -124,7 +124,7 @@ pub enum MotionModel {
 }
 
 /// Ship dimensions and motion model.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Vessel {
     /// Length (Table 1: 73.3 m).
@@ -192,7 +192,7 @@ fn default_gm() -> f64 {
 }
 
 /// A-frame geometry in the ship frame (x aft, z up, origin O).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AFrame {
     /// Distance O→A along x (Table 1: 35 m).

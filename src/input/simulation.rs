@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::rig::LineSolver;
 
 /// Time stepping and environment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Simulation {
     /// Simulated duration.

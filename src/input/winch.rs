@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Hoisting sheave at B.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sheave {
     /// Pitch (rope-centre) diameter; 0 means 40·d.
@@ -49,7 +49,7 @@ impl Default for Sheave {
 }
 
 /// Winch drum on deck.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Drum {
     /// Barrel diameter; 0 means 30·d.

@@ -8,6 +8,7 @@ pub mod flexible;
 pub mod isolated_sheave;
 pub mod lower;
 pub mod preflight;
+pub mod resolved;
 pub mod rigid;
 pub mod run;
 pub mod sim;

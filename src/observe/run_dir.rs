@@ -10,6 +10,7 @@ pub const RUN_FILES: &[&str] = &[
     "timeseries.csv",
     "summary.json",
     "summary.md",
+    "scene.resolved.toml",
     "run.rrd",
     "time_histories.png",
 ];

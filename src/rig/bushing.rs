@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::body::substep_s;
 
 /// How the bushings of the line (the rope below the sheave) are solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum LineSolver {
     /// Each bushing is a rapier joint with six force-based motors, solved by

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// How the rope is cut into capsule segments: fine near sheave and drum, growing
 /// geometrically by `growth_ratio` into the water column up to `coarse_length_m`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentPlan {
     /// Segment length where the rope touches sheave and drum (paper: 0.1 m).

@@ -13,6 +13,16 @@ use super::Scene;
 impl Scene {
     /// Checks every field; returns (field path, message) pairs.
     pub(super) fn validate(&self) -> Vec<(String, String)> {
+        self.validator().problems
+    }
+
+    /// The range checks the validator makes on this scene: (dotted field,
+    /// least, most, unit), for the scene reference.
+    pub fn checked_ranges(&self) -> Vec<(String, f64, f64, String)> {
+        self.validator().ranges
+    }
+
+    fn validator(&self) -> Validator {
         let mut v = Validator::default();
         self.validate_name(&mut v);
         self.validate_simulation(&mut v);
@@ -27,7 +37,7 @@ impl Scene {
         self.validate_bare_line(&mut v);
         self.validate_output(&mut v);
         self.validate_ahc(&mut v);
-        v.problems
+        v
     }
 
     /// The scene's name, which names the run folder.
@@ -63,6 +73,8 @@ impl Scene {
 #[derive(Default)]
 struct Validator {
     problems: Vec<(String, String)>,
+    /// Every range checked: (field, least, most, unit).
+    ranges: Vec<(String, f64, f64, String)>,
 }
 
 impl Validator {
@@ -89,6 +101,7 @@ impl Validator {
         unit: &str,
         hint: Option<&str>,
     ) {
+        self.ranges.push((field.into(), lo, hi, unit.into()));
         if !x.is_finite() {
             self.problem(field, format!("must be a finite number (got {x})"));
         } else if x < lo || x > hi {

@@ -135,6 +135,14 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
 }
 
 /// Whether the file sets the dotted `field` (a key or a table).
+/// The fields of `doc`, a scene written out in full, that [`check`] would refuse
+/// as settings the scene's model does not use.
+pub fn unused_fields(scene: &Scene, doc: &toml::Table) -> Vec<String> {
+    let mut p = Problems::new();
+    ignored_settings(scene, doc, &mut p);
+    p.into_iter().map(|(f, _)| f).collect()
+}
+
 fn written(doc: &toml::Table, field: &str) -> bool {
     let mut t = doc;
     let parts: Vec<&str> = field.split('.').collect();

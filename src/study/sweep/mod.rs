@@ -25,7 +25,7 @@ pub use run::{run, run_one, run_plans};
 pub use tables::write_tables;
 
 /// A sweep file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
     /// Sweep name (names the default output folder).
@@ -50,7 +50,7 @@ pub struct SweepSpec {
 /// The stopping rule of an escape study: seeds run in batches per condition, and
 /// a condition stops once its Wilson 95 % interval is narrower than
 /// `interval_width` (or its seeds run out).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StopRule {
     /// Width of the 95 % interval at which a condition stops (0–1).
@@ -65,12 +65,13 @@ fn default_batch() -> usize {
 }
 
 /// One axis: a dotted scene field and the values it takes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
     /// Dotted field path in the scene, e.g. `load.mass_kg`.
     pub field: String,
     /// Values (numbers, strings or booleans, as the field takes).
+    #[schemars(with = "Vec<serde_json::Value>")]
     pub values: Vec<toml::Value>,
 }
 
