@@ -198,14 +198,15 @@ fn main() -> ExitCode {
                 None => ExitCode::SUCCESS,
             };
         }
-        Command::Run { scene, out, record } => app::run(&scene, out.as_deref(), record.as_deref())
-            .map(|r| {
+        Command::Run { scene, out, record } => {
+            app::run_with(&scene, out.as_deref(), record.as_deref(), true).map(|r| {
                 print!("{}", ahcsim::observe::table2_markdown(&r.summary));
                 println!("\nwrote {}", r.dir.display());
                 if let Some(p) = &record {
                     println!("recorded {}", p.display());
                 }
-            }),
+            })
+        }
         Command::Replay { recording } => app::replay(&recording),
         Command::Sweep { sweep, batch } => (|| {
             let (sw, dir) = batch.start(&sweep)?;

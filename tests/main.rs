@@ -14,6 +14,7 @@ mod line_cases;
 mod paper_trends;
 mod properties;
 mod reliability;
+mod rough_edges;
 mod safety;
 mod scene_errors;
 mod sea;

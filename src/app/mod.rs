@@ -9,4 +9,4 @@ mod run;
 pub use check::{check, check_file};
 pub use record::{RecordParams, search_seed, write_record};
 pub use replay::{RERUN_VERSION, rao_csv, replay};
-pub use run::{RunReport, run, run_scene};
+pub use run::{RunReport, run, run_scene, run_scene_with, run_with};

@@ -120,6 +120,24 @@ impl RecordParams {
             }
             _ => {}
         }
+        // The band must hold the spectrum, as a scene's sea.omega_* must: else the
+        // record's Hs is not --hs (with the default band, above about 15 m).
+        if errs.is_empty()
+            && let Some((below, why)) = crate::model::preflight::band_shortfall(
+                &self.spectrum(),
+                self.omega_min_rad_s,
+                self.omega_max_rad_s,
+            )
+        {
+            let field = if below { "--omega-min" } else { "--omega-max" };
+            errs.push(crate::error::InputError {
+                file: out.to_path_buf(),
+                line: None,
+                column: None,
+                field: field.into(),
+                message: why,
+            });
+        }
         if errs.is_empty() {
             Ok(())
         } else {
@@ -127,8 +145,8 @@ impl RecordParams {
         }
     }
 
-    fn sea(&self) -> IrregularSea {
-        let spectrum = match self.spectrum {
+    fn spectrum(&self) -> Spectrum {
+        match self.spectrum {
             SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz {
                 hs_m: self.hs_m,
                 g: self.gravity_m_s2,
@@ -143,9 +161,12 @@ impl RecordParams {
                     gamma: crate::env::sea::dnv_gamma(self.hs_m, tp),
                 }
             }
-        };
+        }
+    }
+
+    fn sea(&self) -> IrregularSea {
         IrregularSea::synthesize(
-            &spectrum,
+            &self.spectrum(),
             self.omega_min_rad_s,
             self.omega_max_rad_s,
             self.components,

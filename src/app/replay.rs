@@ -29,9 +29,18 @@ pub fn replay(path: &Path) -> Result<()> {
 pub const RERUN_VERSION: &str = "0.36.3";
 
 /// The RAO table a scene's ship uses, as CSV (closed form unless the scene names a
-/// table file).
+/// table file). A scene whose run uses no RAO (a bare line, a motion record, a
+/// calm sea, `vessel.motion = "follow-wave"`) is refused: there is no table to show.
 pub fn rao_csv(path: &Path) -> Result<String> {
     let scene = Scene::load(path)?;
+    if let Some((field, why)) = rao_unused(&scene) {
+        return Err(InputErrors::single(
+            path,
+            field,
+            format!("{why}, so the run uses no RAO and there is no table to print"),
+        )
+        .into());
+    }
     let table = match &scene.vessel.rao_file {
         Some(p) => RaoTable::from_csv(p)?,
         None => RaoTable::closed_form(
@@ -43,4 +52,24 @@ pub fn rao_csv(path: &Path) -> Result<String> {
         ),
     };
     Ok(table.to_csv())
+}
+
+/// Why a scene's run uses no RAO, with the field that says so; `None` if it uses one.
+fn rao_unused(scene: &Scene) -> Option<(&'static str, &'static str)> {
+    use crate::input::{MotionModel, SeaSource};
+    if scene.bare_line.is_some() {
+        return Some(("bare_line", "a bare line has no ship"));
+    }
+    match scene.sea.source {
+        SeaSource::Record => Some((
+            "sea.source",
+            "sea.source = \"record\" moves the ship by the record itself",
+        )),
+        SeaSource::Calm => Some(("sea.source", "sea.source = \"calm\" has no waves")),
+        SeaSource::Spectrum if scene.vessel.motion == MotionModel::FollowWave => Some((
+            "vessel.motion",
+            "vessel.motion = \"follow-wave\" heaves the ship with the wave, with no pitch or roll",
+        )),
+        SeaSource::Spectrum => None,
+    }
 }

@@ -23,6 +23,18 @@ pub struct RunReport {
 /// else `runs/<name>`). A run that goes numerically unstable still writes what it
 /// has, marked incomplete, and returns the error.
 pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<RunReport> {
+    run_with(path, out, record, false)
+}
+
+/// As [`run`]; with `progress`, a progress bar (simulated time, ETA) on stderr
+/// while it runs if stderr is a terminal, nothing otherwise. The outputs are
+/// the same either way.
+pub fn run_with(
+    path: &Path,
+    out: Option<&Path>,
+    record: Option<&Path>,
+    progress: bool,
+) -> Result<RunReport> {
     let scene = check(path)?;
     let (dir, field) = scene.run_dir_from(out);
     crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)
@@ -30,7 +42,7 @@ pub fn run(path: &Path, out: Option<&Path>, record: Option<&Path>) -> Result<Run
     if let Some(r) = record {
         check_recording_path(r, &dir).map_err(|m| InputErrors::single(path, "--record", m))?;
     }
-    run_scene(&scene, &dir, record)
+    run_scene_with(&scene, &dir, record, progress)
 }
 
 /// A recording may go to a new path or replace an earlier `.rrd`, nothing else.
@@ -67,6 +79,16 @@ fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), Str
 /// if given, else to `dir/run.rrd` when the scene's `output.record` is set. The time
 /// series streams into the run folder as the run goes.
 pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<RunReport> {
+    run_scene_with(scene, dir, record, false)
+}
+
+/// As [`run_scene`], with a progress bar as [`run_with`] describes.
+pub fn run_scene_with(
+    scene: &Scene,
+    dir: &Path,
+    record: Option<&Path>,
+    progress: bool,
+) -> Result<RunReport> {
     let motion = ShipMotion::from_scene(scene)?;
     let hash = scene_hash(scene)?;
     let run_dir = RunDir::create(dir)?;
@@ -92,7 +114,7 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
     };
     let csv_path = run_dir.path("timeseries.csv");
     let (mut series, failure) =
-        crate::model::run::simulate(scene, &motion, recorder.as_mut(), Some(&csv_path));
+        crate::model::run::simulate(scene, &motion, recorder.as_mut(), Some(&csv_path), progress);
     if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
         // Nothing ran: leave nothing behind.
         return Err(failure.expect("matched"));

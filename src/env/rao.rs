@@ -88,6 +88,16 @@ pub fn closed_form_rao(hull: &HullParticulars, heading_deg: f64, omega: f64) -> 
     [heave, pitch, roll]
 }
 
+/// The phase of `z` in degrees as [`RaoTable::to_csv`] writes it: 0 when the
+/// amplitude written (six decimals) is 0.
+fn phase_deg(z: Complex<f64>, written_amplitude: f64) -> f64 {
+    if written_amplitude < 5e-7 {
+        0.0
+    } else {
+        z.arg().to_degrees()
+    }
+}
+
 impl RaoTable {
     /// Tabulates [`closed_form_rao`] at `n` frequencies over [lo, hi].
     pub fn closed_form(
@@ -212,7 +222,9 @@ impl RaoTable {
         Ok(t)
     }
 
-    /// Writes the table as CSV (the format [`RaoTable::from_csv`] reads).
+    /// Writes the table as CSV (the format [`RaoTable::from_csv`] reads). A phase
+    /// is written 0 where its amplitude is 0 at the written precision (e.g. roll in
+    /// head seas): there it is undefined, and the rounding noise's angle means nothing.
     pub fn to_csv(&self) -> String {
         let mut s = String::from(
             "omega_rad_s,heave_amp_m_m,heave_phase_deg,pitch_amp_deg_m,pitch_phase_deg,roll_amp_deg_m,roll_phase_deg\n",
@@ -223,11 +235,11 @@ impl RaoTable {
                 "{:.4},{:.6},{:.3},{:.6},{:.3},{:.6},{:.3}\n",
                 self.omega[i],
                 h.norm(),
-                h.arg().to_degrees(),
+                phase_deg(h, h.norm()),
                 p.norm().to_degrees(),
-                p.arg().to_degrees(),
+                phase_deg(p, p.norm().to_degrees()),
                 r.norm().to_degrees(),
-                r.arg().to_degrees()
+                phase_deg(r, r.norm().to_degrees())
             ));
         }
         s

@@ -1,6 +1,7 @@
 //! Running a scene: the model it names, stepped by [`run_steps`] with the observers
 //! the run asks for.
 
+use std::io::IsTerminal;
 use std::path::Path;
 
 use super::flexible::FlexibleSim;
@@ -16,12 +17,15 @@ use crate::observe::{Observer, SeriesObserver, TimeSeries};
 /// Runs a validated scene with the model it names, the ship moved by `motion`:
 /// its series (streamed to `csv` if given, else kept) and, if the run stopped
 /// early, the error that stopped it. With a recorder, its frames and the event
-/// log are recorded.
+/// log are recorded. With `progress`, a bar with the simulated time and an ETA
+/// goes to stderr while it runs, if stderr is a terminal (else nothing); it
+/// changes no output.
 pub fn simulate(
     scene: &Scene,
     motion: &ShipMotion,
     rec: Option<&mut Recorder>,
     csv: Option<&Path>,
+    progress: bool,
 ) -> (TimeSeries, Option<Error>) {
     let shape = super::lower::run_shape(scene);
     let mut series = TimeSeries::new(&shape.columns);
@@ -47,7 +51,12 @@ pub fn simulate(
         series: &mut series,
         every: shape.output_every,
     };
+    let mut bar = (progress && std::io::stderr().is_terminal())
+        .then(|| Progress::new(shape.steps, shape.output_every, scene.simulation.dt_s));
     let mut observers: Vec<&mut dyn Observer> = vec![&mut out];
+    if let Some(b) = &mut bar {
+        observers.push(b);
+    }
     if let Some(r) = rec {
         observers.push(r);
     }
@@ -55,10 +64,60 @@ pub fn simulate(
         observers.push(l);
     }
     let err = run_steps(sim.as_mut(), shape.steps, &mut observers);
+    if let Some(b) = bar {
+        b.bar.finish_and_clear();
+    }
     (series, err)
+}
+
+/// A progress bar over a run's steps, moved on the output rows (so it asks
+/// for no extra row): simulated time, elapsed and ETA.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    every: u64,
+    dt_s: f64,
+}
+
+impl Progress {
+    fn new(steps: u64, every: u64, dt_s: f64) -> Self {
+        let bar = indicatif::ProgressBar::new(steps);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:30} t = {msg} s, {elapsed} elapsed, ETA {eta}",
+            )
+            .expect("valid template"),
+        );
+        Progress {
+            bar,
+            every: every.max(1),
+            dt_s,
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn wants(&self, step: u64) -> bool {
+        step % self.every == 0
+    }
+
+    fn sample(
+        &mut self,
+        step: u64,
+        _row: &[f64],
+        _state: &dyn crate::observe::Drawable,
+    ) -> Vec<crate::observe::Event> {
+        self.bar.set_position(step);
+        let len = self.bar.length().unwrap_or(step);
+        self.bar.set_message(format!(
+            "{:.1}/{:.1}",
+            step as f64 * self.dt_s,
+            len as f64 * self.dt_s
+        ));
+        vec![]
+    }
 }
 
 /// As [`simulate`], without a recorder, the series kept.
 pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
-    simulate(scene, motion, None, None)
+    simulate(scene, motion, None, None, false)
 }

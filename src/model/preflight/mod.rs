@@ -30,7 +30,7 @@ use statics::statics;
 pub use contact::{MAX_SEGMENT_PER_RADIUS, MIN_LEG_SEGMENTS};
 pub use geometry::{MAX_SEGMENTS_PER_ITERATION, MAX_TOP_ACCEL_M_S2};
 pub use motion::{MAX_SHIP_ACCEL_M_S2, MIN_SHOCK_M_S2, RAMP_SHOCK_FACTOR};
-pub use spectrum::{MIN_BAND_ENERGY, MIN_COMPONENTS, limiting_steepness};
+pub use spectrum::{MIN_BAND_ENERGY, MIN_COMPONENTS, band_shortfall, limiting_steepness};
 pub use statics::{FIBRE_STRAIN_LIMIT, STEEL_STRAIN_LIMIT};
 
 /// Problems of one scene: (dotted field, message).

@@ -17,6 +17,33 @@ pub const MIN_COMPONENTS: usize = 32;
 /// Smallest share of the spectrum's variance the frequency band must hold.
 pub const MIN_BAND_ENERGY: f64 = 0.9;
 
+/// Whether the band [lo, hi] (rad/s) holds less than [`MIN_BAND_ENERGY`] of the
+/// spectrum's variance: then whether the low end is the one to move (more of the
+/// variance lies below the band than above it; else the high end), and why. `None` when the band holds it.
+pub fn band_shortfall(
+    spec: &crate::env::sea::Spectrum,
+    lo: f64,
+    hi: f64,
+) -> Option<(bool, String)> {
+    let total = spec.moment(0, 1e-3, 50.0, 200_000);
+    let band = spec.moment(0, lo, hi, 20_000);
+    (total > 0.0 && band < MIN_BAND_ENERGY * total).then(|| {
+        (
+            spec.moment(0, 1e-3, lo, 20_000) > spec.moment(0, hi, 50.0, 20_000),
+            format!(
+                "the band {lo}–{hi} rad/s holds {:.0} % of the spectrum's energy (peak at {:.3} \
+                 rad/s), so the sea would have Hs = {:.2} m, not {:.2} m; widen the band to hold \
+                 at least {:.0} %",
+                100.0 * band / total,
+                spec.peak_omega(),
+                4.0 * band.sqrt(),
+                4.0 * total.sqrt(),
+                100.0 * MIN_BAND_ENERGY
+            ),
+        )
+    })
+}
+
 /// The spectrum: a sea that can exist, a band that holds it, and components
 /// that do not repeat within the run.
 pub(super) fn spectrum(s: &Scene, p: &mut Problems) {
@@ -37,28 +64,16 @@ pub(super) fn spectrum(s: &Scene, p: &mut Problems) {
             ));
         }
     }
-    let total = spec.moment(0, 1e-3, 50.0, 200_000);
-    let band = spec.moment(0, sea.omega_min_rad_s, sea.omega_max_rad_s, 20_000);
-    if total > 0.0 && band < MIN_BAND_ENERGY * total {
+    if let Some((below_peak, why)) = band_shortfall(&spec, sea.omega_min_rad_s, sea.omega_max_rad_s)
+    {
         p.push((
-            if sea.omega_min_rad_s > spec.peak_omega() {
+            if below_peak {
                 "sea.omega_min_rad_s"
             } else {
                 "sea.omega_max_rad_s"
             }
             .into(),
-            format!(
-                "the band {}–{} rad/s holds {:.0} % of the spectrum's energy (peak at {:.3} \
-                 rad/s), so the sea would have Hs = {:.2} m, not {:.2} m; widen the band to hold \
-                 at least {:.0} %",
-                sea.omega_min_rad_s,
-                sea.omega_max_rad_s,
-                100.0 * band / total,
-                spec.peak_omega(),
-                4.0 * band.sqrt(),
-                4.0 * total.sqrt(),
-                100.0 * MIN_BAND_ENERGY
-            ),
+            why,
         ));
     }
     if sea.components < MIN_COMPONENTS {
