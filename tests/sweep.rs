@@ -55,6 +55,20 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
         file(&d("merged"), "summary.md"),
         file(&d("plain"), "summary.md")
     );
+    // Every result at full precision: merge reads the shards' results.jsonl and
+    // writes them again, so each f64 must come back bit for bit (it came back one
+    // ulp off now and then before serde_json's float_roundtrip). The lines are
+    // compared as a set: a sweep appends each run's line as it finishes.
+    let lines = |dir: &str| {
+        let mut l: Vec<String> = String::from_utf8(file(&d(dir), "results.jsonl"))
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect();
+        l.sort();
+        l
+    };
+    assert_eq!(lines("merged"), lines("plain"));
 
     // A shard given twice, or a shard missing, is refused.
     let out = ahcsim(&[
