@@ -324,3 +324,48 @@ fn build_and_test_share_one_dependency_tree() {
         .collect();
     assert!(differ.is_empty(), "{differ:#?}");
 }
+
+/// Under `[contact]` the defaults pass their own validation: the sea state 4
+/// contact scene with no segment plan, no line solver and an empty `[contact]`
+/// checks. With `line_solver = "direct"` the default plan's 0.1 m segments are
+/// too short for the paper's 2 ms step, and the message names the field to
+/// change.
+#[test]
+fn contact_defaults_pass_their_own_validation() {
+    let text = std::fs::read_to_string(root().join("scenes/contact/ss4-55kN-no-ahc-contact.toml"))
+        .unwrap();
+    let plan = "[rope.segments]\nfine_length_m = 20.0\nfine_span_m = 0.0\ngrowth_ratio = 1.0\n\
+                coarse_length_m = 20.0\n";
+    let solver = "line_solver = \"generalized-alpha\"";
+    let contact = text.find("[contact]").expect("a [contact] section");
+    assert!(text.contains(plan) && text.contains(solver));
+    let bare = format!("{}[contact]\n", &text[..contact])
+        .replacen(plan, "", 1)
+        .replacen(solver, "", 1);
+    let tmp = tempfile::tempdir().unwrap();
+    let defaults = tmp.path().join("defaults.toml");
+    std::fs::write(&defaults, &bare).unwrap();
+    let out = ahcsim(&["check".as_ref(), defaults.as_os_str()]);
+    assert_ok(&out);
+
+    let direct = tmp.path().join("direct.toml");
+    std::fs::write(
+        &direct,
+        bare.replacen(
+            "[simulation]\n",
+            "[simulation]\nline_solver = \"direct\"\n",
+            1,
+        ),
+    )
+    .unwrap();
+    let out = ahcsim(&["check".as_ref(), direct.as_os_str()]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: ")
+            && err.contains("direct.toml")
+            && err.contains("simulation.dt_s")
+            && err.contains("rope.segments.fine_length_m"),
+        "{err}"
+    );
+}
