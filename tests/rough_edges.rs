@@ -369,3 +369,34 @@ fn contact_defaults_pass_their_own_validation() {
         "{err}"
     );
 }
+
+/// `sea-record`'s options are checked as a scene's sea is, each error naming
+/// its option, and nothing is written: a negative `--hs` is a value (not
+/// "unexpected argument"), an Hs above the scenes' 20 m is refused, and `--tp`
+/// with the one-parameter P–M spectrum is refused rather than ignored.
+#[test]
+fn sea_record_options_are_checked_not_ignored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("rec.csv");
+    let cases: [(&[&str], &str, &str); 3] = [
+        (&["--hs", "-1"], "--hs", "-1 is outside 0.01 to 20 m"),
+        (&["--hs", "25"], "--hs", "25 is outside 0.01 to 20 m"),
+        (&["--hs", "0.9", "--tp", "8"], "--tp", "--spectrum jonswap"),
+    ];
+    for (args, field, why) in cases {
+        let mut all: Vec<std::ffi::OsString> =
+            vec!["sea-record".into(), "--out".into(), csv.clone().into()];
+        all.extend(args.iter().map(|a| a.into()));
+        let out = ahcsim(&all);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ")
+                && err.contains("rec.csv")
+                && err.contains(&format!("field `{field}`"))
+                && err.contains(why),
+            "{args:?}: {err}"
+        );
+        assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
+    }
+}
