@@ -15,6 +15,7 @@ mod paper_trends;
 mod properties;
 mod reference;
 mod reliability;
+mod rough_edges;
 mod safety;
 mod scene_errors;
 mod sea;
