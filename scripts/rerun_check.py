@@ -8,11 +8,22 @@
    2 s recording of a sheave-contact scene must list the contact model's entities.
 4. A headless viewer screenshot (Vulkan on the CPU, mesa's llvmpipe) must not be
    a blank image: it needs many distinct colours and a spread of brightness.
+5. The deck close-up must show the rig. Its region in the screenshot follows from
+   the blueprint (src/observe/layout.rs: the left column's width share, the deck
+   row's height share, read from that file) and the viewer's chrome (top bar and
+   collapsed time panel, 28 of 720 logical pixels each, the view's tab 24). In
+   that region at least 8 % of the pixels must be rig, not background (brighter
+   than 130 of 255 or saturated, max - min channel > 90: the 3D view's background
+   gradient and grid are darker and grey), and at least 0.2 % the A-frame's
+   orange. Measured on 20 s of the paper scene: 17.2 % and 0.68 % with this
+   layout; 3.9 % and 0.06 % with the old one (the whole line framed, the
+   blueprint tree in that region), which fails both.
 
 usage: rerun_check.py AHCSIM_BINARY [SCREENSHOT.png]
 """
 
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -26,6 +37,10 @@ EXPECTED = [
     "/world/ship/a_frame",
     "/world/ship/sheave",
     "/world/ship/drum",
+    "/world/ship/deck",
+    "/world/ship/lead",
+    "/world/rope/top",
+    "/world/rope/bottom",
     "/world/sea",
     "/world/rope/segments",
     "/world/rope/centerline",
@@ -35,8 +50,38 @@ EXPECTED = [
     "/plots/load/displacement_m",
     "/plots/ship/heave_m",
     "/plots/winch/payout_m",
+    "/plots/ahc/efficiency",
     "/events",
 ]
+
+
+def layout_share(root, name):
+    text = open(os.path.join(root, "src/observe/layout.rs")).read()
+    return float(re.search(rf"pub const {name}: f32 = ([0-9.]+);", text).group(1))
+
+
+def deck_region(root, w, h):
+    """The deck view's inside (pixels, x0, y0, x1, y1) less 3 % margins."""
+    top, bottom, tab = 28 / 720 * h, h - 28 / 720 * h, 24 / 720 * h
+    x1 = layout_share(root, "LEFT_COLUMN_SHARE") * w
+    y1 = top + layout_share(root, "DECK_ROW_SHARE") * (bottom - top)
+    y0 = top + tab
+    mx, my = 0.03 * x1, 0.03 * (y1 - y0)
+    return int(mx), int(y0 + my), int(x1 - mx), int(y1 - my)
+
+
+def rig_fractions(img, box):
+    """Fractions of the pixels in `box` that are rig and that are A-frame orange."""
+    raw = img.crop(box).tobytes()
+    n = rig = orange = 0
+    for i in range(0, len(raw), 3):
+        r, g, b = raw[i], raw[i + 1], raw[i + 2]
+        n += 1
+        if (r + g + b) / 3 > 130 or max(r, g, b) - min(r, g, b) > 90:
+            rig += 1
+        if r > 180 and 70 < g < 170 and b < 90:
+            orange += 1
+    return rig / n, orange / n
 
 
 def free_port():
@@ -105,6 +150,12 @@ def main():
         print(f"screenshot {img.size[0]}x{img.size[1]}: {colours} colours, brightness spread {spread:.1f}")
         if colours < 50 or spread < 10:
             sys.exit("the screenshot looks blank")
+        box = deck_region(root, *img.size)
+        rig, orange = rig_fractions(img, box)
+        print(f"deck view {box}: {100 * rig:.1f} % rig pixels (need 8 %), "
+              f"{100 * orange:.2f} % A-frame orange (need 0.2 %)")
+        if rig < 0.08 or orange < 0.002:
+            sys.exit("the deck view does not show the rig")
         if shot_out:
             img.resize((img.size[0] // 2, img.size[1] // 2)).save(shot_out, optimize=True)
     print("rerun check passed")

@@ -339,6 +339,7 @@ pub fn stage(scene: &Scene) -> Stage {
         rope_diameter_m: scene.rope.diameter_m,
         load_size_m: scene.load.size_m,
         ship,
+        sheave_contact: scene.contact.is_some(),
     }
 }
 

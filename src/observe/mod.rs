@@ -3,6 +3,7 @@
 //! and the plots made from them.
 
 pub mod events;
+pub mod layout;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;

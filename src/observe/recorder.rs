@@ -2,17 +2,14 @@
 //! `sim_time` timeline, to replay in the rerun viewer (`rerun-sdk==0.36.3`).
 //!
 //! Entity paths: `world/ship` (pose per frame; `hull`, `a_frame`, `sheave`,
-//! `drum` below it, static), `world/sea` (static), `world/rope/segments` (capsules
+//! `drum`, `deck` and `lead` below it, static), `world/sea` (static), `world/rope/segments` (capsules
 //! logged once, one batched `InstancePoses3D` per frame), `world/rope/centerline`
-//! (coloured by tension), `world/load`, `plots/...` (scalars) and `events` (text
-//! log). The recorder only reads the simulation: results are the same with or
+//! (coloured by tension) with its first and last metres again as `world/rope/top`
+//! and `world/rope/bottom` (for the close-ups, [`super::layout`]), `world/load`,
+//! `plots/...` (scalars) and `events` (text log). The recorder only reads the simulation: results are the same with or
 //! without it.
 
 use std::path::{Path, PathBuf};
-
-use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial3DView, TextLogView, TimeSeriesView, Vertical,
-};
 
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
@@ -29,6 +26,8 @@ pub struct Stage {
     pub load_size_m: [f64; 3],
     /// The ship and its winch (none for a bare line).
     pub ship: Option<ShipStage>,
+    /// Whether the sheave contact model runs (its `plots/sheave/...` series exist).
+    pub sheave_contact: bool,
 }
 
 /// The ship, A-frame, sheave and drum as drawn.
@@ -126,20 +125,7 @@ impl Recorder {
         fps: f64,
     ) -> Result<Self> {
         let tmp = path.with_extension("rrd.partial");
-        let blueprint = Blueprint::new(Horizontal::new([
-            Spatial3DView::new("LARS").with_origin("world").into(),
-            Vertical::new([
-                TimeSeriesView::new("Rope tension")
-                    .with_origin("plots/tension")
-                    .into(),
-                TimeSeriesView::new("Load").with_origin("plots/load").into(),
-                TimeSeriesView::new("Ship and winch")
-                    .with_contents(["plots/ship/**", "plots/b/**", "plots/winch/**"])
-                    .into(),
-                TextLogView::new("Events").with_origin("events").into(),
-            ])
-            .into(),
-        ]));
+        let blueprint = super::layout::blueprint(stage);
         let rec = rerun::RecordingStreamBuilder::new("ahcsim")
             .with_blueprint(blueprint)
             .save(&tmp)
@@ -211,6 +197,19 @@ impl Recorder {
         )?;
         if let Some(v) = &stage.ship {
             let (pa, pb) = (v.a, v.winch.b);
+            let (centre, half) = super::layout::deck_slab(v);
+            rec.log_static(
+                "world/ship/deck",
+                &rerun::Boxes3D::from_centers_and_half_sizes([centre], [half])
+                    .with_colors([rerun::Color::from_rgb(150, 140, 120)])
+                    .with_fill_mode(rerun::FillMode::Solid),
+            )?;
+            rec.log_static(
+                "world/ship/lead",
+                &rerun::LineStrips3D::new([super::layout::lead(v)])
+                    .with_radii([(stage.rope_diameter_m / 2.0).max(0.04) as f32])
+                    .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
+            )?;
             // Hull box: from the bow (x = −L/2) to the stern, keel at −draft, 3 m freeboard.
             rec.log_static(
                 "world/ship/hull",
@@ -439,6 +438,18 @@ impl Recorder {
                 .with_colors(colors)
                 .with_radii([0.12f32]),
         );
+        let top = super::layout::head(points, super::layout::DECK_ROPE_M);
+        let rev: Vec<[f64; 3]> = points.iter().rev().copied().collect();
+        let bottom = super::layout::head(&rev, super::layout::LOAD_ROPE_M);
+        for (path, piece) in [("world/rope/top", top), ("world/rope/bottom", bottom)] {
+            let strip: Vec<[f32; 3]> = piece.into_iter().map(v3).collect();
+            let _ = self.rec.log(
+                path,
+                &rerun::LineStrips3D::new([strip])
+                    .with_colors([rerun::Color::from_rgb(40, 40, 40)])
+                    .with_radii([0.04f32]),
+            );
+        }
     }
 
     /// The contact model's rope over the sheave (world frame), red while it is out
