@@ -104,11 +104,11 @@ enum Command {
     /// PNG plots: time histories of run folders (overlaid), the escape probability
     /// of an escape-study folder, or the tension extremes of a sweep folder.
     Plot {
-        /// Run folders, or one escape-study folder.
+        /// Run folders, or one escape-study or sweep folder (alone).
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
-        /// Output PNG (default: time_histories.png or escape_probability.png in the
-        /// first folder).
+        /// Output PNG (default: time_histories.png, escape_probability.png or
+        /// tension_extremes.png in the first folder).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -268,15 +268,7 @@ fn main() -> ExitCode {
             Ok(())
         })(),
         Command::Plot { dirs, out } => (|| {
-            let study = dirs[0].join("escape_study.csv").is_file();
-            let sweep = !study && dirs[0].join("summary.csv").is_file();
-            let default = if study {
-                "escape_probability.png"
-            } else if sweep {
-                "tension_extremes.png"
-            } else {
-                "time_histories.png"
-            };
+            let default = ahcsim::observe::plot::Folder::of(&dirs[0]).default_name();
             // An existing file is replaced only if it is a plot of ours (by its name).
             if let Some(o) = &out
                 && o.exists()
@@ -297,13 +289,7 @@ fn main() -> ExitCode {
                 .into());
             }
             let out = out.unwrap_or_else(|| dirs[0].join(default));
-            if study {
-                ahcsim::observe::plot::escape_probability(&dirs[0], &out)?;
-            } else if sweep {
-                ahcsim::observe::plot::sweep_extremes(&dirs[0], &out)?;
-            } else {
-                ahcsim::observe::plot::time_histories(&dirs, &out)?;
-            }
+            ahcsim::observe::plot::figure(&dirs, &out)?;
             println!("wrote {}", out.display());
             Ok(())
         })(),

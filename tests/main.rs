@@ -12,6 +12,7 @@ mod flexible;
 mod galpha;
 mod line_cases;
 mod paper_trends;
+mod plots;
 mod properties;
 mod reliability;
 mod safety;

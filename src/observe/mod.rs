@@ -2,6 +2,7 @@
 //! the event log and the rerun recorder; and the run folder, the Markdown tables
 //! and the plots made from them.
 
+pub mod case;
 pub mod events;
 pub mod layout;
 pub mod plot;

@@ -335,6 +335,8 @@ pub struct Summary {
     pub simulated_s: f64,
     /// Output samples.
     pub samples: usize,
+    /// The case in words (sea, AHC mode, requested length), for captions.
+    pub case: super::case::Case,
     /// Derived figures (efficiency, slack fraction, …).
     pub metrics: BTreeMap<String, f64>,
     /// Per-quantity statistics.

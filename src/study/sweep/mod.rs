@@ -121,6 +121,9 @@ pub struct RunResult {
     pub metrics: BTreeMap<String, f64>,
     /// Statistics per quantity.
     pub quantities: BTreeMap<String, Stats>,
+    /// The case in words, for captions (absent in folders from before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<crate::observe::case::Case>,
 }
 
 fn sweep_err(path: &Path, field: &str, msg: impl Into<String>) -> InputErrors {

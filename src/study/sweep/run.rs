@@ -124,6 +124,7 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
         error: summary.error,
         metrics: summary.metrics,
         quantities: summary.quantities,
+        case: Some(summary.case),
     })
 }
 

@@ -1,0 +1,162 @@
+//! What the figures share: the CSV tables they read, the case captions, the
+//! legend header drawn above the panels (off the data), and the PNG written
+//! under a temporary name and moved into place only once it is drawn.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, InputErrors, Result};
+use crate::observe::case::Case;
+
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+/// Series colours, in order.
+pub const COLORS: [RGBColor; 6] = [BLUE, RED, GREEN, BLACK, MAGENTA, CYAN];
+
+/// The drawing area type of the figures.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+pub fn font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| ())
+            .expect("the bundled font parses");
+    });
+}
+
+pub fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Other(format!("{}: cannot draw the plot: {e}", path.display()))
+}
+
+/// A CSV file of the outputs: its header and records.
+pub struct Table {
+    pub path: PathBuf,
+    pub headers: Vec<String>,
+    pub rows: Vec<csv::StringRecord>,
+}
+
+impl Table {
+    pub fn read(path: PathBuf) -> Result<Table> {
+        let bad = |field: &str, e: &dyn std::fmt::Display| {
+            InputErrors::single(&path, field, format!("cannot read: {e}"))
+        };
+        let mut rdr = csv::Reader::from_path(&path).map_err(|e| bad("(file)", &e))?;
+        let headers = rdr
+            .headers()
+            .map_err(|e| bad("(header)", &e))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let rows = rdr
+            .records()
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|e| bad("(row)", &e))?;
+        Ok(Table {
+            path,
+            headers,
+            rows,
+        })
+    }
+
+    pub fn col(&self, name: &str) -> Option<usize> {
+        self.headers.iter().position(|h| h == name)
+    }
+
+    /// The columns `names`, or an input error saying the file is not `what`.
+    pub fn cols<const N: usize>(&self, names: [&str; N], what: &str) -> Result<[usize; N]> {
+        let mut out = [0; N];
+        for (o, n) in out.iter_mut().zip(names) {
+            *o = self.col(n).ok_or_else(|| {
+                InputErrors::single(&self.path, "(header)", format!("not {what}: no `{n}`"))
+            })?;
+        }
+        Ok(out)
+    }
+
+    /// A cell as a number (NaN when empty or not a number).
+    pub fn num(rec: &csv::StringRecord, i: usize) -> f64 {
+        rec[i].parse().unwrap_or(f64::NAN)
+    }
+}
+
+/// `case` of the first line of a study folder's `results.jsonl` (none in
+/// folders from before it was recorded).
+pub fn study_case(dir: &Path) -> Option<Case> {
+    let text = std::fs::read_to_string(dir.join("results.jsonl")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(text.lines().next()?).ok()?;
+    serde_json::from_value(v.get("case")?.clone()).ok()
+}
+
+/// "sea …, AHC …, run length … s", or what is unknown.
+pub fn case_text(case: Option<&Case>) -> String {
+    match case {
+        Some(c) => format!(
+            "{}; AHC {}; run length {} s",
+            c.sea, c.ahc_mode, c.duration_s
+        ),
+        None => "sea state, AHC mode and run length not recorded in this folder".into(),
+    }
+}
+
+/// Height (px) of a header with `entries` legend lines.
+pub fn header_height(entries: usize) -> u32 {
+    70 + 22 * entries as u32
+}
+
+/// The title, a subtitle (the case) and one legend line per entry (a line of its
+/// colour, then its text), drawn in `area` above the panels so no legend covers
+/// the data.
+pub fn header(
+    area: &Area,
+    out: &Path,
+    (title, subtitle): (&str, &str),
+    entries: &[(String, RGBColor)],
+) -> Result<()> {
+    let e = |e| plot_err(out, e);
+    area.draw(&Text::new(title, (20, 10), ("sans-serif", 22)))
+        .map_err(e)?;
+    area.draw(&Text::new(subtitle, (20, 40), ("sans-serif", 15)))
+        .map_err(e)?;
+    for (i, (text, c)) in entries.iter().enumerate() {
+        let y = 68 + 22 * i as i32;
+        area.draw(&PathElement::new(
+            vec![(24, y + 8), (54, y + 8)],
+            c.stroke_width(3),
+        ))
+        .map_err(e)?;
+        area.draw(&Text::new(text.as_str(), (64, y), ("sans-serif", 15)))
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Draws a figure of `size` px into `out` with `draw`: on a temporary PNG beside
+/// it, renamed onto `out` only when the drawing succeeded, so a failure leaves
+/// no file (and no half-drawn one) behind.
+pub fn write_png(
+    out: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&Area) -> Result<()>,
+) -> Result<()> {
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "plot.png".into());
+    let tmp = out.with_file_name(format!(".{name}.partial.png"));
+    let drawn = (|| {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_err(out, e))?;
+        draw(&root)?;
+        root.present().map_err(|e| plot_err(out, e))
+    })();
+    match drawn {
+        Ok(()) => std::fs::rename(&tmp, out).map_err(|e| Error::io(out, e)),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
