@@ -4,6 +4,7 @@
 //! multibody model ([`flexible`]), the sheave model alone ([`IsolatedSheave`]),
 //! the run's summary, and the checks made before a run ([`preflight`]).
 
+pub mod case;
 pub mod flexible;
 pub mod isolated_sheave;
 pub mod lower;

@@ -81,7 +81,7 @@ pub fn summarize(
         error: failure.map(|e| e.to_string()),
         simulated_s: series.time_span(),
         samples: series.len(),
-        case: crate::observe::case::describe(scene),
+        case: super::case::describe(scene),
         metrics,
         quantities,
     }

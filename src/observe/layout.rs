@@ -17,7 +17,7 @@ use rerun::blueprint::{
     TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 
-use super::recorder::{ShipStage, Stage};
+use nalgebra::Vector3;
 
 /// Share of the window's width the 3D views take (the left column).
 pub const LEFT_COLUMN_SHARE: f32 = 0.58;
@@ -39,15 +39,16 @@ const DECK_CONTENTS: &[&str] = &[
     "world/rope/top/**",
 ];
 
-/// The layout for a recording of `stage`.
-pub fn blueprint(stage: &Stage) -> Blueprint {
+/// The layout for a recording: with a ship (else no deck view), with the sheave
+/// contact model (else no sheave plots).
+pub fn blueprint(ship: bool, sheave_contact: bool) -> Blueprint {
     let load = Spatial3DView::new("Load")
         .with_origin("world/load")
         .with_contents(["world/load/**", "world/rope/bottom/**"]);
     let line = Spatial3DView::new("Whole line").with_origin("world");
     let bottom = Horizontal::new([load.into(), line.into()]);
-    let left: ContainerLike = match stage.ship {
-        Some(_) => Vertical::new([
+    let left: ContainerLike = match ship {
+        true => Vertical::new([
             Spatial3DView::new("Deck")
                 .with_origin("world/ship")
                 .with_contents(DECK_CONTENTS.iter().copied())
@@ -56,7 +57,7 @@ pub fn blueprint(stage: &Stage) -> Blueprint {
         ])
         .with_row_shares([DECK_ROW_SHARE, 1.0 - DECK_ROW_SHARE])
         .into(),
-        None => bottom.into(),
+        false => bottom.into(),
     };
     let mut plots: Vec<ContainerLike> = vec![
         TimeSeriesView::new("Tension (kN)")
@@ -66,7 +67,7 @@ pub fn blueprint(stage: &Stage) -> Blueprint {
             .with_origin("plots/load")
             .into(),
     ];
-    if stage.sheave_contact {
+    if sheave_contact {
         plots.push(
             TimeSeriesView::new("Sheave contact (kN, deg, m/s, mm)")
                 .with_origin("plots/sheave")
@@ -91,13 +92,32 @@ pub fn blueprint(stage: &Stage) -> Blueprint {
     .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
 }
 
+/// The rig's points a close-up needs (ship frame, m).
+#[derive(Debug, Clone, Copy)]
+pub struct Rig {
+    /// A-frame pivot A.
+    pub a: Vector3<f64>,
+    /// A-frame tip B.
+    pub b: Vector3<f64>,
+    /// Sheave pitch radius.
+    pub sheave_radius_m: f64,
+    /// Drum axle.
+    pub drum_position_m: [f64; 3],
+    /// Drum barrel radius.
+    pub drum_radius_m: f64,
+    /// Hull length.
+    pub length_m: f64,
+    /// Hull beam.
+    pub beam_m: f64,
+}
+
 /// The aft deck as drawn (ship frame): a slab whose top is at the A-frame pivot
 /// or under the drum's flanges, whichever is lower, from 4 m forward of the drum
 /// or the pivot, whichever is further forward, to the stern or the pivot,
 /// whichever is further aft; centre and half sizes (m).
-pub fn deck_slab(v: &ShipStage) -> ([f32; 3], [f32; 3]) {
-    let d = v.winch.drum_position_m;
-    let top = v.a.z.min(d[2] - 1.6 * v.winch.drum_radius_m);
+pub fn deck_slab(v: &Rig) -> ([f32; 3], [f32; 3]) {
+    let d = v.drum_position_m;
+    let top = v.a.z.min(d[2] - 1.6 * v.drum_radius_m);
     let x0 = v.a.x.min(d[0]) - 4.0;
     let x1 = (v.length_m / 2.0).max(v.a.x);
     (
@@ -109,11 +129,10 @@ pub fn deck_slab(v: &ShipStage) -> ([f32; 3], [f32; 3]) {
 /// The lead from the drum's top over the sheave's top to the aft rim at B, where
 /// the line leaves it (ship frame, m): a straight piece, then a quarter of the
 /// pitch circle.
-pub fn lead(v: &ShipStage) -> Vec<[f32; 3]> {
-    let w = &v.winch;
-    let d = w.drum_position_m;
-    let (cx, cz, r) = (w.b.x - w.sheave_radius_m, w.b.z, w.sheave_radius_m);
-    let mut pts = vec![[d[0] as f32, d[1] as f32, (d[2] + w.drum_radius_m) as f32]];
+pub fn lead(v: &Rig) -> Vec<[f32; 3]> {
+    let d = v.drum_position_m;
+    let (cx, cz, r) = (v.b.x - v.sheave_radius_m, v.b.z, v.sheave_radius_m);
+    let mut pts = vec![[d[0] as f32, d[1] as f32, (d[2] + v.drum_radius_m) as f32]];
     for k in 0..=8 {
         let a = std::f64::consts::FRAC_PI_2 * (1.0 - k as f64 / 8.0);
         pts.push([(cx + r * a.cos()) as f32, 0.0, (cz + r * a.sin()) as f32]);

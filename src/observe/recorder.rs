@@ -125,7 +125,7 @@ impl Recorder {
         fps: f64,
     ) -> Result<Self> {
         let tmp = path.with_extension("rrd.partial");
-        let blueprint = super::layout::blueprint(stage);
+        let blueprint = super::layout::blueprint(stage.ship.is_some(), stage.sheave_contact);
         let rec = rerun::RecordingStreamBuilder::new("ahcsim")
             .with_blueprint(blueprint)
             .save(&tmp)
@@ -197,7 +197,16 @@ impl Recorder {
         )?;
         if let Some(v) = &stage.ship {
             let (pa, pb) = (v.a, v.winch.b);
-            let (centre, half) = super::layout::deck_slab(v);
+            let rig = super::layout::Rig {
+                a: v.a,
+                b: v.winch.b,
+                sheave_radius_m: v.winch.sheave_radius_m,
+                drum_position_m: v.winch.drum_position_m,
+                drum_radius_m: v.winch.drum_radius_m,
+                length_m: v.length_m,
+                beam_m: v.beam_m,
+            };
+            let (centre, half) = super::layout::deck_slab(&rig);
             rec.log_static(
                 "world/ship/deck",
                 &rerun::Boxes3D::from_centers_and_half_sizes([centre], [half])
@@ -206,7 +215,7 @@ impl Recorder {
             )?;
             rec.log_static(
                 "world/ship/lead",
-                &rerun::LineStrips3D::new([super::layout::lead(v)])
+                &rerun::LineStrips3D::new([super::layout::lead(&rig)])
                     .with_radii([(stage.rope_diameter_m / 2.0).max(0.04) as f32])
                     .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
             )?;
