@@ -2,7 +2,9 @@
 //! the event log and the rerun recorder; and the run folder, the Markdown tables
 //! and the plots made from them.
 
+pub mod case;
 pub mod events;
+pub mod layout;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;
