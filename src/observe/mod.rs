@@ -7,6 +7,7 @@ pub mod plot;
 pub mod recorder;
 pub mod run_dir;
 pub mod series;
+pub mod stats;
 pub mod tables;
 
 pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
