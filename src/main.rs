@@ -200,7 +200,7 @@ fn main() -> ExitCode {
         }
         Command::Run { scene, out, record } => app::run(&scene, out.as_deref(), record.as_deref())
             .map(|r| {
-                print!("{}", ahcsim::observe::table2_markdown(&r.summary));
+                print!("{}", ahcsim::observe::summary_markdown(&r.summary));
                 println!("\nwrote {}", r.dir.display());
                 if let Some(p) = &record {
                     println!("recorded {}", p.display());

@@ -752,7 +752,7 @@ fn escape_study_stops_on_the_interval_width() {
         assert_eq!(mine.len(), c.runs);
         let k = mine
             .iter()
-            .filter(|r| r.metrics["escape_events"] > 0.0)
+            .filter(|r| matches!(r.metrics["escape_events"], ahcsim::observe::Metric::Count(n) if n > 0))
             .count();
         assert_eq!(k, c.escaped);
         let (lo, hi) =

@@ -17,5 +17,6 @@ mod reliability;
 mod safety;
 mod scene_errors;
 mod sea;
+mod statistics;
 mod sweep;
 mod vessel;

@@ -152,8 +152,10 @@ fn all_finite(dir: &Path) -> Result<(), String> {
     // serde_json writes a non-finite number as null.
     let json = std::fs::read_to_string(dir.join("summary.json")).map_err(|e| e.to_string())?;
     let v: serde_json::Value = serde_json::from_str(&json).map_err(|e| e.to_string())?;
+    // A metric is a number, a flag, or null with its reason in metrics_undefined.
     for (k, m) in v["metrics"].as_object().into_iter().flatten() {
-        if m.as_f64().is_none_or(|x| !x.is_finite()) {
+        let explained = m.is_null() && v["metrics_undefined"][k].is_string();
+        if !explained && !m.is_boolean() && m.as_f64().is_none_or(|x| !x.is_finite()) {
             return Err(format!("metric {k} = {m}"));
         }
     }

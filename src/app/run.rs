@@ -6,7 +6,7 @@ use crate::env::vessel::ShipMotion;
 use crate::error::{Error, InputErrors, Result};
 use crate::input::{Model, Scene, scene_hash};
 use crate::model::summary::{static_tensions, summarize};
-use crate::observe::{RunDir, Summary, table2_markdown};
+use crate::observe::{RunDir, Summary, summary_markdown};
 
 use super::check;
 
@@ -102,7 +102,7 @@ pub fn run_scene(scene: &Scene, dir: &Path, record: Option<&Path>) -> Result<Run
         r.finish()?;
     }
     let summary = summarize(scene, &series, &hash, failure.as_ref());
-    let md = table2_markdown(&summary);
+    let md = summary_markdown(&summary);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Other(e.to_string()))?;
     run_dir.commit(&[("summary.json", json + "\n"), ("summary.md", md)])?;
     match failure {

@@ -5,6 +5,7 @@
 //! documented defaults, and validates every field before anything runs; every
 //! problem is reported with file, line, column and dotted field path.
 
+mod analysis;
 mod bare_line;
 mod contact;
 mod derived;
@@ -25,6 +26,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use crate::control::{Ahc, AhcMode};
+pub use analysis::{Analysis, AnalysisWindow, DEFAULT_REFERENCE_DURATION_S, START_UP_ALLOWANCE_S};
 pub use bare_line::{BareLine, TopMotion};
 pub use contact::{Contact, OnEscape};
 pub use files::{FileKind, file_kind, files_read, scene_hash};
@@ -93,6 +95,9 @@ pub struct Scene {
     /// What to write.
     #[serde(default)]
     pub output: Output,
+    /// The window and settings of the lift-analysis statistics.
+    #[serde(default, skip_serializing_if = "Analysis::is_default")]
+    pub analysis: Analysis,
 }
 
 impl Scene {

@@ -36,6 +36,10 @@ pub struct Rope {
     /// Bushing damping (Table 3).
     #[serde(default)]
     pub damping: BushingDamping,
+    /// Minimum breaking load of the wire, MBL (N); optional. With it the summary
+    /// gives the utilisation MPM × `analysis.design_factor` / MBL.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub minimum_breaking_load_n: Option<f64>,
     /// Start the flexible rope stretched to static equilibrium (no start transient).
     #[serde(default = "default_true")]
     pub prestretch: bool,

@@ -25,6 +25,8 @@ pub fn simulate(
 ) -> (TimeSeries, Option<Error>) {
     let shape = super::lower::run_shape(scene);
     let mut series = TimeSeries::new(&shape.columns);
+    let w = scene.analysis_window();
+    series.capture_window(w.start_s, w.end_s, super::summary::LIFT_QUANTITIES);
     if let Some(p) = csv
         && let Err(e) = series.stream_to(p)
     {

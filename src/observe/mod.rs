@@ -3,6 +3,7 @@
 //! and the plots made from them.
 
 pub mod events;
+mod metric;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;
@@ -10,9 +11,10 @@ pub mod series;
 pub mod stats;
 pub mod tables;
 
+pub use metric::Metric;
 pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
 pub use series::{SlackStats, Stats, Summary, TimeSeries};
-pub use tables::{range_text, table2_markdown, write_table};
+pub use tables::{range_text, summary_markdown, table2_markdown, write_table};
 
 use recorder::Recorder;
 

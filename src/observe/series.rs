@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::observe::Metric;
 
 /// Running min, max, mean and M2 (Welford) of one column.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +113,7 @@ pub struct TimeSeries {
     running: Vec<Running>,
     slack: Option<(usize, usize, Option<usize>, usize, SlackStats)>,
     sink: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    window: Option<Capture>,
     /// Figures the model reports beside the series (events such as a sheave
     /// escape); they go into the summary's metrics.
     pub events: BTreeMap<String, f64>,
@@ -142,6 +144,7 @@ impl TimeSeries {
             running: vec![Running::new(); columns.len()],
             slack,
             sink: None,
+            window: None,
             events: BTreeMap::new(),
         }
     }
@@ -183,6 +186,9 @@ impl TimeSeries {
         }
         if let Some((t, top, sj, load, s)) = &mut self.slack {
             s.push(row[*t], row[*top], sj.map(|i| row[i]), row[*load]);
+        }
+        if let Some(w) = &mut self.window {
+            w.push(row);
         }
         if self.keep {
             for (c, &x) in self.data.iter_mut().zip(row) {
@@ -268,9 +274,67 @@ impl TimeSeries {
             .collect()
     }
 
+    /// From now on, keeps the rows with time in [`start_s`, `end_s`] of those of
+    /// the columns `names` the series has (others are skipped), for statistics
+    /// over that window; memory: 8 bytes per kept value. Call before the first row.
+    pub fn capture_window(&mut self, start_s: f64, end_s: f64, names: &[&str]) {
+        let pos = |n: &str| self.columns.iter().position(|(c, _)| c == n);
+        let Some(time) = pos("time_s") else {
+            return;
+        };
+        let cols: Vec<usize> = names.iter().filter_map(|n| pos(n)).collect();
+        self.window = Some(Capture {
+            start_s,
+            end_s,
+            time,
+            data: vec![Vec::new(); cols.len() + 1],
+            cols,
+        });
+    }
+
+    /// The window's times and the values of column `name` in it (None when no
+    /// window is kept for that column).
+    pub fn window(&self, name: &str) -> Option<(&[f64], &[f64])> {
+        let w = self.window.as_ref()?;
+        let i = w.cols.iter().position(|&c| self.columns[c].0 == name)?;
+        Some((&w.data[0], &w.data[i + 1]))
+    }
+
+    /// The window's (start, end) (s), when one is kept.
+    pub fn window_span(&self) -> Option<(f64, f64)> {
+        self.window.as_ref().map(|w| (w.start_s, w.end_s))
+    }
+
     /// Slack statistics, when the series has a rope tension column.
     pub fn slack(&self) -> Option<&SlackStats> {
         self.slack.as_ref().map(|s| &s.4)
+    }
+}
+
+/// Rows of some columns inside a time window: `data[0]` the times, then one
+/// vector per column of `cols`.
+#[derive(Debug)]
+struct Capture {
+    start_s: f64,
+    end_s: f64,
+    time: usize,
+    cols: Vec<usize>,
+    data: Vec<Vec<f64>>,
+}
+
+impl Capture {
+    fn push(&mut self, row: &[f64]) {
+        let t = row[self.time];
+        // A last row may repeat the time of the row before it: keep one.
+        // Times are step counts × dt: allow for their round-off at the ends.
+        let eps = 1e-9 * self.end_s.abs().max(1.0);
+        if t < self.start_s - eps || t > self.end_s + eps || self.data[0].last() == Some(&t) {
+            return;
+        }
+        self.data[0].push(t);
+        for (d, &c) in self.data[1..].iter_mut().zip(&self.cols) {
+            d.push(row[c]);
+        }
     }
 }
 
@@ -321,6 +385,8 @@ pub struct Summary {
     pub ahcsim_version: String,
     /// Scene name.
     pub scene_name: String,
+    /// Scene description.
+    pub scene_description: String,
     /// SHA-256 of the canonical scene (and of any record it reads).
     pub scene_sha256: String,
     /// Sea seed.
@@ -335,8 +401,15 @@ pub struct Summary {
     pub simulated_s: f64,
     /// Output samples.
     pub samples: usize,
-    /// Derived figures (efficiency, slack fraction, …).
-    pub metrics: BTreeMap<String, f64>,
-    /// Per-quantity statistics.
+    /// Lift-analysis statistics over the analysis window (None when the run
+    /// ended before the window began).
+    pub analysis: Option<crate::observe::stats::LiftAnalysis>,
+    /// What `metrics` and `quantities` are taken over: the whole run.
+    pub metrics_span: String,
+    /// Derived figures over the whole run (efficiency, slack fraction, …).
+    pub metrics: BTreeMap<String, Metric>,
+    /// Why each null metric is null.
+    pub metrics_undefined: BTreeMap<String, String>,
+    /// Per-quantity statistics over the whole run.
     pub quantities: BTreeMap<String, Stats>,
 }

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use super::series::{Stats, Summary};
+use super::stats::LiftAnalysis;
 use crate::error::{Error, Result};
 
 /// A range "a to b" with a sign on each end, as the paper's tables print them.
@@ -16,9 +17,85 @@ pub fn range_text(s: &Stats, scale: f64, decimals: usize) -> String {
     )
 }
 
-/// A Markdown table in the form of the paper's Table 2: displacement, velocity and
-/// acceleration ranges of ship (heave at O), hoisting point B and load (about its
-/// static position), and the rope tension range.
+/// The Markdown summary of a run: titled by its scene, the lift-analysis
+/// statistics over the analysis window, then the ranges over the whole run in
+/// the layout of the paper's Table 2 and the whole-run metrics.
+pub fn summary_markdown(summary: &Summary) -> String {
+    let mut s = format!("# {}", summary.scene_name);
+    if !summary.scene_description.is_empty() {
+        s.push_str(&format!(": {}", summary.scene_description));
+    }
+    s.push_str(&format!(
+        "\n\nModel: {}, status: {}, simulated {:.1} s, {} samples, seed {}.\n",
+        summary.model, summary.status, summary.simulated_s, summary.samples, summary.seed
+    ));
+    if let Some(e) = &summary.error {
+        s.push_str(&format!("\n**Run incomplete:** {e}\n"));
+    }
+    match &summary.analysis {
+        Some(a) => s.push_str(&lift_markdown(a)),
+        None => {
+            s.push_str("\nNo lift-analysis statistics: the run ended before its window began.\n")
+        }
+    }
+    s.push_str(&table2_markdown(summary));
+    s
+}
+
+/// The lift-analysis section of a run's Markdown summary.
+fn lift_markdown(a: &LiftAnalysis) -> String {
+    let opt = |x: Option<f64>, scale: f64, dec: usize| {
+        x.map_or("undefined".to_string(), |v| {
+            format!("{:.*}", dec, v * scale)
+        })
+    };
+    let mut s = format!(
+        "\n## Lift analysis over {} to {} s ({}; {} samples)\n\n\
+         Most probable maxima (MPM) over a reference duration of {} s. Peaks are the maxima \
+         between up-crossings of the mean. Tensions in kN.\n\n\
+         | Quantity | Mean | Std | Min | Max | P99 | Tz (s) | Peaks | MPM Rayleigh | MPM Gumbel | \
+         MPM Weibull-3p |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        a.start_s, a.end_s, a.start_from, a.samples, a.reference_duration_s
+    );
+    for (name, q) in &a.quantities {
+        let (scale, dec, unit) = if q.unit == "N" {
+            (1e-3, 2, "kN")
+        } else {
+            (1.0, 3, q.unit.as_str())
+        };
+        s.push_str(&format!(
+            "| {name} ({unit}) | {:.*} | {:.*} | {:.*} | {:.*} | {:.*} | {} | {} | {} | {} | {} |\n",
+            dec,
+            q.mean * scale,
+            dec,
+            q.std * scale,
+            dec,
+            q.min * scale,
+            dec,
+            q.max * scale,
+            dec,
+            q.percentiles["p99"] * scale,
+            opt(q.tz_s, 1.0, 2),
+            q.peaks,
+            opt(q.mpm_rayleigh.mpm, scale, dec),
+            opt(q.mpm_gumbel.mpm, scale, dec),
+            opt(q.mpm_weibull_3p.mpm, scale, dec),
+        ));
+    }
+    s.push_str("\n| Lift figure (over the window) | Value |\n|---|---|\n");
+    for (k, v) in &a.figures {
+        s.push_str(&format!("| {k} | {} |\n", v.cell()));
+    }
+    for (k, why) in &a.undefined {
+        s.push_str(&format!("\n`{k}` is undefined: {why}.\n"));
+    }
+    s
+}
+
+/// The whole-run section of a run's Markdown summary: displacement, velocity
+/// and acceleration ranges of ship (heave at O), hoisting point B and load
+/// (about its static position) and the rope tension range, in the layout of
+/// the paper's Table 2, then the whole-run metrics.
 pub fn table2_markdown(summary: &Summary) -> String {
     let q = &summary.quantities;
     let cell = |name: &str, scale: f64, dec: usize| {
@@ -26,16 +103,10 @@ pub fn table2_markdown(summary: &Summary) -> String {
             .map_or_else(|| "/".to_string(), |s| range_text(s, scale, dec))
     };
     let mut s = format!(
-        "# {} — ranges in the form of Table 2 (Xie et al. 2023)\n\n\
-         Model: {}, status: {}, simulated {:.1} s, {} samples, seed {}.\n\n\
+        "\n## Ranges over the {}, in the layout of Table 2 (Xie et al. 2023)\n\n\
          | Object | Displacement (m) | Velocity (m/s) | Acceleration (m/s²) | Tension (kN) |\n\
          |---|---|---|---|---|\n",
-        summary.scene_name,
-        summary.model,
-        summary.status,
-        summary.simulated_s,
-        summary.samples,
-        summary.seed
+        summary.metrics_span
     );
     for (label, prefix) in [
         ("Ship (heave at O)", "ship_heave"),
@@ -70,15 +141,13 @@ pub fn table2_markdown(summary: &Summary) -> String {
         cell("rope_tension_n", 1e-3, 1)
     ));
     if !summary.metrics.is_empty() {
-        s.push_str("\n| Metric | Value |\n|---|---|\n");
+        s.push_str("\n| Metric (over the whole run) | Value |\n|---|---|\n");
         for (k, v) in &summary.metrics {
-            // No "-0.0000" for a value that rounds to zero.
-            let v = if v.abs() < 5e-5 { 0.0 } else { *v };
-            s.push_str(&format!("| {k} | {v:.4} |\n"));
+            s.push_str(&format!("| {k} | {} |\n", v.cell()));
         }
     }
-    if let Some(e) = &summary.error {
-        s.push_str(&format!("\n**Run incomplete:** {e}\n"));
+    for (k, why) in &summary.metrics_undefined {
+        s.push_str(&format!("\n`{k}` is undefined: {why}.\n"));
     }
     s
 }

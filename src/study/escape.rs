@@ -11,6 +11,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::error::Result;
+use crate::observe::Metric;
 use crate::study::sweep::{
     RunPlan, RunResult, Shard, Sweep, previous_results, run_plans, wilson_interval, write_tables,
 };
@@ -71,21 +72,27 @@ fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
         .collect();
     let escaped: Vec<&&&RunResult> = ok
         .iter()
-        .filter(|r| r.metrics.get("escape_events").copied().unwrap_or(0.0) > 0.0)
+        .filter(|r| {
+            r.metrics
+                .get("escape_events")
+                .and_then(Metric::number)
+                .unwrap_or(0.0)
+                > 0.0
+        })
         .collect();
     let (k, n) = (escaped.len() as u64, ok.len() as u64);
     let interval = wilson_interval(k, n, Z95);
     let mean = |key: &str, f: fn(f64) -> f64| -> Option<f64> {
         let v: Vec<f64> = escaped
             .iter()
-            .filter_map(|r| r.metrics.get(key).copied().map(f))
+            .filter_map(|r| r.metrics.get(key).and_then(Metric::number).map(f))
             .collect();
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     };
     let all_mean = |key: &str| -> f64 {
         let v: Vec<f64> = ok
             .iter()
-            .filter_map(|r| r.metrics.get(key).copied())
+            .filter_map(|r| r.metrics.get(key).and_then(Metric::number))
             .collect();
         if v.is_empty() {
             0.0
@@ -111,7 +118,11 @@ fn stats(results: &[&RunResult], width: Option<f64>) -> ConditionStats {
         first_escape_mean_s: mean("first_escape_time_s", |x| x),
         first_escape_min_s: escaped
             .iter()
-            .filter_map(|r| r.metrics.get("first_escape_time_s").copied())
+            .filter_map(|r| {
+                r.metrics
+                    .get("first_escape_time_s")
+                    .and_then(Metric::number)
+            })
             .reduce(f64::min),
         tension_before_mean_n: mean("first_escape_tension_before_n", |x| x),
         roll_at_escape_mean_rad: mean("first_escape_ship_roll_rad", f64::abs),

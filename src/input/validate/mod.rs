@@ -1,5 +1,6 @@
 //! Field checks of a parsed scene, one function per section, in file order.
 
+mod analysis;
 mod bare_line;
 mod contact;
 mod output;
@@ -27,6 +28,7 @@ impl Scene {
         self.validate_bare_line(&mut v);
         self.validate_output(&mut v);
         self.validate_ahc(&mut v);
+        self.validate_analysis(&mut v);
         v.problems
     }
 

@@ -3,7 +3,10 @@
 //! duration by three methods (see docs/statistics.md).
 
 pub mod extremes;
+pub mod lift;
 pub mod peaks;
+
+pub use lift::LiftAnalysis;
 
 use std::collections::BTreeMap;
 

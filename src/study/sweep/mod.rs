@@ -118,7 +118,7 @@ pub struct RunResult {
     /// Why not complete.
     pub error: Option<String>,
     /// Metrics of the run summary.
-    pub metrics: BTreeMap<String, f64>,
+    pub metrics: BTreeMap<String, crate::observe::Metric>,
     /// Statistics per quantity.
     pub quantities: BTreeMap<String, Stats>,
 }

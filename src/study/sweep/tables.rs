@@ -48,6 +48,7 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
             row.push(
                 r.metrics
                     .get(m)
+                    .and_then(|v| v.number())
                     .map_or(String::new(), |v| format!("{v:.4}")),
             );
         }

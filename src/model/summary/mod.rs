@@ -1,0 +1,135 @@
+//! The summary of a run: static tensions, the metrics of its series over the
+//! whole run, and the lift-analysis statistics over its analysis window.
+
+mod lift;
+
+use std::collections::BTreeMap;
+
+use crate::error::Error;
+use crate::input::{AhcMode, Model, Scene};
+use crate::observe::{Metric, Summary, TimeSeries};
+
+pub use lift::{LIFT_QUANTITIES, lift_analysis};
+
+/// Static tension at the load and at the top of the wire (with its submerged
+/// weight for the flexible rope).
+pub fn static_tensions(scene: &Scene) -> (f64, f64) {
+    let load = scene.load_submerged_weight_n();
+    let top = match scene.model {
+        Model::Rigid => load,
+        Model::Flexible => scene.static_top_tension_n(),
+    };
+    (load, top)
+}
+
+/// Figures the models report that are counts, and that are flags.
+const COUNT_FIGURES: &[&str] = &[
+    "escape_events",
+    "escape_events_near_slack",
+    "first_escape_segment",
+    "line_solver_steps",
+    "line_solver_newton_iterations",
+    "line_solver_factorizations",
+    "line_solver_steps_redone",
+];
+const FLAG_FIGURES: &[&str] = &["stopped_by_escape"];
+
+/// A model's figure with its type.
+fn figure(name: &str, v: f64) -> Metric {
+    if FLAG_FIGURES.contains(&name) {
+        Metric::Flag(v != 0.0)
+    } else if COUNT_FIGURES.contains(&name) && v >= 0.0 && v.fract() == 0.0 {
+        Metric::Count(v as u64)
+    } else {
+        Metric::Value(v)
+    }
+}
+
+/// The summary of a run's series.
+pub fn summarize(
+    scene: &Scene,
+    series: &TimeSeries,
+    hash: &str,
+    failure: Option<&Error>,
+) -> Summary {
+    let quantities = series.stats();
+    let mut metrics = BTreeMap::new();
+    let mut undefined = BTreeMap::new();
+    let (load_static, top_static) = static_tensions(scene);
+    metrics.insert("static_load_tension_n".into(), Metric::Value(load_static));
+    metrics.insert("static_top_tension_n".into(), Metric::Value(top_static));
+    if let Some(s) = series.slack() {
+        metrics.insert(
+            "slack_fraction".into(),
+            Metric::Value(s.slack_samples as f64 / s.samples.max(1) as f64),
+        );
+        metrics.insert("slack_events".into(), Metric::Count(s.events as u64));
+        metrics.insert("snap_peak_n".into(), Metric::Value(s.snap_peak_n));
+        if let Some(t) = quantities.get("rope_tension_n") {
+            metrics.insert(
+                "dynamic_amplification_factor".into(),
+                Metric::Value(t.max / top_static),
+            );
+        }
+        // DNV-RP-H103 §4.7.2: slack when the hydrodynamic force exceeds 0.9 × the
+        // static submerged weight, i.e. the load tension falls below 0.1 × static.
+        metrics.insert(
+            "dnv_slack_criterion_breached".into(),
+            Metric::Flag(s.min_load_tension_n < 0.1 * load_static),
+        );
+    }
+    if let (Some(b), Some(l)) = (
+        quantities.get("b_heave_m"),
+        quantities.get("load_displacement_z_m"),
+    ) {
+        for (k, v) in [
+            ("compensation_efficiency_std", 1.0 - l.std / b.std),
+            (
+                "compensation_efficiency_range",
+                1.0 - (l.max - l.min) / (b.max - b.min),
+            ),
+        ] {
+            let why = if scene.ahc.mode == AhcMode::Off {
+                Some("AHC is off: there is no compensation to rate")
+            } else if !(b.std > 0.0) {
+                Some("the hoisting point B does not move")
+            } else {
+                None
+            };
+            metrics.insert(
+                k.into(),
+                why.map_or(Metric::Value(v), |_| Metric::Undefined),
+            );
+            if let Some(w) = why {
+                undefined.insert(k.into(), w.into());
+            }
+        }
+    }
+    for (k, v) in &series.events {
+        metrics.insert(k.clone(), figure(k, *v));
+    }
+    let stopped_by_escape = series.events.get("stopped_by_escape") == Some(&1.0);
+    Summary {
+        ahcsim_version: env!("CARGO_PKG_VERSION").into(),
+        scene_name: scene.name.clone(),
+        scene_description: scene.description.clone(),
+        scene_sha256: hash.into(),
+        seed: scene.sea.seed,
+        model: format!("{:?}", scene.model).to_lowercase(),
+        status: if failure.is_some() {
+            "incomplete".into()
+        } else if stopped_by_escape {
+            "stopped: sheave escape".into()
+        } else {
+            "complete".into()
+        },
+        error: failure.map(|e| e.to_string()),
+        simulated_s: series.time_span(),
+        samples: series.len(),
+        analysis: lift_analysis(scene, series),
+        metrics_span: format!("whole run, 0 to {} s", series.time_span()),
+        metrics,
+        metrics_undefined: undefined,
+        quantities,
+    }
+}

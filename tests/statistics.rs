@@ -1,0 +1,162 @@
+//! Lift-analysis statistics of a run (docs/statistics.md): taken over the
+//! analysis window only, recomputed here from the run's own timeseries.csv;
+//! the lift figures from their formulas; JSON types that mean what they say.
+
+use crate::common::{ahcsim, assert_ok, root, scene_from, up_crossings};
+
+/// The Table 2 rigid scene over 120 s with a sea record of its own: a 6 s
+/// heave whose amplitude falls smoothly from 2.5 m to 0.3 m over the first
+/// 18 s (a raised cosine), then stays at 0.3 m.
+fn spiked_scene(dir: &std::path::Path, extra: &str) -> std::path::PathBuf {
+    let mut rec = String::from("time_s,heave_m\n");
+    for i in 0..=1300 {
+        let t = i as f64 * 0.1;
+        let a = if t < 18.0 {
+            0.3 + 1.1 * (1.0 + (std::f64::consts::PI * t / 18.0).cos())
+        } else {
+            0.3
+        };
+        rec.push_str(&format!(
+            "{t:.1},{:.6}\n",
+            a * (2.0 * std::f64::consts::PI * t / 6.0).sin()
+        ));
+    }
+    std::fs::write(dir.join("spike.csv"), rec).unwrap();
+    let text = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("duration_s = 600.0", "duration_s = 120.0")
+        .replace("../../assets/sea/level3.csv", "spike.csv");
+    let p = dir.join("spiked.toml");
+    std::fs::write(&p, format!("{text}\n{extra}")).unwrap();
+    p
+}
+
+fn read_json(p: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// The window is honoured: with `start_s = 30` the statistics of the top
+/// tension are those of the rows of timeseries.csv with 30 ≤ t ≤ 120 s,
+/// recomputed here (mean, population std, min, max, sample count, Tz from
+/// the up-crossings of the mean by this file's own crossing finder; 1e-9
+/// relative: the same sums in the same order), and the start's spike, in the
+/// whole-run maximum, is not in the window's. The Rayleigh MPM, DAFs and
+/// utilisation follow from the figures by their formulas (1e-12 relative).
+#[test]
+fn window_statistics_are_over_the_window_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let extra = "[analysis]\nstart_s = 30.0\nreference_duration_s = 3600.0\ndesign_factor = 2.5\n";
+    let scene = spiked_scene(dir.path(), extra);
+    let text = std::fs::read_to_string(&scene).unwrap().replace(
+        "normal_drag_coefficient = 0.4  # Eq 8: C_n",
+        "normal_drag_coefficient = 0.4\nminimum_breaking_load_n = 6.0e5",
+    );
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("run");
+    assert_ok(&ahcsim(&[
+        "run".as_ref(),
+        scene.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (it, ix) = (col("time_s"), col("rope_tension_n"));
+    let (mut t, mut x) = (vec![], vec![]);
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+        if v[it] >= 30.0 - 1e-9 && v[it] <= 120.0 + 1e-9 && t.last() != Some(&v[it]) {
+            t.push(v[it]);
+            x.push(v[ix]);
+        }
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let max = x.iter().cloned().fold(f64::MIN, f64::max);
+    let min = x.iter().cloned().fold(f64::MAX, f64::min);
+    let dev: Vec<f64> = x.iter().map(|v| v - mean).collect();
+    let up = up_crossings(&t, &dev);
+    let tz = (up[up.len() - 1] - up[0]) / (up.len() - 1) as f64;
+
+    let s = read_json(&out.join("summary.json"));
+    let a = &s["analysis"];
+    assert_eq!(a["start_s"], 30.0);
+    assert_eq!(a["end_s"], 120.0);
+    let q = &a["quantities"]["rope_tension_n"];
+    let close = |k: &str, want: f64| {
+        let got = q[k].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs(),
+            "{k}: {got} vs {want}"
+        );
+    };
+    close("mean", mean);
+    close("std", std);
+    close("max", max);
+    close("min", min);
+    close("tz_s", tz);
+    assert_eq!(q["samples"].as_u64(), Some(x.len() as u64));
+    assert_eq!(q["peaks"].as_u64(), Some(up.len() as u64 - 1));
+    // The spike: the whole run's maximum is far above the window's.
+    let whole_max = s["quantities"]["rope_tension_n"]["max"].as_f64().unwrap();
+    assert!(
+        whole_max > max * 1.2,
+        "whole run {whole_max} vs window {max}"
+    );
+
+    let rayleigh = mean + std * (2.0 * (3600.0 / tz).ln()).sqrt();
+    let mpm = q["mpm_rayleigh"]["mpm"].as_f64().unwrap();
+    assert!((mpm / rayleigh - 1.0).abs() < 1e-9, "{mpm} vs {rayleigh}");
+    let f = &a["figures"];
+    let fig = |k: &str| f[k].as_f64().unwrap_or_else(|| panic!("{k}: {}", f[k]));
+    let top = s["metrics"]["static_top_tension_n"].as_f64().unwrap();
+    for (k, want) in [
+        ("daf_mpm_rayleigh", mpm / top),
+        ("daf_sample_max", max / top),
+        ("utilisation_mpm_rayleigh", mpm * 2.5 / 6.0e5),
+        ("utilisation_sample_max", max * 2.5 / 6.0e5),
+        ("slack_margin_load", min / top),
+    ] {
+        assert!(
+            (fig(k) / want - 1.0).abs() < 1e-12,
+            "{k}: {} vs {want}",
+            fig(k)
+        );
+    }
+    // Typed JSON: a count is an integer, a flag a boolean, an undefined figure
+    // null with its reason.
+    assert!(s["metrics"]["slack_events"].is_u64());
+    assert!(s["metrics"]["dnv_slack_criterion_breached"].is_boolean());
+    assert!(f["dnv_slack_criterion_breached"].is_boolean());
+    assert!(s["metrics"]["compensation_efficiency_std"].is_null());
+    assert!(s["metrics_undefined"]["compensation_efficiency_std"].is_string());
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.starts_with("# table2-level3-rigid: Table 2"), "{md}");
+    assert!(md.contains("## Lift analysis over 30 to 120 s"), "{md}");
+}
+
+/// The default window: the sea ramp plus the 60 s start-up allowance, at most
+/// half the run; the reference duration 3 h.
+#[test]
+fn default_window() {
+    let dir = root().join("scenes/paper");
+    let text = std::fs::read_to_string(dir.join("table2-level3-rigid.toml")).unwrap();
+    let w = scene_from(&text, &dir).unwrap().analysis_window();
+    assert_eq!(
+        (w.start_s, w.end_s, w.reference_duration_s),
+        (60.0, 600.0, 10_800.0)
+    );
+    let ramped = text.replace("[vessel]", "ramp_s = 20.0\n\n[vessel]");
+    let w = scene_from(&ramped, &dir).unwrap().analysis_window();
+    assert_eq!(w.start_s, 80.0);
+    let short = ramped.replace("duration_s = 600.0", "duration_s = 100.0");
+    let w = scene_from(&short, &dir).unwrap().analysis_window();
+    assert_eq!((w.start_s, w.end_s), (50.0, 100.0));
+    assert!(w.start_from.contains("clamped"), "{}", w.start_from);
+    let ended = text.replace("[ahc]", "[analysis]\nend_s = 300.0\n\n[ahc]");
+    let w = scene_from(&ended, &dir).unwrap().analysis_window();
+    assert_eq!((w.start_s, w.end_s), (60.0, 300.0));
+}
