@@ -99,6 +99,11 @@ def trends(w, rows):
       f"{sum(worse)} of the {len(worse)} cases.\n")
 
 
+def signed(x):
+    """A figure to two decimals with its sign; "undefined" for null (AHC off)."""
+    return "undefined" if x is None else f"{x:+.2f}"
+
+
 def cz_table(w, runs):
     """The C_z sensitivity table from the paper-cz-sensitivity sweep's `runs`."""
     w("| C_z | AHC | load displacement (m) | max load velocity (m/s) | tension (kN) | "
@@ -109,7 +114,7 @@ def cz_table(w, runs):
         q, m, p = r["quantities"], r["metrics"], r["params"]
         w(f"| {float(p['load.drag_coefficient_z']):g} | {p['ahc.mode']} | "
           f"{rng(q, 'load_displacement_z_m')} | {q['load_velocity_z_m_s']['max']:.2f} | "
-          f"{rng(q, 'rope_tension_n', 1e-3, 1)} | {m['compensation_efficiency_std']:+.2f} | "
+          f"{rng(q, 'rope_tension_n', 1e-3, 1)} | {signed(m.get('compensation_efficiency_std'))} | "
           f"{m.get('slack_fraction', 0):.3f} |")
     w("")
     by = {(float(r["params"]["load.drag_coefficient_z"]), r["params"]["ahc.mode"]): r for r in runs}
