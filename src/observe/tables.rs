@@ -45,9 +45,7 @@ pub fn summary_markdown(summary: &Summary) -> String {
 /// The lift-analysis section of a run's Markdown summary.
 fn lift_markdown(a: &LiftAnalysis) -> String {
     let opt = |x: Option<f64>, scale: f64, dec: usize| {
-        x.map_or("undefined".to_string(), |v| {
-            format!("{:.*}", dec, v * scale)
-        })
+        x.map_or("undefined".to_string(), |v| fixed(v * scale, dec))
     };
     let mut s = format!(
         "\n## Lift analysis over {} to {} s ({}; {} samples)\n\n\
@@ -63,18 +61,14 @@ fn lift_markdown(a: &LiftAnalysis) -> String {
         } else {
             (1.0, 3, q.unit.as_str())
         };
+        let f = |v: f64| fixed(v * scale, dec);
         s.push_str(&format!(
-            "| {name} ({unit}) | {:.*} | {:.*} | {:.*} | {:.*} | {:.*} | {} | {} | {} | {} | {} |\n",
-            dec,
-            q.mean * scale,
-            dec,
-            q.std * scale,
-            dec,
-            q.min * scale,
-            dec,
-            q.max * scale,
-            dec,
-            q.percentiles["p99"] * scale,
+            "| {name} ({unit}) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            f(q.mean),
+            f(q.std),
+            f(q.min),
+            f(q.max),
+            f(q.percentiles["p99"]),
             opt(q.tz_s, 1.0, 2),
             q.peaks,
             opt(q.mpm_rayleigh.mpm, scale, dec),
@@ -90,6 +84,15 @@ fn lift_markdown(a: &LiftAnalysis) -> String {
         s.push_str(&format!("\n`{k}` is undefined: {why}.\n"));
     }
     s
+}
+
+/// `v` to `dec` decimals, without the sign of a value that rounds to zero.
+fn fixed(v: f64, dec: usize) -> String {
+    let s = format!("{v:.dec$}");
+    match s.strip_prefix('-') {
+        Some(r) if r.chars().all(|c| c == '0' || c == '.') => r.to_string(),
+        _ => s,
+    }
 }
 
 /// The whole-run section of a run's Markdown summary: displacement, velocity
@@ -178,4 +181,14 @@ pub fn write_table(
     std::fs::write(dir.join(format!("{stem}.csv")), bytes).map_err(|e| Error::io(dir, e))?;
     std::fs::write(dir.join(format!("{stem}.md")), md).map_err(|e| Error::io(dir, e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_negative_zero() {
+        assert_eq!(super::fixed(-0.0001, 3), "0.000");
+        assert_eq!(super::fixed(-0.0006, 3), "-0.001");
+        assert_eq!(super::fixed(2.5, 1), "2.5");
+    }
 }

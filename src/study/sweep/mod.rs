@@ -121,6 +121,10 @@ pub struct RunResult {
     pub metrics: BTreeMap<String, crate::observe::Metric>,
     /// Statistics per quantity.
     pub quantities: BTreeMap<String, Stats>,
+    /// The run's lift-analysis statistics over its analysis window, as in its
+    /// summary.json (docs/statistics.md); absent in results written before them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<serde_json::Value>,
 }
 
 fn sweep_err(path: &Path, field: &str, msg: impl Into<String>) -> InputErrors {

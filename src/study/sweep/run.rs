@@ -124,6 +124,11 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
         error: summary.error,
         metrics: summary.metrics,
         quantities: summary.quantities,
+        analysis: summary
+            .analysis
+            .as_ref()
+            .map(|a| serde_json::to_value(a).map_err(|e| Error::Other(e.to_string())))
+            .transpose()?,
     })
 }
 
