@@ -20,5 +20,6 @@ mod rough_edges;
 mod safety;
 mod scene_errors;
 mod sea;
+mod statistics;
 mod sweep;
 mod vessel;

@@ -314,10 +314,13 @@ fn num(x: f64) -> String {
     }
 }
 
+/// A doc comment on one line, its rustdoc links (`` [`X`] ``) as plain code.
 fn one_line(s: &str) -> String {
     s.split_whitespace()
         .collect::<Vec<_>>()
         .join(" ")
+        .replace("[`", "`")
+        .replace("`]", "`")
         .replace('|', "\\|")
 }
 

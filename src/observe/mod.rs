@@ -5,15 +5,18 @@
 pub mod case;
 pub mod events;
 pub mod layout;
+mod metric;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;
 pub mod series;
+pub mod stats;
 pub mod tables;
 
+pub use metric::Metric;
 pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
 pub use series::{SlackStats, Stats, Summary, TimeSeries};
-pub use tables::{range_text, table2_markdown, write_table};
+pub use tables::{range_text, summary_markdown, table2_markdown, write_table};
 
 use recorder::Recorder;
 

@@ -119,12 +119,16 @@ pub struct RunResult {
     /// Why not complete.
     pub error: Option<String>,
     /// Metrics of the run summary.
-    pub metrics: BTreeMap<String, f64>,
+    pub metrics: BTreeMap<String, crate::observe::Metric>,
     /// Statistics per quantity.
     pub quantities: BTreeMap<String, Stats>,
     /// The case in words, for captions (absent in folders from before it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub case: Option<crate::observe::case::Case>,
+    /// The run's lift-analysis statistics over its analysis window, as in its
+    /// summary.json (docs/statistics.md); absent in results written before them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<serde_json::Value>,
 }
 
 fn sweep_err(path: &Path, field: &str, msg: impl Into<String>) -> InputErrors {

@@ -125,6 +125,11 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
         metrics: summary.metrics,
         quantities: summary.quantities,
         case: Some(summary.case),
+        analysis: summary
+            .analysis
+            .as_ref()
+            .map(|a| serde_json::to_value(a).map_err(|e| Error::Other(e.to_string())))
+            .transpose()?,
     })
 }
 
