@@ -50,7 +50,6 @@ EXPECTED = [
     "/plots/load/displacement_m",
     "/plots/ship/heave_m",
     "/plots/winch/payout_m",
-    "/plots/ahc/efficiency",
     "/events",
 ]
 
@@ -113,7 +112,11 @@ def main():
         missing = [e for e in EXPECTED if e not in lines]
         if missing or "sim_time" not in lines:
             sys.exit(f"recording lacks {missing or ''} {'' if 'sim_time' in lines else 'sim_time'}")
-        print(f"entities and sim_time timeline present ({len(EXPECTED)} checked)")
+        # AHC is off in this scene: no efficiency curve to misread.
+        if "/plots/ahc/efficiency" in lines:
+            sys.exit("the AHC-off recording plots an AHC efficiency")
+        print(f"entities and sim_time timeline present ({len(EXPECTED)} checked), "
+              "no AHC efficiency with AHC off")
 
         # The sheave contact model adds its rope over the wheel and its scalar plots.
         cbase = os.path.join(root, "scenes/contact/ss3-55kN-ahc-contact.toml")
@@ -128,7 +131,8 @@ def main():
                                 capture_output=True, text=True).stdout
         clines = {l.split(":")[0].strip() for l in cstats.splitlines()}
         want = ["/world/sheave_contact/rope", "/plots/sheave/wrap_deg",
-                "/plots/sheave/contact_force_kN", "/plots/sheave/lateral_offset_mm"]
+                "/plots/sheave/contact_force_kN", "/plots/sheave/lateral_offset_mm",
+                "/plots/ahc/efficiency"]
         cmissing = [e for e in want if e not in clines]
         if cmissing:
             sys.exit(f"contact recording lacks {cmissing}")

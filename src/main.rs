@@ -144,24 +144,24 @@ enum Command {
         #[arg(long, value_enum, default_value = "pm")]
         spectrum: SpectrumArg,
         /// Peak period (s), JONSWAP only.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         tp: Option<f64>,
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
         seed: u64,
-        #[arg(long, default_value_t = 600.0)]
+        #[arg(long, default_value_t = 600.0, allow_hyphen_values = true)]
         duration: f64,
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
         dt: f64,
-        #[arg(long, default_value_t = 256)]
+        #[arg(long, default_value_t = 256, allow_hyphen_values = true)]
         components: usize,
-        #[arg(long, default_value_t = 0.2)]
+        #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
         omega_min: f64,
-        #[arg(long, default_value_t = 4.0)]
+        #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
         omega_max: f64,
-        #[arg(long, default_value_t = 9.8)]
+        #[arg(long, default_value_t = 9.8, allow_hyphen_values = true)]
         gravity: f64,
         /// Search this many seeds from --seed for the one closest to the target range.
-        #[arg(long, requires_all = ["target_min", "target_max"])]
+        #[arg(long, requires_all = ["target_min", "target_max"], allow_hyphen_values = true)]
         search: Option<u64>,
         /// Target minimum elevation (m), e.g. -0.8.
         #[arg(long, allow_hyphen_values = true, requires = "target_max")]

@@ -378,8 +378,18 @@ fn contact_defaults_pass_their_own_validation() {
 fn sea_record_options_are_checked_not_ignored() {
     let tmp = tempfile::tempdir().unwrap();
     let csv = tmp.path().join("rec.csv");
-    let cases: [(&[&str], &str, &str); 3] = [
+    let cases: [(&[&str], &str, &str); 5] = [
+        (
+            &["--hs", "0.9", "--spectrum", "jonswap"],
+            "--tp",
+            "is required with --spectrum jonswap",
+        ),
         (&["--hs", "-1"], "--hs", "-1 is outside 0.01 to 20 m"),
+        (
+            &["--hs", "0.9", "--duration", "-5"],
+            "--duration",
+            "-5 is outside 1 to 86400 s",
+        ),
         (&["--hs", "25"], "--hs", "25 is outside 0.01 to 20 m"),
         (&["--hs", "0.9", "--tp", "8"], "--tp", "--spectrum jonswap"),
     ];

@@ -102,6 +102,12 @@ impl RecordParams {
                  the peak period"
                     .into(),
             ),
+            (SpectrumKind::Jonswap, None) => bad(
+                "--tp",
+                "is required with --spectrum jonswap (its peak period; the P–M default \
+                 --spectrum pm takes it from Hs)"
+                    .into(),
+            ),
             (SpectrumKind::Jonswap, Some(tp)) if !range(tp, 1.0, 30.0) => {
                 bad("--tp", format!("{tp} is outside 1 to 30 s"))
             }

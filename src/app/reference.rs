@@ -69,8 +69,9 @@ pub fn scene_reference(ranges: &BTreeMap<String, Range>) -> String {
          every field is checked before a run (`ahcsim check`). *Allowed* is the range the \
          validator checks on every value (other checks, which tie fields together, are in the \
          error messages); *Default* is what a field left out takes (*required* where there is \
-         none, *unset* for an optional field that changes nothing when left out). Sweep and \
-         escape-study files are at the end.\n",
+         none, *unset* for an optional field that changes nothing when left out, *see \
+         meaning* for one whose default follows from other fields). Sweep and escape-study \
+         files are at the end.\n",
     );
     let scene = schemars::schema_for!(Scene);
     document(&mut out, scene.as_value(), "Scene: top level", ranges);
@@ -174,7 +175,9 @@ fn table_of(
             ));
             continue;
         }
+        let computed = description(field).is_some_and(|d| d.contains("Default:"));
         let default = match field.get("default") {
+            Some(Value::Null) | None if optional && computed => "see meaning".to_string(),
             Some(Value::Null) | None if optional => "unset".to_string(),
             Some(v) => format!("`{}`", show(v)),
             None if required.contains(&name.as_str()) => "required".to_string(),

@@ -26,7 +26,7 @@ pub struct Analysis {
     /// End of the window (s). Default: the run's end, `simulation.duration_s`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_s: Option<f64>,
-    /// Duration the most probable maxima refer to (s). Default 10 800 (3 h).
+    /// Duration the most probable maxima refer to (s). Default: 10 800 (3 h).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_duration_s: Option<f64>,
     /// Design factor on the top tension's MPM for the utilisation against

@@ -340,6 +340,7 @@ pub fn stage(scene: &Scene) -> Stage {
         load_size_m: scene.load.size_m,
         ship,
         sheave_contact: scene.contact.is_some(),
+        ahc: scene.ahc.mode != crate::input::AhcMode::Off,
     }
 }
 

@@ -14,7 +14,9 @@ pub fn resolved_toml(scene: &Scene) -> Result<String> {
     let mut s = scene.clone();
     let abs = |p: &mut Option<PathBuf>| {
         if let Some(q) = p {
-            *q = std::path::absolute(&*q).unwrap_or_else(|_| q.clone());
+            *q = std::fs::canonicalize(&*q)
+                .or_else(|_| std::path::absolute(&*q))
+                .unwrap_or_else(|_| q.clone());
         }
     };
     abs(&mut s.sea.record);
@@ -29,9 +31,36 @@ pub fn resolved_toml(scene: &Scene) -> Result<String> {
         remove(&mut doc, &field);
     }
     let body = toml::to_string(&doc).map_err(|e| err(&e))?;
+    // The analysis window's defaults follow from the other fields; written out
+    // they would change how the summary names them, so they are comments.
+    let w = scene.analysis_window();
+    let window = [
+        (
+            "start_s",
+            scene.analysis.start_s,
+            w.start_s,
+            w.start_from.clone(),
+        ),
+        (
+            "end_s",
+            scene.analysis.end_s,
+            w.end_s,
+            "default: the run's end".to_string(),
+        ),
+        (
+            "reference_duration_s",
+            scene.analysis.reference_duration_s,
+            w.reference_duration_s,
+            "default: 3 h".to_string(),
+        ),
+    ]
+    .into_iter()
+    .filter(|(_, given, ..)| given.is_none())
+    .map(|(k, _, v, why)| format!("# analysis.{k} = {v}  ({why})\n"))
+    .collect::<String>();
     Ok(format!(
-        "# The scene `{}` as run by ahcsim {}: every default filled in. Its hash is \
-         summary.json's scene_sha256.\n{body}",
+        "# The scene `{}` as run by ahcsim {}: every default filled in (the analysis \
+         window's as comments below). Its hash is summary.json's scene_sha256.\n{window}{body}",
         scene.name,
         env!("CARGO_PKG_VERSION")
     ))

@@ -40,8 +40,8 @@ const DECK_CONTENTS: &[&str] = &[
 ];
 
 /// The layout for a recording: with a ship (else no deck view), with the sheave
-/// contact model (else no sheave plots).
-pub fn blueprint(ship: bool, sheave_contact: bool) -> Blueprint {
+/// contact model (else no sheave plots), with AHC (else no efficiency plot).
+pub fn blueprint(ship: bool, sheave_contact: bool, ahc: bool) -> Blueprint {
     let load = Spatial3DView::new("Load")
         .with_origin("world/load")
         .with_contents(["world/load/**", "world/rope/bottom/**"]);
@@ -74,15 +74,19 @@ pub fn blueprint(ship: bool, sheave_contact: bool) -> Blueprint {
                 .into(),
         );
     }
-    plots.extend([
+    plots.push(
         TimeSeriesView::new("Ship and winch (m, deg, m/s)")
             .with_contents(["plots/ship/**", "plots/b/**", "plots/winch/**"])
             .into(),
-        TimeSeriesView::new("AHC efficiency 1 − σ(load)/σ(B)")
-            .with_origin("plots/ahc")
-            .into(),
-        TextLogView::new("Events").with_origin("events").into(),
-    ]);
+    );
+    if ahc {
+        plots.push(
+            TimeSeriesView::new("AHC efficiency 1 − σ(load)/σ(B)")
+                .with_origin("plots/ahc")
+                .into(),
+        );
+    }
+    plots.push(TextLogView::new("Events").with_origin("events").into());
     Blueprint::new(
         Horizontal::new([left, Vertical::new(plots).into()])
             .with_column_shares([LEFT_COLUMN_SHARE, 1.0 - LEFT_COLUMN_SHARE]),

@@ -28,6 +28,9 @@ pub struct Stage {
     pub ship: Option<ShipStage>,
     /// Whether the sheave contact model runs (its `plots/sheave/...` series exist).
     pub sheave_contact: bool,
+    /// Whether AHC runs (`ahc.mode` not off): only then is the compensation
+    /// efficiency plotted.
+    pub ahc: bool,
 }
 
 /// The ship, A-frame, sheave and drum as drawn.
@@ -90,6 +93,8 @@ pub struct Recorder {
     /// Running sums for the compensation efficiency (Welford): n, mean and M2 of
     /// B's heave, mean and M2 of the load's displacement.
     comp: (f64, f64, f64, f64, f64),
+    /// Whether AHC runs (else no efficiency is logged).
+    ahc: bool,
 }
 
 fn err(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -125,7 +130,8 @@ impl Recorder {
         fps: f64,
     ) -> Result<Self> {
         let tmp = path.with_extension("rrd.partial");
-        let blueprint = super::layout::blueprint(stage.ship.is_some(), stage.sheave_contact);
+        let blueprint =
+            super::layout::blueprint(stage.ship.is_some(), stage.sheave_contact, stage.ahc);
         let rec = rerun::RecordingStreamBuilder::new("ahcsim")
             .with_blueprint(blueprint)
             .save(&tmp)
@@ -138,6 +144,7 @@ impl Recorder {
             static_tension_n,
             winch: stage.ship.as_ref().map(|s| s.winch),
             comp: (0.0, 0.0, 0.0, 0.0, 0.0),
+            ahc: stage.ahc,
         };
         r.log_static(stage, segment_lengths)
             .map_err(|e| err(path, e))?;
@@ -348,8 +355,12 @@ impl Recorder {
     }
 
     /// Adds one sample of B's heave and the load's displacement to the running
-    /// compensation efficiency 1 − σ(load)/σ(B) and logs it.
+    /// compensation efficiency 1 − σ(load)/σ(B) and logs it (nothing with AHC
+    /// off: there is no compensation to rate).
     pub fn compensation(&mut self, b_heave: f64, load_z: f64) {
+        if !self.ahc {
+            return;
+        }
         let n = self.comp.0 + 1.0;
         let (mut mb, mut sb, mut ml, mut sl) = (self.comp.1, self.comp.2, self.comp.3, self.comp.4);
         let db = b_heave - mb;

@@ -48,12 +48,12 @@ fn lift_markdown(a: &LiftAnalysis) -> String {
         x.map_or("undefined".to_string(), |v| fixed(v * scale, dec))
     };
     let mut s = format!(
-        "\n## Lift analysis over {} to {} s ({}; {} samples)\n\n\
+        "\n## Lift analysis over {} to {} s (start {}; end {}; {} samples)\n\n\
          Most probable maxima (MPM) over a reference duration of {} s. Peaks are the maxima \
          between up-crossings of the mean. Tensions in kN.\n\n\
          | Quantity | Mean | Std | Min | Max | P99 | Tz (s) | Peaks | MPM Rayleigh | MPM Gumbel | \
          MPM Weibull-3p |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
-        a.start_s, a.end_s, a.start_from, a.samples, a.reference_duration_s
+        a.start_s, a.end_s, a.start_from, a.end_from, a.samples, a.reference_duration_s
     );
     for (name, q) in &a.quantities {
         let (scale, dec, unit) = if q.unit == "N" {

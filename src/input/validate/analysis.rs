@@ -3,6 +3,9 @@
 use super::Validator;
 use crate::input::Scene;
 
+/// The fewest output intervals an analysis window may span.
+const MIN_WINDOW_SAMPLES: f64 = 100.0;
+
 impl Scene {
     /// `[analysis]` and `rope.minimum_breaking_load_n`.
     pub(super) fn validate_analysis(&self, v: &mut Validator) {
@@ -33,6 +36,29 @@ impl Scene {
                     format!("{s} s is at or beyond {what} = {end} s: the window would be empty"),
                 );
             }
+        }
+        // A window of a few samples has no statistics worth the name: at least
+        // MIN_WINDOW_SAMPLES output intervals.
+        let start = a.start_s.unwrap_or(0.0);
+        let dt_out = self.simulation.output_interval_s;
+        if (a.start_s.is_some() || a.end_s.is_some())
+            && start < end
+            && dt_out > 0.0
+            && end - start < MIN_WINDOW_SAMPLES * dt_out
+        {
+            let field = if a.start_s.is_some() {
+                "analysis.start_s"
+            } else {
+                "analysis.end_s"
+            };
+            v.problem(
+                field,
+                format!(
+                    "the window {start} to {end} s holds fewer than {MIN_WINDOW_SAMPLES} output \
+                     samples (simulation.output_interval_s = {dt_out} s): too short for \
+                     statistics; widen it"
+                ),
+            );
         }
         if let Some(d) = a.reference_duration_s {
             v.range("analysis.reference_duration_s", d, 1.0, 1e8, "s");

@@ -93,10 +93,27 @@ pub fn lift_analysis(scene: &Scene, series: &TimeSeries) -> Option<LiftAnalysis>
             Metric::Flag(margin < 0.1),
         );
     }
+    // A run stopped before the window's end has its statistics over what it
+    // ran, and says so.
+    let last = series.time_span();
+    let (end_s, end_from) = if last < w.end_s - 1e-9 * w.end_s.max(1.0) {
+        (
+            last,
+            format!(
+                "the run stopped at {last} s, before the window's end {} s",
+                w.end_s
+            ),
+        )
+    } else if scene.analysis.end_s.is_some() {
+        (w.end_s, "analysis.end_s".to_string())
+    } else {
+        (w.end_s, "default: the run's end".to_string())
+    };
     Some(LiftAnalysis {
         start_s: w.start_s,
-        end_s: w.end_s,
+        end_s,
         start_from: w.start_from,
+        end_from,
         samples,
         reference_duration_s: w.reference_duration_s,
         minimum_breaking_load_n: mbl,

@@ -117,7 +117,7 @@ pub fn sweep_extremes(dir: &Path, out: &Path) -> Result<()> {
         })
         .collect();
     let title = format!("Tension extremes against {}", t.headers[1]);
-    let sub = format!("run 0: {}", case_text(study_case(dir).as_ref()));
+    let sub = case_text(study_case(dir).as_ref());
     write_png(out, (1000, 900), |root| {
         let (top, rest) = root.split_vertically(header_height(entries.len()));
         header(&top, out, (&title, &sub), &entries)?;

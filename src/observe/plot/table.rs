@@ -82,17 +82,44 @@ impl Table {
     }
 }
 
-/// `case` of the first line of a study folder's `results.jsonl` (none in
-/// folders from before it was recorded).
+/// The case of a study folder's runs (`results.jsonl`; none in folders from
+/// before it was recorded): what they share, and "varies by run" for what an
+/// axis changes (the lines are in the order the runs finished).
 pub fn study_case(dir: &Path) -> Option<Case> {
     let text = std::fs::read_to_string(dir.join("results.jsonl")).ok()?;
-    let v: serde_json::Value = serde_json::from_str(text.lines().next()?).ok()?;
-    serde_json::from_value(v.get("case")?.clone()).ok()
+    let cases: Vec<Case> = text
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter_map(|v| serde_json::from_value(v.get("case")?.clone()).ok())
+        .collect();
+    let first = cases.first()?.clone();
+    let varies = "varies by run";
+    let same = |f: &dyn Fn(&Case) -> String| cases.iter().all(|c| f(c) == f(&first));
+    Some(Case {
+        sea: if same(&|c| c.sea.clone()) {
+            first.sea.clone()
+        } else {
+            format!("sea {varies}")
+        },
+        ahc_mode: if same(&|c| c.ahc_mode.clone()) {
+            first.ahc_mode.clone()
+        } else {
+            varies.into()
+        },
+        duration_s: if same(&|c| c.duration_s.to_string()) {
+            first.duration_s
+        } else {
+            f64::NAN
+        },
+    })
 }
 
 /// "sea …, AHC …, run length … s", or what is unknown.
 pub fn case_text(case: Option<&Case>) -> String {
     match case {
+        Some(c) if c.duration_s.is_nan() => {
+            format!("{}; AHC {}; run length varies by run", c.sea, c.ahc_mode)
+        }
         Some(c) => format!(
             "{}; AHC {}; run length {} s",
             c.sea, c.ahc_mode, c.duration_s
@@ -158,5 +185,32 @@ pub fn write_png(
             let _ = std::fs::remove_file(&tmp);
             Err(e)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A study's caption names what its runs share, whatever order they
+    /// finished in, and what an axis varies as varying.
+    #[test]
+    fn study_case_is_what_the_runs_share() {
+        let dir = tempfile::tempdir().unwrap();
+        let line = |run: usize, sea: &str| {
+            format!(
+                "{{\"run\":{run},\"case\":{{\"sea\":\"{sea}\",\"ahc_mode\":\"off\",\"duration_s\":600.0}}}}\n"
+            )
+        };
+        let write =
+            |lines: String| std::fs::write(dir.path().join("results.jsonl"), lines).unwrap();
+        write(line(1, "record level4.csv") + &line(0, "record level3.csv"));
+        let c = study_case(dir.path()).unwrap();
+        assert_eq!(
+            (c.sea.as_str(), c.ahc_mode.as_str(), c.duration_s),
+            ("sea varies by run", "off", 600.0)
+        );
+        write(line(1, "calm") + &line(0, "calm"));
+        assert_eq!(study_case(dir.path()).unwrap().sea, "calm");
     }
 }

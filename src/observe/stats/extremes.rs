@@ -89,7 +89,7 @@ pub struct Weibull3 {
     pub shape: f64,
 }
 
-/// Shapes the moment fit searches: skewness 6.6 down to −1.0.
+/// Shapes the moment fit searches: skewness 6.6 down to −0.87.
 const SHAPE_RANGE: (f64, f64) = (0.5, 20.0);
 
 impl Weibull3 {

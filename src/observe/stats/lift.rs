@@ -12,10 +12,13 @@ use crate::observe::Metric;
 pub struct LiftAnalysis {
     /// Window start (s).
     pub start_s: f64,
-    /// Window end (s).
+    /// Window end (s): the last sample's time where the run stopped before the
+    /// window's end.
     pub end_s: f64,
     /// How the start was chosen.
     pub start_from: String,
+    /// How the end was chosen.
+    pub end_from: String,
     /// Samples in the window.
     pub samples: usize,
     /// Duration D the most probable maxima refer to (s).

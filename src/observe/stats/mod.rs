@@ -99,9 +99,27 @@ pub fn window_stats(t: &[f64], x: &[f64], unit: &str, reference_s: f64) -> Optio
     let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
     let mut sorted = x.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let c = peaks::upcrossing_peaks(t, x, mean);
+    let magnitude = sorted[0].abs().max(sorted[sorted.len() - 1].abs());
+    let floor = round_off(unit, magnitude);
+    let mut c = peaks::upcrossing_peaks(t, x, mean);
+    if std <= floor {
+        // Crossings of round-off are no cycles: no Tz, no peaks, no MPM.
+        c = peaks::Crossings {
+            upcrossings: 0,
+            tz_s: None,
+            peaks: vec![],
+        };
+    }
+    let no_tz = || {
+        if std <= floor {
+            format!(
+                "no variance beyond round-off (std {std:.3e} {unit}, not above {floor:.1e} {unit})"
+            )
+        } else {
+            "fewer than two up-crossings of the mean: no Tz".to_string()
+        }
+    };
     let cycles = c.tz_s.map(|tz| reference_s / tz);
-    let no_tz = || "fewer than two up-crossings of the mean: no Tz".to_string();
     let rayleigh = c
         .tz_s
         .ok_or_else(no_tz)
@@ -151,7 +169,8 @@ pub fn window_stats(t: &[f64], x: &[f64], unit: &str, reference_s: f64) -> Optio
             rayleigh,
         ),
         mpm_gumbel: MpmEstimate::new(
-            "Gumbel fitted to the peaks by maximum likelihood; location + scale·ln(D/Tz)",
+            "Gumbel fitted to the peaks by maximum likelihood; location + scale·ln(D/Tz) \
+             (an exponential tail: above the Rayleigh for a Gaussian response, an upper bound)",
             gumbel,
         ),
         mpm_weibull_3p: MpmEstimate::new(
@@ -160,6 +179,19 @@ pub fn window_stats(t: &[f64], x: &[f64], unit: &str, reference_s: f64) -> Optio
             weibull,
         ),
     })
+}
+
+/// The largest standard deviation that is round-off, not motion: 1e-9 of the
+/// record's magnitude, and at least a nanometre (per second, per second²) or
+/// a micronewton, so that a motion cancelled to round-off (ideal AHC) gets no
+/// Tz, peaks or MPM.
+fn round_off(unit: &str, magnitude: f64) -> f64 {
+    let least = match unit {
+        "N" | "N·m" => 1e-6,
+        u if u.starts_with('m') || u.starts_with("rad") => 1e-9,
+        _ => 0.0,
+    };
+    (1e-9 * magnitude).max(least)
 }
 
 /// The `p`-th percentile of sorted values, linear between order statistics

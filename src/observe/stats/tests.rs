@@ -68,8 +68,50 @@ fn rayleigh_mpm_of_narrow_band_record() {
     assert!((k - 2.0).abs() < 0.3, "shape {k}");
     let w = s.mpm_weibull_3p.mpm.unwrap() - mean;
     assert!((w / closed - 1.0).abs() < 0.05, "Weibull {w} vs {closed}");
-    assert!(s.mpm_gumbel.mpm.is_some());
+    // The Gumbel fitted to Rayleigh peaks by ML tends, for many peaks, to the
+    // Gumbel nearest the Rayleigh (the ML equations with expectations over
+    // the Rayleigh law, integrated here): its MPM within 5 % of that limit's
+    // (~1000 peaks), and above the Rayleigh closed form (its exponential tail
+    // is heavier: the upper bound docs/statistics.md calls it).
+    let limit = gumbel_ml_limit_on_rayleigh(sigma, d / tz);
+    let g = s.mpm_gumbel.mpm.unwrap() - mean;
+    assert!(
+        (g / limit - 1.0).abs() < 0.05,
+        "Gumbel {g} vs its limit {limit}"
+    );
+    assert!(g > closed, "Gumbel {g} not above the Rayleigh {closed}");
     assert_eq!(s.peaks + 1, s.mean_upcrossings);
+}
+
+/// The MPM over `n` peaks of the Gumbel that maximum likelihood fits to
+/// infinitely many Rayleigh(σ) peaks: β solves β = E[x] − E[x·e^(−x/β)]/E[e^(−x/β)],
+/// μ = −β ln E[e^(−x/β)], expectations by the trapezoidal rule over 0–12σ.
+fn gumbel_ml_limit_on_rayleigh(sigma: f64, n: f64) -> f64 {
+    let e = |g: &dyn Fn(f64) -> f64| {
+        let (m, top) = (20_000, 12.0 * sigma);
+        let h = top / m as f64;
+        (0..=m)
+            .map(|i| {
+                let x = i as f64 * h;
+                let w = if i == 0 || i == m { 0.5 } else { 1.0 };
+                w * g(x) * x / (sigma * sigma) * (-x * x / (2.0 * sigma * sigma)).exp()
+            })
+            .sum::<f64>()
+            * h
+    };
+    let mean = e(&|x| x);
+    let f = |b: f64| b - mean + e(&|x| x * (-x / b).exp()) / e(&|x| (-x / b).exp());
+    let (mut lo, mut hi) = (1e-3 * sigma, 10.0 * sigma);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let b = 0.5 * (lo + hi);
+    -b * e(&|x| (-x / b).exp()).ln() + b * n.ln()
 }
 
 /// Percentiles of 0, 1, …, 100 are their own ranks; of two values, linear.

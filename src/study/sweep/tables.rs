@@ -15,6 +15,23 @@ const TABLE: &[(&str, &str, &str, f64)] = &[
     ("tension_max_kN", "rope_tension_n", "max", 1e-3),
 ];
 
+/// The lift-analysis figures tabulated per run, over its analysis window:
+/// (column, JSON pointer into the run's `analysis`, scale).
+const LIFT: &[(&str, &str, f64)] = &[
+    (
+        "tension_mpm_rayleigh_kN",
+        "/quantities/rope_tension_n/mpm_rayleigh/mpm",
+        1e-3,
+    ),
+    ("daf_mpm_rayleigh", "/figures/daf_mpm_rayleigh", 1.0),
+    (
+        "tension_mpm_weibull_3p_kN",
+        "/quantities/rope_tension_n/mpm_weibull_3p/mpm",
+        1e-3,
+    ),
+    ("slack_margin_load", "/figures/slack_margin_load", 1.0),
+];
+
 /// Writes `summary.csv` and `summary.md` for `results`.
 pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<()> {
     let fields: Vec<&str> = sweep.spec.axes.iter().map(|a| a.field.as_str()).collect();
@@ -26,6 +43,7 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
         "compensation_efficiency_std".into(),
         "slack_fraction".into(),
     ]);
+    header.extend(LIFT.iter().map(|l| l.0.to_string()));
     let mut rows = Vec::with_capacity(results.len());
     for r in results {
         let mut row: Vec<String> = vec![r.run.to_string()];
@@ -52,12 +70,25 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
                     .map_or(String::new(), |v| format!("{v:.4}")),
             );
         }
+        for (_, pointer, scale) in LIFT {
+            row.push(
+                r.analysis
+                    .as_ref()
+                    .and_then(|a| a.pointer(pointer))
+                    .and_then(serde_json::Value::as_f64)
+                    .map_or(String::new(), |v| format!("{:.4}", v * scale)),
+            );
+        }
         rows.push(row);
     }
     crate::observe::write_table(
         dir,
         "summary",
-        &format!("# Sweep {}\n\n", sweep.spec.name),
+        &format!(
+            "# Sweep {}\n\nWhole-run ranges; the MPM (3 h unless the scene says), DAF and \
+             slack margin columns over each run's analysis window (docs/statistics.md).\n\n",
+            sweep.spec.name
+        ),
         &header,
         &rows,
     )
