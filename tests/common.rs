@@ -10,6 +10,22 @@ pub fn root() -> PathBuf {
 }
 
 /// The ahcsim binary built for these tests.
+/// The bundled scene files (`scenes/{paper,contact,bare,examples}/*.toml`;
+/// the sweeps are apart), with their folder's name, sorted.
+pub fn bundled_scenes() -> Vec<(&'static str, PathBuf)> {
+    let mut files = vec![];
+    for sub in ["paper", "contact", "bare", "examples"] {
+        for e in std::fs::read_dir(root().join("scenes").join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                files.push((sub, p));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
 pub fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_ahcsim"))
 }

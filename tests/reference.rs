@@ -58,31 +58,14 @@ fn scene_reference_documents_every_field_and_every_checked_range() {
             fields.insert(format!("{section}{name}"));
         }
     }
-    let mut files = vec![];
-    for sub in ["paper", "contact", "bare", "examples"] {
-        for e in std::fs::read_dir(root().join("scenes").join(sub)).unwrap() {
-            files.push(e.unwrap().path());
-        }
-    }
-    let mut checked = 0;
-    for f in files
-        .iter()
-        .filter(|f| f.extension().is_some_and(|x| x == "toml"))
-    {
-        let text = std::fs::read_to_string(f).unwrap();
-        if ahcsim::input::file_kind(&text) != ahcsim::input::FileKind::Scene {
-            continue;
-        }
-        for (field, ..) in Scene::load(f).unwrap().checked_ranges() {
-            let plain: String = field.split('[').next().unwrap().to_string()
-                + field.split(']').nth(1).unwrap_or("");
-            checked += 1;
-            assert!(
-                fields.contains(&plain),
-                "{}: range checked on `{field}`, no such field",
-                f.display()
-            );
-        }
+    let ranges =
+        ahcsim::app::reference::checked_ranges_under(&root().join("scenes")).expect("ranges");
+    let checked = ranges.len();
+    for field in ranges.keys() {
+        assert!(
+            fields.contains(field),
+            "range checked on `{field}`, no such field"
+        );
     }
     assert!(checked > 50, "only {checked} range checks seen");
 }

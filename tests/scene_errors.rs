@@ -211,15 +211,10 @@ fn an_escape_study_without_contact_is_refused() {
 /// `check` (the sweeps are checked above).
 #[test]
 fn every_bundled_scene_passes_check() {
-    let mut files = vec![];
-    for sub in ["paper", "contact", "bare", "examples"] {
-        for e in std::fs::read_dir(root().join("scenes").join(sub)).unwrap() {
-            let p = e.unwrap().path();
-            if p.extension().is_some_and(|x| x == "toml") {
-                files.push(p);
-            }
-        }
-    }
+    let files: Vec<_> = crate::common::bundled_scenes()
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect();
     assert!(files.len() >= 30);
     let out = Command::new(bin())
         .arg("check")

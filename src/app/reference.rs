@@ -16,6 +16,14 @@ pub type Range = (f64, f64, String);
 /// The reference, its ranges gathered by validating every scene file under
 /// `dir` (sweep files skipped): the bundled scenes exercise every section.
 pub fn scene_reference_from(dir: &std::path::Path) -> crate::error::Result<String> {
+    Ok(scene_reference(&checked_ranges_under(dir)?))
+}
+
+/// The validator's range checks on every scene file under `dir`, by dotted
+/// field (`a.b[2].c` as `a.b.c`), each the widest range seen.
+pub fn checked_ranges_under(
+    dir: &std::path::Path,
+) -> crate::error::Result<BTreeMap<String, Range>> {
     let mut files = vec![];
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -52,7 +60,7 @@ pub fn scene_reference_from(dir: &std::path::Path) -> crate::error::Result<Strin
             wide.1 = wide.1.max(hi);
         }
     }
-    Ok(scene_reference(&ranges))
+    Ok(ranges)
 }
 
 /// The Markdown reference of the scene file. `ranges` holds the validator's

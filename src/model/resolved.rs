@@ -27,7 +27,7 @@ pub fn resolved_toml(scene: &Scene) -> Result<String> {
     s.output.dir = None;
     let err = |e: &dyn std::fmt::Display| Error::Other(format!("the resolved scene: {e}"));
     let mut doc = toml::Table::try_from(&s).map_err(|e| err(&e))?;
-    for field in crate::model::preflight::unused_fields(&s, &doc.clone()) {
+    for field in crate::model::preflight::unused_fields(&s, &doc) {
         remove(&mut doc, &field);
     }
     let body = toml::to_string(&doc).map_err(|e| err(&e))?;

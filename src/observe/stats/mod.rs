@@ -101,15 +101,16 @@ pub fn window_stats(t: &[f64], x: &[f64], unit: &str, reference_s: f64) -> Optio
     sorted.sort_by(f64::total_cmp);
     let magnitude = sorted[0].abs().max(sorted[sorted.len() - 1].abs());
     let floor = round_off(unit, magnitude);
-    let mut c = peaks::upcrossing_peaks(t, x, mean);
-    if std <= floor {
-        // Crossings of round-off are no cycles: no Tz, no peaks, no MPM.
-        c = peaks::Crossings {
+    // Crossings of round-off are no cycles: no Tz, no peaks, no MPM.
+    let c = if std > floor {
+        peaks::upcrossing_peaks(t, x, mean)
+    } else {
+        peaks::Crossings {
             upcrossings: 0,
             tz_s: None,
             peaks: vec![],
-        };
-    }
+        }
+    };
     let no_tz = || {
         if std <= floor {
             format!(
