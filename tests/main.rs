@@ -23,3 +23,4 @@ mod sea;
 mod statistics;
 mod sweep;
 mod vessel;
+mod vessel_data;

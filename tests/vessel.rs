@@ -38,6 +38,7 @@ fn pure_pitch_rotates_b_as_eq3_and_eq5() {
             heave: [0.3, 0.4, 0.0],
             pitch: [th, thd, 0.0],
             roll: [0.0; 3],
+            ..ShipState::default()
         };
         let k = st.point(&b);
         let xb = loa * th.cos() + lab * al.cos() * th.cos() + lab * al.sin() * th.sin();

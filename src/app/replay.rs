@@ -42,7 +42,7 @@ pub fn rao_csv(path: &Path) -> Result<String> {
         .into());
     }
     let table = match &scene.vessel.rao_file {
-        Some(p) => RaoTable::from_csv(p)?,
+        Some(p) => crate::model::lower::rao_file_table(&scene, p)?,
         None => RaoTable::closed_form(
             &hull_of(&scene),
             scene.sea.heading_deg,

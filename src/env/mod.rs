@@ -4,5 +4,6 @@
 
 pub mod hydro;
 pub mod rao;
+pub mod rao_import;
 pub mod sea;
 pub mod vessel;

@@ -8,8 +8,11 @@ use nalgebra::Complex;
 
 use crate::error::{InputError, InputErrors};
 
-/// Response amplitude operators: complex response per unit wave amplitude at O,
-/// tabulated over ω (heave m/m, pitch rad/m, roll rad/m).
+/// Response amplitude operators at one wave heading: complex response per unit
+/// wave amplitude at O, tabulated over ω (heave m/m, pitch rad/m, roll rad/m;
+/// surge and sway m/m, yaw rad/m where given), in the ship axes of
+/// [`crate::env::vessel`] (x aft, y starboard, z up) with the phase a lead on the
+/// wave crest at O: response = Re(H·a·e^{i(ωt + ε)}) for a wave a·cos(ωt + ε).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RaoTable {
     /// Frequencies, increasing.
@@ -20,6 +23,9 @@ pub struct RaoTable {
     pub pitch: Vec<Complex<f64>>,
     /// Roll response.
     pub roll: Vec<Complex<f64>>,
+    /// Surge, sway and yaw responses, one value per ω each; empty when the
+    /// table has none (the ship neither surges, sways nor yaws).
+    pub horizontal: Vec<[Complex<f64>; 3]>,
 }
 
 /// Inputs of the closed-form RAOs.
@@ -88,6 +94,26 @@ pub fn closed_form_rao(hull: &HullParticulars, heading_deg: f64, omega: f64) -> 
     [heave, pitch, roll]
 }
 
+/// The optional surge, sway and yaw (amplitude, phase) columns of the native CSV.
+const HORIZONTAL_COLS: [[&str; 2]; 3] = [
+    ["surge_amp_m_m", "surge_phase_deg"],
+    ["sway_amp_m_m", "sway_phase_deg"],
+    ["yaw_amp_deg_m", "yaw_phase_deg"],
+];
+
+/// Linear interpolation at fraction `u` from `a` to `b` of the amplitude and of
+/// the phase the shortest way round.
+fn lerp_polar(a: Complex<f64>, b: Complex<f64>, u: f64) -> Complex<f64> {
+    let amp = a.norm() + u * (b.norm() - a.norm());
+    let mut dp = b.arg() - a.arg();
+    if dp > PI {
+        dp -= 2.0 * PI;
+    } else if dp < -PI {
+        dp += 2.0 * PI;
+    }
+    Complex::from_polar(amp, a.arg() + u * dp)
+}
+
 /// The phase of `z` in degrees as [`RaoTable::to_csv`] writes it: 0 when the
 /// amplitude written (six decimals) is 0.
 fn phase_deg(z: Complex<f64>, written_amplitude: f64) -> f64 {
@@ -112,6 +138,7 @@ impl RaoTable {
             heave: vec![],
             pitch: vec![],
             roll: vec![],
+            horizontal: vec![],
         };
         for i in 0..n {
             let w = lo + (hi - lo) * i as f64 / (n - 1) as f64;
@@ -126,8 +153,10 @@ impl RaoTable {
 
     /// Reads a table from CSV with columns `omega_rad_s, heave_amp_m_m,
     /// heave_phase_deg, pitch_amp_deg_m, pitch_phase_deg, roll_amp_deg_m,
-    /// roll_phase_deg` (phase: response = amp·cos(ωt + ε + phase) for a wave
-    /// a·cos(ωt + ε) at O).
+    /// roll_phase_deg` and, optionally, any of the pairs `surge_amp_m_m,
+    /// surge_phase_deg`, `sway_amp_m_m, sway_phase_deg`, `yaw_amp_deg_m,
+    /// yaw_phase_deg` (phase: response = amp·cos(ωt + ε + phase) for a wave
+    /// a·cos(ωt + ε) at O; axes x aft, y starboard, z up).
     pub fn from_csv(path: &Path) -> Result<Self, InputErrors> {
         let err = |line: Option<usize>, field: &str, msg: String| {
             InputErrors(vec![InputError {
@@ -167,11 +196,31 @@ impl RaoTable {
                     .ok_or_else(|| err(Some(1), c, format!("missing column `{c}`")))
             })
             .collect::<Result<_, _>>()?;
+        // The optional pairs: (amplitude, phase) column indices, None if absent.
+        let pos = |c: &str| headers.iter().position(|h| h == c);
+        let mut extra = [[None; 2]; 3];
+        for (k, [amp, ph]) in HORIZONTAL_COLS.iter().enumerate() {
+            extra[k] = [pos(amp), pos(ph)];
+            if extra[k][0].is_some() != extra[k][1].is_some() {
+                let (have, lack) = if extra[k][0].is_some() {
+                    (amp, ph)
+                } else {
+                    (ph, amp)
+                };
+                return Err(err(
+                    Some(1),
+                    lack,
+                    format!("`{have}` needs `{lack}` beside it"),
+                ));
+            }
+        }
+        let has_horizontal = extra.iter().any(|e| e[0].is_some());
         let mut t = RaoTable {
             omega: vec![],
             heave: vec![],
             pitch: vec![],
             roll: vec![],
+            horizontal: vec![],
         };
         let d2r = PI / 180.0;
         for rec in rdr.records() {
@@ -215,6 +264,26 @@ impl RaoTable {
                 .push(Complex::from_polar(vals[3] * d2r, vals[4] * d2r));
             t.roll
                 .push(Complex::from_polar(vals[5] * d2r, vals[6] * d2r));
+            if has_horizontal {
+                let mut h = [Complex::new(0.0, 0.0); 3];
+                for (k, e) in extra.iter().enumerate() {
+                    let [Some(ia), Some(ip)] = *e else { continue };
+                    let num = |i: usize, name: &str| {
+                        let s = rec.get(i).unwrap_or("");
+                        s.parse::<f64>()
+                            .ok()
+                            .filter(|x| x.is_finite())
+                            .ok_or_else(|| err(line, name, format!("`{s}` is not a finite number")))
+                    };
+                    let amp = num(ia, HORIZONTAL_COLS[k][0])?;
+                    if amp < 0.0 {
+                        return Err(err(line, HORIZONTAL_COLS[k][0], "must be ≥ 0".into()));
+                    }
+                    let unit = if k == 2 { d2r } else { 1.0 };
+                    h[k] = Complex::from_polar(amp * unit, num(ip, HORIZONTAL_COLS[k][1])? * d2r);
+                }
+                t.horizontal.push(h);
+            }
         }
         if t.omega.len() < 2 {
             return Err(err(None, "(file)", "needs at least 2 rows".into()));
@@ -227,12 +296,19 @@ impl RaoTable {
     /// head seas): there it is undefined, and the rounding noise's angle means nothing.
     pub fn to_csv(&self) -> String {
         let mut s = String::from(
-            "omega_rad_s,heave_amp_m_m,heave_phase_deg,pitch_amp_deg_m,pitch_phase_deg,roll_amp_deg_m,roll_phase_deg\n",
+            "omega_rad_s,heave_amp_m_m,heave_phase_deg,pitch_amp_deg_m,pitch_phase_deg,roll_amp_deg_m,roll_phase_deg",
         );
+        for c in HORIZONTAL_COLS
+            .iter()
+            .filter(|_| !self.horizontal.is_empty())
+        {
+            s.push_str(&format!(",{},{}", c[0], c[1]));
+        }
+        s.push('\n');
         for i in 0..self.omega.len() {
             let (h, p, r) = (self.heave[i], self.pitch[i], self.roll[i]);
             s.push_str(&format!(
-                "{:.4},{:.6},{:.3},{:.6},{:.3},{:.6},{:.3}\n",
+                "{:.4},{:.6},{:.3},{:.6},{:.3},{:.6},{:.3}",
                 self.omega[i],
                 h.norm(),
                 phase_deg(h, h.norm()),
@@ -241,33 +317,51 @@ impl RaoTable {
                 r.norm().to_degrees(),
                 phase_deg(r, r.norm().to_degrees())
             ));
+            for (k, z) in self.horizontal.get(i).into_iter().flatten().enumerate() {
+                let amp = if k == 2 {
+                    z.norm().to_degrees()
+                } else {
+                    z.norm()
+                };
+                s.push_str(&format!(",{amp:.6},{:.3}", phase_deg(*z, amp)));
+            }
+            s.push('\n');
         }
         s
     }
 
-    /// Linear interpolation of amplitude and (shortest-way) phase at ω; None
-    /// outside the table.
+    /// Linear interpolation of amplitude and (shortest-way) phase at ω of heave,
+    /// pitch and roll; None outside the table.
     pub fn at(&self, omega: f64) -> Option<[Complex<f64>; 3]> {
+        let (i, u) = self.bracket(omega)?;
+        Some([
+            lerp_polar(self.heave[i], self.heave[i + 1], u),
+            lerp_polar(self.pitch[i], self.pitch[i + 1], u),
+            lerp_polar(self.roll[i], self.roll[i + 1], u),
+        ])
+    }
+
+    /// Surge, sway and yaw at ω as [`RaoTable::at`] interpolates; None outside
+    /// the table or when it has none.
+    pub fn horizontal_at(&self, omega: f64) -> Option<[Complex<f64>; 3]> {
+        if self.horizontal.is_empty() {
+            return None;
+        }
+        let (i, u) = self.bracket(omega)?;
+        let (a, b) = (self.horizontal[i], self.horizontal[i + 1]);
+        Some([0, 1, 2].map(|k| lerp_polar(a[k], b[k], u)))
+    }
+
+    /// The interval [ω_i, ω_i+1] holding ω and the fraction u along it.
+    fn bracket(&self, omega: f64) -> Option<(usize, f64)> {
         let n = self.omega.len();
         if omega < self.omega[0] || omega > self.omega[n - 1] {
             return None;
         }
         let i = self.omega.partition_point(|&w| w <= omega).clamp(1, n - 1) - 1;
-        let u = (omega - self.omega[i]) / (self.omega[i + 1] - self.omega[i]);
-        let lerp = |a: Complex<f64>, b: Complex<f64>| {
-            let amp = a.norm() + u * (b.norm() - a.norm());
-            let mut dp = b.arg() - a.arg();
-            if dp > PI {
-                dp -= 2.0 * PI;
-            } else if dp < -PI {
-                dp += 2.0 * PI;
-            }
-            Complex::from_polar(amp, a.arg() + u * dp)
-        };
-        Some([
-            lerp(self.heave[i], self.heave[i + 1]),
-            lerp(self.pitch[i], self.pitch[i + 1]),
-            lerp(self.roll[i], self.roll[i + 1]),
-        ])
+        Some((
+            i,
+            (omega - self.omega[i]) / (self.omega[i + 1] - self.omega[i]),
+        ))
     }
 }

@@ -1,7 +1,9 @@
 //! Ship motion in the sea and the kinematics of the A-frame (Eq 3–5).
 //!
 //! Ship frame: origin O, x aft (towards the A-frame at the stern), z up, y = z × x.
-//! Attitude R = R_y(pitch)·R_x(roll); positive pitch lowers points at +x (Eq 3).
+//! Attitude R = R_z(yaw)·R_y(pitch)·R_x(roll) (the Euler angles applied as a
+//! rotation matrix, not linearised); positive pitch lowers points at +x (Eq 3).
+//! O moves by (surge, sway, heave) along the ship's mean axes.
 //! Wave heading β: 180° = head seas (waves travel aft, +x), 90° = beam seas
 //! (waves travel along −y); the propagation direction is d = (−cos β, −sin β).
 
@@ -10,7 +12,8 @@ use nalgebra::{Complex, Matrix3, Vector3};
 use super::rao::RaoTable;
 use super::sea::{IrregularSea, MotionRecord};
 
-/// Heave, pitch and roll of the ship: value, rate, acceleration of each.
+/// The ship's six motions: value, rate, acceleration of each (surge, sway
+/// and yaw are 0 unless an RAO table gives them).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ShipState {
     /// Heave of O: [m, m/s, m/s²].
@@ -19,6 +22,12 @@ pub struct ShipState {
     pub pitch: [f64; 3],
     /// Roll: [rad, rad/s, rad/s²].
     pub roll: [f64; 3],
+    /// Surge of O along x (aft): [m, m/s, m/s²].
+    pub surge: [f64; 3],
+    /// Sway of O along y (starboard): [m, m/s, m/s²].
+    pub sway: [f64; 3],
+    /// Yaw about z (up): [rad, rad/s, rad/s²].
+    pub yaw: [f64; 3],
 }
 
 /// Position, velocity and acceleration of a point in the inertial frame.
@@ -50,9 +59,36 @@ fn rx(t: f64) -> [Matrix3<f64>; 3] {
     ]
 }
 
+fn rz(t: f64) -> [Matrix3<f64>; 3] {
+    let (s, c) = t.sin_cos();
+    [
+        Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+        Matrix3::new(-s, -c, 0.0, c, -s, 0.0, 0.0, 0.0, 0.0),
+        Matrix3::new(-c, s, 0.0, -s, -c, 0.0, 0.0, 0.0, 0.0),
+    ]
+}
+
 impl ShipState {
-    /// R, Ṙ and R̈ of the ship attitude R = R_y(θ)·R_x(φ).
+    /// R, Ṙ and R̈ of the ship attitude R = R_z(ψ)·R_y(θ)·R_x(φ) (without yaw
+    /// the product R_y·R_x alone, the same bytes as before yaw existed).
     pub fn rotation(&self) -> [Matrix3<f64>; 3] {
+        let p = self.pitch_roll();
+        if self.yaw == [0.0; 3] {
+            return p;
+        }
+        let [ps, psd, psdd] = self.yaw;
+        let z = rz(ps);
+        let zd = z[1] * psd;
+        let zdd = z[2] * psd * psd + z[1] * psdd;
+        [
+            z[0] * p[0],
+            zd * p[0] + z[0] * p[1],
+            zdd * p[0] + 2.0 * zd * p[1] + z[0] * p[2],
+        ]
+    }
+
+    /// R_y(θ)·R_x(φ) and its first two time derivatives.
+    fn pitch_roll(&self) -> [Matrix3<f64>; 3] {
         let [th, thd, thdd] = self.pitch;
         let [ph, phd, phdd] = self.roll;
         let y = ry(th);
@@ -80,9 +116,9 @@ impl ShipState {
     /// transform of Eq 3 and its time derivatives, Eq 5).
     pub fn point(&self, local: &Vector3<f64>) -> PointKinematics {
         let [r, rd, rdd] = self.rotation();
-        let o = Vector3::new(0.0, 0.0, self.heave[0]);
-        let od = Vector3::new(0.0, 0.0, self.heave[1]);
-        let odd = Vector3::new(0.0, 0.0, self.heave[2]);
+        let o = Vector3::new(self.surge[0], self.sway[0], self.heave[0]);
+        let od = Vector3::new(self.surge[1], self.sway[1], self.heave[1]);
+        let odd = Vector3::new(self.surge[2], self.sway[2], self.heave[2]);
         PointKinematics {
             p: o + r * local,
             v: od + rd * local,
@@ -101,25 +137,45 @@ struct Harmonic {
     amp: [Complex<f64>; 3],
 }
 
-/// Displacement, velocity and acceleration of the three channels at `t`: one
-/// sin_cos per component for all three.
-fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 3] {
-    let mut out = [[0.0; 3]; 3];
-    for c in h {
-        add_harmonic(&mut out, c, (c.omega * t + c.phase).sin_cos());
+/// Displacement, velocity and acceleration of the three channels (heave,
+/// pitch, roll) and, when `horizontal` holds each component's surge, sway and
+/// yaw amplitudes, of those three, at `t`: one sin_cos per component for all.
+fn sum_harmonics(h: &[Harmonic], horizontal: &[[Complex<f64>; 3]], t: f64) -> [[f64; 3]; 6] {
+    let mut out = [[0.0; 3]; 6];
+    for (i, c) in h.iter().enumerate() {
+        let sc = (c.omega * t + c.phase).sin_cos();
+        add_harmonic(&mut out, c, horizontal.get(i), sc);
     }
     out
 }
 
 /// One component's share, with (sin, cos) of its phase ωt + φ.
-fn add_harmonic(out: &mut [[f64; 3]; 3], c: &Harmonic, (s, co): (f64, f64)) {
-    for (o, a) in out.iter_mut().zip(&c.amp) {
+fn add_harmonic(
+    out: &mut [[f64; 3]; 6],
+    c: &Harmonic,
+    horizontal: Option<&[Complex<f64>; 3]>,
+    (s, co): (f64, f64),
+) {
+    let amps = c.amp.iter().chain(horizontal.into_iter().flatten());
+    for (o, a) in out.iter_mut().zip(amps) {
         // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in this
         // order, a real A gives exactly the elevation's sums).
         let (w, w2) = (a * c.omega, a * c.omega * c.omega);
         o[0] += a.re * co - a.im * s;
         o[1] -= w.re * s + w.im * co;
         o[2] -= w2.re * co - w2.im * s;
+    }
+}
+
+/// The state the six channels of [`sum_harmonics`] describe.
+fn state_of([heave, pitch, roll, surge, sway, yaw]: [[f64; 3]; 6]) -> ShipState {
+    ShipState {
+        heave,
+        pitch,
+        roll,
+        surge,
+        sway,
+        yaw,
     }
 }
 
@@ -159,6 +215,9 @@ enum Source {
     Spectral {
         sea: IrregularSea,
         harmonics: Vec<Harmonic>,
+        /// Surge, sway and yaw amplitudes of each harmonic; empty when the
+        /// RAOs have none.
+        horizontal: Vec<[Complex<f64>; 3]>,
     },
     Record(MotionRecord),
 }
@@ -185,7 +244,11 @@ impl ShipMotion {
     /// equals the elevation at O, no pitch or roll).
     pub fn from_sea(sea: IrregularSea, rao: Option<&RaoTable>) -> Result<Self, String> {
         let mut harmonics = vec![];
+        let mut horizontal = vec![];
         for c in &sea.components {
+            if let Some(h) = rao.and_then(|t| t.horizontal_at(c.omega)) {
+                horizontal.push(h.map(|r| r * c.amplitude));
+            }
             let h = match rao {
                 None => [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0)],
                 Some(t) => t.at(c.omega).ok_or_else(|| {
@@ -204,7 +267,11 @@ impl ShipMotion {
             });
         }
         Ok(ShipMotion {
-            source: Source::Spectral { sea, harmonics },
+            source: Source::Spectral {
+                sea,
+                harmonics,
+                horizontal,
+            },
             ramp_s: 0.0,
         })
     }
@@ -244,20 +311,25 @@ impl ShipMotion {
             heave: ramp(full.heave),
             pitch: ramp(full.pitch),
             roll: ramp(full.roll),
+            surge: ramp(full.surge),
+            sway: ramp(full.sway),
+            yaw: ramp(full.yaw),
         }
     }
 
     fn full_state(&self, t: f64) -> ShipState {
         match &self.source {
             Source::Calm => ShipState::default(),
-            Source::Spectral { harmonics, .. } => {
-                let [heave, pitch, roll] = sum_harmonics(harmonics, t);
-                ShipState { heave, pitch, roll }
-            }
+            Source::Spectral {
+                harmonics,
+                horizontal,
+                ..
+            } => state_of(sum_harmonics(harmonics, horizontal, t)),
             Source::Record(r) => ShipState {
                 heave: r.heave.eval(t),
                 pitch: r.pitch.as_ref().map_or([0.0; 3], |s| s.eval(t)),
                 roll: r.roll.as_ref().map_or([0.0; 3], |s| s.eval(t)),
+                ..ShipState::default()
             },
         }
     }
@@ -265,7 +337,12 @@ impl ShipMotion {
     /// As [`ShipMotion::state`], through `stepper`: cheaper when `t` is one step
     /// after the last call's.
     pub fn state_stepped(&self, stepper: &mut MotionStepper, t: f64) -> ShipState {
-        let Source::Spectral { harmonics, .. } = &self.source else {
+        let Source::Spectral {
+            harmonics,
+            horizontal,
+            ..
+        } = &self.source
+        else {
             return self.state(t);
         };
         let st = stepper;
@@ -286,12 +363,11 @@ impl ShipMotion {
             st.count = 0;
         }
         st.t = t;
-        let mut out = [[0.0; 3]; 3];
-        for (c, &p) in harmonics.iter().zip(&st.phasors) {
-            add_harmonic(&mut out, c, p);
+        let mut out = [[0.0; 3]; 6];
+        for (i, (c, &p)) in harmonics.iter().zip(&st.phasors).enumerate() {
+            add_harmonic(&mut out, c, horizontal.get(i), p);
         }
-        let [heave, pitch, roll] = out;
-        self.ramped(ShipState { heave, pitch, roll }, t)
+        self.ramped(state_of(out), t)
     }
 
     /// The states at t = i·h for i = 0 … n, each t no later than `end` (s): even
@@ -344,6 +420,8 @@ mod tests {
                 0.09 * (0.45 * t + 0.3).cos(),
                 0.0,
             ],
+            yaw: [0.15 * (0.3 * t).sin(), 0.045 * (0.3 * t).cos(), 0.0],
+            ..ShipState::default()
         };
         for t in [0.0, 1.3, 4.0] {
             let d = 1e-5;

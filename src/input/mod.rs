@@ -33,8 +33,8 @@ pub use files::{FileKind, file_kind, files_read, scene_hash};
 pub use output::Output;
 pub use rope::{BushingDamping, Load, Rope, SegmentPlan};
 pub use ship::{
-    AFrame, MotionModel, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, a_frame_points,
-    sea_state_preset,
+    AFrame, MotionModel, RaoFormat, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel,
+    a_frame_points, sea_state_preset,
 };
 pub use simulation::{LineSolver, Simulation};
 pub(crate) use text::locate;

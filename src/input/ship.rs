@@ -117,10 +117,29 @@ fn default_heading() -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum MotionModel {
-    /// Through response amplitude operators (heave, pitch, roll).
+    /// Through response amplitude operators (heave, pitch, roll; surge, sway and
+    /// yaw where the RAO table gives them).
     Rao,
     /// The ship heaves with the wave elevation at O; no pitch or roll.
     FollowWave,
+}
+
+/// The format of `vessel.rao_file` (docs/vessel-data.md).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum RaoFormat {
+    /// ahcsim's CSV: one heading, x aft, phase a lead (`omega_rad_s,
+    /// heave_amp_m_m, …`, optional surge/sway/yaw columns).
+    #[default]
+    Native,
+    /// WAMIT's motion RAO file `.4` (PER BETA I MOD PHA RE IM), all headings,
+    /// nondimensional by `vessel.rao_wamit_ulen_m`.
+    Wamit,
+    /// A CSV of OrcaFlex's RAO header strings (`heading_deg`, `WP`, `XA`, `XP`
+    /// … `RZA`, `RZP`): deg/m, phase lag, x forward, y port.
+    Orcaflex,
 }
 
 /// Ship dimensions and motion model.
@@ -137,8 +156,19 @@ pub struct Vessel {
     /// Motion model.
     #[serde(default = "default_motion")]
     pub motion: MotionModel,
-    /// RAO table CSV, relative to the scene file; default: closed form.
+    /// RAO table, relative to the scene file; default: closed form.
     pub rao_file: Option<PathBuf>,
+    /// Format of `rao_file`: "native" (one heading), "wamit" (`.4`) or
+    /// "orcaflex"; the last two hold several headings and `sea.heading_deg`
+    /// picks between them.
+    #[serde(default, skip_serializing_if = "RaoFormat::is_native")]
+    #[schemars(extend("default" = "native"))]
+    pub rao_format: RaoFormat,
+    /// WAMIT's length scale ULEN of a "wamit" `rao_file`: its rotations are per
+    /// (wave amplitude / ULEN).
+    #[serde(default = "default_ulen", skip_serializing_if = "is_default_ulen")]
+    #[schemars(extend("default" = 1.0))]
+    pub rao_wamit_ulen_m: f64,
     /// Natural roll period (closed-form roll RAO).
     #[serde(default = "default_roll_period")]
     pub roll_period_s: f64,
@@ -158,6 +188,8 @@ impl Default for Vessel {
             draft_m: default_draft(),
             motion: default_motion(),
             rao_file: None,
+            rao_format: RaoFormat::Native,
+            rao_wamit_ulen_m: default_ulen(),
             roll_period_s: default_roll_period(),
             roll_damping_ratio: default_roll_damping(),
             gm_t_m: default_gm(),
@@ -175,6 +207,20 @@ impl Default for AFrame {
     }
 }
 
+fn default_ulen() -> f64 {
+    1.0
+}
+// Defaults left out of the scene as written (its hash stays that of a scene
+// from before these fields).
+fn is_default_ulen(x: &f64) -> bool {
+    *x == default_ulen()
+}
+
+impl RaoFormat {
+    fn is_native(&self) -> bool {
+        *self == RaoFormat::Native
+    }
+}
 fn default_draft() -> f64 {
     3.5
 }

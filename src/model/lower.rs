@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::env::rao::{HullParticulars, RaoTable};
+use crate::env::rao_import::RaoSet;
 use crate::env::sea::{IrregularSea, MotionRecord, Spectrum};
 use crate::env::vessel::ShipMotion;
 use crate::error::{Error, InputErrors};
@@ -13,7 +14,8 @@ use rapier3d_f64::math::{Pose, Vector};
 use crate::contact::ImpactLaw;
 use crate::input::AhcMode;
 use crate::input::{
-    Contact, Model, MotionModel, Scene, SeaSource, SpectrumKind, TopMotion, a_frame_points,
+    Contact, Model, MotionModel, RaoFormat, Scene, SeaSource, SpectrumKind, TopMotion,
+    a_frame_points,
 };
 use crate::model::flexible::sheave::SheaveStationSpec;
 use crate::model::flexible::spec::{AhcSpec, FlexibleSpec, TopSpec};
@@ -62,7 +64,7 @@ impl ShipMotion {
                 let table = match scene.vessel.motion {
                     MotionModel::FollowWave => None,
                     MotionModel::Rao => Some(match &scene.vessel.rao_file {
-                        Some(p) => RaoTable::from_csv(p)?,
+                        Some(p) => rao_file_table(scene, p)?,
                         None => RaoTable::closed_form(
                             &hull_of(scene),
                             sea.heading_deg,
@@ -86,6 +88,19 @@ impl ShipMotion {
             }
         }
     }
+}
+
+/// The RAO table of the scene's `vessel.rao_file` at `path`: read in its
+/// `vessel.rao_format`, and for a file of several headings taken at
+/// `sea.heading_deg` (docs/vessel-data.md).
+pub fn rao_file_table(scene: &Scene, path: &Path) -> Result<RaoTable, InputErrors> {
+    let set = match scene.vessel.rao_format {
+        RaoFormat::Native => return RaoTable::from_csv(path),
+        RaoFormat::Wamit => RaoSet::from_wamit(path, scene.vessel.rao_wamit_ulen_m)?,
+        RaoFormat::Orcaflex => RaoSet::from_orcaflex(path)?,
+    };
+    set.at_heading(scene.sea.heading_deg)
+        .map_err(|m| InputErrors::single(path, "heading_deg", format!("{m} (sea.heading_deg)")))
 }
 
 /// The spectrum a validated scene with `source = "spectrum"` describes.

@@ -105,17 +105,25 @@ fn v3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
 
-/// Quaternion (x, y, z, w) of the ship attitude R_y(pitch)·R_x(roll).
+/// Quaternion (x, y, z, w) of the ship attitude R_z(yaw)·R_y(pitch)·R_x(roll).
 fn ship_quat(s: &ShipState) -> [f32; 4] {
     let (sp, cp) = (s.pitch[0] / 2.0).sin_cos();
     let (sr, cr) = (s.roll[0] / 2.0).sin_cos();
     // q = q_y(pitch) ⊗ q_x(roll)
-    [
-        (cp * sr) as f32,
-        (sp * cr) as f32,
-        (-sp * sr) as f32,
-        (cp * cr) as f32,
-    ]
+    let [x, y, z, w] = [cp * sr, sp * cr, -sp * sr, cp * cr];
+    // q_z(yaw) ⊗ q, (sy·k + cy)(x·i + y·j + z·k + w), when the ship yaws.
+    let [x, y, z, w] = if s.yaw[0] == 0.0 {
+        [x, y, z, w]
+    } else {
+        let (sy, cy) = (s.yaw[0] / 2.0).sin_cos();
+        [
+            cy * x - sy * y,
+            cy * y + sy * x,
+            cy * z + sy * w,
+            cy * w - sy * z,
+        ]
+    };
+    [x as f32, y as f32, z as f32, w as f32]
 }
 
 impl Recorder {
@@ -388,7 +396,7 @@ impl Recorder {
         let _ = self.rec.log(
             "world/ship",
             &rerun::Transform3D::from_translation_rotation(
-                [0.0, 0.0, s.heave[0] as f32],
+                [s.surge[0] as f32, s.sway[0] as f32, s.heave[0] as f32],
                 rerun::Quaternion::from_xyzw(ship_quat(s)),
             ),
         );

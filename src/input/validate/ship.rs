@@ -122,6 +122,13 @@ impl Scene {
         if let Some(p) = &ve.rao_file {
             v.check(p.is_file(), "vessel.rao_file", missing_file(p));
         }
+        v.range(
+            "vessel.rao_wamit_ulen_m",
+            ve.rao_wamit_ulen_m,
+            0.001,
+            10_000.0,
+            "m",
+        );
     }
 }
 

@@ -116,9 +116,15 @@ pub struct SheaveStation {
     end_velocity: nalgebra::Vector3<f64>,
 }
 
-/// Rotation of the ship frame, R = R_y(θ)·R_x(φ) (as [`ShipState::rotation`]).
+/// Rotation of the ship frame, R = R_z(ψ)·R_y(θ)·R_x(φ) (as
+/// [`ShipState::rotation`]; without yaw R_y·R_x alone).
 pub fn ship_rotation(st: &ShipState) -> Rotation {
-    Rotation::from_rotation_y(st.pitch[0]) * Rotation::from_rotation_x(st.roll[0])
+    let pr = Rotation::from_rotation_y(st.pitch[0]) * Rotation::from_rotation_x(st.roll[0]);
+    if st.yaw[0] == 0.0 {
+        pr
+    } else {
+        Rotation::from_rotation_z(st.yaw[0]) * pr
+    }
 }
 
 impl SheaveStation {

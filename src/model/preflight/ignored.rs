@@ -1,6 +1,6 @@
 //! Settings the file gives that the chosen model would not use.
 
-use crate::input::{AhcMode, MotionModel, Scene, SeaSource, TopMotion};
+use crate::input::{AhcMode, MotionModel, RaoFormat, Scene, SeaSource, TopMotion};
 
 use super::{Problems, written};
 
@@ -152,18 +152,31 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             refuse("sea.ramp_s", "a calm sea has no motion to ramp");
         }
         if s.sea.source == SeaSource::Spectrum && s.vessel.rao_file.is_some() {
+            let native = s.vessel.rao_format == RaoFormat::Native;
             for f in [
                 "sea.heading_deg",
                 "vessel.roll_period_s",
                 "vessel.roll_damping_ratio",
                 "vessel.draft_m",
             ] {
-                refuse(
-                    f,
-                    "vessel.rao_file gives the ship's response at its own heading; the \
-                     closed-form RAOs these set are not built",
-                );
+                if f != "sea.heading_deg" || native {
+                    refuse(
+                        f,
+                        "vessel.rao_file gives the ship's response at its own heading; the \
+                         closed-form RAOs these set are not built",
+                    );
+                }
             }
+        }
+        if s.vessel.rao_file.is_none() {
+            for f in ["vessel.rao_format", "vessel.rao_wamit_ulen_m"] {
+                refuse(f, "it describes vessel.rao_file, and there is none");
+            }
+        } else if s.vessel.rao_format != RaoFormat::Wamit {
+            refuse(
+                "vessel.rao_wamit_ulen_m",
+                "only a WAMIT file (vessel.rao_format = \"wamit\") is nondimensional",
+            );
         }
         if s.sea.source != SeaSource::Spectrum {
             let why = "only a spectrum sea (sea.source = \"spectrum\") uses it";
@@ -205,6 +218,8 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
 const RAO_SETTINGS: &[&str] = &[
     "sea.heading_deg",
     "vessel.rao_file",
+    "vessel.rao_format",
+    "vessel.rao_wamit_ulen_m",
     "vessel.roll_period_s",
     "vessel.roll_damping_ratio",
     "vessel.draft_m",

@@ -106,7 +106,11 @@ pub(super) fn ship_bounds(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let n = ((s.simulation.duration_s / dt).ceil() as usize).min(2_000_000);
     let (mut angle, mut heave, mut accel) = ((0.0f64, 0.0, ""), (0.0f64, 0.0), (0.0f64, 0.0));
     for (t, st) in motion.sampled(dt, n, s.simulation.duration_s) {
-        for (x, name) in [(st.pitch[0], "pitch"), (st.roll[0], "roll")] {
+        for (x, name) in [
+            (st.pitch[0], "pitch"),
+            (st.roll[0], "roll"),
+            (st.yaw[0], "yaw"),
+        ] {
             if x.abs() > angle.0 {
                 angle = (x.abs(), t, name);
             }

@@ -1,0 +1,232 @@
+//! Standard vessel data (issue 20, part 3): one known table written by hand in
+//! three formats (tests/fixtures/vessel-data) gives one ship motion; heading
+//! interpolation and the six-DOF kinematics of B against hand computations.
+//!
+//! The known table, in ahcsim's axes (x aft, y starboard, z up), phase a lead on
+//! the crest at O, amplitudes m/m and deg/m, at headings h = 90, 135, 180° (index
+//! i_h = 0, 1, 2) and ω = 0.25, 1, 2 rad/s (i_w = 0, 1, 2), for the motions j =
+//! surge, sway, heave, roll, pitch, yaw with base amplitudes 0.4, 0.3, 0.9, 2.0,
+//! 1.5, 0.5: amplitude = base_j·(1 + 0.1·i_w + 0.05·i_h), phase = 10·(j+1) +
+//! 20·i_w − 15·i_h degrees. `native-135.csv` is its 135° column. The other files
+//! hold it converted by hand (x forward, y port: surge, sway, roll, pitch change
+//! sign, i.e. 180° more phase; heave and yaw keep theirs):
+//! - `ship.4` (WAMIT, ULEN = 10 m, phase lead): translations as they are,
+//!   rotations MOD = amp·π/180·10, PHA = phase (+180° for roll, pitch; surge, sway
+//!   likewise), RE/IM = MOD·cos/sin(PHA), T = 2π/ω.
+//! - `orcaflex.csv` (phase lag, deg/m): amplitude as it is, lag = −phase (+180°
+//!   for surge, sway, roll, pitch).
+
+use ahcsim::env::rao::RaoTable;
+use ahcsim::env::rao_import::RaoSet;
+use ahcsim::env::sea::{IrregularSea, WaveComponent};
+use ahcsim::env::vessel::{ShipMotion, ShipState};
+use ahcsim::input::{AFrame, a_frame_points};
+use nalgebra::{Complex, Vector3};
+
+use crate::common::root;
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    root().join("tests/fixtures/vessel-data").join(name)
+}
+
+fn polar_deg(amp: f64, phase_deg: f64) -> Complex<f64> {
+    Complex::from_polar(amp, phase_deg.to_radians())
+}
+
+/// A sea of three components inside the table's 0.25–2 rad/s.
+fn sea() -> IrregularSea {
+    let c = |omega, amplitude, phase| WaveComponent {
+        omega,
+        amplitude,
+        phase,
+    };
+    IrregularSea {
+        components: vec![c(0.4, 0.8, 0.3), c(0.93, 0.5, 2.1), c(1.7, 0.2, -1.0)],
+        d_omega: 0.1,
+    }
+}
+
+fn paper_b() -> Vector3<f64> {
+    a_frame_points(&AFrame {
+        l_oa_m: 35.0,
+        l_ab_m: 6.0,
+        alpha_deg: 45.0,
+    })
+    .1
+}
+
+/// Largest difference of the six motions (value, rate, acceleration) and of B's
+/// position between two states.
+fn state_gap(a: &ShipState, b: &ShipState) -> f64 {
+    let ch = |s: &ShipState| [s.surge, s.sway, s.heave, s.roll, s.pitch, s.yaw];
+    let mut gap = (a.point(&paper_b()).p - b.point(&paper_b()).p).norm();
+    for (x, y) in ch(a).iter().zip(&ch(b)) {
+        for k in 0..3 {
+            gap = gap.max((x[k] - y[k]).abs());
+        }
+    }
+    gap
+}
+
+/// The issue's must-show: the WAMIT `.4` and the OrcaFlex-style table, read
+/// and converted, move the ship (all six motions at O, B's position) as the
+/// same table written in the native CSV, over 60 s, to round-off.
+#[test]
+fn wamit_and_orcaflex_tables_give_the_native_ship_motion() {
+    let native = RaoTable::from_csv(&fixture("native-135.csv")).unwrap();
+    let wamit = RaoSet::from_wamit(&fixture("ship.4"), 10.0).unwrap();
+    let orca = RaoSet::from_orcaflex(&fixture("orcaflex.csv")).unwrap();
+    assert_eq!(wamit.headings_deg, [90.0, 135.0, 180.0]);
+    let reference = ShipMotion::from_sea(sea(), Some(&native)).unwrap();
+    // −225° is 135° once round the circle.
+    for (name, set, heading) in [("wamit", &wamit, 135.0), ("orcaflex", &orca, -225.0)] {
+        let table = set.at_heading(heading).unwrap();
+        let motion = ShipMotion::from_sea(sea(), Some(&table)).unwrap();
+        let (mut worst, mut yaw_max) = (0.0f64, 0.0f64);
+        for i in 0..=1200 {
+            let t = i as f64 * 0.05;
+            let (a, b) = (reference.state(t), motion.state(t));
+            worst = worst.max(state_gap(&a, &b));
+            yaw_max = yaw_max.max(a.yaw[0].abs());
+        }
+        assert!(worst < 1e-12, "{name}: {worst:e} off the native motion");
+        // The motion compared is not nothing: yaw of about a degree.
+        assert!(yaw_max > 0.2f64.to_radians(), "{name}: yaw {yaw_max}");
+    }
+}
+
+/// Each motion at 135°, 1 rad/s read from the WAMIT file against the known
+/// table by hand. Pitch: the file's line `6.283… 135 5 MOD PHA RE IM` has MOD =
+/// 1.725·π/180·10 = 0.30106929597, PHA = 55 + 180 − 360 = −125°, RE =
+/// −0.17268625388, IM = −0.24662152927; converted −(RE + i·IM)/10 = 0.030106929597
+/// rad/m ∠55°, the known 1.725 deg/m ∠55°.
+#[test]
+fn wamit_and_orcaflex_rows_convert_as_by_hand() {
+    // (amplitude in m/m or deg/m, lead in deg) at 135°, ω = 1: surge, sway,
+    // heave, roll, pitch, yaw.
+    let known: [(f64, f64); 6] = [
+        (0.46, 15.0),
+        (0.345, 25.0),
+        (1.035, 35.0),
+        (2.3, 45.0),
+        (1.725, 55.0),
+        (0.575, 65.0),
+    ];
+    let want: Vec<Complex<f64>> = known
+        .iter()
+        .enumerate()
+        .map(|(j, &(a, p))| polar_deg(if j > 2 { a.to_radians() } else { a }, p))
+        .collect();
+    for set in [
+        RaoSet::from_wamit(&fixture("ship.4"), 10.0).unwrap(),
+        RaoSet::from_orcaflex(&fixture("orcaflex.csv")).unwrap(),
+    ] {
+        let t = set.at_heading(135.0).unwrap();
+        assert!((t.omega[1] - 1.0).abs() < 1e-14);
+        let [surge, sway, yaw] = t.horizontal[1];
+        let got = [surge, sway, t.heave[1], t.roll[1], t.pitch[1], yaw];
+        for (j, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!((g - w).norm() < 1e-14, "motion {j}: {g} against {w}");
+        }
+    }
+    // The pitch of the comment, from the WAMIT line's RE and IM.
+    let by_hand = -Complex::new(-0.17268625387662995, -0.24662152926567177) / 10.0;
+    assert!((by_hand - want[4]).norm() < 1e-16);
+}
+
+/// Midway between 135° and 180° each RAO is the average of the two complex
+/// values: heave at 1 rad/s (1.035∠35° + 1.08∠20°)/2 = (0.8478223658 +
+/// 0.5936516116i + 1.0148680304 + 0.3693817548i)/2 = 0.9313451981 + 0.4815166832i.
+#[test]
+fn heading_interpolation_midway_is_the_complex_average() {
+    let set = RaoSet::from_wamit(&fixture("ship.4"), 10.0).unwrap();
+    let mid = set.at_heading(157.5).unwrap();
+    let want = Complex::new(0.9313451981439438, 0.4815166832075274);
+    assert!((mid.heave[1] - want).norm() < 1e-14, "{}", mid.heave[1]);
+    let (a, b) = (
+        set.at_heading(135.0).unwrap(),
+        set.at_heading(180.0).unwrap(),
+    );
+    for i in 0..3 {
+        for (m, (x, y)) in [
+            (mid.pitch[i], (a.pitch[i], b.pitch[i])),
+            (mid.roll[i], (a.roll[i], b.roll[i])),
+            (
+                mid.horizontal[i][2],
+                (a.horizontal[i][2], b.horizontal[i][2]),
+            ),
+        ] {
+            assert!((m - (x + y) / 2.0).norm() < 1e-15);
+        }
+    }
+    // 90–180° does not go round the circle: 270° is refused, naming the range.
+    let e = set.at_heading(270.0).unwrap_err();
+    assert!(e.contains("270") && e.contains("90–180"), "{e}");
+}
+
+/// A table going round the circle (0, 90, 180, 270°) interpolates from 270° to
+/// 360° = 0°: at 315° the average of the two, at −45° the same.
+#[test]
+fn heading_interpolation_wraps_round_360() {
+    let z = |x: f64| [Complex::new(x, -x); 6];
+    let set = RaoSet {
+        headings_deg: vec![0.0, 90.0, 180.0, 270.0],
+        omega: vec![0.5, 1.0],
+        rao: [1.0, 2.0, 3.0, 4.0].map(|x| vec![z(x), z(x)]).to_vec(),
+    };
+    for h in [315.0, -45.0] {
+        let t = set.at_heading(h).unwrap();
+        assert_eq!(t.heave[0], Complex::new(2.5, -2.5), "{h}");
+    }
+    // At 300°: a third of the way from 270° (4) to 360° (1): 3.
+    let t = set.at_heading(300.0).unwrap();
+    assert!((t.roll[1] - Complex::new(3.0, -3.0)).norm() < 1e-14);
+}
+
+/// Pure yaw ψ (and a surge s, sway w) moves B at (x_B, 0, z_B) to (s + x_B cos ψ,
+/// w + x_B sin ψ, z_B), at speed ṡ − x_B ψ̇ sin ψ, ẇ + x_B ψ̇ cos ψ; through a
+/// one-component sea ψ = A·|H|·cos(ωt + φ + arg H).
+#[test]
+fn surge_sway_and_yaw_move_b_as_by_hand() {
+    let b = paper_b();
+    let (psi, psid) = (0.1f64, 0.02f64);
+    let st = ShipState {
+        surge: [0.3, 0.05, 0.0],
+        sway: [-0.2, 0.01, 0.0],
+        yaw: [psi, psid, 0.0],
+        ..ShipState::default()
+    };
+    let k = st.point(&b);
+    let want_p = Vector3::new(0.3 + b.x * psi.cos(), -0.2 + b.x * psi.sin(), b.z);
+    let want_v = Vector3::new(
+        0.05 - b.x * psid * psi.sin(),
+        0.01 + b.x * psid * psi.cos(),
+        0.0,
+    );
+    assert!((k.p - want_p).norm() < 1e-12 && (k.v - want_v).norm() < 1e-12);
+    // Through the sea: a table of yaw only, 2 deg/m ∠30°.
+    let h = polar_deg(2f64.to_radians(), 30.0);
+    let zero = Complex::new(0.0, 0.0);
+    let table = RaoTable {
+        omega: vec![0.5, 1.5],
+        heave: vec![zero; 2],
+        pitch: vec![zero; 2],
+        roll: vec![zero; 2],
+        horizontal: vec![[zero, zero, h]; 2],
+    };
+    let one = IrregularSea {
+        components: vec![WaveComponent {
+            omega: 0.8,
+            amplitude: 1.5,
+            phase: 0.4,
+        }],
+        d_omega: 0.1,
+    };
+    let motion = ShipMotion::from_sea(one, Some(&table)).unwrap();
+    for t in [0.0, 3.3, 17.0] {
+        let yaw = 1.5 * 2f64.to_radians() * (0.8 * t + 0.4 + 30f64.to_radians()).cos();
+        let p = motion.state(t).point(&b).p;
+        let want = Vector3::new(b.x * yaw.cos(), b.x * yaw.sin(), b.z);
+        assert!((p - want).norm() < 1e-12, "t {t}: {p:?} against {want:?}");
+    }
+}
