@@ -230,3 +230,47 @@ fn surge_sway_and_yaw_move_b_as_by_hand() {
         assert!((p - want).norm() < 1e-12, "t {t}: {p:?} against {want:?}");
     }
 }
+
+/// The table `ahcsim rao` prints from an imported file (the native CSV with the
+/// surge, sway and yaw columns) reads back as the same table to its printed
+/// precision; an OrcaFlex table by frequency (`WFR`, rad/s; `WFH`, Hz) as by
+/// period (`WP`).
+#[test]
+fn imported_tables_print_as_native_csv_and_orcaflex_takes_frequencies() {
+    let dir = tempfile::tempdir().unwrap();
+    let by_period = RaoSet::from_orcaflex(&fixture("orcaflex.csv")).unwrap();
+    let t = by_period.at_heading(135.0).unwrap();
+    let p = dir.path().join("native.csv");
+    std::fs::write(&p, t.to_csv()).unwrap();
+    let back = RaoTable::from_csv(&p).unwrap();
+    for i in 0..3 {
+        let (a, b) = (t.horizontal[i], back.horizontal[i]);
+        for k in 0..3 {
+            assert!((a[k] - b[k]).norm() < 1e-5, "ω_{i} motion {k}");
+        }
+        assert!((t.pitch[i] - back.pitch[i]).norm() < 1e-5);
+    }
+    let text = std::fs::read_to_string(fixture("orcaflex.csv")).unwrap();
+    for (col, f) in [("WFR", 1.0), ("WFH", 1.0 / (2.0 * std::f64::consts::PI))] {
+        let mut out = String::new();
+        for line in text.lines() {
+            let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+            if line.starts_with('#') {
+            } else if cells[1] == "WP" {
+                cells[1] = col.into();
+            } else {
+                let period: f64 = cells[1].parse().unwrap();
+                cells[1] = format!("{:.17}", f * 2.0 * std::f64::consts::PI / period);
+            }
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        let q = dir.path().join(format!("{col}.csv"));
+        std::fs::write(&q, out).unwrap();
+        let by_freq = RaoSet::from_orcaflex(&q).unwrap();
+        for (w, v) in by_freq.omega.iter().zip(&by_period.omega) {
+            assert!((w - v).abs() < 1e-14, "{col}: {w} against {v}");
+        }
+        assert_eq!(by_freq.headings_deg, by_period.headings_deg);
+    }
+}

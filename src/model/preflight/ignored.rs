@@ -162,8 +162,13 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
                 if f != "sea.heading_deg" || native {
                     refuse(
                         f,
-                        "vessel.rao_file gives the ship's response at its own heading; the \
-                         closed-form RAOs these set are not built",
+                        if native {
+                            "vessel.rao_file gives the ship's response at its own heading; \
+                             the closed-form RAOs these set are not built"
+                        } else {
+                            "vessel.rao_file gives the ship's response; the closed-form RAOs \
+                             these set are not built"
+                        },
                     );
                 }
             }
