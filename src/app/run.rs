@@ -7,6 +7,7 @@ use crate::error::{Error, InputErrors, Result};
 use crate::input::{Model, Scene, scene_hash};
 use crate::model::resolved::resolved_toml;
 use crate::model::summary::{static_tensions, summarize};
+use crate::observe::along_line::AlongLine;
 use crate::observe::{RunDir, Summary, summary_markdown};
 
 use super::check;
@@ -114,9 +115,20 @@ pub fn run_scene_with(
         )?),
         None => None,
     };
+    let format = scene.output.series_format;
     let csv_path = run_dir.path("timeseries.csv");
+    let parquet_path = run_dir.path("timeseries.parquet");
+    let meta = series_metadata(scene, &hash);
+    let mut along = along_line(scene, &run_dir, &meta)?;
+    let files = crate::model::run::SeriesFiles {
+        csv: format.csv().then_some(csv_path.as_path()),
+        parquet: format
+            .parquet()
+            .then(|| (parquet_path.as_path(), meta.clone())),
+        along_line: along.as_mut(),
+    };
     let (mut series, failure) =
-        crate::model::run::simulate(scene, &motion, recorder.as_mut(), Some(&csv_path), progress);
+        crate::model::run::simulate(scene, &motion, recorder.as_mut(), files, progress);
     if let Some(Error::Input(_) | Error::Io { .. }) = &failure {
         // Nothing ran: leave nothing behind.
         return Err(failure.expect("matched"));
@@ -125,7 +137,20 @@ pub fn run_scene_with(
     if let Some(r) = recorder {
         r.finish()?;
     }
-    let summary = summarize(scene, &series, &hash, failure.as_ref());
+    let mut summary = summarize(scene, &series, &hash, failure.as_ref());
+    let mut end = vec![("status", summary.status.clone())];
+    end.extend(summary.error.clone().map(|e| ("error", e)));
+    series.finish_parquet(&end)?;
+    if let Some(a) = along {
+        summary.along_line = a.finish(&end)?;
+        if let Some(env) = &summary.along_line {
+            crate::observe::plot::tension_envelope(
+                env,
+                &scene.name,
+                &run_dir.path("tension-envelope.png"),
+            )?;
+        }
+    }
     let md = summary_markdown(&summary);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Other(e.to_string()))?;
     run_dir.commit(&[
@@ -140,4 +165,52 @@ pub fn run_scene_with(
             summary,
         }),
     }
+}
+
+/// The key-value metadata of a run's `timeseries.parquet` (besides `status` and
+/// `error`, added when the run ends): what the summary says of the run.
+fn series_metadata(scene: &Scene, hash: &str) -> Vec<(&'static str, String)> {
+    vec![
+        ("ahcsim_version", env!("CARGO_PKG_VERSION").to_string()),
+        ("scene_name", scene.name.clone()),
+        ("scene_sha256", hash.to_string()),
+        ("seed", scene.sea.seed.to_string()),
+        ("dt_s", format!("{}", scene.simulation.dt_s)),
+        (
+            "output_interval_s",
+            format!("{}", scene.simulation.output_interval_s),
+        ),
+    ]
+}
+
+/// The along-line observer a scene asks for (`output.along_line_interval_s`),
+/// writing into the run folder; None when not asked for.
+fn along_line(
+    scene: &Scene,
+    run_dir: &RunDir,
+    meta: &[(&'static str, String)],
+) -> Result<Option<AlongLine>> {
+    let Some(interval) = scene.output.along_line_interval_s else {
+        return Ok(None);
+    };
+    let every = (interval / scene.simulation.dt_s).round() as u64;
+    let w = scene.analysis_window();
+    let parquet = run_dir.path("along_line.parquet");
+    let time = crate::model::lower::run_shape(scene)
+        .columns
+        .iter()
+        .position(|c| c.0 == "time_s")
+        .unwrap_or(0);
+    AlongLine::create(
+        every,
+        time,
+        (w.start_s, w.end_s),
+        &run_dir.path("along_line.csv"),
+        scene
+            .output
+            .series_format
+            .parquet()
+            .then_some((parquet.as_path(), meta)),
+    )
+    .map(Some)
 }

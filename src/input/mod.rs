@@ -30,7 +30,7 @@ pub use analysis::{Analysis, AnalysisWindow, DEFAULT_REFERENCE_DURATION_S, START
 pub use bare_line::{BareLine, TopMotion};
 pub use contact::{Contact, OnEscape};
 pub use files::{FileKind, file_kind, files_read, scene_hash};
-pub use output::Output;
+pub use output::{Output, SeriesFormat};
 pub use rope::{BushingDamping, Load, Rope, SegmentPlan};
 pub use ship::{
     AFrame, MotionModel, Sea, SeaSource, SeaStatePreset, SpectrumKind, Vessel, a_frame_points,

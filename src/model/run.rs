@@ -10,12 +10,24 @@ use super::sim::{Simulation, run_steps};
 use crate::env::vessel::ShipMotion;
 use crate::error::Error;
 use crate::input::{Model, Scene};
+use crate::observe::along_line::AlongLine;
 use crate::observe::events::EventLog;
 use crate::observe::recorder::Recorder;
 use crate::observe::{Observer, SeriesObserver, TimeSeries};
 
+/// Files a run's series streams into; with none, the series is kept in memory.
+#[derive(Debug, Default)]
+pub struct SeriesFiles<'a> {
+    /// `timeseries.csv`.
+    pub csv: Option<&'a Path>,
+    /// `timeseries.parquet`, with the file's key-value metadata.
+    pub parquet: Option<(&'a Path, Vec<(&'static str, String)>)>,
+    /// Along-line results, sampled at their own interval.
+    pub along_line: Option<&'a mut AlongLine>,
+}
+
 /// Runs a validated scene with the model it names, the ship moved by `motion`:
-/// its series (streamed to `csv` if given, else kept) and, if the run stopped
+/// its series (streamed to `files`, else kept) and, if the run stopped
 /// early, the error that stopped it. With a recorder, its frames and the event
 /// log are recorded. With `progress`, a bar with the simulated time and an ETA
 /// goes to stderr while it runs, if stderr is a terminal (else nothing); it
@@ -24,15 +36,20 @@ pub fn simulate(
     scene: &Scene,
     motion: &ShipMotion,
     rec: Option<&mut Recorder>,
-    csv: Option<&Path>,
+    files: SeriesFiles,
     progress: bool,
 ) -> (TimeSeries, Option<Error>) {
     let shape = super::lower::run_shape(scene);
     let mut series = TimeSeries::new(&shape.columns);
     let w = scene.analysis_window();
     series.capture_window(w.start_s, w.end_s, super::summary::LIFT_QUANTITIES);
-    if let Some(p) = csv
+    if let Some(p) = files.csv
         && let Err(e) = series.stream_to(p)
+    {
+        return (series, Some(e));
+    }
+    if let Some((p, meta)) = &files.parquet
+        && let Err(e) = series.stream_parquet_to(p, meta)
     {
         return (series, Some(e));
     }
@@ -64,6 +81,9 @@ pub fn simulate(
     }
     if let Some(l) = &mut log {
         observers.push(l);
+    }
+    if let Some(a) = files.along_line {
+        observers.push(a);
     }
     let err = run_steps(sim.as_mut(), shape.steps, &mut observers);
     if let Some(b) = bar {
@@ -121,5 +141,5 @@ impl Observer for Progress {
 
 /// As [`simulate`], without a recorder, the series kept.
 pub fn run(scene: &Scene, motion: &ShipMotion) -> (TimeSeries, Option<Error>) {
-    simulate(scene, motion, None, None, false)
+    simulate(scene, motion, None, SeriesFiles::default(), false)
 }

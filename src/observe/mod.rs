@@ -2,10 +2,12 @@
 //! the event log and the rerun recorder; and the run folder, the Markdown tables
 //! and the plots made from them.
 
+pub mod along_line;
 pub mod case;
 pub mod events;
 pub mod layout;
 mod metric;
+pub mod parquet;
 pub mod plot;
 pub mod recorder;
 pub mod run_dir;
@@ -35,6 +37,11 @@ pub struct Event {
 pub trait Drawable {
     /// Logs the current frame; `row` is the state's output row.
     fn draw(&self, r: &mut Recorder, row: &[f64]);
+    /// The line's segments, top first, for along-line results (none for a model
+    /// without segments).
+    fn segments(&self) -> Vec<along_line::SegmentState> {
+        vec![]
+    }
 }
 
 /// Something that watches a run step by step. The step loop

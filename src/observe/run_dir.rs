@@ -8,11 +8,15 @@ use crate::error::{Error, Result};
 /// The files a run folder holds: nothing else is ever replaced.
 pub const RUN_FILES: &[&str] = &[
     "timeseries.csv",
+    "timeseries.parquet",
     "summary.json",
     "summary.md",
     "scene.resolved.toml",
     "run.rrd",
     "time_histories.png",
+    "along_line.csv",
+    "along_line.parquet",
+    "tension-envelope.png",
 ];
 
 /// Whether `dir` may be written as an output folder holding `files`: it does not

@@ -113,6 +113,7 @@ pub struct TimeSeries {
     running: Vec<Running>,
     slack: Option<(usize, usize, Option<usize>, usize, SlackStats)>,
     sink: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    parquet: Option<super::parquet::ParquetSink>,
     window: Option<Capture>,
     /// Figures the model reports beside the series (events such as a sheave
     /// escape); they go into the summary's metrics.
@@ -144,6 +145,7 @@ impl TimeSeries {
             running: vec![Running::new(); columns.len()],
             slack,
             sink: None,
+            parquet: None,
             window: None,
             events: BTreeMap::new(),
         }
@@ -166,6 +168,29 @@ impl TimeSeries {
         self.sink = Some((path.to_path_buf(), w));
         self.keep = false;
         Ok(())
+    }
+
+    /// From now on, also writes rows to a Parquet file at `path` (float64 columns,
+    /// each with its unit as field metadata; `meta` in the file's key-value
+    /// metadata) and no longer keeps them; call before the first row.
+    pub fn stream_parquet_to(&mut self, path: &Path, meta: &[(&str, String)]) -> Result<()> {
+        let cols: Vec<_> = self
+            .columns
+            .iter()
+            .map(|(n, u)| super::parquet::Column::float(n, u))
+            .collect();
+        self.parquet = Some(super::parquet::ParquetSink::create(path, &cols, meta)?);
+        self.keep = false;
+        Ok(())
+    }
+
+    /// Closes a streamed Parquet file, with `meta` (the run's status) added to
+    /// its key-value metadata; nothing without one.
+    pub fn finish_parquet(&mut self, meta: &[(&str, String)]) -> Result<()> {
+        match self.parquet.take() {
+            Some(p) => p.finish(meta),
+            None => Ok(()),
+        }
     }
 
     /// Flushes a streamed CSV to disk.
@@ -206,6 +231,9 @@ impl TimeSeries {
                 };
             }
             let _ = w.write_all(b"\n");
+        }
+        if let Some(p) = &mut self.parquet {
+            p.push(row);
         }
         self.rows += 1;
     }
@@ -414,4 +442,8 @@ pub struct Summary {
     pub metrics_undefined: BTreeMap<String, String>,
     /// Per-quantity statistics over the whole run.
     pub quantities: BTreeMap<String, Stats>,
+    /// The tension envelope along the line over the analysis window, with
+    /// `output.along_line_interval_s` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub along_line: Option<super::along_line::Envelope>,
 }

@@ -7,6 +7,7 @@ use super::top::TopDrive;
 use super::{COLUMNS, FlexibleSim};
 use crate::error::Error;
 use crate::model::sim::Simulation;
+use crate::observe::along_line::SegmentState;
 use crate::observe::recorder::Recorder;
 use crate::observe::{Drawable, Event};
 
@@ -156,5 +157,33 @@ impl Drawable for FlexibleSim<'_> {
         };
         r.compensation(col("b_heave_m"), col("load_displacement_z_m"));
         r.scalars(&self.p.columns, row);
+    }
+
+    /// The line's segments, top first, with the tensions of the joints at
+    /// their ends (the last one's bottom joint holds the load).
+    fn segments(&self) -> Vec<SegmentState> {
+        let bodies = &self.rig.world.bodies;
+        let tension = |j: usize| {
+            (j < self.rig.joints.len())
+                .then(|| self.rig.axial(j).tension_n)
+                .unwrap_or(0.0)
+        };
+        self.rig
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, seg)| {
+                let b = &bodies[seg.body];
+                let p = b.translation();
+                let a = b.rotation() * V3::Y;
+                SegmentState {
+                    centre: [p.x, p.y, p.z],
+                    axis: [a.x, a.y, a.z],
+                    length_m: seg.length_m,
+                    tension_top_n: tension(i),
+                    tension_bottom_n: tension(i + 1),
+                }
+            })
+            .collect()
     }
 }

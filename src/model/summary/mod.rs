@@ -132,5 +132,6 @@ pub fn summarize(
         metrics,
         metrics_undefined: undefined,
         quantities,
+        along_line: None,
     }
 }

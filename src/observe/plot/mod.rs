@@ -271,3 +271,51 @@ pub fn time_histories(dirs: &[PathBuf], out: &Path) -> Result<()> {
         Ok(())
     })
 }
+
+/// The tension envelope along the line (min, mean, max per segment against arc
+/// length, kN) into `out` (PNG, 1200×700); `case` names the run above the panel.
+pub fn tension_envelope(
+    env: &crate::observe::along_line::Envelope,
+    case: &str,
+    out: &Path,
+) -> Result<()> {
+    font();
+    let line = |v: &[f64]| -> Vec<(f64, f64)> {
+        env.arc_length_m
+            .iter()
+            .zip(v)
+            .map(|(&s, &t)| (s, t * 1e-3))
+            .collect()
+    };
+    let entries = vec![
+        ("maximum".to_string(), COLORS[1]),
+        ("mean".to_string(), COLORS[3]),
+        ("minimum".to_string(), COLORS[0]),
+    ];
+    let panel = Panel {
+        title: "axial tension along the line",
+        x_desc: "arc length from the top (m)",
+        y_desc: "tension (kN)",
+        series: vec![
+            (line(&env.tension_max_n), COLORS[1]),
+            (line(&env.tension_mean_n), COLORS[3]),
+            (line(&env.tension_min_n), COLORS[0]),
+        ],
+        markers: false,
+        categories: None,
+    };
+    let sub = format!(
+        "{case}; {} samples over t = {:.1} to {:.1} s",
+        env.samples, env.start_s, env.end_s
+    );
+    write_png(out, (1200, 700), |root| {
+        let (top, rest) = root.split_vertically(header_height(entries.len()));
+        header(
+            &top,
+            out,
+            ("Tension envelope along the line", sub.as_str()),
+            &entries,
+        )?;
+        panel.draw(&rest, out)
+    })
+}
