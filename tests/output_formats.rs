@@ -328,3 +328,119 @@ fn along_line_on_the_rigid_model_is_an_input_error() {
     );
     assert!(!dir.path().join("run").exists());
 }
+
+/// Every file under `dir` (relative path, bytes), sorted; results.jsonl's lines
+/// sorted (a sweep appends them as runs finish).
+fn folder_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = vec![];
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+                continue;
+            }
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().to_string();
+            let mut bytes = std::fs::read(&p).unwrap();
+            if rel == "results.jsonl" {
+                let mut l: Vec<&str> = std::str::from_utf8(&bytes).unwrap().lines().collect();
+                l.sort();
+                bytes = l.join("\n").into_bytes();
+            }
+            out.push((rel, bytes));
+        }
+    }
+    out.sort();
+    out
+}
+
+/// `keep_series = "parquet"`: a sweep keeps each run's series as
+/// series/run-<index>.parquet; the extremes recomputed from the file are the
+/// ones results.jsonl gives; two shards merged give the one-machine sweep's files
+/// byte for byte; `--resume` after a run's result and series are lost writes the
+/// same bytes again.
+#[test]
+fn sweeps_keep_each_runs_series() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = |n: &str| tmp.path().join(n);
+    let base = root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml");
+    let spec = d("kept.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"kept\"\nbase = \"{}\"\nduration_s = 10.0\nseeds = [1, 2]\n\
+             keep_series = \"parquet\"\n\n[[axis]]\nfield = \"ahc.mode\"\n\
+             values = [\"off\", \"ideal\"]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let sweep = |args: &[&Path]| {
+        let mut a: Vec<&std::ffi::OsStr> = vec!["sweep".as_ref(), spec.as_os_str()];
+        a.extend(args.iter().map(|p| p.as_os_str()));
+        assert_ok(&ahcsim(&a));
+    };
+    sweep(&[Path::new("--out"), &d("plain")]);
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        sweep(&[
+            Path::new("--out"),
+            &d(&format!("s{k}")),
+            Path::new("--shard"),
+            Path::new(&shard),
+        ]);
+    }
+    assert_ok(&ahcsim(&[
+        "merge".as_ref(),
+        spec.as_os_str(),
+        d("s1").as_os_str(),
+        d("s2").as_os_str(),
+        "--out".as_ref(),
+        d("merged").as_os_str(),
+    ]));
+    let plain = folder_files(&d("plain"));
+    let names: Vec<&str> = plain.iter().map(|f| f.0.as_str()).collect();
+    for i in 0..4 {
+        assert!(
+            names.contains(&format!("series/run-{i}.parquet").as_str()),
+            "{names:?}"
+        );
+    }
+    assert_eq!(folder_files(&d("merged")), plain);
+
+    let results = std::fs::read_to_string(d("plain").join("results.jsonl")).unwrap();
+    for line in results.lines() {
+        let r: serde_json::Value = serde_json::from_str(line).unwrap();
+        let i = r["run"].as_u64().unwrap();
+        let (cols, kv) = read_parquet(&d("plain").join(format!("series/run-{i}.parquet")));
+        let tension = &cols.iter().find(|c| c.0 == "rope_tension_n").unwrap().2;
+        let max = tension.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let min = tension.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            max,
+            r["quantities"]["rope_tension_n"]["max"].as_f64().unwrap(),
+            "run {i}"
+        );
+        assert_eq!(
+            min,
+            r["quantities"]["rope_tension_n"]["min"].as_f64().unwrap(),
+            "run {i}"
+        );
+        assert_eq!(get(&kv, "run"), Some(&*i.to_string()));
+        assert_eq!(get(&kv, "seed"), Some(&*r["seed"].to_string()));
+        assert_eq!(get(&kv, "sweep_sha256"), r["sweep_sha256"].as_str());
+    }
+
+    // Run 3 lost (its line and its file): --resume runs it again, the same bytes.
+    let kept: String = results
+        .lines()
+        .filter(|l| !l.starts_with("{\"run\":3,"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_eq!(kept.lines().count(), 3);
+    std::fs::write(d("plain").join("results.jsonl"), kept).unwrap();
+    std::fs::remove_file(d("plain").join("series/run-3.parquet")).unwrap();
+    sweep(&[Path::new("--out"), &d("plain"), Path::new("--resume")]);
+    assert_eq!(folder_files(&d("plain")), plain);
+}

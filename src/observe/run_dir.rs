@@ -21,7 +21,7 @@ pub const RUN_FILES: &[&str] = &[
 
 /// Whether `dir` may be written as an output folder holding `files`: it does not
 /// exist, or it is a folder holding nothing but such files (an earlier output
-/// of this program). Refuses, with the reason, a path that is a file, the
+/// of this program); `sub/*.ext` names a subfolder holding only such files. Refuses, with the reason, a path that is a file, the
 /// working folder or one of its parents, a folder that holds anything else, or
 /// a path whose last part cannot name a folder (`.`, `..`, empty).
 pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), String> {
@@ -87,11 +87,30 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
             let mut foreign = vec![];
             for e in entries.flatten() {
                 let name = e.file_name().to_string_lossy().to_string();
-                let known = files.iter().any(|f| {
+                let matches = |f: &str, name: &str| {
                     f.strip_prefix("*.")
-                        .map_or(*f == name, |ext| name.ends_with(&format!(".{ext}")))
-                });
-                if !known || !e.file_type().is_ok_and(|t| t.is_file()) {
+                        .map_or(f == name, |ext| name.ends_with(&format!(".{ext}")))
+                };
+                let is_file = e.file_type().is_ok_and(|t| t.is_file());
+                let known = if is_file {
+                    files.iter().any(|f| matches(f, &name))
+                } else {
+                    // A subfolder of ours: only files its pattern names.
+                    let pats: Vec<&str> = files
+                        .iter()
+                        .filter_map(|f| f.strip_prefix(&format!("{name}/")))
+                        .collect();
+                    e.file_type().is_ok_and(|t| t.is_dir())
+                        && !pats.is_empty()
+                        && std::fs::read_dir(e.path()).is_ok_and(|rd| {
+                            rd.flatten().all(|s| {
+                                let n = s.file_name().to_string_lossy().to_string();
+                                s.file_type().is_ok_and(|t| t.is_file())
+                                    && pats.iter().any(|p| matches(p, &n))
+                            })
+                        })
+                };
+                if !known {
                     foreign.push(name);
                 }
             }

@@ -193,6 +193,32 @@ impl TimeSeries {
         }
     }
 
+    /// Writes a series kept in memory to a Parquet file at `path`, as
+    /// [`TimeSeries::stream_parquet_to`] would have (`meta` in its key-value
+    /// metadata); an error for a streamed series, which keeps no rows.
+    pub fn write_parquet(&self, path: &Path, meta: &[(&str, String)]) -> Result<()> {
+        if !self.keep {
+            return Err(Error::Other(format!(
+                "{}: the series was streamed, not kept",
+                path.display()
+            )));
+        }
+        let cols: Vec<_> = self
+            .columns
+            .iter()
+            .map(|(n, u)| super::parquet::Column::float(n, u))
+            .collect();
+        let mut p = super::parquet::ParquetSink::create(path, &cols, &[])?;
+        let mut row = vec![0.0; self.columns.len()];
+        for r in 0..self.data.first().map_or(0, Vec::len) {
+            for (x, c) in row.iter_mut().zip(&self.data) {
+                *x = c[r];
+            }
+            p.push(&row);
+        }
+        p.finish(meta)
+    }
+
     /// Flushes a streamed CSV to disk.
     pub fn flush(&mut self) -> Result<()> {
         if let Some((p, w)) = &mut self.sink {

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 
 use super::resume::{check_batch_dir, read_results};
 use super::tables::write_tables;
-use super::{RunResult, Sweep, sweep_err};
+use super::{KeepSeries, RunResult, Sweep, series_path, sweep_err};
 
 /// Merges shard folders into `dir`: the results must come from one sweep (same
 /// hash), no run twice; with `complete`, every run of the sweep must be present.
@@ -80,6 +80,38 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
         text.push('\n');
     }
     std::fs::write(dir.join("results.jsonl"), text).map_err(|e| Error::io(dir, e))?;
+    copy_series(sweep, shards, dir, &results)?;
     write_tables(sweep, dir, &results)?;
     Ok(results)
+}
+
+/// With `keep_series`, copies each result's kept series from the shard that ran
+/// it into `dir` (the same bytes: a merged folder equals a one-machine sweep's).
+fn copy_series(sweep: &Sweep, shards: &[PathBuf], dir: &Path, results: &[RunResult]) -> Result<()> {
+    if sweep.spec.keep_series != Some(KeepSeries::Parquet) {
+        return Ok(());
+    }
+    for r in results {
+        let to = series_path(dir, r.run);
+        let Some(from) = shards
+            .iter()
+            .map(|s| series_path(s, r.run))
+            .find(|p| p.is_file())
+        else {
+            return Err(sweep_err(
+                &sweep.path,
+                "keep_series",
+                format!(
+                    "no shard folder holds run {}'s series ({}), which keep_series asks for",
+                    r.run,
+                    series_path(Path::new(""), r.run).display()
+                ),
+            )
+            .into());
+        };
+        let folder = to.parent().expect("in series/");
+        std::fs::create_dir_all(folder).map_err(|e| Error::io(folder, e))?;
+        std::fs::copy(&from, &to).map_err(|e| Error::io(&to, e))?;
+    }
+    Ok(())
 }

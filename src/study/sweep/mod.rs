@@ -45,7 +45,28 @@ pub struct SweepSpec {
     /// Escape studies only: stop a condition once its escape probability is known
     /// well enough.
     pub stop: Option<StopRule>,
+    /// Keep each run's time series in the sweep folder as
+    /// `series/run-<index>.parquet` (`"parquet"`, the same file a run folder's
+    /// `timeseries.parquet` is), so extremes across seeds can be recomputed;
+    /// absent: none kept. docs/output-formats.md.
+    pub keep_series: Option<KeepSeries>,
 }
+
+/// The format a sweep keeps its runs' series in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum KeepSeries {
+    /// `series/run-<index>.parquet`.
+    Parquet,
+}
+
+/// Where a sweep folder keeps run `index`'s series.
+pub fn series_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join(SERIES_DIR).join(format!("run-{index}.parquet"))
+}
+
+/// The sweep folder's subfolder of kept series.
+pub const SERIES_DIR: &str = "series";
 
 /// The stopping rule of an escape study: seeds run in batches per condition, and
 /// a condition stops once its Wilson 95 % interval is narrower than

@@ -133,6 +133,7 @@ pub const BATCH_FILES: &[&str] = &[
     "escape_study.csv",
     "escape_study.md",
     "*.png",
+    "series/*.parquet",
 ];
 
 /// The tables written from `results.jsonl` at the end of a sweep or study.

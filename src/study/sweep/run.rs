@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 
 use super::resume::previous_results;
 use super::tables::write_tables;
-use super::{RunPlan, RunResult, Shard, Sweep};
+use super::{KeepSeries, RunPlan, RunResult, Shard, Sweep, series_path};
 
 /// Runs a sweep (or one shard of it) into `dir`. With `resume`, runs already in
 /// `dir/results.jsonl` are skipped. Returns the results in run order.
@@ -77,7 +77,7 @@ pub fn run_plans(
             if crate::error::stop_requested() {
                 return Err(Error::Interrupted { time_s: 0.0 });
             }
-            let r = run_one(sweep, plan)?;
+            let r = run_kept(sweep, plan, results_path.parent())?;
             let line = serde_json::to_string(&r).map_err(|e| Error::Other(e.to_string()))? + "\n";
             let mut f = sink.lock().expect("results file lock");
             f.write_all(line.as_bytes())
@@ -103,6 +103,13 @@ pub fn run_plans(
 
 /// Runs one plan and returns its result line.
 pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
+    run_kept(sweep, plan, None)
+}
+
+/// As [`run_one`]; with the sweep folder `dir` and `keep_series` set, the run's
+/// series goes to [`series_path`] first (written under a hidden name and renamed,
+/// so a kill leaves no half file under the real name; `--resume` writes it again).
+fn run_kept(sweep: &Sweep, plan: &RunPlan, dir: Option<&Path>) -> Result<RunResult> {
     let scene = sweep.scene(plan)?;
     let motion = ShipMotion::from_scene(&scene)?;
     let (series, failure) = crate::model::run::run(&scene, &motion);
@@ -111,6 +118,28 @@ pub fn run_one(sweep: &Sweep, plan: &RunPlan) -> Result<RunResult> {
         return Err(e);
     }
     let summary = crate::model::summary::summarize(&scene, &series, "", failure.as_ref());
+    if let (Some(dir), Some(KeepSeries::Parquet)) = (dir, sweep.spec.keep_series) {
+        let path = series_path(dir, plan.index);
+        let folder = path.parent().expect("in series/");
+        std::fs::create_dir_all(folder).map_err(|e| Error::io(folder, e))?;
+        let tmp = folder.join(format!(".run-{}.parquet", plan.index));
+        let mut meta = vec![
+            ("ahcsim_version", summary.ahcsim_version.clone()),
+            ("scene_name", scene.name.clone()),
+            ("sweep_sha256", sweep.sha256.clone()),
+            ("run", plan.index.to_string()),
+            ("seed", scene.sea.seed.to_string()),
+            ("dt_s", format!("{}", scene.simulation.dt_s)),
+            (
+                "output_interval_s",
+                format!("{}", scene.simulation.output_interval_s),
+            ),
+            ("status", summary.status.clone()),
+        ];
+        meta.extend(summary.error.clone().map(|e| ("error", e)));
+        series.write_parquet(&tmp, &meta)?;
+        std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
+    }
     Ok(RunResult {
         run: plan.index,
         sweep_sha256: sweep.sha256.clone(),
