@@ -274,3 +274,99 @@ fn imported_tables_print_as_native_csv_and_orcaflex_takes_frequencies() {
         assert_eq!(by_freq.headings_deg, by_period.headings_deg);
     }
 }
+
+/// Long waves checked against the physics, not against a hand conversion: in
+/// waves long against the ship a free-floating hull follows the surface. The
+/// files `long-wave.4` and `long-wave-orcaflex.csv` hold that limit written in
+/// each program's own convention (T = 100, 200, 400 s, β = 0–315° every 45°,
+/// k = ω²/g, g = 9.80665), from WAMIT's incident wave Re(A·e^{i(ωt − k(x cos β +
+/// y sin β))}), x forward, y port (WAMIT User Manual ch. 3): surge −i·cos β, sway
+/// −i·sin β (the particles' orbit, A·sin θ along the travel), heave 1, roll
+/// ∂η/∂y = −i·k·sin β (port up positive), pitch −∂η/∂x = +i·k·cos β (bow down
+/// positive); WAMIT ×ULEN = 10 m on the rotations, OrcaFlex in deg/m with the lag
+/// −arg. Beam sea from starboard (β = 90°, waves travelling to port): a quarter
+/// period after the crest passes O the crest is to port, so the starboard side is
+/// low in every convention. Read back, ahcsim's ship (x aft, y starboard) must put
+/// a deck point P = (x, y, 0) at the surface η(P) = A·cos(ωt + ε + k(x cos β +
+/// y sin β)) of its own sea (d = (−cos β, −sin β), vessel.rs), and O where the
+/// surface particle goes, A·sin(ωt + ε)·d; a sign wrong in the axes, the phase or
+/// ULEN puts P off by the wave slope times 40 m, 1e-2 m or more.
+#[test]
+fn long_waves_from_wamit_and_orcaflex_move_the_ship_with_the_surface() {
+    let g = 9.80665;
+    let wamit = RaoSet::from_wamit(&fixture("long-wave.4"), 10.0).unwrap();
+    let orca = RaoSet::from_orcaflex(&fixture("long-wave-orcaflex.csv")).unwrap();
+    let omega = 2.0 * std::f64::consts::PI / 200.0;
+    let k = omega * omega / g;
+    let (amp, eps) = (1.3, 0.4);
+    let one = IrregularSea {
+        components: vec![WaveComponent {
+            omega,
+            amplitude: amp,
+            phase: eps,
+        }],
+        d_omega: 0.01,
+    };
+    for (name, set) in [("wamit", &wamit), ("orcaflex", &orca)] {
+        for heading in [0.0f64, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0] {
+            let table = set.at_heading(heading).unwrap();
+            let motion = ShipMotion::from_sea(one.clone(), Some(&table)).unwrap();
+            let (cb, sb) = (heading.to_radians().cos(), heading.to_radians().sin());
+            let mut worst = 0.0f64;
+            for i in 0..40 {
+                let t = i as f64 * 5.0;
+                let st = motion.state(t);
+                let th = omega * t + eps;
+                for (x, y) in [(40.0, 0.0), (-40.0, 0.0), (0.0, 40.0), (0.0, -40.0)] {
+                    let z = st.point(&Vector3::new(x, y, 0.0)).p.z;
+                    let eta = amp * (th + k * (x * cb + y * sb)).cos();
+                    worst = worst.max((z - eta).abs());
+                }
+                let o = st.point(&Vector3::zeros()).p;
+                let orbit = amp * th.sin();
+                worst = worst.max((o.x + orbit * cb).abs());
+                worst = worst.max((o.y + orbit * sb).abs());
+            }
+            // The slope term is A·k·40 m ≈ 5e-3 m; what is left is of order (k·40)².
+            assert!(
+                worst < 1e-4,
+                "{name} at {heading}°: {worst:e} m off the surface"
+            );
+        }
+        // Beam sea from starboard, a quarter period after the crest: starboard low.
+        let table = set.at_heading(90.0).unwrap();
+        let motion = ShipMotion::from_sea(one.clone(), Some(&table)).unwrap();
+        let t = (std::f64::consts::FRAC_PI_2 - eps) / omega;
+        let st = motion.state(t);
+        assert!(
+            st.roll[0] < 0.0,
+            "{name}: roll {} (positive: starboard up)",
+            st.roll[0]
+        );
+        assert!(
+            st.point(&Vector3::new(0.0, 10.0, 0.0)).p.z < -1e-4,
+            "{name}"
+        );
+    }
+}
+
+/// B's velocity and acceleration with all six motions (R = R_z·R_y·R_x and its
+/// exact derivatives) against central differences of its position and velocity
+/// over time, through the known table at 135°: the differences are O(h²).
+#[test]
+fn six_dof_velocity_and_acceleration_of_b_are_the_derivatives_of_its_position() {
+    let native = RaoTable::from_csv(&fixture("native-135.csv")).unwrap();
+    let motion = ShipMotion::from_sea(sea(), Some(&native)).unwrap();
+    let b = paper_b();
+    let h = 1e-4;
+    let at = |t: f64| motion.state(t).point(&b);
+    let mut worst = 0.0f64;
+    for i in 0..60 {
+        let t = 0.37 + i as f64;
+        let (lo, mid, hi) = (at(t - h), at(t), at(t + h));
+        worst = worst.max(((hi.p - lo.p) / (2.0 * h) - mid.v).norm());
+        worst = worst.max(((hi.v - lo.v) / (2.0 * h) - mid.a).norm());
+        assert!(motion.state(t).yaw[0] != 0.0);
+    }
+    assert!(worst < 1e-6, "{worst:e}");
+}
