@@ -246,3 +246,29 @@ impl Drop for RunDir {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::check_out_dir;
+
+    /// A subfolder pattern (`series/*.parquet`) admits that subfolder holding only
+    /// such files, and nothing else: another file in it, or another subfolder,
+    /// makes the folder foreign.
+    #[test]
+    fn a_subfolder_pattern_admits_only_its_files() {
+        let files = &["results.jsonl", "series/*.parquet"];
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("sweep");
+        std::fs::create_dir_all(dir.join("series")).unwrap();
+        std::fs::write(dir.join("results.jsonl"), "").unwrap();
+        std::fs::write(dir.join("series/run-0.parquet"), "").unwrap();
+        assert_eq!(check_out_dir(&dir, files), Ok(()));
+        std::fs::write(dir.join("series/notes.txt"), "").unwrap();
+        assert!(check_out_dir(&dir, files).unwrap_err().contains("series"));
+        std::fs::remove_file(dir.join("series/notes.txt")).unwrap();
+        std::fs::create_dir(dir.join("other")).unwrap();
+        assert!(check_out_dir(&dir, files).unwrap_err().contains("other"));
+        std::fs::remove_dir(dir.join("other")).unwrap();
+        assert!(check_out_dir(&dir, &["results.jsonl"]).is_err());
+    }
+}
