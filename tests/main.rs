@@ -11,6 +11,7 @@ mod control;
 mod flexible;
 mod galpha;
 mod line_cases;
+mod memory;
 mod paper_trends;
 mod plots;
 mod properties;

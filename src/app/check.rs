@@ -13,6 +13,12 @@ pub fn check(path: &Path) -> Result<Scene> {
         InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
     })?;
     let text = crate::text::utf8_text(bytes, path, "a scene is TOML text")?;
+    check_text(&text, path)
+}
+
+/// As [`check`], for scene text that `path` names in errors (the base of its
+/// relative paths; the file itself need not exist).
+pub fn check_text(text: &str, path: &Path) -> Result<Scene> {
     let first = text
         .lines()
         .map(str::trim)
@@ -27,7 +33,7 @@ pub fn check(path: &Path) -> Result<Scene> {
         )
         .into());
     }
-    if file_kind(&text) == FileKind::Sweep {
+    if file_kind(text) == FileKind::Sweep {
         return Err(InputErrors::single(
             path,
             "(file)",
@@ -36,9 +42,9 @@ pub fn check(path: &Path) -> Result<Scene> {
         )
         .into());
     }
-    let scene = Scene::from_toml_str(&text, path)?;
+    let scene = Scene::from_toml_str(text, path)?;
     // Statics, geometry, capacities, and the records and RAO tables read whole.
-    crate::model::preflight::check(&scene, path, &text)?;
+    crate::model::preflight::check(&scene, path, text)?;
     Ok(scene)
 }
 

@@ -2,12 +2,14 @@
 //! options and returns a report or an [`Error`](crate::Error) with its exit code.
 
 mod check;
+mod memory;
 mod record;
 pub mod reference;
 mod replay;
 mod run;
 
-pub use check::{check, check_file};
+pub use check::{check, check_file, check_text};
+pub use memory::{MemoryRun, run_chunked, run_in_memory};
 pub use record::{RecordParams, search_seed, write_record};
 pub use replay::{RERUN_VERSION, rao_csv, replay};
 pub use run::{RunReport, run, run_scene, run_scene_with, run_with};

@@ -28,7 +28,30 @@ pub fn simulate(
     progress: bool,
 ) -> (TimeSeries, Option<Error>) {
     let shape = super::lower::run_shape(scene);
-    let mut series = TimeSeries::new(&shape.columns);
+    simulate_observed(
+        scene,
+        motion,
+        TimeSeries::new(&shape.columns),
+        rec,
+        csv,
+        progress,
+        &mut [],
+    )
+}
+
+/// As [`simulate`], into `series` (made with the run's columns, e.g. told to
+/// discard its rows), with `extra` observers after the series. With extra
+/// observers, the event log runs as with a recorder (its events go to them).
+pub fn simulate_observed(
+    scene: &Scene,
+    motion: &ShipMotion,
+    mut series: TimeSeries,
+    rec: Option<&mut Recorder>,
+    csv: Option<&Path>,
+    progress: bool,
+    extra: &mut [&mut dyn Observer],
+) -> (TimeSeries, Option<Error>) {
+    let shape = super::lower::run_shape(scene);
     let w = scene.analysis_window();
     series.capture_window(w.start_s, w.end_s, super::summary::LIFT_QUANTITIES);
     if let Some(p) = csv
@@ -45,8 +68,7 @@ pub fn simulate(
             }
         }
     };
-    let mut log = rec
-        .is_some()
+    let mut log = (rec.is_some() || !extra.is_empty())
         .then(|| EventLog::new(&shape.columns, shape.load_submerged_weight_n))
         .flatten();
     let mut out = SeriesObserver {
@@ -64,6 +86,9 @@ pub fn simulate(
     }
     if let Some(l) = &mut log {
         observers.push(l);
+    }
+    for o in extra.iter_mut() {
+        observers.push(&mut **o);
     }
     let err = run_steps(sim.as_mut(), shape.steps, &mut observers);
     if let Some(b) = bar {

@@ -168,6 +168,13 @@ impl TimeSeries {
         Ok(())
     }
 
+    /// From now on, keeps no rows (only the statistics, the window and the
+    /// slack figures); for a caller that takes the rows as they come. Call
+    /// before the first row.
+    pub fn discard_rows(&mut self) {
+        self.keep = false;
+    }
+
     /// Flushes a streamed CSV to disk.
     pub fn flush(&mut self) -> Result<()> {
         if let Some((p, w)) = &mut self.sink {

@@ -1,0 +1,365 @@
+"""ahcsim from Python: load and edit scenes, run them, get numpy arrays.
+
+The simulator itself is the Rust crate (the ``ahcsim`` command runs the same code);
+this package calls it in process, with the GIL released while Rust runs.
+
+>>> import ahcsim
+>>> r = ahcsim.run("scenes/paper/table2-level3-rigid.toml")
+>>> r.series["rope_tension_n"].max()          # doctest: +SKIP
+>>> r.summary["analysis"]                      # summary.json as a dict
+
+Conventions: SI units, the unit in each column's name (``rope_tension_n`` in N,
+``time_s`` in s) and in :attr:`Result.units`; columns and summary are exactly
+those of ``ahcsim run``'s ``timeseries.csv`` and ``summary.json`` (the same bits).
+See docs/python.md.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import os
+import tomllib
+from pathlib import Path
+from typing import Any, Iterable, Iterator, Mapping
+
+import numpy as np
+
+from . import _ahcsim
+
+__version__ = _ahcsim.__version__
+
+__all__ = [
+    "Scene",
+    "SceneError",
+    "SimulationError",
+    "Result",
+    "Stream",
+    "run",
+    "run_many",
+    "stream",
+    "check",
+]
+
+
+class SceneError(ValueError):
+    """Bad scene input: what ``ahcsim check`` reports (exit code 2 on the command line).
+
+    ``field`` is the dotted path of the field (``rope.length_m``), ``file`` the scene
+    file (or ``<dict>`` under the working folder for a scene built from a dict),
+    ``problem`` what is wrong, ``line``/``column`` where in the file (None for a scene
+    changed since it was read); these are the first error's. ``errors`` holds every
+    error found, one SceneError each, in file order (the command's lines).
+    """
+
+    def __init__(self, errors: list[dict[str, Any]]):
+        first = errors[0]
+        self.field: str = first["field"]
+        self.file: str = first["file"]
+        self.problem: str = first["problem"]
+        self.line: int | None = first.get("line")
+        self.column: int | None = first.get("column")
+        super().__init__("\n".join(e["message"] for e in errors))
+        self.errors: list[SceneError] = (
+            [self] if len(errors) == 1 else [SceneError([e]) for e in errors]
+        )
+
+
+class SimulationError(RuntimeError):
+    """A run that stopped early (numerically unstable, a model limit): the message
+    says where and why; ``result`` holds what it ran (``summary["status"]`` is
+    ``"incomplete"``), as ``ahcsim run`` keeps a partial run folder (exit code 3)."""
+
+    def __init__(self, message: str, result: "Result", exit_code: int):
+        super().__init__(message)
+        self.result = result
+        self.exit_code = exit_code
+
+
+def _columns(raw: list[bytearray]) -> list[np.ndarray]:
+    return [np.frombuffer(b, dtype=np.float64) for b in raw]
+
+
+class Result:
+    """A finished run.
+
+    ``series``: column name → numpy float64 array, the columns of timeseries.csv in
+    their order; ``columns``/``units``: names and units in that order; ``summary``:
+    summary.json as a dict; ``events``: the run's events (slack, re-tension, DNV
+    criterion, sheave escapes, the error that stopped it) as dicts with ``time_s``,
+    ``level`` and ``text``.
+    """
+
+    def __init__(self, raw: dict[str, Any], series: dict[str, np.ndarray] | None = None):
+        self.columns: list[str] = list(raw["columns"])
+        self.units: dict[str, str] = dict(zip(raw["columns"], raw["units"]))
+        if series is None:
+            series = dict(zip(self.columns, _columns(raw["data"])))
+        self.series: dict[str, np.ndarray] = series
+        self.summary: dict[str, Any] = json.loads(raw["summary_json"])
+        self.events: list[dict[str, Any]] = list(raw["events"])
+        self._summary_json: str = raw["summary_json"]
+
+    @property
+    def complete(self) -> bool:
+        """Whether the run went to its end (``summary["status"]`` is not "incomplete")."""
+        return self.summary["status"] != "incomplete"
+
+    def summary_json(self) -> str:
+        """summary.json's text, as ``ahcsim run`` writes it."""
+        return self._summary_json + "\n"
+
+    def to_dataframe(self):
+        """The series as a pandas DataFrame (one column per series, in order).
+
+        Needs pandas (``pip install pandas``); the units are in ``df.attrs["units"]``.
+        """
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "Result.to_dataframe needs pandas: pip install pandas "
+                "(Result.series has the same columns as numpy arrays)"
+            ) from e
+        df = pd.DataFrame({c: self.series[c] for c in self.columns})
+        df.attrs["units"] = dict(self.units)
+        return df
+
+    def __repr__(self) -> str:
+        n = len(self.series[self.columns[0]]) if self.columns else 0
+        return (
+            f"<ahcsim.Result {self.summary['scene_name']!r}: {n} rows, "
+            f"{len(self.columns)} columns, {self.summary['status']}>"
+        )
+
+
+_DICT_FILE = "<dict>"
+
+
+class Scene:
+    """A scene: the content of a scene TOML file as a nested dict, with the file it
+    came from (which names it in errors and is the base of its relative paths, such
+    as ``sea.record``).
+
+    ``Scene.load(path)``, ``Scene.from_dict(d)``, ``scene.to_dict()``;
+    ``scene["rope.length_m"] = 2000.0`` or ``scene.set("rope.length_m", 2000.0)``;
+    ``scene.validate()`` raises :class:`SceneError` as ``ahcsim check`` would.
+    """
+
+    def __init__(self, data: Mapping[str, Any], path: str | os.PathLike[str] | None = None):
+        self._data: dict[str, Any] = copy.deepcopy(dict(data))
+        self.path: Path = Path(path) if path is not None else Path.cwd() / _DICT_FILE
+        # The file's own text while the scene is unchanged: errors then carry its
+        # lines, and the run reads exactly what the command line would.
+        self._text: str | None = None
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> "Scene":
+        """Reads a scene file (TOML). Syntax errors raise :class:`SceneError`; call
+        :meth:`validate` for the full check."""
+        p = Path(path)
+        try:
+            text = p.read_bytes().decode("utf-8")
+            data = tomllib.loads(text)
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+            # The command's own reading, for its message.
+            errors = _ahcsim.check_path(str(p))
+            if errors:
+                raise SceneError(errors) from None
+            raise
+        s = cls(data, p)
+        s._text = text
+        return s
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], base_dir: str | os.PathLike[str] | None = None) -> "Scene":
+        """A scene from a dict shaped as the TOML file (sections as nested dicts).
+        Relative paths in it are taken from ``base_dir`` (default: the working folder)."""
+        base = Path(base_dir) if base_dir is not None else Path.cwd()
+        return cls(data, base / _DICT_FILE)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A deep copy of the scene as a dict (``Scene.from_dict(s.to_dict())`` is ``s``)."""
+        return copy.deepcopy(self._data)
+
+    def copy(self) -> "Scene":
+        """An independent copy (same file, same content)."""
+        s = Scene(self._data, self.path)
+        s._text = self._text
+        return s
+
+    @staticmethod
+    def _split(path: str) -> list[str | int]:
+        if not path:
+            raise KeyError("empty field path")
+        return [int(k) if k.isdigit() else k for k in path.split(".")]
+
+    def get(self, path: str, default: Any = None) -> Any:
+        """The value at a dotted path (``"rope.length_m"``), or ``default``."""
+        try:
+            return self[path]
+        except (KeyError, IndexError, TypeError):
+            return default
+
+    def __getitem__(self, path: str) -> Any:
+        node: Any = self._data
+        for k in self._split(path):
+            node = node[k]
+        return copy.deepcopy(node)
+
+    def set(self, path: str, value: Any) -> "Scene":
+        """Sets the value at a dotted path, making the sections on the way; returns
+        the scene (for chaining). Not checked until :meth:`validate` or a run."""
+        keys = self._split(path)
+        node: Any = self._data
+        for k in keys[:-1]:
+            if isinstance(node, dict):
+                node = node.setdefault(k, {})
+            else:
+                node = node[k]
+        node[keys[-1]] = copy.deepcopy(value)
+        self._text = None
+        return self
+
+    __setitem__ = set
+
+    def __delitem__(self, path: str) -> None:
+        keys = self._split(path)
+        node: Any = self._data
+        for k in keys[:-1]:
+            node = node[k]
+        del node[keys[-1]]
+        self._text = None
+
+    def to_toml(self) -> str:
+        """The scene as TOML text (the file's own text while unchanged)."""
+        if self._text is not None:
+            return self._text
+        try:
+            return _ahcsim.json_to_toml(json.dumps(self._data, allow_nan=True))
+        except ValueError as e:
+            raise SceneError(
+                [{"file": str(self.path), "field": "(scene)", "problem": str(e),
+                  "message": f"{self.path}: the scene has no TOML form: {e}"}]
+            ) from None
+
+    def validate(self) -> "Scene":
+        """Checks the scene as ``ahcsim check`` does (fields, statics, geometry, the
+        records it reads); raises :class:`SceneError` with every problem found."""
+        errors = _ahcsim.check(self.to_toml(), str(self.path))
+        if errors:
+            raise SceneError(_without_lines(errors) if self._text is None else errors)
+        return self
+
+    def __repr__(self) -> str:
+        return f"<ahcsim.Scene {self._data.get('name', '?')!r} ({self.path})>"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scene) and self._data == other._data and self.path == other.path
+
+
+def _without_lines(errors: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    # Lines of generated text would point nowhere the user can see.
+    out = []
+    for e in errors:
+        e = dict(e, line=None, column=None)
+        e["message"] = f"{e['file']}: {e['field']}: {e['problem']}"
+        out.append(e)
+    return out
+
+
+SceneLike = Scene | str | os.PathLike | Mapping[str, Any]
+
+
+def _scene(s: SceneLike) -> Scene:
+    if isinstance(s, Scene):
+        return s
+    if isinstance(s, Mapping):
+        return Scene.from_dict(s)
+    if isinstance(s, (str, os.PathLike)):
+        return Scene.load(s)
+    raise TypeError(f"a scene is an ahcsim.Scene, a path or a dict, not {type(s).__name__}")
+
+
+def _args(s: SceneLike) -> tuple[str, str]:
+    sc = _scene(s)
+    return sc.to_toml(), str(sc.path)
+
+
+def _finish(raw: dict[str, Any], changed: bool, series: dict[str, np.ndarray] | None = None) -> Result:
+    if "input_errors" in raw:
+        errs = raw["input_errors"]
+        raise SceneError(_without_lines(errs) if changed else errs)
+    if "error" in raw:
+        raise OSError(raw["error"])
+    result = Result(raw, series)
+    if raw["failure"] is not None:
+        f = raw["failure"]
+        raise SimulationError(f["message"], result, f["exit_code"])
+    return result
+
+
+def check(scene: SceneLike) -> Scene:
+    """The scene, validated (see :meth:`Scene.validate`)."""
+    return _scene(scene).validate()
+
+
+def run(scene: SceneLike) -> Result:
+    """Runs a scene (an :class:`Scene`, a path to a scene file, or a dict) in
+    memory, as ``ahcsim run`` would, writing no file.
+
+    Raises :class:`SceneError` on bad input and :class:`SimulationError` (with the
+    partial result) when the run stops early.
+    """
+    sc = _scene(scene)
+    return _finish(_ahcsim.run(sc.to_toml(), str(sc.path)), sc._text is None)
+
+
+def run_many(scenes: Iterable[SceneLike], workers: int | None = None) -> list[Result | Exception]:
+    """Runs scenes in parallel (``workers`` threads, default one per core), the GIL
+    released; returns their results in input order. A scene that fails gives its
+    exception (:class:`SceneError`, :class:`SimulationError`) in its place rather
+    than stopping the others."""
+    scs = [_scene(s) for s in scenes]
+    raws = _ahcsim.run_many([(s.to_toml(), str(s.path)) for s in scs], workers)
+    out: list[Result | Exception] = []
+    for s, raw in zip(scs, raws):
+        try:
+            out.append(_finish(raw, s._text is None))
+        except (SceneError, SimulationError, OSError) as e:
+            out.append(e)
+    return out
+
+
+class Stream:
+    """A run read in chunks of rows: iterate it for dicts (column name → numpy
+    array of at most ``chunk_rows`` rows); after the last one, :attr:`result` holds
+    the summary and events (its ``series`` empty). The run goes on a thread of its
+    own, at most two chunks ahead of the reader, so memory stays flat."""
+
+    def __init__(self, scene: SceneLike, chunk_rows: int = 10_000):
+        sc = _scene(scene)
+        self._changed = sc._text is None
+        self._it = _ahcsim.Stream(sc.to_toml(), str(sc.path), int(chunk_rows))
+        self.result: Result | None = None
+        self.columns: list[str] = list(self._it.columns)
+
+    def __iter__(self) -> Iterator[dict[str, np.ndarray]]:
+        return self
+
+    def __next__(self) -> dict[str, np.ndarray]:
+        if self.result is not None:
+            raise StopIteration
+        item = next(self._it)
+        if item is None:
+            raise StopIteration
+        if isinstance(item, dict):
+            empty = {c: np.empty(0) for c in item.get("columns", [])}
+            self.result = _finish(item, self._changed, empty)
+            raise StopIteration
+        return dict(zip(self.columns, _columns(item)))
+
+
+def stream(scene: SceneLike, chunk_rows: int = 10_000) -> Stream:
+    """Runs a scene, its rows in chunks (see :class:`Stream`)."""
+    return Stream(scene, chunk_rows)
