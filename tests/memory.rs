@@ -104,3 +104,32 @@ fn memory_run_reports_the_slack_events() {
     );
     assert!(mem.events.windows(2).all(|w| w[0].time_s <= w[1].time_s));
 }
+
+#[test]
+fn stepper_gives_the_run_s_rows() {
+    // A run stepped by its caller (model::stepper, the Python package's
+    // Simulation) to each output instant: the rows of the whole run, bit for bit.
+    for scene in [
+        cut("scenes/paper/table2-level3-rigid.toml", 10.0),
+        cut("scenes/bare/line-1000m-heave-direct.toml", 6.0),
+    ] {
+        let mem = run_in_memory(&scene).unwrap();
+        let mut st = ahcsim::model::stepper::Stepper::new(&scene).unwrap();
+        assert_eq!(st.columns().len(), mem.columns.len());
+        let times = &mem.data[0];
+        for (k, &t) in times.iter().enumerate() {
+            st.advance_to(t).unwrap();
+            assert_eq!(st.time(), t);
+            let row = st.row();
+            for (c, col) in mem.data.iter().enumerate() {
+                assert_eq!(
+                    row[c].to_bits(),
+                    col[k].to_bits(),
+                    "{} at {t} s",
+                    mem.columns[c].0
+                );
+            }
+        }
+        assert_eq!(st.end_s(), *times.last().unwrap());
+    }
+}

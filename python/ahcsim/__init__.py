@@ -35,6 +35,7 @@ __all__ = [
     "SimulationError",
     "Result",
     "Stream",
+    "Simulation",
     "run",
     "run_many",
     "stream",
@@ -363,3 +364,62 @@ class Stream:
 def stream(scene: SceneLike, chunk_rows: int = 10_000) -> Stream:
     """Runs a scene, its rows in chunks (see :class:`Stream`)."""
     return Stream(scene, chunk_rows)
+
+
+class Simulation:
+    """A run stepped from Python: ``advance_to(t)`` steps it to the step nearest
+    ``t`` (s), ``state()`` is the row ``timeseries.csv`` would have now (column →
+    float), ``time`` the simulated time (s). The steps and rows are the run's:
+    stepping to each output instant gives :func:`run`'s series, bit for bit.
+    Stepping holds the GIL (the rapier world does not move between threads).
+    """
+
+    def __init__(self, scene: SceneLike):
+        sc = _scene(scene)
+        out = _ahcsim.Simulation.open(sc.to_toml(), str(sc.path))
+        if isinstance(out, dict):
+            _finish(out, sc._text is None)
+        self._sim = out
+        self.columns: list[str] = list(out.columns)
+        self.units: dict[str, str] = dict(zip(out.columns, out.units))
+
+    @property
+    def time(self) -> float:
+        """Simulated time (s)."""
+        return self._sim.time
+
+    @property
+    def dt_s(self) -> float:
+        """The time step (s)."""
+        return self._sim.dt_s
+
+    @property
+    def end_s(self) -> float:
+        """The scene's duration (s); stepping past it is allowed."""
+        return self._sim.end_s
+
+    @property
+    def stopped(self) -> bool:
+        """Whether a stopping rule (an escape with ``on_escape = "stop"``) ended the run."""
+        return self._sim.stopped
+
+    def advance_to(self, t_s: float) -> "Simulation":
+        """Steps to the step nearest ``t_s`` (nothing if it is not ahead). A step that
+        fails raises :class:`SimulationError` (``result`` None); the state stays where
+        it failed."""
+        try:
+            self._sim.advance_to(float(t_s))
+        except RuntimeError as e:
+            raise SimulationError(str(e), None, 3) from None  # type: ignore[arg-type]
+        return self
+
+    def row(self) -> np.ndarray:
+        """The state now as an array, in :attr:`columns` order."""
+        return np.array(self._sim.row(), dtype=np.float64)
+
+    def state(self) -> dict[str, float]:
+        """The state now: column name → value (a row of timeseries.csv)."""
+        return dict(zip(self.columns, self._sim.row()))
+
+    def __repr__(self) -> str:
+        return f"<ahcsim.Simulation t = {self.time:g} s of {self.end_s:g} s>"

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict, PyList};
 
 use ahcsim::app::{MemoryRun, check_text, run_chunked, run_in_memory};
+use ahcsim::model::stepper::Stepper;
 use ahcsim::{Error, InputErrors};
 
 /// What a check or a run gave, before it is turned into Python objects.
@@ -275,6 +276,72 @@ impl Stream {
     }
 }
 
+/// A run stepped from Python (`ahcsim.Simulation`): it holds the simulation
+/// and steps it while the GIL is held (the rig is not `Send`).
+#[pyclass(module = "ahcsim._ahcsim", unsendable)]
+struct Simulation {
+    inner: Stepper,
+}
+
+#[pymethods]
+impl Simulation {
+    /// The run of scene text at t = 0, or the dict `run` gives for bad input.
+    #[staticmethod]
+    fn open<'py>(py: Python<'py>, text: String, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+        match check_text(&text, &path).and_then(|s| Ok(Stepper::new(&s)?)) {
+            Ok(inner) => Ok(Bound::new(py, Simulation { inner })?.into_any()),
+            Err(e) => Ok(to_py(py, outcome(Err(e)))?.into_any()),
+        }
+    }
+
+    /// Steps to the step nearest `t_s`; a RuntimeError says why a step failed.
+    fn advance_to(&mut self, t_s: f64) -> PyResult<()> {
+        self.inner
+            .advance_to(t_s)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// The state now: the values of a timeseries.csv row, in column order.
+    fn row(&self) -> Vec<f64> {
+        self.inner.row()
+    }
+
+    #[getter]
+    fn columns(&self) -> Vec<&'static str> {
+        self.inner.columns().iter().map(|(n, _)| *n).collect()
+    }
+
+    #[getter]
+    fn units(&self) -> Vec<&'static str> {
+        self.inner.columns().iter().map(|(_, u)| *u).collect()
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.inner.steps()
+    }
+
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        self.inner.dt_s()
+    }
+
+    #[getter]
+    fn end_s(&self) -> f64 {
+        self.inner.end_s()
+    }
+
+    #[getter]
+    fn stopped(&self) -> bool {
+        self.inner.stopped()
+    }
+}
+
 /// TOML text of a scene given as JSON (a dict from Python's `json.dumps`):
 /// integers stay integers, floats floats; null has no TOML form.
 #[pyfunction]
@@ -293,6 +360,7 @@ fn _ahcsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_many, m)?)?;
     m.add_function(wrap_pyfunction!(json_to_toml, m)?)?;
     m.add_class::<Stream>()?;
+    m.add_class::<Simulation>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -204,3 +204,26 @@ def test_example_reproduces_table2():
     r = subprocess.run([sys.executable, str(ROOT / "examples/table2.py")], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "| ahcsim, level3 | -0.80 to +0.70 | -1.38 to +1.39 | -2.8 to +3.1 | +29.6 to +83.0 |" in r.stdout
+
+
+@pytest.mark.parametrize("scene,duration", [(TABLE2, 20.0), (BARE, 10.0)])
+def test_stepping_gives_the_run_s_rows(scene, duration):
+    s = ahcsim.Scene.load(scene).set("simulation.duration_s", duration)
+    whole = ahcsim.run(s)
+    sim = ahcsim.Simulation(s)
+    assert sim.columns == whole.columns and sim.time == 0.0
+    t = whole.series["time_s"]
+    for k in range(len(t)):
+        sim.advance_to(t[k])
+        assert sim.time == t[k]
+        row = sim.row()
+        ref = np.array([whole.series[c][k] for c in whole.columns])
+        assert np.array_equal(row.view(np.uint64), ref.view(np.uint64)), (k, t[k])
+    st = sim.state()
+    assert st["time_s"] == t[-1] and st["rope_tension_n"] == whole.series["rope_tension_n"][-1]
+    sim.advance_to(0.0)  # not ahead: nothing
+    assert sim.time == t[-1]
+    bad = ahcsim.Scene.load(scene).set("simulation.dt_s", -1.0)
+    with pytest.raises(ahcsim.SceneError) as e:
+        ahcsim.Simulation(bad)
+    assert e.value.field == "simulation.dt_s"

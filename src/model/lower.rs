@@ -2,6 +2,7 @@
 //! built from: below `input`, nothing reads a [`Scene`].
 
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::env::hydro::{LoadHydro, RopeDrag, Water};
 use crate::env::rao::{HullParticulars, RaoTable};
@@ -254,11 +255,11 @@ pub fn sheave_station(scene: &Scene, c: &Contact) -> SheaveStationSpec {
     }
 }
 
-impl<'a> FlexibleSim<'a> {
+impl FlexibleSim {
     /// Builds the run of a validated scene. `motion` drives the ship (ignored for
-    /// a bare line).
-    pub fn from_scene(scene: &Scene, motion: &'a ShipMotion) -> Result<Self, Error> {
-        FlexibleSim::new(flexible(scene)?, motion)
+    /// a bare line); the run holds a copy.
+    pub fn from_scene(scene: &Scene, motion: &ShipMotion) -> Result<Self, Error> {
+        FlexibleSim::new(flexible(scene)?, Arc::new(motion.clone()))
     }
 }
 

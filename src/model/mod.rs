@@ -13,6 +13,7 @@ pub mod resolved;
 pub mod rigid;
 pub mod run;
 pub mod sim;
+pub mod stepper;
 pub mod summary;
 
 pub use isolated_sheave::IsolatedSheave;

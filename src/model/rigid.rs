@@ -15,6 +15,8 @@
 
 use nalgebra::Vector3;
 
+use std::sync::Arc;
+
 use crate::env::vessel::{PointKinematics, ShipMotion, ShipState};
 use crate::error::Error;
 use crate::model::sim::Simulation;
@@ -71,16 +73,16 @@ pub struct RigidSample {
     pub tension_n: f64,
 }
 
-/// The rigid model bound to a ship motion.
-pub struct RigidModel<'a> {
+/// The rigid model bound to a ship motion (shared, so the model owns its run).
+pub struct RigidModel {
     p: RigidParams,
-    motion: &'a ShipMotion,
+    motion: Arc<ShipMotion>,
     zb0: f64,
 }
 
-impl<'a> RigidModel<'a> {
+impl RigidModel {
     /// Binds parameters to a motion.
-    pub fn new(p: RigidParams, motion: &'a ShipMotion) -> Self {
+    pub fn new(p: RigidParams, motion: Arc<ShipMotion>) -> Self {
         // B's height with the ship at rest: the reference for heave, payout and the
         // load's static position.
         let zb0 = p.b_local.z;
@@ -191,8 +193,8 @@ pub const COLUMNS: &[(&str, &str)] = &[
 ];
 
 /// The rigid model being stepped by RK4.
-pub struct RigidSim<'a> {
-    model: RigidModel<'a>,
+pub struct RigidSim {
+    model: RigidModel,
     /// Swing angle β and its rate (rad, rad/s).
     y: [f64; 2],
     /// Steps taken.
@@ -204,9 +206,9 @@ pub struct RigidSim<'a> {
     zb0: f64,
 }
 
-impl<'a> RigidSim<'a> {
+impl RigidSim {
     /// The run of `p`, the ship moved by `motion`.
-    pub fn new(p: RigidParams, motion: &'a ShipMotion) -> Self {
+    pub fn new(p: RigidParams, motion: Arc<ShipMotion>) -> Self {
         let (dt, swing) = (p.dt_s, p.initial_swing_rad);
         let model = RigidModel::new(p, motion);
         RigidSim {
@@ -229,7 +231,7 @@ impl<'a> RigidSim<'a> {
     }
 }
 
-impl Simulation for RigidSim<'_> {
+impl Simulation for RigidSim {
     fn columns(&self) -> &[(&'static str, &'static str)] {
         COLUMNS
     }
@@ -294,7 +296,7 @@ impl Simulation for RigidSim<'_> {
     }
 }
 
-impl Drawable for RigidSim<'_> {
+impl Drawable for RigidSim {
     fn draw(&self, r: &mut Recorder, row: &[f64]) {
         let t = Simulation::time(self);
         let (s, ship, bk) = self.now();

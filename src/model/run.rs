@@ -3,6 +3,7 @@
 
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::Arc;
 
 use super::flexible::FlexibleSim;
 use super::rigid::RigidSim;
@@ -59,14 +60,9 @@ pub fn simulate_observed(
     {
         return (series, Some(e));
     }
-    let mut sim: Box<dyn Simulation + '_> = match scene.model {
-        Model::Rigid => Box::new(RigidSim::new(super::lower::rigid(scene), motion)),
-        Model::Flexible => {
-            match super::lower::flexible(scene).and_then(|s| FlexibleSim::new(s, motion)) {
-                Ok(sim) => Box::new(sim),
-                Err(e) => return (series, Some(e)),
-            }
-        }
+    let mut sim = match build(scene, Arc::new(motion.clone())) {
+        Ok(sim) => sim,
+        Err(e) => return (series, Some(e)),
     };
     let mut log = (rec.is_some() || !extra.is_empty())
         .then(|| EventLog::new(&shape.columns, shape.load_submerged_weight_n))
@@ -95,6 +91,15 @@ pub fn simulate_observed(
         b.bar.finish_and_clear();
     }
     (series, err)
+}
+
+/// The simulation of a validated scene with the model it names, at t = 0, the
+/// ship moved by `motion` (the simulation holds it).
+pub fn build(scene: &Scene, motion: Arc<ShipMotion>) -> Result<Box<dyn Simulation>, Error> {
+    Ok(match scene.model {
+        Model::Rigid => Box::new(RigidSim::new(super::lower::rigid(scene), motion)),
+        Model::Flexible => Box::new(FlexibleSim::new(super::lower::flexible(scene)?, motion)?),
+    })
 }
 
 /// A progress bar over a run's steps, moved on the output rows (so it asks

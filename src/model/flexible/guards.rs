@@ -37,7 +37,7 @@ pub(super) fn solve_failed(
     }
 }
 
-impl FlexibleSim<'_> {
+impl FlexibleSim {
     /// The solver that moves the rope in this run, as the diagnostics name it.
     pub(super) fn solver_name(&self) -> &'static str {
         self.solver.name()

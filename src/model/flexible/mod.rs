@@ -10,6 +10,8 @@ use rapier3d_f64::math::Vector as V3;
 
 use crate::control::Controller;
 use crate::env::vessel::MotionStepper;
+use std::sync::Arc;
+
 use crate::env::vessel::ShipMotion;
 use crate::error::Error;
 use crate::rig::LineSolver;
@@ -53,14 +55,14 @@ pub const COLUMNS: &[(&str, &str)] = &[
 ];
 
 /// A flexible-rope run in progress.
-pub struct FlexibleSim<'a> {
+pub struct FlexibleSim {
     /// What does not change over the run.
     p: RunParams,
     /// The rapier rig.
     pub rig: Rig,
     /// What steps the rope's bodies.
     solver: Box<dyn RopeSolver>,
-    top: TopDrive<'a>,
+    top: TopDrive,
     /// The AHC controller.
     pub controller: Controller,
     /// The rope–sheave contact model, when the scene has `[contact]`.
@@ -137,10 +139,10 @@ const RELAX_S: f64 = 0.2;
 /// The longest step of that relaxation (s): the bundled scenes' dt.
 const RELAX_STEP_S: f64 = 0.002;
 
-impl<'a> FlexibleSim<'a> {
+impl FlexibleSim {
     /// Builds the run of `spec`. `motion` drives the ship (ignored for a bare
     /// line).
-    pub fn new(spec: FlexibleSpec, motion: &'a ShipMotion) -> Result<Self, Error> {
+    pub fn new(spec: FlexibleSpec, motion: Arc<ShipMotion>) -> Result<Self, Error> {
         let FlexibleSpec {
             dt_s,
             top,

@@ -10,7 +10,7 @@ use crate::model::sim::Simulation;
 use crate::observe::recorder::Recorder;
 use crate::observe::{Drawable, Event};
 
-impl Simulation for FlexibleSim<'_> {
+impl Simulation for FlexibleSim {
     fn columns(&self) -> &[(&'static str, &'static str)] {
         FlexibleSim::columns(self)
     }
@@ -99,7 +99,7 @@ impl Simulation for FlexibleSim<'_> {
     }
 }
 
-impl Drawable for FlexibleSim<'_> {
+impl Drawable for FlexibleSim {
     /// Logs the current frame: ship, rope, load and the scalar series.
     fn draw(&self, r: &mut Recorder, row: &[f64]) {
         let t = self.time();

@@ -1,13 +1,15 @@
 //! Where the top of the rope is driven from: the ship's point B, a bare line's
 //! sinusoid or record, or nothing.
 
+use std::sync::Arc;
+
 use crate::env::sea::MotionRecord;
 use crate::env::vessel::{MotionStepper, ShipMotion, ShipState};
 
 /// Where the top of the rope is driven from.
-pub(super) enum TopDrive<'a> {
+pub(super) enum TopDrive {
     Ship {
-        motion: &'a ShipMotion,
+        motion: Arc<ShipMotion>,
         b_local: nalgebra::Vector3<f64>,
         stepper: MotionStepper,
     },
@@ -38,7 +40,7 @@ fn heaving(z: f64, zd: f64) -> ShipState {
     }
 }
 
-impl TopDrive<'_> {
+impl TopDrive {
     pub(super) fn at(&mut self, t: f64, top_z: f64) -> TopState {
         match self {
             TopDrive::Ship {

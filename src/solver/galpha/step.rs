@@ -384,14 +384,12 @@ mod tests {
 
     /// The solve of the bundled heaving line's rig, its bodies kicked across
     /// and along (the same in every call).
-    fn kicked_line() -> (FlexibleSim<'static>, GenAlphaLine) {
+    fn kicked_line() -> (FlexibleSim, GenAlphaLine) {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut scene =
             Scene::load(&root.join("scenes/bare/line-1000m-heave-direct.toml")).unwrap();
         scene.simulation.line_solver = LineSolver::GeneralizedAlpha;
-        let scene: &'static Scene = Box::leak(Box::new(scene));
-        let motion: &'static ShipMotion = Box::leak(Box::new(ShipMotion::calm()));
-        let mut sim = FlexibleSim::from_scene(scene, motion).unwrap();
+        let mut sim = FlexibleSim::from_scene(&scene, &ShipMotion::calm()).unwrap();
         let line = GenAlphaLine::new(&sim.rig, sim.rig.galpha);
         for (k, s) in sim.rig.segments.iter().enumerate() {
             let v = 0.05 * (k as f64 * 0.7).sin();
