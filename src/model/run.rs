@@ -3,6 +3,7 @@
 
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::Arc;
 
 use super::flexible::FlexibleSim;
 use super::rigid::RigidSim;
@@ -40,7 +41,30 @@ pub fn simulate(
     progress: bool,
 ) -> (TimeSeries, Option<Error>) {
     let shape = super::lower::run_shape(scene);
-    let mut series = TimeSeries::new(&shape.columns);
+    simulate_observed(
+        scene,
+        motion,
+        TimeSeries::new(&shape.columns),
+        rec,
+        files,
+        progress,
+        &mut [],
+    )
+}
+
+/// As [`simulate`], into `series` (made with the run's columns, e.g. told to
+/// discard its rows), with `extra` observers after the series. With extra
+/// observers, the event log runs as with a recorder (its events go to them).
+pub fn simulate_observed(
+    scene: &Scene,
+    motion: &ShipMotion,
+    mut series: TimeSeries,
+    rec: Option<&mut Recorder>,
+    files: SeriesFiles,
+    progress: bool,
+    extra: &mut [&mut dyn Observer],
+) -> (TimeSeries, Option<Error>) {
+    let shape = super::lower::run_shape(scene);
     let w = scene.analysis_window();
     series.capture_window(w.start_s, w.end_s, super::summary::LIFT_QUANTITIES);
     if let Some(p) = files.csv
@@ -53,17 +77,11 @@ pub fn simulate(
     {
         return (series, Some(e));
     }
-    let mut sim: Box<dyn Simulation + '_> = match scene.model {
-        Model::Rigid => Box::new(RigidSim::new(super::lower::rigid(scene), motion)),
-        Model::Flexible => {
-            match super::lower::flexible(scene).and_then(|s| FlexibleSim::new(s, motion)) {
-                Ok(sim) => Box::new(sim),
-                Err(e) => return (series, Some(e)),
-            }
-        }
+    let mut sim = match build(scene, Arc::new(motion.clone())) {
+        Ok(sim) => sim,
+        Err(e) => return (series, Some(e)),
     };
-    let mut log = rec
-        .is_some()
+    let mut log = (rec.is_some() || !extra.is_empty())
         .then(|| EventLog::new(&shape.columns, shape.load_submerged_weight_n))
         .flatten();
     let mut out = SeriesObserver {
@@ -85,11 +103,23 @@ pub fn simulate(
     if let Some(a) = files.along_line {
         observers.push(a);
     }
+    for o in extra.iter_mut() {
+        observers.push(&mut **o);
+    }
     let err = run_steps(sim.as_mut(), shape.steps, &mut observers);
     if let Some(b) = bar {
         b.bar.finish_and_clear();
     }
     (series, err)
+}
+
+/// The simulation of a validated scene with the model it names, at t = 0, the
+/// ship moved by `motion` (the simulation holds it).
+pub fn build(scene: &Scene, motion: Arc<ShipMotion>) -> Result<Box<dyn Simulation>, Error> {
+    Ok(match scene.model {
+        Model::Rigid => Box::new(RigidSim::new(super::lower::rigid(scene), motion)),
+        Model::Flexible => Box::new(FlexibleSim::new(super::lower::flexible(scene)?, motion)?),
+    })
 }
 
 /// A progress bar over a run's steps, moved on the output rows (so it asks

@@ -11,7 +11,7 @@ use crate::observe::along_line::SegmentState;
 use crate::observe::recorder::Recorder;
 use crate::observe::{Drawable, Event};
 
-impl Simulation for FlexibleSim<'_> {
+impl Simulation for FlexibleSim {
     fn columns(&self) -> &[(&'static str, &'static str)] {
         FlexibleSim::columns(self)
     }
@@ -100,7 +100,7 @@ impl Simulation for FlexibleSim<'_> {
     }
 }
 
-impl Drawable for FlexibleSim<'_> {
+impl Drawable for FlexibleSim {
     /// Logs the current frame: ship, rope, load and the scalar series.
     fn draw(&self, r: &mut Recorder, row: &[f64]) {
         let t = self.time();
