@@ -68,6 +68,9 @@ struct Realistic {
 pub struct Controller {
     mode: AhcMode,
     realistic: Option<Realistic>,
+    /// External mode: the caller's payout (m) and line speed (m/s), held until
+    /// changed.
+    command: (f64, f64),
     /// Winch state after the last update.
     pub state: WinchState,
 }
@@ -104,8 +107,20 @@ impl Controller {
         Controller {
             mode: cfg.mode,
             realistic,
+            command: (0.0, 0.0),
             state: WinchState::default(),
         }
+    }
+
+    /// External mode: the payout (m) and line speed (m/s, positive paying out)
+    /// the next updates give, until changed (both 0, the drum held, until then).
+    pub fn set_command(&mut self, payout_m: f64, speed_m_s: f64) {
+        self.command = (payout_m, speed_m_s);
+    }
+
+    /// The mode.
+    pub fn mode(&self) -> AhcMode {
+        self.mode
     }
 
     /// Advances by `dt` given B's heave about its rest height and its rate, and the
@@ -127,6 +142,13 @@ impl Controller {
                 payout_m: b_heave,
                 speed_m_s: b_heave_rate,
                 accel_m_s2: (b_heave_rate - prev.speed_m_s) / dt,
+                torque_n_m: 0.0,
+            },
+            // As Ideal, from the caller's payout and speed.
+            AhcMode::External => WinchState {
+                payout_m: self.command.0,
+                speed_m_s: self.command.1,
+                accel_m_s2: (self.command.1 - prev.speed_m_s) / dt,
                 torque_n_m: 0.0,
             },
             AhcMode::Realistic => {
@@ -274,6 +296,10 @@ pub enum AhcMode {
     Ideal,
     /// Sensor + PID + feed-forward + winch limits (flexible model).
     Realistic,
+    /// The payout and line speed set by the caller at each step, as the Python
+    /// package's `Simulation.set_ahc_command` does (flexible model; no command
+    /// line run sets them).
+    External,
 }
 
 /// Active heave compensation settings.

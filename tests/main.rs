@@ -8,6 +8,7 @@ mod cli;
 mod common;
 mod contact;
 mod control;
+mod external_ahc;
 mod flexible;
 mod galpha;
 mod line_cases;

@@ -413,6 +413,44 @@ class Simulation:
             raise SimulationError(str(e), None, 3) from None  # type: ignore[arg-type]
         return self
 
+    def step(self) -> "Simulation":
+        """One step of ``dt_s`` (nothing once a stopping rule ended the run); a step
+        that fails raises :class:`SimulationError` as :meth:`advance_to` does."""
+        try:
+            self._sim.step()
+        except RuntimeError as e:
+            raise SimulationError(str(e), None, 3) from None  # type: ignore[arg-type]
+        return self
+
+    def ahc_input(self) -> dict[str, float] | None:
+        """What the AHC controller is given on the next step (the flexible model;
+        None for the rigid one, whose AHC acts inside its RK4 stages): ``time_s``, the
+        end of the next step (s); ``b_heave_m`` and ``b_heave_rate_m_s``, the hoisting
+        point B's heave about its rest height (m) and its rate (m/s) there; ``tension_n``,
+        the wire's top tension now (N). Ideal AHC pays out ``b_heave_m`` at
+        ``b_heave_rate_m_s``."""
+        return self._sim.ahc_input()
+
+    def set_ahc_command(self, payout_m: float, speed_m_s: float) -> "Simulation":
+        """Sets the winch's payout (m, positive lengthening the wire below B) and line
+        speed (m/s, positive paying out) for the next steps, held until set again, in a
+        scene with ``ahc.mode = "external"`` (ValueError otherwise). The acceleration
+        is the speed's change over each step, as ideal AHC's. Until set both are 0
+        (the drum held), at t = 0 too unless :meth:`set_ahc_start` set them."""
+        self._sim.set_ahc_command(float(payout_m), float(speed_m_s))
+        return self
+
+    def set_ahc_start(self, payout_m: float, speed_m_s: float) -> "Simulation":
+        """As :meth:`set_ahc_command`, and the payout and speed at t = 0 as well: the run
+        is built again with the rope in equilibrium under that payout, as ideal AHC's
+        starts under B's heave at t = 0 (``state()["b_heave_m"]`` then). Only before the
+        first step (ValueError after)."""
+        try:
+            self._sim.set_ahc_start(float(payout_m), float(speed_m_s))
+        except RuntimeError as e:
+            raise SimulationError(str(e), None, 3) from None  # type: ignore[arg-type]
+        return self
+
     def row(self) -> np.ndarray:
         """The state now as an array, in :attr:`columns` order."""
         return np.array(self._sim.row(), dtype=np.float64)

@@ -86,6 +86,18 @@ class Simulation:
     @property
     def stopped(self) -> bool: ...
     def advance_to(self, t_s: float) -> Simulation: ...
+    def step(self) -> Simulation:
+        """One step of ``dt_s``."""
+    def ahc_input(self) -> dict[str, float] | None:
+        """The AHC controller's inputs for the next step: ``time_s``, ``b_heave_m``,
+        ``b_heave_rate_m_s`` (B's heave about rest and its rate at that step's end),
+        ``tension_n`` (top tension now); None for the rigid model."""
+    def set_ahc_command(self, payout_m: float, speed_m_s: float) -> Simulation:
+        """``ahc.mode = "external"``: the payout (m) and line speed (m/s) for the next
+        steps, held until set again (0, 0 until set)."""
+    def set_ahc_start(self, payout_m: float, speed_m_s: float) -> Simulation:
+        """As ``set_ahc_command``, and the state at t = 0 (the run built again under it);
+        before the first step only."""
     def row(self) -> Array: ...
     def state(self) -> dict[str, float]: ...
 

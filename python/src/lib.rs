@@ -51,8 +51,8 @@ fn check_and_run(text: &str, path: &Path) -> ahcsim::Result<MemoryRun> {
     run_in_memory(&checked(text, path)?)
 }
 
-fn external_command(_scene: &ahcsim::Scene) -> bool {
-    false
+fn external_command(scene: &ahcsim::Scene) -> bool {
+    scene.ahc.mode == ahcsim::control::AhcMode::External
 }
 
 /// A column as its f64 values' native-endian bytes (numpy.frombuffer reads them).
@@ -301,6 +301,43 @@ impl Simulation {
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 
+    /// One step; a RuntimeError says why it failed.
+    fn step(&mut self) -> PyResult<()> {
+        self.inner
+            .step()
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// The AHC controller's inputs for the next step (None for the rigid
+    /// model): `time_s`, `b_heave_m`, `b_heave_rate_m_s`, `tension_n`.
+    fn ahc_input<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(a) = self.inner.ahc_input() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("time_s", a.time_s)?;
+        d.set_item("b_heave_m", a.b_heave_m)?;
+        d.set_item("b_heave_rate_m_s", a.b_heave_rate_m_s)?;
+        d.set_item("tension_n", a.tension_n)?;
+        Ok(Some(d))
+    }
+
+    /// Sets `ahc.mode = "external"`'s payout (m) and line speed (m/s): a
+    /// ValueError for another mode or a value not finite.
+    fn set_ahc_command(&mut self, payout_m: f64, speed_m_s: f64) -> PyResult<()> {
+        self.inner
+            .set_ahc_command(payout_m, speed_m_s)
+            .map_err(command_error)
+    }
+
+    /// As `set_ahc_command`, and the payout at t = 0: the run built again
+    /// under it (before the first step only).
+    fn set_ahc_start(&mut self, payout_m: f64, speed_m_s: f64) -> PyResult<()> {
+        self.inner
+            .set_ahc_start(payout_m, speed_m_s)
+            .map_err(command_error)
+    }
+
     /// The state now: the values of a timeseries.csv row, in column order.
     fn row(&self) -> Vec<f64> {
         self.inner.row()
@@ -339,6 +376,15 @@ impl Simulation {
     #[getter]
     fn stopped(&self) -> bool {
         self.inner.stopped()
+    }
+}
+
+/// An AHC command's error: a ValueError for the command itself (another mode,
+/// a value not finite), a RuntimeError for a run built again that fails.
+fn command_error(e: Error) -> PyErr {
+    match e {
+        Error::Other(m) => PyValueError::new_err(m),
+        e => PyRuntimeError::new_err(e.to_string()),
     }
 }
 

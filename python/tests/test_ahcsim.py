@@ -227,3 +227,76 @@ def test_stepping_gives_the_run_s_rows(scene, duration):
     with pytest.raises(ahcsim.SceneError) as e:
         ahcsim.Simulation(bad)
     assert e.value.field == "simulation.dt_s"
+
+
+FLEX_IDEAL = ROOT / "scenes/paper/table5-level3-25kN-1000m-ahc-on.toml"
+
+
+def couple(sim: ahcsim.Simulation, controller, t_end: float) -> dict[str, np.ndarray]:
+    """Steps `sim` to `t_end` with `controller(inputs) -> (payout_m, speed_m_s)` set
+    before each step; the rows at every step."""
+    rows = [sim.row()]
+    while sim.time < t_end - 0.5 * sim.dt_s:
+        sim.set_ahc_command(*controller(sim.ahc_input()))
+        sim.step()
+        rows.append(sim.row())
+    a = np.array(rows)
+    return {c: a[:, i] for i, c in enumerate(sim.columns)}
+
+
+def test_python_controller_matches_ideal_ahc():
+    # The controller given B's heave and rate at each step's end, paying them out,
+    # is ideal AHC (ahc.mode = "ideal", src/control.rs): the same rows as ahcsim.run.
+    duration = 4.0
+    ideal = ahcsim.Scene.load(FLEX_IDEAL).set("simulation.duration_s", duration)
+    ideal["simulation.output_interval_s"] = ideal["simulation.dt_s"]
+    whole = ahcsim.run(ideal)
+    ext = ideal.copy().set("ahc.mode", "external")
+    sim = ahcsim.Simulation(ext)
+    st = sim.state()
+    assert st["payout_m"] == 0.0 and abs(st["b_heave_m"]) > 1e-3  # drum held until set
+    sim.set_ahc_start(st["b_heave_m"], st["b_heave_velocity_m_s"])
+    got = couple(sim, lambda i: (i["b_heave_m"], i["b_heave_rate_m_s"]), duration)
+    assert len(got["time_s"]) == len(whole.series["time_s"])
+    assert np.ptp(whole.series["payout_m"]) > 0.1
+    for c in whole.columns:
+        np.testing.assert_allclose(got[c], whole.series[c], rtol=1e-12, atol=0.0, err_msg=c)
+
+
+def test_python_pd_controller_reduces_the_load_heave():
+    # A PD loop on the payout error with feed-forward of B's heave rate, set each
+    # step: the load's heave varies less than with AHC off.
+    duration = 20.0
+    base = ahcsim.Scene.load(FLEX_IDEAL).set("simulation.duration_s", duration)
+    off = ahcsim.run(base.copy().set("ahc.mode", "off"))
+    sim = ahcsim.Simulation(base.copy().set("ahc.mode", "external"))
+    dt = sim.dt_s
+    kp, kd = 2.0, 0.1
+    state = {"payout": 0.0, "speed": 0.0, "err": 0.0}
+
+    def pd(i):
+        err = i["b_heave_m"] - state["payout"]
+        v = i["b_heave_rate_m_s"] + kp * err + kd * (err - state["err"]) / dt
+        state["err"] = err
+        state["speed"] = float(np.clip(v, -2.0, 2.0))
+        state["payout"] += state["speed"] * dt
+        return state["payout"], state["speed"]
+
+    got = couple(sim, pd, duration)
+    keep = off.series["time_s"] >= 5.0
+    off_std = np.std(off.series["load_displacement_z_m"][keep])
+    mine = got["load_displacement_z_m"][got["time_s"] >= 5.0]
+    assert np.std(mine) < 0.5 * off_std, (np.std(mine), off_std)
+    assert np.ptp(got["payout_m"]) > 0.1
+
+
+def test_ahc_command_needs_external_mode():
+    sim = ahcsim.Simulation(ahcsim.Scene.load(FLEX_IDEAL).set("simulation.duration_s", 1.0))
+    with pytest.raises(ValueError, match="external"):
+        sim.set_ahc_command(0.1, 0.0)
+    assert ahcsim.Simulation(ahcsim.Scene.load(TABLE2)).ahc_input() is None
+    ext = ahcsim.Scene.load(FLEX_IDEAL).set("ahc.mode", "external")
+    ext.validate()
+    with pytest.raises(ahcsim.SceneError) as e:
+        ahcsim.run(ext)  # nothing would set the command
+    assert e.value.field == "ahc.mode"

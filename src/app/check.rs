@@ -82,6 +82,7 @@ pub fn check_file(path: &Path) -> Result<String> {
         ));
     }
     let scene = check(path)?;
+    crate::model::preflight::command_line_run(&scene, path)?;
     // The run folder the scene names, as `run` without `--out` checks it.
     let (dir, field) = scene.run_dir_from(None);
     crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)

@@ -38,6 +38,7 @@ pub fn run_with(
     progress: bool,
 ) -> Result<RunReport> {
     let scene = check(path)?;
+    crate::model::preflight::command_line_run(&scene, path)?;
     let (dir, field) = scene.run_dir_from(out);
     crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)
         .map_err(|m| InputErrors::single(path, field, m))?;

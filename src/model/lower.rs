@@ -308,6 +308,7 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
             settings: scene.ahc.clone(),
             drum_radius_m: scene.drum.barrel_diameter_m / 2.0,
             drum_inertia_kg_m2: scene.drum.inertia_kg_m2,
+            start_command: (0.0, 0.0),
         },
         seed: scene.sea.seed,
         static_top_n: scene.static_top_tension_n(),

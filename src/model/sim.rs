@@ -33,10 +33,34 @@ pub trait Simulation: Drawable {
     fn stopped(&self) -> bool {
         false
     }
+    /// What the AHC controller is given on the next step (the flexible model;
+    /// the rigid model's AHC acts inside its RK4 stages).
+    fn ahc_input(&mut self) -> Option<AhcInput> {
+        None
+    }
+    /// Sets the payout (m) and line speed (m/s) of `ahc.mode = "external"` for
+    /// the next steps, until set again; false if the run's mode is not that.
+    fn set_ahc_command(&mut self, _payout_m: f64, _speed_m_s: f64) -> bool {
+        false
+    }
     /// Figures of the whole run so far (escape counts, the first escape).
     fn figures(&self) -> Vec<(&'static str, f64)> {
         vec![]
     }
+}
+
+/// The AHC controller's inputs for the next step: what `ahc.mode = "ideal"`
+/// would pay out is `b_heave_m` at `b_heave_rate_m_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AhcInput {
+    /// The end of the next step (s), where the heave is taken.
+    pub time_s: f64,
+    /// B's heave about its rest height there (m).
+    pub b_heave_m: f64,
+    /// B's heave rate there (m/s).
+    pub b_heave_rate_m_s: f64,
+    /// The wire's top tension now (N).
+    pub tension_n: f64,
 }
 
 /// Runs `sim` to `steps` steps, handing its rows to `observers`. Returns the

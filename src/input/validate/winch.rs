@@ -101,6 +101,14 @@ impl Scene {
                 "ahc.mode",
                 "\"realistic\" needs model = \"flexible\"; the rigid model supports \"off\" and \"ideal\"",
             );
+            // The rigid model's AHC acts inside each RK4 stage; a caller's command
+            // is set between steps.
+            v.check(
+                h.mode != AhcMode::External,
+                "ahc.mode",
+                "\"external\" needs model = \"flexible\" (the rigid model's AHC acts inside \
+                 each RK4 stage); the rigid model supports \"off\" and \"ideal\"",
+            );
         }
     }
 }

@@ -90,6 +90,9 @@ pub struct FlexibleSim {
     last_slack_s: f64,
     /// The driven point now.
     now: TopState,
+    /// The driven point at the next step's end, once [`FlexibleSim::ahc_input`]
+    /// computed it (the next step takes it).
+    next: Option<TopState>,
 }
 
 /// A flexible run's parameters, fixed when it is built.
@@ -195,6 +198,7 @@ impl FlexibleSim {
             ahc.drum_inertia_kg_m2,
             seed,
         );
+        controller.set_command(ahc.start_command.0, ahc.start_command.1);
         // The rope starts in static equilibrium below where the top is at t = 0, so
         // a run starts without a transient; the load's static height is referred to
         // the rest position.
@@ -327,6 +331,7 @@ impl FlexibleSim {
             new_escape: None,
             last_slack_s: f64::NEG_INFINITY,
             now: d0,
+            next: None,
         })
     }
 
@@ -350,7 +355,10 @@ impl FlexibleSim {
     pub(super) fn advance(&mut self) -> Result<(), Error> {
         self.new_escape = None;
         let t_next = (self.steps + 1) as f64 * self.p.dt;
-        let d = self.top.at(t_next, self.p.top_z);
+        let d = match self.next.take() {
+            Some(d) => d,
+            None => self.top.at(t_next, self.p.top_z),
+        };
         self.top_speed = (d.v[0] * d.v[0] + d.v[1] * d.v[1] + d.v[2] * d.v[2]).sqrt()
             + self
                 .drum
@@ -442,6 +450,21 @@ impl FlexibleSim {
         }
         self.now = d;
         Ok(())
+    }
+
+    /// What the controller is given on the next step: that step's end time
+    /// (s), B's heave about its rest height (m) and its rate (m/s) there, and the
+    /// top tension now (N).
+    pub fn ahc_input(&mut self) -> crate::model::sim::AhcInput {
+        let t_next = (self.steps + 1) as f64 * self.p.dt;
+        let (top, z) = (&mut self.top, self.p.top_z);
+        let d = self.next.get_or_insert_with(|| top.at(t_next, z));
+        crate::model::sim::AhcInput {
+            time_s: t_next,
+            b_heave_m: d.p[2] - self.p.rest[2],
+            b_heave_rate_m_s: d.v[2],
+            tension_n: self.top_tension,
+        }
     }
 
     /// The output row at the current time.

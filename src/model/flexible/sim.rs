@@ -5,8 +5,9 @@ use rapier3d_f64::math::Vector as V3;
 
 use super::top::TopDrive;
 use super::{COLUMNS, FlexibleSim};
+use crate::control::AhcMode;
 use crate::error::Error;
-use crate::model::sim::Simulation;
+use crate::model::sim::{AhcInput, Simulation};
 use crate::observe::along_line::SegmentState;
 use crate::observe::recorder::Recorder;
 use crate::observe::{Drawable, Event};
@@ -37,6 +38,18 @@ impl Simulation for FlexibleSim {
     }
 
     fn row_on_failure(&self) -> bool {
+        true
+    }
+
+    fn ahc_input(&mut self) -> Option<AhcInput> {
+        Some(FlexibleSim::ahc_input(self))
+    }
+
+    fn set_ahc_command(&mut self, payout_m: f64, speed_m_s: f64) -> bool {
+        if self.controller.mode() != AhcMode::External {
+            return false;
+        }
+        self.controller.set_command(payout_m, speed_m_s);
         true
     }
 

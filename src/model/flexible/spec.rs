@@ -54,6 +54,9 @@ pub struct AhcSpec {
     pub drum_radius_m: f64,
     /// The drum's rotational inertia (kg·m²).
     pub drum_inertia_kg_m2: f64,
+    /// `ahc.mode = "external"`: the payout (m) and line speed (m/s) at t = 0,
+    /// the rope laid out under it (0, 0: the drum held).
+    pub start_command: (f64, f64),
 }
 
 /// A flexible run.

@@ -174,7 +174,8 @@ fn free_span_m(s: &Scene, g: &SheaveGeometry) -> f64 {
 pub(super) fn stroke(s: &Scene, motion: &ShipMotion, p: &mut Problems) {
     let c = s.contact.as_ref().expect("contact scene");
     let allowance = match s.ahc.mode {
-        AhcMode::Off => return,
+        // The caller's payout is not known before the run.
+        AhcMode::Off | AhcMode::External => return,
         AhcMode::Ideal => 1.0,
         AhcMode::Realistic => 1.1,
     };

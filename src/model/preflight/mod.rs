@@ -177,3 +177,20 @@ mod tests {
         assert!(!written(&doc, "sea.source.x"));
     }
 }
+
+/// Refuses, for a run from the command line (`run`, `check`, a sweep), a scene
+/// whose AHC command comes from its caller (`ahc.mode = "external"`): nothing
+/// there would set it. The Python package's `Simulation` sets it.
+pub fn command_line_run(scene: &Scene, path: &Path) -> Result<()> {
+    if scene.ahc.mode == crate::control::AhcMode::External {
+        return Err(InputErrors::single(
+            path,
+            "ahc.mode",
+            "\"external\" takes its payout from a caller stepping the run (the Python \
+             package's ahcsim.Simulation.set_ahc_command); a command-line run has none: use \
+             \"off\", \"ideal\" or \"realistic\"",
+        )
+        .into());
+    }
+    Ok(())
+}

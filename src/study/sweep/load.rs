@@ -308,6 +308,10 @@ impl Sweep {
             .into()
         };
         let scene = Scene::from_toml_str(&text, &self.base_path).map_err(relabel)?;
+        match crate::model::preflight::command_line_run(&scene, &self.base_path) {
+            Err(Error::Input(e)) => return Err(relabel(e)),
+            r => r?,
+        }
         let varied: Vec<&str> = self.spec.axes.iter().map(|a| a.field.as_str()).collect();
         match crate::model::preflight::check_varied(&scene, &self.base_path, &text, &varied) {
             Ok(_) => Ok(scene),
