@@ -249,7 +249,7 @@ class Scene:
         records it reads); raises :class:`SceneError` with every problem found."""
         errors = _ahcsim.check(self.to_toml(), str(self.path))
         if errors:
-            raise SceneError(_without_lines(errors) if self._text is None else errors)
+            raise SceneError(_without_lines(errors, str(self.path)) if self._text is None else errors)
         return self
 
     def __repr__(self) -> str:
@@ -259,12 +259,18 @@ class Scene:
         return isinstance(other, Scene) and self._data == other._data and self.path == other.path
 
 
-def _without_lines(errors: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    # Lines of generated text would point nowhere the user can see.
+def _changed(sc: "Scene") -> str | None:
+    return str(sc.path) if sc._text is None else None
+
+
+def _without_lines(errors: list[dict[str, Any]], scene_file: str) -> list[dict[str, Any]]:
+    # Lines of the scene's generated text would point nowhere the user can see; an
+    # error in another file (an RAO table, a record) keeps its line.
     out = []
     for e in errors:
-        e = dict(e, line=None, column=None)
-        e["message"] = f"{e['file']}: {e['field']}: {e['problem']}"
+        if os.path.abspath(e["file"]) == os.path.abspath(scene_file):
+            e = dict(e, line=None, column=None)
+            e["message"] = f"{e['file']}: field `{e['field']}`: {e['problem']}"
         out.append(e)
     return out
 
@@ -287,10 +293,11 @@ def _args(s: SceneLike) -> tuple[str, str]:
     return sc.to_toml(), str(sc.path)
 
 
-def _finish(raw: dict[str, Any], changed: bool, series: dict[str, np.ndarray] | None = None) -> Result:
+def _finish(raw: dict[str, Any], changed: str | None, series: dict[str, np.ndarray] | None = None) -> Result:
+    # changed: the scene file's path when the scene was changed since it was read.
     if "input_errors" in raw:
         errs = raw["input_errors"]
-        raise SceneError(_without_lines(errs) if changed else errs)
+        raise SceneError(_without_lines(errs, changed) if changed else errs)
     if "error" in raw:
         raise OSError(raw["error"])
     result = Result(raw, series)
@@ -313,7 +320,7 @@ def run(scene: SceneLike) -> Result:
     partial result) when the run stops early.
     """
     sc = _scene(scene)
-    return _finish(_ahcsim.run(sc.to_toml(), str(sc.path)), sc._text is None)
+    return _finish(_ahcsim.run(sc.to_toml(), str(sc.path)), _changed(sc))
 
 
 def run_many(scenes: Iterable[SceneLike], workers: int | None = None) -> list[Result | Exception]:
@@ -326,7 +333,7 @@ def run_many(scenes: Iterable[SceneLike], workers: int | None = None) -> list[Re
     out: list[Result | Exception] = []
     for s, raw in zip(scs, raws):
         try:
-            out.append(_finish(raw, s._text is None))
+            out.append(_finish(raw, _changed(s)))
         except (SceneError, SimulationError, OSError) as e:
             out.append(e)
     return out
@@ -340,7 +347,7 @@ class Stream:
 
     def __init__(self, scene: SceneLike, chunk_rows: int = 10_000):
         sc = _scene(scene)
-        self._changed = sc._text is None
+        self._changed = _changed(sc)
         self._it = _ahcsim.Stream(sc.to_toml(), str(sc.path), int(chunk_rows))
         self.result: Result | None = None
         self.columns: list[str] = list(self._it.columns)
@@ -378,7 +385,7 @@ class Simulation:
         sc = _scene(scene)
         out = _ahcsim.Simulation.open(sc.to_toml(), str(sc.path))
         if isinstance(out, dict):
-            _finish(out, sc._text is None)
+            _finish(out, _changed(sc))
         self._sim = out
         self.columns: list[str] = list(out.columns)
         self.units: dict[str, str] = dict(zip(out.columns, out.units))

@@ -149,6 +149,14 @@ def test_validation_errors_carry_the_field():
     assert e.value.field == "(file)"
     with pytest.raises(TypeError):
         ahcsim.run(42)
+    # A changed scene whose RAO file is bad: the error in that file keeps its line,
+    # as the command's does (only the scene's own regenerated text has no lines).
+    w = ahcsim.Scene.load(ROOT / "scenes/examples/ss4-jonswap-wamit-rao-rigid.toml")
+    w["vessel.rao_file"] = str(ROOT / "tests/fixtures/vessel-data/orcaflex.csv")
+    with pytest.raises(ahcsim.SceneError) as e:
+        w.validate()
+    assert e.value.file.endswith("orcaflex.csv") and e.value.line == 1
+    assert "a WAMIT .4 line has 7" in e.value.problem
 
 
 def test_errors_are_the_command_lines(bin_path):
