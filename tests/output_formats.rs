@@ -193,6 +193,33 @@ fn parquet_only_and_a_failed_run() {
     );
 }
 
+/// `ahcsim plot` of a Parquet-only run folder draws what it draws from the CSV:
+/// the same PNG bytes.
+#[test]
+fn a_parquet_only_run_plots_as_its_csv_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_format(
+        "scenes/examples/ss4-jonswap-rao-rigid.toml",
+        "both",
+        &[("duration_s = 600.0", "duration_s = 20.0")],
+    );
+    assert_eq!(run_text(dir.path(), &text), Some(0));
+    let run = dir.path().join("run");
+    let plot = |name: &str| {
+        let png = dir.path().join(name);
+        assert_ok(&ahcsim(&[
+            "plot".as_ref(),
+            run.as_os_str(),
+            "--out".as_ref(),
+            png.as_os_str(),
+        ]));
+        std::fs::read(png).unwrap()
+    };
+    let from_csv = plot("csv.png");
+    std::fs::remove_file(run.join("timeseries.csv")).unwrap();
+    assert_eq!(plot("parquet.png"), from_csv);
+}
+
 /// An unknown format is an input error naming the field, and nothing is written.
 #[test]
 fn an_unknown_series_format_is_an_input_error() {

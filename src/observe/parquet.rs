@@ -208,3 +208,40 @@ mod tests {
         }
     }
 }
+
+/// Reads a float64 Parquet table (as [`ParquetSink`] writes it): its column
+/// names and each column's values, in file order. An error names the file and
+/// what is wrong (not Parquet, a column that is not float64).
+pub fn read_float_columns(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    use arrow_array::Array;
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let bad = |e: &dyn std::fmt::Display| {
+        Error::Input(crate::error::InputErrors::single(
+            path,
+            "(file)",
+            format!("cannot read as Parquet: {e}"),
+        ))
+    };
+    let file = File::open(path).map_err(|e| bad(&e))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(&e))?;
+    let names: Vec<String> = builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    let mut cols = vec![vec![]; names.len()];
+    for batch in builder.build().map_err(|e| bad(&e))? {
+        let batch = batch.map_err(|e| bad(&e))?;
+        for ((c, a), name) in cols.iter_mut().zip(batch.columns()).zip(&names) {
+            let a = a.as_any().downcast_ref::<Float64Array>().ok_or_else(|| {
+                bad(&format!(
+                    "column `{name}` is {}, not float64",
+                    a.data_type()
+                ))
+            })?;
+            c.extend(a.iter().map(|x| x.unwrap_or(f64::NAN)));
+        }
+    }
+    Ok((names, cols))
+}

@@ -29,7 +29,8 @@ pub enum Folder {
     EscapeStudy,
     /// A sweep (`summary.csv`).
     Sweep,
-    /// One run (`timeseries.csv`, or anything else: reading it says what is wrong).
+    /// One run (`timeseries.csv`, else `timeseries.parquet`, or anything else:
+    /// reading it says what is wrong).
     Run,
 }
 
@@ -218,7 +219,7 @@ pub fn time_histories(dirs: &[PathBuf], out: &Path) -> Result<()> {
     font();
     let mut runs = vec![];
     for d in dirs {
-        let t = Table::read(d.join("timeseries.csv"))?;
+        let t = Table::read_series(d)?;
         let it = t.cols(["time_s"], "a run's time series")?[0];
         runs.push((run_label(d), t, it));
     }

@@ -76,6 +76,26 @@ impl Table {
         Ok(out)
     }
 
+    /// A run folder's time series: `timeseries.csv`, else `timeseries.parquet`
+    /// (a run with `output.series_format = "parquet"`), its values the same.
+    pub fn read_series(dir: &Path) -> Result<Table> {
+        let csv = dir.join("timeseries.csv");
+        let pq = dir.join("timeseries.parquet");
+        if csv.exists() || !pq.exists() {
+            return Table::read(csv);
+        }
+        let (headers, cols) = crate::observe::parquet::read_float_columns(&pq)?;
+        let n = cols.first().map_or(0, Vec::len);
+        let rows = (0..n)
+            .map(|r| cols.iter().map(|c| c[r].to_string()).collect())
+            .collect();
+        Ok(Table {
+            path: pq,
+            headers,
+            rows,
+        })
+    }
+
     /// A cell as a number (NaN when empty or not a number).
     pub fn num(rec: &csv::StringRecord, i: usize) -> f64 {
         rec[i].parse().unwrap_or(f64::NAN)
