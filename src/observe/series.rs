@@ -170,16 +170,23 @@ impl TimeSeries {
         Ok(())
     }
 
+    /// The series' columns as Parquet float64 columns with their units.
+    fn parquet_columns(&self) -> Vec<super::parquet::Column> {
+        self.columns
+            .iter()
+            .map(|(n, u)| super::parquet::Column::float(n, u))
+            .collect()
+    }
+
     /// From now on, also writes rows to a Parquet file at `path` (float64 columns,
     /// each with its unit as field metadata; `meta` in the file's key-value
     /// metadata) and no longer keeps them; call before the first row.
     pub fn stream_parquet_to(&mut self, path: &Path, meta: &[(&str, String)]) -> Result<()> {
-        let cols: Vec<_> = self
-            .columns
-            .iter()
-            .map(|(n, u)| super::parquet::Column::float(n, u))
-            .collect();
-        self.parquet = Some(super::parquet::ParquetSink::create(path, &cols, meta)?);
+        self.parquet = Some(super::parquet::ParquetSink::create(
+            path,
+            &self.parquet_columns(),
+            meta,
+        )?);
         self.keep = false;
         Ok(())
     }
@@ -203,12 +210,7 @@ impl TimeSeries {
                 path.display()
             )));
         }
-        let cols: Vec<_> = self
-            .columns
-            .iter()
-            .map(|(n, u)| super::parquet::Column::float(n, u))
-            .collect();
-        let mut p = super::parquet::ParquetSink::create(path, &cols, &[])?;
+        let mut p = super::parquet::ParquetSink::create(path, &self.parquet_columns(), &[])?;
         let mut row = vec![0.0; self.columns.len()];
         for r in 0..self.data.first().map_or(0, Vec::len) {
             for (x, c) in row.iter_mut().zip(&self.data) {
