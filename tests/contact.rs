@@ -518,11 +518,32 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
 /// 0.2 s (as for the sheave scene).
 #[test]
 fn galpha_drum_contact_run_starts_in_static_equilibrium() {
-    let s = still_without_ahc("scenes/contact/ss3-55kN-ahc-drum-contact.toml");
+    drum_starts_in_static_equilibrium(None);
+}
+
+/// The same at ρ∞ = 0 and 1: the statics' steps take their own ρ∞ (0.8),
+/// whatever the scene's. Before, at the scene's ρ∞ = 0 the drum scene's
+/// statics did not settle in 200 rounds, and the run started from 0.2 s of
+/// relaxation instead (and 1 s later: stop 36).
+#[test]
+fn galpha_drum_contact_starts_from_its_statics_at_any_rho_infinity() {
+    drum_starts_in_static_equilibrium(Some(0.0));
+    drum_starts_in_static_equilibrium(Some(1.0));
+}
+
+fn drum_starts_in_static_equilibrium(rho_infinity: Option<f64>) {
+    let mut s = still_without_ahc("scenes/contact/ss3-55kN-ahc-drum-contact.toml");
+    if let Some(r) = rho_infinity {
+        s.simulation.rho_infinity = r;
+    }
     let motion = ahcsim::env::vessel::ShipMotion::calm();
     let mut sim = ahcsim::model::flexible::FlexibleSim::from_scene(&s, &motion).unwrap();
     let (t0, f0, wrap0) = top_and_contact(&sim);
     let (c, world) = (sim.contact.as_ref().unwrap(), &sim.rig.world);
+    assert!(
+        c.from_statics,
+        "ρ∞ {rho_infinity:?}: the statics did not settle (the rope was relaxed instead)"
+    );
     // The free rope: the span from 3 joints past where it leaves the barrel
     // to 3 joints before the sheave's tangent point (as laid out), and the
     // leg from 3 joints past the other one.

@@ -234,6 +234,7 @@ impl FlexibleSim {
                 let settled = solver
                     .settle(&mut rig)
                     .map_err(|body| solve_failed(0.0, body, solver.as_ref(), &rig))?;
+                contact.from_statics = settled;
                 if settled {
                     // The t = 0 sample's contact: the statics'.
                     contact.rig.solved_reports = solver.contact_reports();

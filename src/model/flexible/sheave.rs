@@ -114,6 +114,9 @@ pub struct SheaveStation {
     /// at the end of the next step (m/s).
     end_held: bool,
     end_velocity: nalgebra::Vector3<f64>,
+    /// Whether the rope started from its statics (the solve's, before t = 0);
+    /// false where it was relaxed from the layout instead, or not settled.
+    pub from_statics: bool,
 }
 
 /// Rotation of the ship frame, R = R_z(ψ)·R_y(θ)·R_x(φ) (as
@@ -183,6 +186,7 @@ impl SheaveStation {
             end_held: false,
             end_velocity: nalgebra::Vector3::zeros(),
             mount_velocity: (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
+            from_statics: false,
         };
         (contact, world)
     }

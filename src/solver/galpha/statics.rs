@@ -25,6 +25,7 @@ use nalgebra::{Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::element::State;
+use super::scheme::Scheme;
 use super::{Breakdown, GenAlphaLine, Part};
 
 /// The relaxation's step (s): long against every period of the rope over the
@@ -35,6 +36,9 @@ const STEP_S: f64 = 0.05;
 /// long against the load's heave and the line's pendulum, so that the last
 /// rounds are Newton steps on the statics alone.
 const LONGEST_S: f64 = 1e4;
+/// The scheme's ρ∞ in the relaxation, whatever the scene's: its steps are a
+/// regularised Newton on the statics, whose end does not depend on it.
+const STATICS_RHO: f64 = 0.8;
 /// The most rounds.
 const MAX_ROUNDS: usize = 200;
 /// The most rounds a step is held after its doubling failed, before it is
@@ -61,6 +65,7 @@ impl GenAlphaLine {
             d.held = true;
         }
         self.start(world, None);
+        let scheme = std::mem::replace(&mut self.scheme, Scheme::new(STATICS_RHO));
         let trace = std::env::var_os("AHCSIM_STATICS_TRACE").is_some();
         let rest = |s: &State| State {
             v: Vector3::zeros(),
@@ -134,6 +139,7 @@ impl GenAlphaLine {
             }
         }
         self.at_rest();
+        self.scheme = scheme;
         if let Some(d) = &mut self.drum {
             d.held = false;
         }
