@@ -24,6 +24,9 @@ struct Batch {
     threads: Option<usize>,
 }
 
+/// The most worker threads `--threads` takes.
+const MAX_THREADS: usize = 1024;
+
 impl Batch {
     /// Sets the thread count and loads the sweep file; returns it and its folder.
     fn start(
@@ -38,6 +41,18 @@ impl Batch {
             )
             .into());
         }
+        if let Some(n) = self.threads.filter(|&n| n > MAX_THREADS) {
+            return Err(ahcsim::InputErrors::single(
+                file,
+                "--threads",
+                format!(
+                    "{n} is above {MAX_THREADS}; a run takes one thread, and threads beyond the \
+                     cores ({}) only share them (leave it out to use every core)",
+                    std::thread::available_parallelism().map_or(1, |c| c.get())
+                ),
+            )
+            .into());
+        }
         if let Some(n) = self.threads {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
@@ -48,6 +63,23 @@ impl Batch {
         let dir = sw.out_dir(self.out.as_deref());
         Ok((sw, dir))
     }
+}
+
+/// `println!` that stops quietly when stdout is closed (`ahcsim check … | head`):
+/// a closed pipe is not an error of the command.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+
+/// `eprintln!` alike for stderr.
+macro_rules! warn {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($t)*);
+    }};
 }
 
 #[derive(Parser)]
@@ -185,9 +217,9 @@ fn main() -> ExitCode {
             let mut first: Option<ahcsim::Error> = None;
             for s in &scenes {
                 match app::check_file(s) {
-                    Ok(line) => println!("{}: {line}", s.display()),
+                    Ok(line) => say!("{}: {line}", s.display()),
                     Err(e) => {
-                        eprintln!("{e}");
+                        warn!("{e}");
                         first.get_or_insert(e);
                     }
                 }
@@ -201,9 +233,9 @@ fn main() -> ExitCode {
         Command::Run { scene, out, record } => {
             app::run_with(&scene, out.as_deref(), record.as_deref(), true).map(|r| {
                 print!("{}", ahcsim::observe::summary_markdown(&r.summary));
-                println!("\nwrote {}", r.dir.display());
+                say!("\nwrote {}", r.dir.display());
                 if let Some(p) = &record {
-                    println!("recorded {}", p.display());
+                    say!("recorded {}", p.display());
                 }
             })
         }
@@ -211,13 +243,13 @@ fn main() -> ExitCode {
         Command::Sweep { sweep, batch } => (|| {
             let (sw, dir) = batch.start(&sweep)?;
             if sw.spec.stop.is_some() {
-                eprintln!(
+                warn!(
                     "note: {}: [stop] is read by `ahcsim escape-study` only; `ahcsim sweep` runs every seed",
                     sweep.display()
                 );
             }
             let results = ahcsim::study::sweep::run(&sw, &dir, batch.shard, batch.resume, true)?;
-            println!("{} runs in {}", results.len(), dir.display());
+            say!("{} runs in {}", results.len(), dir.display());
             Ok(())
         })(),
         Command::EscapeStudy { study, batch } => (|| {
@@ -251,7 +283,7 @@ fn main() -> ExitCode {
             for c in &table {
                 let label: Vec<String> =
                     c.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-                println!(
+                say!(
                     "{}: {}/{} escaped, p = {:.3} (95 % {:.3}–{:.3})",
                     if label.is_empty() {
                         "all".into()
@@ -265,7 +297,7 @@ fn main() -> ExitCode {
                     c.interval.1
                 );
             }
-            println!("wrote {}", dir.join("escape_study.md").display());
+            say!("wrote {}", dir.join("escape_study.md").display());
             Ok(())
         })(),
         Command::Plot { dirs, out } => (|| {
@@ -291,13 +323,13 @@ fn main() -> ExitCode {
             }
             let out = out.unwrap_or_else(|| dirs[0].join(default));
             ahcsim::observe::plot::figure(&dirs, &out)?;
-            println!("wrote {}", out.display());
+            say!("wrote {}", out.display());
             Ok(())
         })(),
         Command::Merge { sweep, shards, out } => (|| {
             let sw = ahcsim::study::sweep::Sweep::load(&sweep)?;
             let results = ahcsim::study::sweep::merge(&sw, &shards, &out)?;
-            println!("merged {} runs into {}", results.len(), out.display());
+            say!("merged {} runs into {}", results.len(), out.display());
             Ok(())
         })(),
         Command::Rao { scene } => app::rao_csv(&scene).map(|s| print!("{s}")),
@@ -334,7 +366,7 @@ fn main() -> ExitCode {
                 dt_s: dt,
             };
             if let Err(e) = p.validate(&out) {
-                eprintln!("{e}");
+                warn!("{e}");
                 return ExitCode::from(2);
             }
             let target = target_min.zip(target_max);
@@ -342,7 +374,7 @@ fn main() -> ExitCode {
                 p.seed = app::search_seed(&p, t, seed, n).0;
             }
             app::write_record(&p, &out, target).map(|(lo, hi)| {
-                println!(
+                say!(
                     "wrote {} (seed {}, elevation {lo:.3} to {hi:.3} m)",
                     out.display(),
                     p.seed
@@ -353,7 +385,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("{e}");
+            warn!("{e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }

@@ -146,6 +146,33 @@ fn recording_changes_no_result_and_stays_small() {
     }
 }
 
+/// `--record` replaces an earlier recording (the test above writes run.rrd
+/// twice) but no other file: a file of the user's at that path is refused
+/// with exit 2, left as it was, and no run folder is made.
+#[test]
+fn record_keeps_a_file_that_is_not_a_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("notes.rrd");
+    std::fs::write(&rrd, "precious").unwrap();
+    let out = Command::new(bin())
+        .arg("run")
+        .arg(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .arg("--out")
+        .arg(dir.path().join("run"))
+        .arg("--record")
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--record") && err.contains("not a rerun recording"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&rrd).unwrap(), "precious");
+    assert!(!dir.path().join("run").exists());
+}
+
 /// `replay` names a missing recording as an input error, and without a viewer on
 /// PATH says how to install the matching one.
 #[test]

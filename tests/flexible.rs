@@ -383,3 +383,37 @@ fn halving_segment_length_moves_the_paper_baseline_little() {
     assert!(rel(z20, z10) < 0.02, "load heave std {z20} vs {z10}");
     assert!(rel(min20, min10) < 0.05, "min {min20} vs {min10}");
 }
+
+/// A realistic winch whose torque limit only just holds the load at rest
+/// renders in a level 4 sea (the load runs off the command by metres) and the
+/// summary says so: `drum_torque_limit_reached`; with a limit far above the
+/// load's, it is not reached.
+#[test]
+fn the_summary_flags_a_drum_at_its_torque_limit() {
+    let base = scene("scenes/paper/table5-level4-55kN-1000m-ahc-on.toml");
+    let flag = |limit: f64| {
+        let mut s = base.clone();
+        s.simulation.duration_s = 30.0;
+        s.ahc.mode = ahcsim::input::AhcMode::Realistic;
+        s.ahc.max_torque_n_m = limit;
+        let motion = ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
+        assert!(err.is_none(), "{err:?}");
+        let sum = ahcsim::model::summary::summarize(&s, &series, "", None);
+        let payout = series.stats()["payout_m"].clone();
+        eprintln!(
+            "torque limit {limit} N·m: payout {:.2} to {:.2} m",
+            payout.min, payout.max
+        );
+        match sum.metrics.get("drum_torque_limit_reached") {
+            Some(ahcsim::observe::Metric::Flag(b)) => *b,
+            m => panic!("no flag: {m:?}"),
+        }
+    };
+    // The statics need 41.8 kN·m on the 0.76 m drum radius (the preflight's).
+    assert!(
+        flag(42_000.0),
+        "a limit 0.5 % above the static need not reached"
+    );
+    assert!(!flag(1.0e8), "a limit of 100 MN·m reached");
+}

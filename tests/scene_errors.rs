@@ -230,7 +230,7 @@ fn every_bundled_scene_passes_check() {
 
 /// Sweep files that cannot mean what they say are refused before anything runs:
 /// a field on two axes, an axis that fights `seeds` or `duration_s`, a stopping
-/// rule without seeds; `--threads 0`; `merge` into one of its shards.
+/// rule without seeds; `--threads 0` and 99 999; `merge` into one of its shards.
 #[test]
 fn contradictory_sweeps_are_refused() {
     let tmp = tempfile::tempdir().unwrap();
@@ -287,6 +287,18 @@ fn contradictory_sweeps_are_refused() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--threads"));
+    // An absurd thread count is refused before any thread starts (99 999 spawned
+    // threads for minutes, deaf to SIGTERM, before the limit).
+    let out = Command::new(bin())
+        .args(["sweep", good.to_str().unwrap(), "--threads", "99999"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--threads") && err.contains("above 1024"),
+        "{err}"
+    );
     let shard = tmp.path().join("shard");
     let out = Command::new(bin())
         .args([

@@ -244,6 +244,14 @@ pub fn write_record(
     );
     // Only a record (and parameters) this program wrote may be replaced.
     for p in [out.to_path_buf(), out.with_extension("meta.toml")] {
+        if p.is_dir() {
+            return Err(InputErrors::single(
+                &p,
+                "--out",
+                "is a folder; give the record's file name (e.g. sea.csv)",
+            )
+            .into());
+        }
         if let Ok(old) = std::fs::read(&p) {
             let ours = if p == out {
                 old.starts_with(b"# Synthesized by ahcsim")

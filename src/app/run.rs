@@ -74,8 +74,23 @@ fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), Str
     }
     match std::fs::symlink_metadata(p) {
         Ok(m) if !m.is_file() => Err(format!("`{}` exists and is not a file", p.display())),
+        Ok(_) if !is_recording(p) => Err(format!(
+            "`{}` exists and is not a rerun recording; give a new name (the file is left as it \
+             is)",
+            p.display()
+        )),
         _ => Ok(()),
     }
+}
+
+/// Whether the file at `p` begins as a rerun recording does (its "RRF" magic).
+fn is_recording(p: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0u8; 3];
+    std::fs::File::open(p)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .is_ok()
+        && &head == b"RRF"
 }
 
 /// Runs an already validated scene into `dir`. A rerun recording goes to `record`

@@ -317,6 +317,24 @@ impl MotionRecord {
                 )
             })?
             .clone();
+        for (k, h) in headers.iter().enumerate() {
+            if headers.iter().take(k).any(|g| g == h) {
+                return Err(err(
+                    Some(1),
+                    h,
+                    "the column appears twice (which one to read?)".to_string(),
+                ));
+            }
+        }
+        for (rad, deg) in [("pitch_rad", "pitch_deg"), ("roll_rad", "roll_deg")] {
+            if headers.iter().any(|h| h == rad) && headers.iter().any(|h| h == deg) {
+                return Err(err(
+                    Some(1),
+                    deg,
+                    format!("`{rad}` is given too: give the angle in one unit"),
+                ));
+            }
+        }
         let col = |names: &[&str]| headers.iter().position(|h| names.contains(&h));
         let t_col = col(&["time_s"]).ok_or_else(|| {
             err(

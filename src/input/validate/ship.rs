@@ -30,6 +30,15 @@ impl Scene {
                 );
             }
         }
+        // The resolved scene is TOML again, whose integers are i64.
+        v.check(
+            i64::try_from(sea.seed).is_ok(),
+            "sea.seed",
+            format!(
+                "{} is above 2^63 − 1, the largest seed a scene file can hold",
+                sea.seed
+            ),
+        );
         if let Some(tp) = sea.tp_s {
             v.range("sea.tp_s", tp, 1.0, 30.0, "s");
         }

@@ -42,6 +42,23 @@ pub(super) fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
             ),
         ));
     }
+    // A wire whose stated strength the static load already reaches breaks at
+    // rest: every utilisation the summary would give is above 1.
+    let (_, top_now) = crate::model::summary::static_tensions(s);
+    if let Some(mbl) = s.rope.minimum_breaking_load_n
+        && top_now >= mbl
+    {
+        p.push((
+            "rope.minimum_breaking_load_n".into(),
+            format!(
+                "{:.1} kN is below the static top tension {:.1} kN (the load's and the line's \
+                 submerged weight): the wire breaks at rest; check the MBL (a value in kN or \
+                 tonnes entered as N gives this) and load.mass_kg",
+                mbl / 1e3,
+                top_now / 1e3
+            ),
+        ));
+    }
     // A rope's density: steel wire rope 4000–9000 kg/m³ over its nominal circle
     // (a 32 mm 6×36 IWRC: 5100), fibre rope 500–2000.
     let density = rope.mass_per_m / (std::f64::consts::PI * rope.diameter_m.powi(2) / 4.0);

@@ -34,6 +34,9 @@ const COUNT_FIGURES: &[&str] = &[
 ];
 const FLAG_FIGURES: &[&str] = &["stopped_by_escape"];
 
+/// A drum torque at least this share of `ahc.max_torque_n_m` is at the limit.
+const TORQUE_AT_LIMIT: f64 = 0.999;
+
 /// A model's figure with its type.
 fn figure(name: &str, v: f64) -> Metric {
     if FLAG_FIGURES.contains(&name) {
@@ -104,6 +107,18 @@ pub fn summarize(
                 undefined.insert(k.into(), w.into());
             }
         }
+    }
+    // The realistic winch's drum at its torque limit: there the winch renders
+    // (the load runs off the command), which the compensation figures show
+    // without saying why.
+    if scene.ahc.mode == AhcMode::Realistic
+        && let Some(t) = quantities.get("drum_torque_n_m")
+    {
+        let peak = t.max.abs().max(t.min.abs());
+        metrics.insert(
+            "drum_torque_limit_reached".into(),
+            Metric::Flag(peak >= TORQUE_AT_LIMIT * scene.ahc.max_torque_n_m),
+        );
     }
     for (k, v) in &series.events {
         metrics.insert(k.clone(), figure(k, *v));
