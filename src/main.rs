@@ -370,6 +370,21 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
             let target = target_min.zip(target_max);
+            let bad = |field: &str, m: &str| {
+                warn!("{}", ahcsim::InputErrors::single(&out, field, m));
+                ExitCode::from(2)
+            };
+            if let Some((lo, hi)) = target
+                && !(lo < hi)
+            {
+                return bad(
+                    "--target-min",
+                    &format!("{lo} m is not below --target-max = {hi} m"),
+                );
+            }
+            if search == Some(0) {
+                return bad("--search", "must be at least 1 (the seeds to try)");
+            }
             if let (Some(n), Some(t)) = (search, target) {
                 p.seed = app::search_seed(&p, t, seed, n).0;
             }

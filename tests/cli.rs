@@ -183,8 +183,19 @@ fn replay_explains_what_is_missing() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let dir = tempfile::tempdir().unwrap();
+    // A file that is not a recording is named as such (exit 2).
+    let notes = dir.path().join("notes.rrd");
+    std::fs::write(&notes, b"a note, not a recording").unwrap();
+    let out = Command::new(bin())
+        .arg("replay")
+        .arg(&notes)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is not a rerun recording"));
+    // A recording's magic, and no viewer on PATH: how to install it.
     let rrd = dir.path().join("x.rrd");
-    std::fs::write(&rrd, b"not checked before the viewer starts").unwrap();
+    std::fs::write(&rrd, b"RRF2, the rest not checked before the viewer starts").unwrap();
     let out = Command::new(bin())
         .arg("replay")
         .arg(&rrd)

@@ -248,6 +248,12 @@ fn contradictory_sweeps_are_refused() {
             "swept by two axes",
         ),
         (
+            "same-number",
+            axis("load.mass_kg", "9000, 9000.0"),
+            "axis.values",
+            "takes 9000.0 twice",
+        ),
+        (
             "seed",
             "seeds = [1, 2]\n".to_string() + &axis("sea.seed", "3, 4"),
             "axis.field",
@@ -449,4 +455,42 @@ fn sweeps_that_cannot_mean_what_they_say_are_refused() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("field `stop`"));
+}
+
+/// serde's Rust type names do not reach the user ("expected f64", "expected
+/// struct Ahc"), and a key given twice is named (it was "(document)").
+#[test]
+fn type_errors_speak_of_numbers_and_tables() {
+    let base = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("../../assets", &root().join("assets").display().to_string());
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, text, field, frag) in [
+        (
+            "map-for-number",
+            base.replace("mass_kg = 9071.62", "mass_kg = { value = 1 }"),
+            "load.mass_kg",
+            "invalid type: a table, expected a number",
+        ),
+        (
+            "name-twice",
+            base.replacen("model = ", "name = \"again\"\nmodel = ", 1),
+            "name",
+            "duplicate key",
+        ),
+    ] {
+        let f = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&f, &text).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("field `{field}`")) && err.contains(frag),
+            "{name}: {err}"
+        );
+        assert!(
+            !err.contains("f64") && !err.contains("struct "),
+            "{name}: {err}"
+        );
+    }
 }

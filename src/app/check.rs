@@ -61,22 +61,19 @@ pub fn check_file(path: &Path) -> Result<String> {
             Some(r) => sw.scene(r)?.contact.is_some(),
             None => false,
         };
-        if sw.spec.stop.is_some() && !contact {
-            return Err(InputErrors::single(
-                path,
-                "stop",
-                "a stopping rule is for `escape-study`, whose base needs [contact]: without the \
-                 contact model no escape can happen",
-            )
-            .into());
-        }
+        // As the commands read it: `sweep` runs every seed of a [stop] file
+        // (and says so), `escape-study` refuses a base without [contact].
         let what = match (sw.spec.stop.is_some(), contact) {
-            (true, _) => "escape study with a stopping rule",
+            (true, true) => "escape study with a stopping rule",
+            (true, false) => {
+                "sweep; its [stop] is for `ahcsim escape-study`, which needs [contact] in the \
+                 base, so `ahcsim sweep` runs every seed"
+            }
             (false, true) => "sweep or escape study",
             (false, false) => "sweep; no [contact], so not an escape study",
         };
         return Ok(format!(
-            "ok ({what} {}, {} runs checked)",
+            "ok ({}: {what}; {} runs checked)",
             sw.spec.name,
             sw.runs.len()
         ));
@@ -87,5 +84,9 @@ pub fn check_file(path: &Path) -> Result<String> {
     let (dir, field) = scene.run_dir_from(None);
     crate::observe::check_out_dir(&dir, crate::observe::RUN_FILES)
         .map_err(|m| InputErrors::single(path, field, m))?;
-    Ok(format!("ok ({}, {:?} model)", scene.name, scene.model))
+    Ok(format!(
+        "ok ({}, {} model)",
+        scene.name,
+        format!("{:?}", scene.model).to_lowercase()
+    ))
 }

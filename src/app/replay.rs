@@ -13,6 +13,14 @@ pub fn replay(path: &Path) -> Result<()> {
     if !path.is_file() {
         return Err(InputErrors::single(path, "(file)", "no such recording").into());
     }
+    if !super::run::is_recording(path) {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "is not a rerun recording (.rrd, as `ahcsim run --record` writes)",
+        )
+        .into());
+    }
     match std::process::Command::new("rerun").arg(path).status() {
         Ok(s) if s.success() => Ok(()),
         Ok(s) => Err(Error::Other(format!("the rerun viewer exited with {s}"))),

@@ -84,7 +84,7 @@ fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), Str
 }
 
 /// Whether the file at `p` begins as a rerun recording does (its "RRF" magic).
-fn is_recording(p: &Path) -> bool {
+pub(crate) fn is_recording(p: &Path) -> bool {
     use std::io::Read;
     let mut head = [0u8; 3];
     std::fs::File::open(p)

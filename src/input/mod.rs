@@ -134,6 +134,18 @@ impl Scene {
         (self.static_top_tension_n() / mass_per_m_kg).sqrt()
     }
 
+    /// The load's axial (heave) period on the elastic line (s):
+    /// T0 = 2π·√((m + C_A·ρ·V + m′L/3)/(EA/L)), a third of the line's mass
+    /// with the load's (Rayleigh).
+    pub fn load_axial_period_s(&self) -> f64 {
+        let r = &self.rope;
+        let mass = self.load.mass_kg
+            + self.load_added_mass_kg()
+            + r.mass_per_length_kg_m * r.length_m / 3.0;
+        let k = r.youngs_modulus_pa * r.area_m2 / r.length_m;
+        2.0 * std::f64::consts::PI * (mass / k).sqrt()
+    }
+
     /// The drum motor's torque limit (N·m): the winch's under the realistic
     /// controller, none under ideal AHC or AHC off.
     pub fn drum_torque_limit_n_m(&self) -> f64 {

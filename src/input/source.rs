@@ -70,6 +70,7 @@ impl<'a> SourceMap<'a> {
                 let (l, c) = self.line_col(span.start);
                 let field = self
                     .path_at(span.start)
+                    .or_else(|| self.bare_key_at(span.start))
                     .unwrap_or_else(|| "(document)".into());
                 (Some(l), Some(c), field)
             }
@@ -80,8 +81,20 @@ impl<'a> SourceMap<'a> {
             line,
             column,
             field,
-            message: e.message().trim().to_string(),
+            message: plain_types(e.message().trim()),
         }])
+    }
+
+    /// The bare key written at `offset` (a duplicate key, which the map leaves
+    /// out), if the text there is one.
+    fn bare_key_at(&self, offset: usize) -> Option<String> {
+        let rest = self.text.get(offset..)?;
+        let key: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
+            .collect();
+        let after = rest[key.len()..].trim_start();
+        (!key.is_empty() && after.starts_with('=')).then_some(key)
     }
 
     /// The dotted path of the innermost key whose key or value contains `offset`.
@@ -95,6 +108,31 @@ impl<'a> SourceMap<'a> {
             Some(path.join("."))
         }
     }
+}
+
+/// serde's Rust type names in a message put in words a scene's author uses.
+fn plain_types(msg: &str) -> String {
+    let mut m = msg.to_string();
+    for (rust, words) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected u64", "expected a whole number, 0 or more"),
+        ("expected u32", "expected a whole number, 0 or more"),
+        ("expected usize", "expected a whole number, 0 or more"),
+        ("expected i64", "expected a whole number"),
+        ("invalid type: map,", "invalid type: a table,"),
+        ("invalid type: sequence,", "invalid type: an array,"),
+    ] {
+        m = m.replace(rust, words);
+    }
+    // "expected struct Ahc" (a section given as a value): a table.
+    if let Some(i) = m.find("expected struct ") {
+        let end = m[i + 16..]
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .map_or(m.len(), |k| i + 16 + k);
+        m.replace_range(i..end, "expected a table");
+    }
+    m
 }
 
 fn split_index(part: &str) -> (&str, Option<usize>) {

@@ -12,7 +12,12 @@ impl Scene {
         let a = &self.analysis;
         let run_end = self.simulation.duration_s;
         if let Some(e) = a.end_s {
-            if !e.is_finite() || e <= 0.0 || e > run_end {
+            if !e.is_finite() {
+                v.problem(
+                    "analysis.end_s",
+                    format!("must be a finite number (got {e})"),
+                );
+            } else if e <= 0.0 || e > run_end {
                 v.problem(
                     "analysis.end_s",
                     format!(
@@ -23,7 +28,12 @@ impl Scene {
         }
         let end = a.end_s.unwrap_or(run_end);
         if let Some(s) = a.start_s {
-            if !s.is_finite() || s < 0.0 {
+            if !s.is_finite() {
+                v.problem(
+                    "analysis.start_s",
+                    format!("must be a finite number (got {s})"),
+                );
+            } else if s < 0.0 {
                 v.problem("analysis.start_s", format!("{s} s: must be 0 or more"));
             } else if s >= end {
                 let what = if a.end_s.is_some() {

@@ -15,6 +15,9 @@ pub const MIN_LEG_SEGMENTS: f64 = 5.0;
 /// (measured: docs/preflight.md).
 pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
 
+/// Smallest sheave pitch diameter over rope diameter taken.
+pub const MIN_SHEAVE_D_OVER_D: f64 = 10.0;
+
 /// The rope over the sheave, its legs, the drum and the free span between them.
 pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
     let c = s.contact.as_ref().expect("contact scene");
@@ -33,6 +36,18 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
             ),
         );
         return;
+    }
+    let d_over_d = 2.0 * g.pitch_radius_m / s.rope.diameter_m;
+    if d_over_d < MIN_SHEAVE_D_OVER_D {
+        bad(
+            "sheave.diameter_m",
+            format!(
+                "a pitch diameter of {:.3} m is {d_over_d:.1} rope diameters: below \
+                 {MIN_SHEAVE_D_OVER_D}, far outside wire-rope practice (running ropes over \
+                 sheaves are specified at D/d 16–40; the default is 40)",
+                2.0 * g.pitch_radius_m
+            ),
+        );
     }
     let max_seg = MAX_SEGMENT_PER_RADIUS * g.pitch_radius_m;
     if c.segment_length_m > max_seg {

@@ -32,7 +32,11 @@ impl Sweep {
                 return Err(sweep_err(
                     path,
                     "stop.interval_width",
-                    format!("{} is outside the allowed range 0 to 1", st.interval_width),
+                    format!(
+                        "{} is outside the allowed range: above 0, at most 1 (the 95 % \
+                         interval's full width, as a probability)",
+                        st.interval_width
+                    ),
                 )
                 .into());
             }
@@ -107,7 +111,12 @@ impl Sweep {
                 .into());
             }
             for (k, v) in a.values.iter().enumerate() {
-                if a.values[..k].contains(v) {
+                // 9000 and 9000.0 are one value of a number field.
+                let num = |x: &toml::Value| x.as_float().or(x.as_integer().map(|i| i as f64));
+                if a.values[..k]
+                    .iter()
+                    .any(|u| u == v || num(u).is_some_and(|x| Some(x) == num(v)))
+                {
                     return Err(sweep_err(
                         path,
                         "axis.values",
