@@ -3,10 +3,6 @@
 use super::Validator;
 use crate::input::{LineSolver, Model, Scene};
 
-/// The most numerical damping (share of critical) the direct solve may put on
-/// the load's axial mode.
-const DIRECT_MAX_DAMPING: f64 = 0.05;
-
 impl Scene {
     /// `[rope]`, and the step limit of the direct solve on its segments.
     pub(super) fn validate_rope(&self, v: &mut Validator) {
@@ -135,28 +131,6 @@ impl Scene {
                          segments in {limit:.4} s; shorten dt_s or lengthen the segments \
                          (rope.segments.fine_length_m)",
                         self.simulation.dt_s
-                    ),
-                );
-            }
-        }
-        // Backward Euler damps a mode of period T by ζ ≈ ωh/2 = π·dt/T: on the
-        // load's axial mode that cuts snap loads and slack (at dt 50 ms on the
-        // level 4 slack scene, 8 %: peak 154 kN against 308 kN).
-        if self.model == Model::Flexible && self.simulation.line_solver == LineSolver::Direct {
-            let t0 = self.load_axial_period_s();
-            let zeta = std::f64::consts::PI * self.simulation.dt_s / t0;
-            if t0.is_finite() && zeta.is_finite() {
-                v.check(
-                    zeta <= DIRECT_MAX_DAMPING,
-                    "simulation.dt_s",
-                    format!(
-                        "{} s is too long for the direct solve (backward Euler): it damps the \
-                         load's axial mode (period {t0:.2} s) by about π·dt/T0 = {:.1} % of \
-                         critical, which cuts snap loads and slack; use dt_s ≤ {:.4} s, or \
-                         line_solver = \"generalized-alpha\" (second order, no such damping)",
-                        self.simulation.dt_s,
-                        100.0 * zeta,
-                        DIRECT_MAX_DAMPING * t0 / std::f64::consts::PI
                     ),
                 );
             }

@@ -89,6 +89,7 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     if scene.bare_line.is_none() && scene.contact.is_some() {
         contact_geometry(scene, &mut p);
     }
+    statics::direct_step(scene, &mut p);
     if !p.is_empty() {
         return Err(locate(&map, path, p).into());
     }

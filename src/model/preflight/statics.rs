@@ -1,6 +1,6 @@
 //! Statics and strength: the wire's strain, the rope's density, the winch's torque.
 
-use crate::input::{AhcMode, Scene};
+use crate::input::{AhcMode, LineSolver, Model, Scene};
 
 use super::Problems;
 
@@ -130,6 +130,35 @@ pub(super) fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
                 "the line does not hang: its static top tension is {:.1} kN (the rope floats \
                  more than the load sinks)",
                 top / 1e3
+            ),
+        ));
+    }
+}
+
+/// The most numerical damping (share of critical) the direct solve may put on
+/// the load's axial mode.
+pub const DIRECT_MAX_DAMPING: f64 = 0.05;
+
+/// Backward Euler damps a mode of period T by ζ ≈ ωh/2 = π·dt/T: on the load's
+/// axial mode that cuts snap loads and slack (at dt 50 ms on the level 4 slack
+/// scene, 8 %: the peak 154 kN against 308 kN on the second-order solve).
+pub(super) fn direct_step(s: &Scene, p: &mut Problems) {
+    if s.model != Model::Flexible || s.simulation.line_solver != LineSolver::Direct {
+        return;
+    }
+    let t0 = s.load_axial_period_s();
+    let zeta = std::f64::consts::PI * s.simulation.dt_s / t0;
+    if t0.is_finite() && zeta.is_finite() && zeta > DIRECT_MAX_DAMPING {
+        p.push((
+            "simulation.dt_s".into(),
+            format!(
+                "{} s is too long for the direct solve (backward Euler): it damps the load's \
+                 axial mode (period {t0:.2} s) by about π·dt/T0 = {:.1} % of critical, which \
+                 cuts snap loads and slack; use dt_s ≤ {:.4} s, or line_solver = \
+                 \"generalized-alpha\" (second order, no such damping)",
+                s.simulation.dt_s,
+                100.0 * zeta,
+                DIRECT_MAX_DAMPING * t0 / std::f64::consts::PI
             ),
         ));
     }
