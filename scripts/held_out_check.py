@@ -19,6 +19,7 @@ Needs the moordyn package (pip install moordyn==2.7.2) and a C compiler.
 import concurrent.futures
 import hashlib
 import json
+import math
 import os
 import sys
 import tempfile
@@ -36,8 +37,37 @@ NEW = [
     mc.held_out("N4", 1000.0, 8700.0, 0.6, 1.9),
     mc.held_out("N5", 1800.0, 7000.0, 0.5, 6.5, ramp=0.0),
 ]
-mc.CASES += NEW
-for c in NEW:
+# Fresh cases (stop 36, an independent reviewer's, never tuned to): run by name,
+# e.g. `held_out_check.py BINARY OUTDIR check F1 F1h F4`; not in CI (docs/held-out-check.md).
+# The 32 mm EA and EI are the script's; a lighter and a heavier rope by mass and drag
+# (a 2.0 kg/m steel rope is refused by ahcsim's density check).
+LIGHT = mc.Rope(3.3, 0.8, 0.02, 0.05 * math.sqrt(mc.EA * 3.3))
+HEAVY = mc.Rope(7.0, 1.5, 0.015, 0.05 * math.sqrt(mc.EA * 7.0))
+
+
+def fresh(key, length, mass, amp, period, ramp=10.0, rope=mc.WIRE_32, seg=mc.SEG, dtm=mc.DTM):
+    """Issue 18's load (1.5 m box volume, C_A 1, C_D S 7.07 m^2), 120 s."""
+    return mc.Case(key, "fresh", length, rope, mc.Load(mass, 3.375, 1.0, 1.0 * mc.DRAG_AREA),
+                   amp, period, ramp, 120.0, "centre", seg, dtm)
+
+
+_F6 = fresh("F6", 2000.0, 7500.0, 0.25, 1.0)
+_F6b = fresh("F6b", 2000.0, 12000.0, 0.1, 1.0)
+FRESH = [
+    fresh("F1", 2000.0, 7000.0, 0.5, 3.6, rope=LIGHT),            # light rope
+    fresh("F1h", 2000.0, 7000.0, 0.5, 3.6, rope=HEAVY),           # heavy rope
+    fresh("F2", 1500.0, 7000.0, 0.6, 3.5, seg=10.0, dtm=0.00025),  # 10 m segments
+    fresh("F3", 1500.0, 7000.0, 0.6, 3.5, seg=50.0),               # 50 m segments
+    fresh("F3m", 1500.0, 7000.0, 0.6, 3.5),                        # the same line, 20 m
+    fresh("F4", 3000.0, 4000.0, 0.6, 6.0),                         # 3000 m, light load
+    fresh("F5", 1000.0, 8700.0, 0.15, 0.9, ramp=0.0),              # short period, no ramp
+    _F6._replace(period=mc.t0(_F6)),                               # T/T0 = 1.000
+    _F6b._replace(period=mc.t0(_F6b)),                             # T/T0 = 1.000, taut
+    fresh("F7", 500.0, 15000.0, 1.0, 3.0),                         # short line, heavy load
+]
+mc.WINDOW["fresh"] = 60.0
+mc.CASES += NEW + FRESH
+for c in NEW + FRESH:
     mc.CASE[c.key] = c
 # A 1 ms generalized-alpha setting, as crosscheck_by_hand.py --dt 0.001 builds it.
 mc.SOLVER["galpha-1ms"] = ("galpha-1ms", "generalized-alpha, dt 1 ms", 0.001, "generalized-alpha", [])

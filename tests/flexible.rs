@@ -417,3 +417,31 @@ fn the_summary_flags_a_drum_at_its_torque_limit() {
     );
     assert!(!flag(1.0e8), "a limit of 100 MN·m reached");
 }
+
+/// A slack line at a fixed step above 2.5 ms gets a note in its summary: its
+/// snaps and tension dips are not resolved there (fresh MoorDyn cases at
+/// 20 ms: the minimum top tension off by up to 10 kN where 2 ms agrees); at
+/// 2 ms, or with the step chosen to a tolerance, none.
+#[test]
+fn a_slack_line_at_a_coarse_fixed_step_is_noted() {
+    let base = scene("scenes/paper/table5-level4-55kN-1000m-ahc-off.toml");
+    let notes = |dt: f64, tol: Option<f64>| {
+        let mut s = base.clone();
+        s.simulation.duration_s = 20.0;
+        s.simulation.dt_s = dt;
+        s.simulation.output_interval_s = 0.02;
+        s.simulation.step_tolerance_m = tol;
+        let motion = ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
+        assert!(err.is_none(), "{err:?}");
+        assert!(series.slack().unwrap().events > 0, "dt {dt}: no slack");
+        ahcsim::model::summary::summarize(&s, &series, "", None).notes
+    };
+    let coarse = notes(0.02, None);
+    assert!(
+        coarse.len() == 1 && coarse[0].contains("went slack"),
+        "{coarse:?}"
+    );
+    assert!(notes(0.002, None).is_empty());
+    assert!(notes(0.02, Some(1e-4)).is_empty());
+}

@@ -481,4 +481,7 @@ pub struct Summary {
     /// `output.along_line_interval_s` (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub along_line: Option<super::along_line::Envelope>,
+    /// What the figures above may not resolve, in words (absent when nothing).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }

@@ -32,6 +32,9 @@ pub fn summary_markdown(summary: &Summary) -> String {
     if let Some(e) = &summary.error {
         s.push_str(&format!("\n**Run incomplete:** {e}\n"));
     }
+    for n in &summary.notes {
+        s.push_str(&format!("\n**Note:** {n}\n"));
+    }
     match &summary.analysis {
         Some(a) => s.push_str(&lift_markdown(a)),
         None => {

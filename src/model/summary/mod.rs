@@ -34,6 +34,10 @@ const COUNT_FIGURES: &[&str] = &[
 ];
 const FLAG_FIGURES: &[&str] = &["stopped_by_escape"];
 
+/// The longest fixed step (s) at which a slack line's snaps and tension dips
+/// are resolved (the MoorDyn cross-check's slack cases pass at 2 ms).
+const SLACK_RESOLVED_DT_S: f64 = 0.0025;
+
 /// A drum torque at least this share of `ahc.max_torque_n_m` is at the limit.
 const TORQUE_AT_LIMIT: f64 = 0.999;
 
@@ -123,6 +127,24 @@ pub fn summarize(
     for (k, v) in &series.events {
         metrics.insert(k.clone(), figure(k, *v));
     }
+    let mut notes = vec![];
+    // A slack line's snaps and tension dips are waves a few tens of ms wide:
+    // at a fixed step much above 2 ms they are not resolved (the MoorDyn
+    // cross-check's slack cases at 20 ms: minimum top tension off by up to
+    // 10 kN where 2 ms agrees; docs/moordyn-crosscheck.md).
+    if let Some(s) = series.slack()
+        && s.events > 0
+        && scene.simulation.step_tolerance_m.is_none()
+        && scene.simulation.dt_s > SLACK_RESOLVED_DT_S
+    {
+        notes.push(format!(
+            "the line went slack ({} spells) at a fixed step of {} s: snap loads and the \
+             tension's dips are waves tens of ms wide, resolved at dt_s ≤ {SLACK_RESOLVED_DT_S} s \
+             or with simulation.step_tolerance_m (the step chosen to an error); the extremes \
+             here may be off by several per cent",
+            s.events, scene.simulation.dt_s
+        ));
+    }
     let stopped_by_escape = series.events.get("stopped_by_escape") == Some(&1.0);
     Summary {
         ahcsim_version: env!("CARGO_PKG_VERSION").into(),
@@ -148,5 +170,6 @@ pub fn summarize(
         metrics_undefined: undefined,
         quantities,
         along_line: None,
+        notes,
     }
 }
