@@ -173,23 +173,31 @@ enum Command {
         /// Significant wave height (m).
         #[arg(long, allow_hyphen_values = true)]
         hs: f64,
+        /// Wave spectrum: Pierson–Moskowitz (Eq 1) or DNV JONSWAP.
         #[arg(long, value_enum, default_value = "pm")]
         spectrum: SpectrumArg,
         /// Peak period (s), JONSWAP only.
         #[arg(long, allow_hyphen_values = true)]
         tp: Option<f64>,
+        /// Seed of the random phases.
         #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
         seed: u64,
+        /// Record length (s).
         #[arg(long, default_value_t = 600.0, allow_hyphen_values = true)]
         duration: f64,
+        /// Sample interval (s).
         #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
         dt: f64,
+        /// Harmonic components summed (Eq 2).
         #[arg(long, default_value_t = 256, allow_hyphen_values = true)]
         components: usize,
+        /// Lowest wave frequency (rad/s).
         #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
         omega_min: f64,
+        /// Highest wave frequency (rad/s).
         #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
         omega_max: f64,
+        /// Gravity (m/s²), for the spectrum's shape.
         #[arg(long, default_value_t = 9.8, allow_hyphen_values = true)]
         gravity: f64,
         /// Search this many seeds from --seed for the one closest to the target range.
@@ -302,6 +310,16 @@ fn main() -> ExitCode {
         })(),
         Command::Plot { dirs, out } => (|| {
             let default = ahcsim::observe::plot::Folder::of(&dirs[0]).default_name();
+            if let Some(o) = &out
+                && o.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))
+            {
+                return Err(ahcsim::InputErrors::single(
+                    o,
+                    "--out",
+                    "does not end in .png; the plot is a PNG image",
+                )
+                .into());
+            }
             // An existing file is replaced only if it is a plot of ours (by its name).
             if let Some(o) = &out
                 && o.exists()

@@ -34,10 +34,10 @@ impl Metric {
         match *self {
             Metric::Flag(b) => if b { "yes" } else { "no" }.into(),
             Metric::Count(n) => n.to_string(),
-            Metric::Value(v) => {
-                let v = if v.abs() < 5e-5 { 0.0 } else { v };
-                format!("{v:.4}")
-            }
+            // Four decimals, or three significant digits below 10⁻³ (a step of
+            // 1.95e-5 s printed as 0.0000 said nothing).
+            Metric::Value(v) if v != 0.0 && v.abs() < 1e-3 => format!("{v:.2e}"),
+            Metric::Value(v) => format!("{v:.4}"),
             Metric::Undefined => "undefined".into(),
         }
     }
@@ -64,5 +64,16 @@ mod tests {
             serde_json::from_str::<Metric>("0.0").unwrap(),
             Metric::Value(0.0)
         );
+    }
+
+    /// A cell keeps a small value's digits: four decimals, or three significant
+    /// digits below 10⁻³.
+    #[test]
+    fn small_values_keep_their_digits() {
+        assert_eq!(Metric::Value(0.25).cell(), "0.2500");
+        assert_eq!(Metric::Value(0.0).cell(), "0.0000");
+        assert_eq!(Metric::Value(1.953125e-5).cell(), "1.95e-5");
+        assert_eq!(Metric::Value(-4e-4).cell(), "-4.00e-4");
+        assert_eq!(Metric::Count(40).cell(), "40");
     }
 }

@@ -149,7 +149,18 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
         let rd = rb + s.rope.diameter_m / 2.0;
         let layer = std::f64::consts::TAU * rd;
         let room = layer - 2.0 * MIN_LEG_SEGMENTS * c.segment_length_m;
-        if c.drum_wound_m > room {
+        if room <= 0.0 {
+            bad(
+                "drum.barrel_diameter_m",
+                format!(
+                    "a {} m barrel holds {layer:.3} m of rope a turn, less than the {:.3} m the \
+                     model keeps free to haul in ({MIN_LEG_SEGMENTS} segments each way): no rope \
+                     can be wound; use a larger barrel",
+                    s.drum.barrel_diameter_m,
+                    layer - room
+                ),
+            );
+        } else if c.drum_wound_m > room {
             bad(
                 "contact.drum_wound_m",
                 format!(

@@ -31,6 +31,7 @@ const COUNT_FIGURES: &[&str] = &[
     "line_solver_newton_iterations",
     "line_solver_factorizations",
     "line_solver_steps_redone",
+    "line_solver_steps_over_tolerance",
 ];
 const FLAG_FIGURES: &[&str] = &["stopped_by_escape"];
 
