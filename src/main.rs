@@ -74,6 +74,12 @@ macro_rules! say {
     }};
 }
 
+/// Text to stdout as it is, stopping quietly on a closed pipe as [`say!`].
+fn say_raw(text: &str) {
+    use std::io::Write as _;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
 /// `eprintln!` alike for stderr.
 macro_rules! warn {
     ($($t:tt)*) => {{
@@ -240,7 +246,7 @@ fn main() -> ExitCode {
         }
         Command::Run { scene, out, record } => {
             app::run_with(&scene, out.as_deref(), record.as_deref(), true).map(|r| {
-                print!("{}", ahcsim::observe::summary_markdown(&r.summary));
+                say_raw(&ahcsim::observe::summary_markdown(&r.summary));
                 say!("\nwrote {}", r.dir.display());
                 if let Some(p) = &record {
                     say!("recorded {}", p.display());
@@ -350,7 +356,7 @@ fn main() -> ExitCode {
             say!("merged {} runs into {}", results.len(), out.display());
             Ok(())
         })(),
-        Command::Rao { scene } => app::rao_csv(&scene).map(|s| print!("{s}")),
+        Command::Rao { scene } => app::rao_csv(&scene).map(|s| say_raw(&s)),
         Command::SeaRecord {
             out,
             hs,
@@ -402,6 +408,17 @@ fn main() -> ExitCode {
             }
             if search == Some(0) {
                 return bad("--search", "must be at least 1 (the seeds to try)");
+            }
+            // The parameters file is TOML, whose integers are i64.
+            let last = seed.checked_add(search.unwrap_or(1) - 1);
+            if last.is_none_or(|l| i64::try_from(l).is_err()) {
+                return bad(
+                    "--seed",
+                    &format!(
+                        "{seed} (and the --search count after it) goes above 2^63 − 1, the \
+                         largest seed the parameters file (TOML) can hold"
+                    ),
+                );
             }
             if let (Some(n), Some(t)) = (search, target) {
                 p.seed = app::search_seed(&p, t, seed, n).0;

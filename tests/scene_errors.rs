@@ -478,6 +478,16 @@ fn type_errors_speak_of_numbers_and_tables() {
             "name",
             "duplicate key",
         ),
+        (
+            "mass-twice-in-load",
+            base.replacen(
+                "mass_kg = 9071.62",
+                "mass_kg = 9071.62\nmass_kg = 9000.0",
+                1,
+            ),
+            "load.mass_kg",
+            "duplicate key",
+        ),
     ] {
         let f = tmp.path().join(format!("{name}.toml"));
         std::fs::write(&f, &text).unwrap();

@@ -187,14 +187,17 @@ impl RaoTable {
             .headers()
             .map_err(|e| err(Some(1), "(header)", e.to_string()))?
             .clone();
-        for (k, h) in headers.iter().enumerate() {
-            if headers.iter().take(k).any(|g| g == h) {
-                return Err(err(
-                    Some(1),
-                    h,
-                    "the column appears twice (which one to read?)".to_string(),
-                ));
-            }
+        let read: Vec<&str> = COLS
+            .iter()
+            .chain(HORIZONTAL_COLS.iter().flatten())
+            .copied()
+            .collect();
+        if let Some(h) = super::twice_named(&headers, &read) {
+            return Err(err(
+                Some(1),
+                h,
+                "the column appears twice (which one to read?)".to_string(),
+            ));
         }
         let idx: Vec<usize> = COLS
             .iter()

@@ -317,14 +317,20 @@ impl MotionRecord {
                 )
             })?
             .clone();
-        for (k, h) in headers.iter().enumerate() {
-            if headers.iter().take(k).any(|g| g == h) {
-                return Err(err(
-                    Some(1),
-                    h,
-                    "the column appears twice (which one to read?)".to_string(),
-                ));
-            }
+        let read = [
+            "time_s",
+            "heave_m",
+            "pitch_rad",
+            "pitch_deg",
+            "roll_rad",
+            "roll_deg",
+        ];
+        if let Some(h) = super::twice_named(&headers, &read) {
+            return Err(err(
+                Some(1),
+                h,
+                "the column appears twice (which one to read?)".to_string(),
+            ));
         }
         for (rad, deg) in [("pitch_rad", "pitch_deg"), ("roll_rad", "roll_deg")] {
             if headers.iter().any(|h| h == rad) && headers.iter().any(|h| h == deg) {

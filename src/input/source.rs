@@ -94,7 +94,24 @@ impl<'a> SourceMap<'a> {
             .take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
             .collect();
         let after = rest[key.len()..].trim_start();
-        (!key.is_empty() && after.starts_with('=')).then_some(key)
+        if key.is_empty() || !after.starts_with('=') {
+            return None;
+        }
+        // Under the last `[table]` header before it (an array of tables, `[[…]]`,
+        // has no dotted name of its own).
+        let table = self.text[..offset]
+            .lines()
+            .rev()
+            .map(str::trim)
+            .find(|l| l.starts_with('['))
+            .filter(|l| !l.starts_with("[["))
+            .and_then(|l| l.strip_prefix('['))
+            .and_then(|l| l.split(']').next())
+            .map(str::trim);
+        Some(match table {
+            Some(t) if !t.is_empty() => format!("{t}.{key}"),
+            _ => key,
+        })
     }
 
     /// The dotted path of the innermost key whose key or value contains `offset`.
@@ -117,6 +134,7 @@ fn plain_types(msg: &str) -> String {
         ("expected f64", "expected a number"),
         ("expected f32", "expected a number"),
         ("expected u64", "expected a whole number, 0 or more"),
+        ("expected u8", "expected a whole number, 0 or more"),
         ("expected u32", "expected a whole number, 0 or more"),
         ("expected usize", "expected a whole number, 0 or more"),
         ("expected i64", "expected a whole number"),

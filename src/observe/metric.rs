@@ -37,6 +37,7 @@ impl Metric {
             // Four decimals, or three significant digits below 10⁻³ (a step of
             // 1.95e-5 s printed as 0.0000 said nothing).
             Metric::Value(v) if v != 0.0 && v.abs() < 1e-3 => format!("{v:.2e}"),
+            Metric::Value(v) if v == 0.0 => "0.0000".into(),
             Metric::Value(v) => format!("{v:.4}"),
             Metric::Undefined => "undefined".into(),
         }
@@ -72,6 +73,7 @@ mod tests {
     fn small_values_keep_their_digits() {
         assert_eq!(Metric::Value(0.25).cell(), "0.2500");
         assert_eq!(Metric::Value(0.0).cell(), "0.0000");
+        assert_eq!(Metric::Value(-0.0).cell(), "0.0000");
         assert_eq!(Metric::Value(1.953125e-5).cell(), "1.95e-5");
         assert_eq!(Metric::Value(-4e-4).cell(), "-4.00e-4");
         assert_eq!(Metric::Count(40).cell(), "40");

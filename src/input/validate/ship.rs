@@ -35,7 +35,8 @@ impl Scene {
             i64::try_from(sea.seed).is_ok(),
             "sea.seed",
             format!(
-                "{} is above 2^63 − 1, the largest seed a scene file can hold",
+                "{} is above 2^63 − 1, the largest seed the resolved scene (TOML, whose \
+                 integers are i64) can hold",
                 sea.seed
             ),
         );

@@ -51,11 +51,15 @@ pub(super) fn statics(s: &Scene, p: &mut Problems, written_g: bool) {
         p.push((
             "rope.minimum_breaking_load_n".into(),
             format!(
-                "{:.1} kN is below the static top tension {:.1} kN (the load's and the line's \
-                 submerged weight): the wire breaks at rest; check the MBL (a value in kN or \
-                 tonnes entered as N gives this) and load.mass_kg",
+                "{:.1} kN is not above the static top tension {:.1} kN ({}): the wire breaks \
+                 at rest; check the MBL (a value in kN or tonnes entered as N gives this) and \
+                 load.mass_kg",
                 mbl / 1e3,
-                top_now / 1e3
+                top_now / 1e3,
+                match s.model {
+                    Model::Rigid => "the load's submerged weight",
+                    Model::Flexible => "the load's and the line's submerged weight",
+                }
             ),
         ));
     }
@@ -158,7 +162,8 @@ pub(super) fn direct_step(s: &Scene, p: &mut Problems) {
                  \"generalized-alpha\" (second order, no such damping)",
                 s.simulation.dt_s,
                 100.0 * zeta,
-                DIRECT_MAX_DAMPING * t0 / std::f64::consts::PI
+                // Floored, so that the step suggested passes.
+                (DIRECT_MAX_DAMPING * t0 / std::f64::consts::PI * 1e4).floor() / 1e4
             ),
         ));
     }

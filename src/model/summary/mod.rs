@@ -133,16 +133,23 @@ pub fn summarize(
     // at a fixed step much above 2 ms they are not resolved (the MoorDyn
     // cross-check's slack cases at 20 ms: minimum top tension off by up to
     // 10 kN where 2 ms agrees; docs/moordyn-crosscheck.md).
+    let galpha = scene.simulation.line_solver == crate::input::LineSolver::GeneralizedAlpha;
     if let Some(s) = series.slack()
+        && scene.model == Model::Flexible
         && s.events > 0
-        && scene.simulation.step_tolerance_m.is_none()
+        && !(galpha && scene.simulation.step_tolerance_m.is_some())
         && scene.simulation.dt_s > SLACK_RESOLVED_DT_S
     {
+        let or_tolerance = if galpha {
+            " or with simulation.step_tolerance_m (the step chosen to an error)"
+        } else {
+            ""
+        };
         notes.push(format!(
             "the line went slack ({} spells) at a fixed step of {} s: snap loads and the \
-             tension's dips are waves tens of ms wide, resolved at dt_s ≤ {SLACK_RESOLVED_DT_S} s \
-             or with simulation.step_tolerance_m (the step chosen to an error); the extremes \
-             here may be off by several per cent",
+             tension's dips are waves tens of ms wide in the flexible rope, resolved at dt_s ≤ \
+             {SLACK_RESOLVED_DT_S} s{or_tolerance}; the extremes here may be off by several per \
+             cent",
             s.events, scene.simulation.dt_s
         ));
     }

@@ -111,12 +111,14 @@ impl Sweep {
                 .into());
             }
             for (k, v) in a.values.iter().enumerate() {
-                // 9000 and 9000.0 are one value of a number field.
-                let num = |x: &toml::Value| x.as_float().or(x.as_integer().map(|i| i as f64));
-                if a.values[..k]
-                    .iter()
-                    .any(|u| u == v || num(u).is_some_and(|x| Some(x) == num(v)))
-                {
+                // 9000 and 9000.0 are one value of a number field (integers
+                // compared as integers, an integer and a float as numbers).
+                let same = |u: &toml::Value| match (u, v) {
+                    (toml::Value::Integer(i), toml::Value::Float(f))
+                    | (toml::Value::Float(f), toml::Value::Integer(i)) => *i as f64 == *f,
+                    _ => u == v,
+                };
+                if a.values[..k].iter().any(same) {
                     return Err(sweep_err(
                         path,
                         "axis.values",
