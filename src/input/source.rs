@@ -68,10 +68,17 @@ impl<'a> SourceMap<'a> {
         let (line, column, field) = match e.span() {
             Some(span) => {
                 let (l, c) = self.line_col(span.start);
-                let field = self
-                    .path_at(span.start)
-                    .or_else(|| self.bare_key_at(span.start))
-                    .unwrap_or_else(|| "(document)".into());
+                // A key given twice: the map holds the first, so the path at
+                // the second is its table's; the key written there names it.
+                let dup = e.message().contains("duplicate key");
+                let field = if dup {
+                    self.bare_key_at(span.start)
+                        .or_else(|| self.path_at(span.start))
+                } else {
+                    self.path_at(span.start)
+                        .or_else(|| self.bare_key_at(span.start))
+                }
+                .unwrap_or_else(|| "(document)".into());
                 (Some(l), Some(c), field)
             }
             None => (None, None, "(document)".into()),

@@ -15,7 +15,7 @@ pub const MIN_LEG_SEGMENTS: f64 = 5.0;
 /// (measured: docs/preflight.md).
 pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
 
-/// Smallest sheave pitch diameter over rope diameter taken.
+/// Smallest sheave pitch diameter over rope diameter taken for a steel wire.
 pub const MIN_SHEAVE_D_OVER_D: f64 = 10.0;
 
 /// The rope over the sheave, its legs, the drum and the free span between them.
@@ -38,7 +38,8 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
         return;
     }
     let d_over_d = 2.0 * g.pitch_radius_m / s.rope.diameter_m;
-    if d_over_d < MIN_SHEAVE_D_OVER_D {
+    // Steel wire (E ≥ 50 GPa); fibre ropes run over smaller sheaves (D/d ≈ 8).
+    if d_over_d < MIN_SHEAVE_D_OVER_D && s.rope.youngs_modulus_pa >= 5e10 {
         bad(
             "sheave.diameter_m",
             format!(
