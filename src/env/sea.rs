@@ -317,6 +317,7 @@ impl MotionRecord {
                 )
             })?
             .clone();
+        // The columns read (any other is refused below).
         let read = [
             "time_s",
             "heave_m",
@@ -362,16 +363,7 @@ impl MotionRecord {
         let pitch_col = angle_col("pitch_rad", "pitch_deg");
         let roll_col = angle_col("roll_rad", "roll_deg");
         for h in headers.iter() {
-            if ![
-                "time_s",
-                "heave_m",
-                "pitch_rad",
-                "pitch_deg",
-                "roll_rad",
-                "roll_deg",
-            ]
-            .contains(&h)
-            {
+            if !read.contains(&h) {
                 return Err(err(
                     Some(1),
                     h,
