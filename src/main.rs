@@ -65,27 +65,29 @@ impl Batch {
     }
 }
 
-/// `println!` that stops quietly when stdout is closed (`ahcsim check … | head`):
-/// a closed pipe is not an error of the command.
-macro_rules! say {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout().lock(), $($t)*);
-    }};
+/// Writes `text` to `w`, stopping quietly where it is closed (`ahcsim check … |
+/// head`): a closed pipe is not an error of the command.
+fn put(mut w: impl std::io::Write, text: &str) {
+    let _ = w.write_all(text.as_bytes());
 }
 
-/// Text to stdout as it is, stopping quietly on a closed pipe as [`say!`].
+/// Text to stdout through [`put`].
 fn say_raw(text: &str) {
-    use std::io::Write as _;
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    put(std::io::stdout().lock(), text);
 }
 
-/// `eprintln!` alike for stderr.
+/// `println!` through [`put`].
+macro_rules! say {
+    ($($t:tt)*) => {
+        say_raw(&format!("{}\n", format_args!($($t)*)))
+    };
+}
+
+/// `eprintln!` through [`put`].
 macro_rules! warn {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stderr().lock(), $($t)*);
-    }};
+    ($($t:tt)*) => {
+        put(std::io::stderr().lock(), &format!("{}\n", format_args!($($t)*)))
+    };
 }
 
 #[derive(Parser)]

@@ -346,6 +346,11 @@ impl FlexibleSim {
         self.steps as f64 * self.p.dt
     }
 
+    /// The time at the next step's end (s).
+    fn next_time(&self) -> f64 {
+        (self.steps + 1) as f64 * self.p.dt
+    }
+
     /// One step: the top's motion → controller → slack → hydrodynamics → rapier.
     pub fn step(&mut self) -> Result<(), Error> {
         self.advance()?;
@@ -355,7 +360,7 @@ impl FlexibleSim {
     /// One step without the guards ([`FlexibleSim::step`] runs them after).
     pub(super) fn advance(&mut self) -> Result<(), Error> {
         self.new_escape = None;
-        let t_next = (self.steps + 1) as f64 * self.p.dt;
+        let t_next = self.next_time();
         let d = match self.next.take() {
             Some(d) => d,
             None => self.top.at(t_next, self.p.top_z),
@@ -457,7 +462,7 @@ impl FlexibleSim {
     /// (s), B's heave about its rest height (m) and its rate (m/s) there, and the
     /// top tension now (N).
     pub fn ahc_input(&mut self) -> crate::model::sim::AhcInput {
-        let t_next = (self.steps + 1) as f64 * self.p.dt;
+        let t_next = self.next_time();
         let (top, z) = (&mut self.top, self.p.top_z);
         let d = self.next.get_or_insert_with(|| top.at(t_next, z));
         crate::model::sim::AhcInput {
