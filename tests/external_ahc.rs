@@ -37,7 +37,10 @@ fn external_command_of_b_heave_gives_ideal_ahc_rows_bit_for_bit() {
         assert!(same, "step {}: ideal {ra:?}\nexternal {rb:?}", b.steps());
         moved = moved.max(ra[pc].abs());
         let inp = b.ahc_input().unwrap();
-        assert_eq!(inp.time_s, (b.steps() + 1) as f64 * b.dt_s());
+        assert_eq!(
+            inp.time_s,
+            ahcsim::observe::output_time((b.steps() + 1) as f64 * b.dt_s())
+        );
         b.set_ahc_command(inp.b_heave_m, inp.b_heave_rate_m_s)
             .unwrap();
         a.step().unwrap();

@@ -444,15 +444,15 @@ fn sweeps_keep_each_runs_series() {
         let tension = &cols.iter().find(|c| c.0 == "rope_tension_n").unwrap().2;
         let max = tension.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let min = tension.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert_eq!(
-            max,
-            r["quantities"]["rope_tension_n"]["max"].as_f64().unwrap(),
-            "run {i}"
-        );
-        assert_eq!(
-            min,
-            r["quantities"]["rope_tension_n"]["min"].as_f64().unwrap(),
-            "run {i}"
+        let mean = tension.iter().sum::<f64>() / tension.len() as f64;
+        // The extremes over every step, the steps between the rows too.
+        let q = &r["quantities"]["rope_tension_n"];
+        assert!(max <= q["max"].as_f64().unwrap(), "run {i}");
+        assert!(min >= q["min"].as_f64().unwrap(), "run {i}");
+        let m = q["mean"].as_f64().unwrap();
+        assert!(
+            (m - mean).abs() <= 1e-9 * mean.abs(),
+            "run {i}: {m} vs {mean}"
         );
         assert_eq!(get(&kv, "run"), Some(&*i.to_string()));
         assert_eq!(get(&kv, "seed"), Some(&*r["seed"].to_string()));
@@ -470,4 +470,55 @@ fn sweeps_keep_each_runs_series() {
     std::fs::remove_file(d("plain").join("series/run-3.parquet")).unwrap();
     sweep(&[Path::new("--out"), &d("plain"), Path::new("--resume")]);
     assert_eq!(folder_files(&d("plain")), plain);
+}
+
+/// The time column is written as the time a user reads it: 70 steps of 5 ms are
+/// 0.35, not the float product 0.35000000000000003 (before, 71 of the 401 times
+/// of a 20 s run at 5 ms). On the rigid model and the flexible one: every time
+/// of the CSV is its sample's k · output_interval_s within 1e-12 s and is written
+/// with at most 3 decimals.
+#[test]
+fn the_time_column_is_written_as_the_times_of_the_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    for (rel, edit) in [
+        (
+            "scenes/paper/table2-level3-rigid.toml",
+            [
+                ("duration_s = 600.0", "duration_s = 20.0"),
+                ("dt_s = 0.01", "dt_s = 0.005"),
+            ],
+        ),
+        (
+            "scenes/bare/line-1000m-heave-direct.toml",
+            [
+                ("duration_s = 120.0", "duration_s = 3.0"),
+                ("dt_s = 0.02", "dt_s = 0.005"),
+            ],
+        ),
+    ] {
+        let mut text = std::fs::read_to_string(root().join(rel)).unwrap();
+        for (a, b) in edit {
+            assert!(text.contains(a), "{rel}: no `{a}`");
+            text = text.replacen(a, b, 1);
+        }
+        let assets = root().join("assets");
+        let text = text.replace("../../assets", assets.to_str().unwrap());
+        let out = run_out(dir.path(), &text);
+        assert_ok(&out);
+        let csv = std::fs::read_to_string(dir.path().join("run/timeseries.csv")).unwrap();
+        let interval: f64 = if rel.contains("rigid") { 0.05 } else { 0.02 };
+        let mut n = 0;
+        for (k, line) in csv.lines().skip(1).enumerate() {
+            let t = line.split(',').next().unwrap();
+            let decimals = t.split('.').nth(1).map_or(0, str::len);
+            assert!(decimals <= 3, "{rel}: row {k} writes time {t}");
+            let v: f64 = t.parse().unwrap();
+            assert!(
+                (v - k as f64 * interval).abs() < 1e-12,
+                "{rel}: row {k} at {t}"
+            );
+            n += 1;
+        }
+        assert!(n > 50, "{rel}: {n} rows");
+    }
 }

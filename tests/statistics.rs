@@ -31,12 +31,30 @@ fn spiked_scene(dir: &std::path::Path, extra: &str) -> std::path::PathBuf {
     p
 }
 
+/// Runs `scene` into `out`: the CSV's header and rows.
+fn run_rows(scene: &std::path::Path, out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    assert_ok(&ahcsim(&[
+        "run".as_ref(),
+        scene.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (head, rows)
+}
+
 fn read_json(p: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
 /// The window is honoured: with `start_s = 30` the statistics of the top
-/// tension are those of the rows of timeseries.csv with 30 ≤ t ≤ 120 s,
+/// tension are those of the rows of timeseries.csv (one every step) with
+/// 30 ≤ t ≤ 120 s,
 /// recomputed here (mean, population std, min, max, sample count, Tz from
 /// the up-crossings of the mean by this file's own crossing finder; 1e-9
 /// relative: the same sums in the same order), and the start's spike, in the
@@ -47,26 +65,22 @@ fn window_statistics_are_over_the_window_only() {
     let dir = tempfile::tempdir().unwrap();
     let extra = "[analysis]\nstart_s = 30.0\nreference_duration_s = 3600.0\ndesign_factor = 2.5\n";
     let scene = spiked_scene(dir.path(), extra);
-    let text = std::fs::read_to_string(&scene).unwrap().replace(
-        "normal_drag_coefficient = 0.4  # Eq 8: C_n",
-        "normal_drag_coefficient = 0.4\nminimum_breaking_load_n = 6.0e5",
-    );
+    // A row every step (dt 10 ms), so that the CSV holds every step the
+    // extremes are taken over.
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace(
+            "normal_drag_coefficient = 0.4  # Eq 8: C_n",
+            "normal_drag_coefficient = 0.4\nminimum_breaking_load_n = 6.0e5",
+        )
+        .replace("output_interval_s = 0.05", "output_interval_s = 0.01");
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("run");
-    assert_ok(&ahcsim(&[
-        "run".as_ref(),
-        scene.as_os_str(),
-        "--out".as_ref(),
-        out.as_os_str(),
-    ]));
-    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (head, rows) = run_rows(&scene, &out);
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
     let (it, ix) = (col("time_s"), col("rope_tension_n"));
     let (mut t, mut x) = (vec![], vec![]);
-    for l in lines {
-        let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+    for v in rows {
         if v[it] >= 30.0 - 1e-9 && v[it] <= 120.0 + 1e-9 && t.last() != Some(&v[it]) {
             t.push(v[it]);
             x.push(v[ix]);
@@ -159,4 +173,88 @@ fn default_window() {
     let ended = text.replace("[ahc]", "[analysis]\nend_s = 300.0\n\n[ahc]");
     let w = scene_from(&ended, &dir).unwrap().analysis_window();
     assert_eq!((w.start_s, w.end_s), (60.0, 300.0));
+}
+
+/// The extremes are over every step, not only the rows written: the bundled
+/// heaving bare line (generalized-α, dt 10 ms, the top 1 m at 3.3 s) with a
+/// row every 40 ms (4 steps): the summary's top-tension
+/// min and max, whole run and window, the DAF and the load's slack margin are
+/// those of the same run written every step (bit for bit: the same dynamics),
+/// which the 40 ms rows alone miss (their max strictly lower: the peak, at
+/// 9.15 s, falls between them); the mean and the sample count are the 40 ms
+/// rows'. Measured on a 200 s copy of
+/// `table5-level4-55kN-3000m-ahc-off` (slack, snaps): peak top tension 358.0
+/// kN from 50 ms rows against 370.1 kN over every 2 ms step (docs/statistics.md).
+#[test]
+fn extremes_are_over_every_step_not_only_the_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let base =
+        std::fs::read_to_string(root().join("scenes/bare/line-1000m-heave-direct.toml")).unwrap();
+    let mut text = base.clone();
+    for (a, b) in [
+        ("duration_s = 120.0", "duration_s = 40.0"),
+        ("dt_s = 0.02", "dt_s = 0.01"),
+        (
+            "line_solver = \"direct\"",
+            "line_solver = \"generalized-alpha\"",
+        ),
+        ("amplitude_m = 0.5", "amplitude_m = 1.0"),
+        ("period_s = 5.0", "period_s = 3.3"),
+    ] {
+        assert!(text.contains(a), "no `{a}`");
+        text = text.replacen(a, b, 1);
+    }
+    text.push_str("\n[analysis]\nstart_s = 20.0\n");
+    let run = |interval: &str, name: &str| {
+        let scene = dir.path().join(format!("{name}.toml"));
+        std::fs::write(
+            &scene,
+            text.replace(
+                "output_interval_s = 0.02",
+                &format!("output_interval_s = {interval}"),
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join(name);
+        let (head, rows) = run_rows(&scene, &out);
+        let ix = head.iter().position(|h| h == "rope_tension_n").unwrap();
+        let x: Vec<f64> = rows.iter().map(|v| v[ix]).collect();
+        (read_json(&out.join("summary.json")), x)
+    };
+    let (coarse, xc) = run("0.04", "coarse");
+    let (every, xf) = run("0.01", "every");
+    assert_eq!(xf.len(), 4 * (xc.len() - 1) + 1, "rows");
+    let max = |x: &[f64]| x.iter().cloned().fold(f64::MIN, f64::max);
+    assert!(max(&xc) < max(&xf), "{} vs {}", max(&xc), max(&xf));
+    let q = |s: &serde_json::Value, path: &[&str]| {
+        let mut v = s;
+        for k in path {
+            v = &v[*k];
+        }
+        v.as_f64().unwrap_or_else(|| panic!("{path:?}: {v}"))
+    };
+    for path in [
+        &["quantities", "rope_tension_n", "max"][..],
+        &["quantities", "rope_tension_n", "min"],
+        &["quantities", "load_tension_n", "min"],
+        &["analysis", "quantities", "rope_tension_n", "max"],
+        &["analysis", "quantities", "rope_tension_n", "min"],
+        &["analysis", "figures", "daf_sample_max"],
+        &["analysis", "figures", "slack_margin_load"],
+        &["metrics", "dynamic_amplification_factor"],
+    ] {
+        assert_eq!(q(&coarse, path), q(&every, path), "{path:?}");
+    }
+    assert_eq!(
+        q(&coarse, &["quantities", "rope_tension_n", "max"]),
+        max(&xf)
+    );
+    let mean = xc.iter().sum::<f64>() / xc.len() as f64;
+    let got = q(&coarse, &["quantities", "rope_tension_n", "mean"]);
+    assert!((got - mean).abs() <= 1e-9 * mean, "mean {got} vs {mean}");
+    assert_eq!(
+        q(&coarse, &["analysis", "samples"]) * 4.0 - 3.0,
+        q(&every, &["analysis", "samples"]),
+        "window samples"
+    );
 }

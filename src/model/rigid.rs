@@ -268,7 +268,7 @@ impl Simulation for RigidSim {
         let (s, ship, bk) = self.now();
         let model = &self.model;
         vec![
-            t,
+            crate::observe::output_time(t),
             model.motion.wave_elevation(t),
             ship.heave[0],
             ship.heave[1],

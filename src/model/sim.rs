@@ -86,7 +86,7 @@ pub fn run_steps(
     let fail = |sim: &dyn Simulation, observers: &mut [&mut dyn Observer], e: Error| {
         end(sim, observers, sim.row_on_failure());
         let ev = Event {
-            time_s: sim.time(),
+            time_s: crate::observe::output_time(sim.time()),
             level: "ERROR",
             text: e.to_string(),
         };

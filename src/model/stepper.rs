@@ -41,9 +41,9 @@ impl Stepper {
         self.sim.columns()
     }
 
-    /// Simulated time (s).
+    /// Simulated time (s), as the rows write it ([`crate::observe::output_time`]).
     pub fn time(&self) -> f64 {
-        self.sim.time()
+        crate::observe::output_time(self.sim.time())
     }
 
     /// Steps taken.

@@ -22,6 +22,13 @@ pub use tables::{range_text, summary_markdown, table2_markdown, write_table};
 
 use recorder::Recorder;
 
+/// A simulated time as written out (s): the step loop's `steps · dt` rounded
+/// to the nanosecond, so that 70 steps of 5 ms are written 0.35, not the float
+/// product 0.35000000000000003. Output only: the dynamics keep the product.
+pub fn output_time(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
+
 /// A line for a run's text log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
@@ -62,7 +69,8 @@ pub trait Observer {
 }
 
 /// Takes a [`TimeSeries`] of every `every`-th step, the last row, and the
-/// run's figures.
+/// run's figures; the steps between the rows count in its extremes
+/// ([`TimeSeries::between`]).
 pub struct SeriesObserver<'a> {
     /// The series written.
     pub series: &'a mut TimeSeries,
@@ -71,12 +79,16 @@ pub struct SeriesObserver<'a> {
 }
 
 impl Observer for SeriesObserver<'_> {
-    fn wants(&self, step: u64) -> bool {
-        step % self.every == 0
+    fn wants(&self, _step: u64) -> bool {
+        true
     }
 
-    fn sample(&mut self, _step: u64, row: &[f64], _state: &dyn Drawable) -> Vec<Event> {
-        self.series.push(row);
+    fn sample(&mut self, step: u64, row: &[f64], _state: &dyn Drawable) -> Vec<Event> {
+        if step % self.every == 0 {
+            self.series.push(row);
+        } else {
+            self.series.between(row);
+        }
         vec![]
     }
 

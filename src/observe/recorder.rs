@@ -386,9 +386,9 @@ impl Recorder {
         }
     }
 
-    /// Sets the time of what follows.
+    /// Sets the time of what follows (s; written as [`super::output_time`]).
     pub fn time(&self, t: f64) {
-        self.rec.set_duration_secs(TIMELINE, t);
+        self.rec.set_duration_secs(TIMELINE, super::output_time(t));
     }
 
     /// Ship pose.

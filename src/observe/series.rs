@@ -31,6 +31,12 @@ impl Running {
         }
     }
 
+    /// A value between the samples: it counts in the extremes only.
+    fn extend(&mut self, x: f64) {
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+    }
+
     fn push(&mut self, x: f64) {
         self.n += 1.0;
         self.min = self.min.min(x);
@@ -56,11 +62,15 @@ impl Running {
 
 /// Slack statistics gathered row by row: a sample is slack when any flexible
 /// joint is slack (`slack_joints` > 0) or, for the rigid rope, when the tension is
-/// negative (the rope would have to push).
+/// negative (the rope would have to push). The slack fraction is over the
+/// samples; the events, the snap peak and the lowest load tension over every
+/// step (the steps between the samples too).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SlackStats {
     /// Samples seen.
     pub samples: usize,
+    /// Steps seen (samples and the steps between them).
+    steps: usize,
     /// Slack samples.
     pub slack_samples: usize,
     /// Times the wire went slack.
@@ -74,17 +84,19 @@ pub struct SlackStats {
 }
 
 impl SlackStats {
-    fn push(&mut self, t: f64, top: f64, slack_joints: Option<f64>, load: f64) {
+    /// The state at one step; `sampled`: a sample of the series.
+    fn push(&mut self, t: f64, top: f64, slack_joints: Option<f64>, load: f64, sampled: bool) {
         let slack = slack_joints.map_or(top < 0.0, |n| n > 0.0);
-        if self.samples == 0 {
+        if self.steps == 0 {
             self.min_load_tension_n = f64::INFINITY;
         }
-        self.samples += 1;
-        if slack {
-            self.slack_samples += 1;
-            if !self.prev_slack && self.samples > 1 {
-                self.events += 1;
-            }
+        self.steps += 1;
+        if sampled {
+            self.samples += 1;
+            self.slack_samples += usize::from(slack);
+        }
+        if slack && !self.prev_slack && self.steps > 1 {
+            self.events += 1;
         }
         if self.prev_slack && !slack {
             self.snap_until = Some(t + 2.0);
@@ -111,6 +123,8 @@ pub struct TimeSeries {
     keep: bool,
     rows: usize,
     running: Vec<Running>,
+    /// The time column's index.
+    time: Option<usize>,
     slack: Option<(usize, usize, Option<usize>, usize, SlackStats)>,
     sink: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
     parquet: Option<super::parquet::ParquetSink>,
@@ -143,6 +157,7 @@ impl TimeSeries {
             keep: true,
             rows: 0,
             running: vec![Running::new(); columns.len()],
+            time: pos("time_s"),
             slack,
             sink: None,
             parquet: None,
@@ -245,7 +260,7 @@ impl TimeSeries {
             r.push(x);
         }
         if let Some((t, top, sj, load, s)) = &mut self.slack {
-            s.push(row[*t], row[*top], sj.map(|i| row[i]), row[*load]);
+            s.push(row[*t], row[*top], sj.map(|i| row[i]), row[*load], true);
         }
         if let Some(w) = &mut self.window {
             w.push(row);
@@ -271,6 +286,26 @@ impl TimeSeries {
             p.push(row);
         }
         self.rows += 1;
+    }
+
+    /// The state at a step between two rows: it counts in the extremes (each
+    /// column's min and max, the window's, the snap peak and the lowest load
+    /// tension) and the slack events, not in the rows, their means and spreads
+    /// or the slack fraction. A peak between the samples is then not lost: a
+    /// snap at the top of a slack line lasts about 30 ms (docs/statistics.md).
+    pub fn between(&mut self, row: &[f64]) {
+        assert_eq!(row.len(), self.columns.len(), "row width");
+        for (i, (r, &x)) in self.running.iter_mut().zip(row).enumerate() {
+            if Some(i) != self.time {
+                r.extend(x);
+            }
+        }
+        if let Some((t, top, sj, load, s)) = &mut self.slack {
+            s.push(row[*t], row[*top], sj.map(|i| row[i]), row[*load], false);
+        }
+        if let Some(w) = &mut self.window {
+            w.between(row);
+        }
     }
 
     /// Number of rows.
@@ -351,8 +386,19 @@ impl TimeSeries {
             end_s,
             time,
             data: vec![Vec::new(); cols.len() + 1],
+            low: vec![f64::INFINITY; cols.len()],
+            high: vec![f64::NEG_INFINITY; cols.len()],
             cols,
         });
+    }
+
+    /// The lowest and highest values of column `name` in the window over every
+    /// step, the steps between the rows too (None when no window is kept for
+    /// that column or no step fell in it).
+    pub fn window_extremes(&self, name: &str) -> Option<(f64, f64)> {
+        let w = self.window.as_ref()?;
+        let i = w.cols.iter().position(|&c| self.columns[c].0 == name)?;
+        (w.low[i] <= w.high[i]).then_some((w.low[i], w.high[i]))
     }
 
     /// The window's times and the values of column `name` in it (None when no
@@ -383,20 +429,40 @@ struct Capture {
     time: usize,
     cols: Vec<usize>,
     data: Vec<Vec<f64>>,
+    /// Each column's extremes in the window over every step.
+    low: Vec<f64>,
+    high: Vec<f64>,
 }
 
 impl Capture {
+    /// Whether time `t` is in the window. Times are step counts × dt: allow
+    /// for their round-off at the ends.
+    fn holds(&self, t: f64) -> bool {
+        let eps = 1e-9 * self.end_s.abs().max(1.0);
+        t >= self.start_s - eps && t <= self.end_s + eps
+    }
+
     fn push(&mut self, row: &[f64]) {
         let t = row[self.time];
         // A last row may repeat the time of the row before it: keep one.
-        // Times are step counts × dt: allow for their round-off at the ends.
-        let eps = 1e-9 * self.end_s.abs().max(1.0);
-        if t < self.start_s - eps || t > self.end_s + eps || self.data[0].last() == Some(&t) {
+        if !self.holds(t) || self.data[0].last() == Some(&t) {
             return;
         }
         self.data[0].push(t);
         for (d, &c) in self.data[1..].iter_mut().zip(&self.cols) {
             d.push(row[c]);
+        }
+        self.between(row);
+    }
+
+    /// A step between the rows: its values count in the extremes only.
+    fn between(&mut self, row: &[f64]) {
+        if !self.holds(row[self.time]) {
+            return;
+        }
+        for ((lo, hi), &c) in self.low.iter_mut().zip(&mut self.high).zip(&self.cols) {
+            *lo = lo.min(row[c]);
+            *hi = hi.max(row[c]);
         }
     }
 }

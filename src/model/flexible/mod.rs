@@ -466,7 +466,7 @@ impl FlexibleSim {
         let (top, z) = (&mut self.top, self.p.top_z);
         let d = self.next.get_or_insert_with(|| top.at(t_next, z));
         crate::model::sim::AhcInput {
-            time_s: t_next,
+            time_s: crate::observe::output_time(t_next),
             b_heave_m: d.p[2] - self.p.rest[2],
             b_heave_rate_m_s: d.v[2],
             tension_n: self.top_tension,
@@ -485,7 +485,7 @@ impl FlexibleSim {
             .as_ref()
             .map_or(self.controller.state, |dr| dr.state(&self.rig.world));
         let mut row = vec![
-            t,
+            crate::observe::output_time(t),
             self.top.wave(t),
             d.ship.heave[0],
             d.ship.pitch[0],

@@ -58,7 +58,7 @@ impl Simulation for FlexibleSim {
             return vec![];
         };
         vec![Event {
-            time_s: e.time_s,
+            time_s: crate::observe::output_time(e.time_s),
             level: "WARN",
             text: format!(
                 "sheave escape at t = {:.3} s: segment {}, lateral offset {:.1} mm, tension before {:.1} kN, ship heave {:.2} m pitch {:.2}° roll {:.2}°{}",
@@ -100,7 +100,7 @@ impl Simulation for FlexibleSim {
         }
         if let Some(e) = c.escapes.first() {
             f.extend([
-                ("first_escape_time_s", e.time_s),
+                ("first_escape_time_s", crate::observe::output_time(e.time_s)),
                 ("first_escape_segment", e.segment as f64),
                 ("first_escape_tension_before_n", e.tension_before_n),
                 ("first_escape_lateral_offset_m", e.lateral_m),

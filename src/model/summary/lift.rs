@@ -38,7 +38,12 @@ pub fn lift_analysis(scene: &Scene, series: &TimeSeries) -> Option<LiftAnalysis>
             .iter()
             .find(|(n, _)| n == name)
             .map_or("", |(_, u)| u.as_str());
-        if let Some(s) = window_stats(t, x, unit, w.reference_duration_s) {
+        if let Some(mut s) = window_stats(t, x, unit, w.reference_duration_s) {
+            // The extremes over every step in the window, between the rows too.
+            if let Some((lo, hi)) = series.window_extremes(name) {
+                s.min = s.min.min(lo);
+                s.max = s.max.max(hi);
+            }
             samples = s.samples;
             quantities.insert(name.to_string(), s);
         }
