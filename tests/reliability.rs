@@ -228,3 +228,91 @@ fn converged_tension_or_a_stop_as_the_chain_gets_long() {
         }
     }
 }
+
+/// The seabed (`simulation.water_depth_m`) on both models: the preflight's
+/// refusal of a seabed above the load at rest names the load's bottom there
+/// (exit 2); a seabed 0.3 m below it, which the load heaves through, stops the
+/// run (exit 3) naming the seabed, its files kept and marked incomplete; one
+/// 20 m below it, which the load never reaches, changes nothing: the same
+/// timeseries.csv byte for byte as without a depth. The heaving bare line
+/// (flexible, generalized-α, 0.5 m at 5 s) and the Table 2 rigid scene (the
+/// ship heaving about ±1 m under B).
+#[test]
+fn a_load_that_reaches_the_seabed_stops_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let assets = root().join("assets");
+    for (rel, cut) in [
+        (
+            "scenes/bare/line-1000m-heave-direct.toml",
+            ("duration_s = 120.0", "duration_s = 30.0"),
+        ),
+        (
+            "scenes/paper/table2-level3-rigid.toml",
+            ("duration_s = 600.0", "duration_s = 120.0"),
+        ),
+    ] {
+        let base = std::fs::read_to_string(root().join(rel))
+            .unwrap()
+            .replace("../../assets", assets.to_str().unwrap())
+            .replace(cut.0, cut.1)
+            .replace(
+                "line_solver = \"direct\"",
+                "line_solver = \"generalized-alpha\"",
+            );
+        assert!(base.contains(cut.1), "{rel}");
+        let with_depth = |d: f64| {
+            base.replace(
+                "water_density_kg_m3 = 1025.0",
+                &format!("water_density_kg_m3 = 1025.0\nwater_depth_m = {d}"),
+            )
+        };
+        let run = |name: &str, text: &str| {
+            let scene = dir.path().join(format!("{name}.toml"));
+            std::fs::write(&scene, text).unwrap();
+            let out = dir.path().join(name);
+            let o = Command::new(bin())
+                .arg("run")
+                .arg(&scene)
+                .arg("--out")
+                .arg(&out)
+                .output()
+                .unwrap();
+            (o, out)
+        };
+        // The load's bottom at rest, from the preflight's refusal of a 1 m deep sea.
+        let (o, out) = run("shallow", &with_depth(1.0));
+        assert_eq!(o.status.code(), Some(2), "{rel}");
+        assert!(!out.exists(), "{rel}: wrote {}", out.display());
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        let at = err
+            .find("load's bottom at rest (z = ")
+            .unwrap_or_else(|| panic!("{rel}: {err}"));
+        let bottom: f64 = err[at + 27..].split(" m").next().unwrap().parse().unwrap();
+        assert!(bottom < -990.0 && bottom > -1010.0, "{rel}: {bottom}");
+
+        let (o, out) = run("reached", &with_depth(-bottom + 0.3));
+        assert_eq!(
+            o.status.code(),
+            Some(3),
+            "{rel}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("the load reached the seabed"), "{rel}: {err}");
+        check_incomplete(&out, "reached the seabed");
+
+        let (o, clear) = run("clear", &with_depth(-bottom + 20.0));
+        assert!(
+            o.status.success(),
+            "{rel}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let (o, none) = run("none", &base);
+        assert!(o.status.success(), "{rel}");
+        let csv = |d: &std::path::Path| std::fs::read(d.join("timeseries.csv")).unwrap();
+        assert!(
+            csv(&clear) == csv(&none),
+            "{rel}: the depth changed the run"
+        );
+    }
+}

@@ -21,6 +21,12 @@ pub struct Simulation {
     /// Seawater density (Table 1: 1.025 g/cm³).
     #[serde(default = "default_rho")]
     pub water_density_kg_m3: f64,
+    /// Water depth at the site: the seabed lies at z = −water_depth_m below
+    /// the mean free surface. The model has no seabed contact: a load that
+    /// would rest on or below it is refused before the run, one that reaches
+    /// it stops the run. Unset: no seabed (deep water).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub water_depth_m: Option<f64>,
     /// Initial swing angle β of the load (rigid model).
     #[serde(default)]
     pub initial_swing_deg: f64,

@@ -325,6 +325,7 @@ pub fn flexible(scene: &Scene) -> Result<FlexibleSpec, Error> {
         }),
         impedance_n_s_m: (scene.rope_props().ea() * scene.rope.mass_per_length_kg_m).sqrt(),
         columns: flexible_columns(scene),
+        seabed_z_m: s.water_depth_m.map(|d| -d),
     })
 }
 
@@ -380,6 +381,8 @@ pub fn rigid(s: &Scene) -> RigidParams {
         b_local: a_frame_points(&s.a_frame).1,
         dt_s: s.simulation.dt_s,
         initial_swing_rad: s.simulation.initial_swing_deg.to_radians(),
+        seabed_z_m: s.simulation.water_depth_m.map(|d| -d),
+        load_half_height_m: l.size_m[2] / 2.0,
     }
 }
 

@@ -54,6 +54,11 @@ pub struct RigidParams {
     pub dt_s: f64,
     /// Swing angle at t = 0 (rad).
     pub initial_swing_rad: f64,
+    /// The seabed's height (m, z up from the mean free surface), if the site
+    /// has one: a load that reaches it stops the run.
+    pub seabed_z_m: Option<f64>,
+    /// Half the load box's height (m): its bottom below G.
+    pub load_half_height_m: f64,
 }
 
 /// Everything known at one instant.
@@ -253,6 +258,22 @@ impl Simulation for RigidSim {
                 quantity: format!("swing angle β = {} rad, rate {} rad/s", y[0], y[1]),
                 hint: "reduce simulation.dt_s, or check drag and mass values; a swing beyond 80° is outside the rigid model".into(),
             });
+        }
+        if let Some(floor) = self.model.p.seabed_z_m {
+            let low = self.now().0.load_p[1] - self.model.p.load_half_height_m;
+            if low < floor {
+                return Err(Error::ModelLimit {
+                    time_s: Simulation::time(self),
+                    what: format!(
+                        "the load reached the seabed (its bottom at z = {low:.2} m, the seabed \
+                         at {floor:.2} m from simulation.water_depth_m), and ahcsim has no \
+                         seabed contact"
+                    ),
+                    hint: "give the site's true depth, or a shorter rope.length_m or smaller \
+                           motions so that the load stays clear of the seabed"
+                        .into(),
+                });
+            }
         }
         Ok(())
     }

@@ -8,6 +8,10 @@ impl Scene {
     pub(super) fn validate_simulation(&self, v: &mut Validator) {
         let s = &self.simulation;
         v.range("simulation.duration_s", s.duration_s, 1e-3, 86_400.0, "s");
+        if let Some(d) = s.water_depth_m {
+            // The deepest trench is under 11 km.
+            v.range("simulation.water_depth_m", d, 1.0, 11_000.0, "m");
+        }
         v.range("simulation.dt_s", s.dt_s, 1e-6, 0.1, "s");
         v.range(
             "simulation.output_interval_s",

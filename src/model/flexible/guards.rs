@@ -48,8 +48,20 @@ impl FlexibleSim {
         self.solver.remedy(&self.rig)
     }
 
+    /// The load box's lowest corner now (m).
+    fn load_lowest_z(&self) -> f64 {
+        use rapier3d_f64::math::Vector as V3;
+        let body = &self.rig.world.bodies[self.rig.load];
+        let q = body.rotation();
+        // The box's local axes are the world's x, z, y at rest (local Y up).
+        let [hx, hy, hz] = self.p.load_half_m;
+        let reach = (q * V3::X).z.abs() * hx + (q * V3::Y).z.abs() * hz + (q * V3::Z).z.abs() * hy;
+        body.translation().z - reach
+    }
+
     /// Stops on NaN, on a speed no part of a LARS reaches (energy growth: 100 m/s),
-    /// or on a stretch no steel wire survives (2 % strain).
+    /// on a stretch no steel wire survives (2 % strain), or on the load
+    /// reaching the seabed.
     pub(crate) fn check(&self) -> Result<(), Error> {
         let t = self.time();
         if let Some(t0) = self.p.static_check_n
@@ -107,6 +119,22 @@ impl FlexibleSim {
                 quantity: "position is not a number".into(),
                 hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
             });
+        }
+        if let Some(floor) = self.p.seabed_z {
+            let low = self.load_lowest_z();
+            if low < floor {
+                return Err(Error::ModelLimit {
+                    time_s: t,
+                    what: format!(
+                        "the load reached the seabed (its lowest point at z = {low:.2} m, the \
+                         seabed at {floor:.2} m from simulation.water_depth_m), and ahcsim has \
+                         no seabed contact"
+                    ),
+                    hint: "give the site's true depth, or a shorter rope.length_m or smaller \
+                           motions so that the load stays clear of the seabed"
+                        .into(),
+                });
+            }
         }
         for (j, jt) in self.rig.joints.iter().enumerate() {
             let strain = joint_stretch(&self.rig.world, jt) / jt.bushing.elastic_length_m;

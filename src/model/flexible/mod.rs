@@ -109,6 +109,10 @@ struct RunParams {
     static_check_n: Option<f64>,
     /// √(EA·m) of the rope (N·s/m).
     impedance: f64,
+    /// The seabed's height (m), if the site has one.
+    seabed_z: Option<f64>,
+    /// The load box's half extents, x, y, z in the world at rest (m).
+    load_half_m: [f64; 3],
     /// Output columns.
     columns: Vec<(&'static str, &'static str)>,
 }
@@ -157,6 +161,7 @@ impl FlexibleSim {
             drum_body,
             impedance_n_s_m,
             columns,
+            seabed_z_m,
             ..
         } = spec;
         let (mut top, top_z) = match top {
@@ -314,6 +319,8 @@ impl FlexibleSim {
                 dt: dt_s,
                 static_check_n,
                 impedance: impedance_n_s_m,
+                seabed_z: seabed_z_m,
+                load_half_m: line.load.size_m.map(|x| x / 2.0),
                 columns,
             },
             rig,

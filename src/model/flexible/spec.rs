@@ -82,4 +82,7 @@ pub struct FlexibleSpec {
     pub impedance_n_s_m: f64,
     /// Output columns (name, unit).
     pub columns: Vec<(&'static str, &'static str)>,
+    /// The seabed's height (m, z up from the mean free surface), if the site
+    /// has one: a load that reaches it stops the run.
+    pub seabed_z_m: Option<f64>,
 }

@@ -9,6 +9,7 @@ mod contact;
 mod geometry;
 mod ignored;
 mod motion;
+mod seabed;
 mod spectrum;
 mod statics;
 
@@ -24,6 +25,7 @@ use contact::{contact_geometry, stroke};
 use geometry::geometry;
 use ignored::ignored_settings;
 use motion::{ramp_shock, ship_bounds};
+use seabed::seabed;
 use spectrum::spectrum;
 use statics::statics;
 
@@ -67,6 +69,7 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     }
     statics(scene, &mut p, written(&doc, "rope.shear_modulus_pa"));
     geometry(scene, &mut p);
+    seabed(scene, &mut p);
     if scene.bare_line.is_none() && scene.sea.source == SeaSource::Spectrum {
         spectrum(scene, &mut p);
     }
