@@ -109,10 +109,21 @@ fn memory_run_reports_the_slack_events() {
 fn stepper_gives_the_run_s_rows() {
     // A run stepped by its caller (model::stepper, the Python package's
     // Simulation) to each output instant: the rows of the whole run, bit for bit.
+    // 2.33 s is no whole number of the rigid scene's 0.05 s rows: the run's end
+    // is its last row, and the stepper's end is that row's time, where a loop
+    // on `time < end_s` stops (233 steps of 10 ms; 0.01 · 233 is
+    // 2.3300000000000001 in floating point).
     for scene in [
         cut("scenes/paper/table2-level3-rigid.toml", 10.0),
+        cut("scenes/paper/table2-level3-rigid.toml", 2.33),
         cut("scenes/bare/line-1000m-heave-direct.toml", 6.0),
     ] {
+        let mut st = ahcsim::model::stepper::Stepper::new(&scene).unwrap();
+        while st.time() < st.end_s() {
+            st.step().unwrap();
+        }
+        let want = (scene.simulation.duration_s / scene.simulation.dt_s).round() as u64;
+        assert_eq!(st.steps(), want, "a loop on time < end_s");
         let mem = run_in_memory(&scene).unwrap();
         let mut st = ahcsim::model::stepper::Stepper::new(&scene).unwrap();
         assert_eq!(st.columns().len(), mem.columns.len());

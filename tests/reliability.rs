@@ -299,6 +299,10 @@ fn a_load_that_reaches_the_seabed_stops_the_run() {
         );
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("the load reached the seabed"), "{rel}: {err}");
+        // In the run, not at its start (which the preflight checks).
+        let at = err.find("at t = ").expect("a time");
+        let t: f64 = err[at + 7..].split(' ').next().unwrap().parse().unwrap();
+        assert!(t > 0.5, "{rel}: stopped at {t} s");
         check_incomplete(&out, "reached the seabed");
 
         let (o, clear) = run("clear", &with_depth(-bottom + 20.0));

@@ -258,3 +258,50 @@ fn extremes_are_over_every_step_not_only_the_rows() {
         "window samples"
     );
 }
+
+/// The slack figures are over every step too: a slack line (the level 4
+/// paper scene without AHC, 55 kN, 1000 m, 40 s; dt 2 ms) written every
+/// 50 ms and every step has the same slack events, snap peak, lowest load
+/// tension (the DNV slack criterion) and top tension extremes, bit for bit;
+/// only the slack fraction (over the rows) may differ.
+#[test]
+fn slack_figures_are_over_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let rel = "scenes/paper/table5-level4-55kN-1000m-ahc-off.toml";
+    let text = std::fs::read_to_string(root().join(rel))
+        .unwrap()
+        .replace("duration_s = 600.0", "duration_s = 40.0")
+        .replace("../../assets", root().join("assets").to_str().unwrap());
+    assert!(text.contains("duration_s = 40.0") && text.contains("output_interval_s = 0.05"));
+    let summary = |interval: &str| {
+        let scene = dir.path().join(format!("s{interval}.toml"));
+        let t = text.replace(
+            "output_interval_s = 0.05",
+            &format!("output_interval_s = {interval}"),
+        );
+        std::fs::write(&scene, t).unwrap();
+        let out = dir.path().join(format!("r{interval}"));
+        run_rows(&scene, &out);
+        read_json(&out.join("summary.json"))
+    };
+    let (coarse, every) = (summary("0.05"), summary("0.002"));
+    assert!(
+        coarse["metrics"]["slack_events"].as_u64().unwrap() > 0,
+        "no slack"
+    );
+    for k in [
+        "slack_events",
+        "snap_peak_n",
+        "dnv_slack_criterion_breached",
+    ] {
+        assert_eq!(coarse["metrics"][k], every["metrics"][k], "{k}");
+    }
+    for q in ["rope_tension_n", "load_tension_n"] {
+        for k in ["min", "max"] {
+            assert_eq!(
+                coarse["quantities"][q][k], every["quantities"][q][k],
+                "{q} {k}"
+            );
+        }
+    }
+}

@@ -80,6 +80,13 @@ impl Observer for Collect<'_> {
     fn last_row(&mut self, row: &[f64]) {
         self.push(row);
     }
+
+    /// The run's end between two rows, as the series takes it.
+    fn finish(&mut self, step: u64, row: &[f64]) {
+        if step % self.every != 0 {
+            self.push(row);
+        }
+    }
 }
 
 fn run_collect(

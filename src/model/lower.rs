@@ -382,7 +382,7 @@ pub fn rigid(s: &Scene) -> RigidParams {
         dt_s: s.simulation.dt_s,
         initial_swing_rad: s.simulation.initial_swing_deg.to_radians(),
         seabed_z_m: s.simulation.water_depth_m.map(|d| -d),
-        load_half_height_m: l.size_m[2] / 2.0,
+        load_half_m: [l.size_m[0] / 2.0, l.size_m[2] / 2.0],
     }
 }
 

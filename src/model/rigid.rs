@@ -57,8 +57,9 @@ pub struct RigidParams {
     /// The seabed's height (m, z up from the mean free surface), if the site
     /// has one: a load that reaches it stops the run.
     pub seabed_z_m: Option<f64>,
-    /// Half the load box's height (m): its bottom below G.
-    pub load_half_height_m: f64,
+    /// Half the load box's length along x and its height (m): the box hangs
+    /// from the rope, tilted with it by the swing β about the y axis.
+    pub load_half_m: [f64; 2],
 }
 
 /// Everything known at one instant.
@@ -94,10 +95,6 @@ impl RigidModel {
         RigidModel { p, motion, zb0 }
     }
 
-    fn b(&self, t: f64) -> crate::env::vessel::PointKinematics {
-        self.motion.state(t).point(&self.p.b_local)
-    }
-
     fn length(&self, bk: &crate::env::vessel::PointKinematics) -> [f64; 3] {
         if self.p.ideal_ahc {
             [self.p.length0_m + bk.p.z - self.zb0, bk.v.z, bk.a.z]
@@ -108,8 +105,13 @@ impl RigidModel {
 
     /// β̈ and the full sample at (t, β, β̇) — Eq 9 solved for β̈, Eq 10 for F.
     pub fn sample(&self, t: f64, beta: f64, beta_d: f64) -> RigidSample {
+        self.sample_at(&self.motion.state(t), beta, beta_d)
+    }
+
+    /// [`Self::sample`] with the ship's state at that time given.
+    fn sample_at(&self, ship: &ShipState, beta: f64, beta_d: f64) -> RigidSample {
         let p = &self.p;
-        let bk = self.b(t);
+        let bk = ship.point(&p.b_local);
         let [l, ld, ldd] = self.length(&bk);
         let (sb, cb) = beta.sin_cos();
         let e_r = [sb, -cb];
@@ -155,21 +157,23 @@ impl RigidModel {
 
     /// One classical RK4 step of (β, β̇).
     pub fn rk4(&self, t: f64, y: [f64; 2], dt: f64) -> [f64; 2] {
-        let f = |t: f64, y: [f64; 2]| [y[1], self.sample(t, y[0], y[1]).beta[2]];
-        let k1 = f(t, y);
-        let k2 = f(
-            t + dt / 2.0,
-            [y[0] + dt / 2.0 * k1[0], y[1] + dt / 2.0 * k1[1]],
-        );
-        let k3 = f(
-            t + dt / 2.0,
-            [y[0] + dt / 2.0 * k2[0], y[1] + dt / 2.0 * k2[1]],
-        );
-        let k4 = f(t + dt, [y[0] + dt * k3[0], y[1] + dt * k3[1]]);
-        [
+        self.rk4_from(t, y, dt, &self.motion.state(t)).0
+    }
+
+    /// [`Self::rk4`] with the ship's state at `t` given; also the ship's state
+    /// at the step's end, t + dt. The two middle stages share one ship state.
+    fn rk4_from(&self, t: f64, y: [f64; 2], dt: f64, ship0: &ShipState) -> ([f64; 2], ShipState) {
+        let (mid, end) = (self.motion.state(t + dt / 2.0), self.motion.state(t + dt));
+        let f = |ship: &ShipState, y: [f64; 2]| [y[1], self.sample_at(ship, y[0], y[1]).beta[2]];
+        let k1 = f(ship0, y);
+        let k2 = f(&mid, [y[0] + dt / 2.0 * k1[0], y[1] + dt / 2.0 * k1[1]]);
+        let k3 = f(&mid, [y[0] + dt / 2.0 * k2[0], y[1] + dt / 2.0 * k2[1]]);
+        let k4 = f(&end, [y[0] + dt * k3[0], y[1] + dt * k3[1]]);
+        let y1 = [
             y[0] + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
             y[1] + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        ]
+        ];
+        (y1, end)
     }
 }
 
@@ -209,6 +213,10 @@ pub struct RigidSim {
     /// The load's static height, and B's at t = 0 (m).
     z_static: f64,
     zb0: f64,
+    /// The ship's state at the last step's end, and that time as the step
+    /// computed it (s): the next step and the row take it where their time is
+    /// the same to the bit, instead of summing the waves again.
+    ship_end: Option<(f64, ShipState)>,
 }
 
 impl RigidSim {
@@ -223,14 +231,22 @@ impl RigidSim {
             y: [swing, 0.0],
             steps: 0,
             dt,
+            ship_end: None,
+        }
+    }
+
+    /// The ship's state at `t` (s).
+    fn ship_at(&self, t: f64) -> ShipState {
+        match self.ship_end {
+            Some((te, ship)) if te.to_bits() == t.to_bits() => ship,
+            _ => self.model.motion.state(t),
         }
     }
 
     /// The state's sample, the ship's state and B's kinematics now.
     fn now(&self) -> (RigidSample, ShipState, PointKinematics) {
-        let t = Simulation::time(self);
-        let s = self.model.sample(t, self.y[0], self.y[1]);
-        let ship = self.model.motion.state(t);
+        let ship = self.ship_at(Simulation::time(self));
+        let s = self.model.sample_at(&ship, self.y[0], self.y[1]);
         let bk = ship.point(&self.model.p.b_local);
         (s, ship, bk)
     }
@@ -260,14 +276,17 @@ impl Simulation for RigidSim {
             });
         }
         if let Some(floor) = self.model.p.seabed_z_m {
-            let low = self.now().0.load_p[1] - self.model.p.load_half_height_m;
+            let s = self.now().0;
+            let [hx, hz] = self.model.p.load_half_m;
+            let (sb, cb) = s.beta[0].sin_cos();
+            let low = s.load_p[1] - hx * sb.abs() - hz * cb.abs();
             if low < floor {
                 return Err(Error::ModelLimit {
                     time_s: Simulation::time(self),
                     what: format!(
-                        "the load reached the seabed (its bottom at z = {low:.2} m, the seabed \
-                         at {floor:.2} m from simulation.water_depth_m), and ahcsim has no \
-                         seabed contact"
+                        "the load reached the seabed (its lowest corner at z = {low:.2} m, the \
+                         seabed at {floor:.2} m from simulation.water_depth_m), and ahcsim has \
+                         no seabed contact"
                     ),
                     hint: "give the site's true depth, or a shorter rope.length_m or smaller \
                            motions so that the load stays clear of the seabed"
@@ -279,7 +298,10 @@ impl Simulation for RigidSim {
     }
 
     fn step(&mut self) -> Result<(), Error> {
-        self.y = self.model.rk4(Simulation::time(self), self.y, self.dt);
+        let t = Simulation::time(self);
+        let (y, end) = self.model.rk4_from(t, self.y, self.dt, &self.ship_at(t));
+        self.y = y;
+        self.ship_end = Some((t + self.dt, end));
         self.steps += 1;
         Ok(())
     }

@@ -53,7 +53,9 @@ pub trait Simulation: Drawable {
 /// would pay out is `b_heave_m` at `b_heave_rate_m_s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AhcInput {
-    /// The end of the next step (s), where the heave is taken.
+    /// The end of the next step (s), where the heave is taken, as the rows
+    /// write it ([`crate::observe::output_time`]; the heave itself is taken at
+    /// the step's unrounded time).
     pub time_s: f64,
     /// B's heave about its rest height there (m).
     pub b_heave_m: f64,
@@ -118,6 +120,10 @@ pub fn run_steps(
             return None;
         }
         sample(sim, observers);
+    }
+    let r = sim.row();
+    for o in observers.iter_mut() {
+        o.finish(sim.steps(), &r);
     }
     end(sim, observers, false);
     None

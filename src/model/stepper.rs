@@ -56,9 +56,10 @@ impl Stepper {
         self.dt_s
     }
 
-    /// The scene's end (s), a whole number of steps.
+    /// The scene's end (s), a whole number of steps, as [`Self::time`] gives
+    /// it there (`while time < end_s` stops at the end).
     pub fn end_s(&self) -> f64 {
-        self.end_steps as f64 * self.dt_s
+        crate::observe::output_time(self.end_steps as f64 * self.dt_s)
     }
 
     /// The state now, as a timeseries.csv row.

@@ -64,6 +64,9 @@ pub trait Observer {
     fn event(&mut self, _event: &Event) {}
     /// The state a run stopped in early (failed, or stopped by a rule).
     fn last_row(&mut self, _row: &[f64]) {}
+    /// The state after the run's last step, `step`, at a normal end (also
+    /// handed to [`Observer::sample`] if it wants that step).
+    fn finish(&mut self, _step: u64, _row: &[f64]) {}
     /// A figure of the whole run (the first escape's time, …).
     fn figure(&mut self, _name: &str, _value: f64) {}
 }
@@ -94,6 +97,15 @@ impl Observer for SeriesObserver<'_> {
 
     fn last_row(&mut self, row: &[f64]) {
         self.series.push(row);
+    }
+
+    /// A run whose duration is not a whole number of output intervals ends
+    /// between two rows: its end is written as a last row, so the series (and
+    /// its time span) reaches the run's end.
+    fn finish(&mut self, step: u64, row: &[f64]) {
+        if step % self.every != 0 {
+            self.series.push(row);
+        }
     }
 
     fn figure(&mut self, name: &str, value: f64) {

@@ -334,7 +334,8 @@ impl TimeSeries {
         &self.columns
     }
 
-    /// The largest time reached (s).
+    /// The largest time of the rows (s): the run's end, which a run ending
+    /// between two rows writes as its last ([`crate::observe::Observer::finish`]).
     pub fn time_span(&self) -> f64 {
         self.columns
             .iter()
@@ -537,6 +538,9 @@ pub struct Summary {
     pub analysis: Option<crate::observe::stats::LiftAnalysis>,
     /// What `metrics` and `quantities` are taken over: the whole run.
     pub metrics_span: String,
+    /// Where the statistics come from, in words: the minima and maxima (and
+    /// the figures made of them) from every step, the rest from the rows.
+    pub statistics_from: String,
     /// Derived figures over the whole run (efficiency, slack fraction, …).
     pub metrics: BTreeMap<String, Metric>,
     /// Why each null metric is null.

@@ -26,8 +26,13 @@ pub fn summary_markdown(summary: &Summary) -> String {
         s.push_str(&format!(": {}", summary.scene_description));
     }
     s.push_str(&format!(
-        "\n\nModel: {}, status: {}, simulated {:.1} s, {} samples, seed {}.\n",
-        summary.model, summary.status, summary.simulated_s, summary.samples, summary.seed
+        "\n\nModel: {}, status: {}, simulated {} s, {} samples, seed {}. Statistics: {}.\n",
+        summary.model,
+        summary.status,
+        summary.simulated_s,
+        summary.samples,
+        summary.seed,
+        summary.statistics_from
     ));
     if let Some(e) = &summary.error {
         s.push_str(&format!("\n**Run incomplete:** {e}\n"));

@@ -25,7 +25,7 @@ use contact::{contact_geometry, stroke};
 use geometry::geometry;
 use ignored::ignored_settings;
 use motion::{ramp_shock, ship_bounds};
-use seabed::seabed;
+use seabed::{seabed, seabed_at_start};
 use spectrum::spectrum;
 use statics::statics;
 
@@ -98,11 +98,20 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     }
     // Records: read whole, so what `run` would refuse `check` refuses.
     let motion = ShipMotion::from_scene(scene)?;
+    // The top's height at t = 0 above its rest.
+    let mut start_heave_m = match &scene.bare_line {
+        None => {
+            let b = crate::input::a_frame_points(&scene.a_frame).1;
+            motion.state(0.0).point(&b).p.z - b.z
+        }
+        Some(_) => 0.0,
+    };
     if let Some(b) = &scene.bare_line
         && b.top_motion == TopMotion::Record
     {
         let file = b.record.as_deref().expect("validated");
         let rec = MotionRecord::from_csv(file)?;
+        start_heave_m = rec.heave.eval(0.0)[0];
         if rec.pitch.is_some() || rec.roll.is_some() {
             return Err(InputErrors::single(
                 file,
@@ -125,6 +134,7 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
             .into());
         }
     }
+    seabed_at_start(scene, start_heave_m, &mut p);
     ramp_shock(scene, &motion, &mut p);
     if scene.bare_line.is_none() {
         ship_bounds(scene, &motion, &mut p);

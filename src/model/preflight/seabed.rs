@@ -31,6 +31,20 @@ fn static_load_bottom_z(s: &Scene) -> f64 {
     }
 }
 
+/// How the load's bottom at rest follows from the rope, in words.
+fn hang(s: &Scene) -> String {
+    match s.model {
+        Model::Rigid => format!(
+            "{} m of rigid rope to the load's centre, half its box below that",
+            s.rope.length_m
+        ),
+        Model::Flexible => format!(
+            "{} m of rope stretched by its static tension, the load's box below its end",
+            s.rope.length_m
+        ),
+    }
+}
+
 /// The seabed below the load at rest, and deep water for the waves.
 pub(super) fn seabed(s: &Scene, p: &mut Problems) {
     let Some(depth) = s.simulation.water_depth_m else {
@@ -41,11 +55,11 @@ pub(super) fn seabed(s: &Scene, p: &mut Problems) {
         p.push((
             "simulation.water_depth_m".into(),
             format!(
-                "{depth} m puts the seabed at z = {:.2} m, above the load's bottom at rest (z = \
-                 {bottom:.2} m: {} m of rope, stretched by its static tension, and the load's \
-                 box below it); ahcsim has no seabed contact: give the site's true depth or a \
-                 shorter rope.length_m",
-                -depth, s.rope.length_m
+                "{depth} m puts the seabed at z = {:.3} m, at or above the load's bottom at rest \
+                 (z = {bottom:.3} m: {}); ahcsim has no seabed contact: give the site's true \
+                 depth or a shorter rope.length_m",
+                -depth,
+                hang(s)
             ),
         ));
     }
@@ -60,7 +74,7 @@ pub(super) fn seabed(s: &Scene, p: &mut Problems) {
                 "simulation.water_depth_m".into(),
                 format!(
                     "{depth} m is shallower than half the peak wave's length ({:.1} m at Tp = \
-                     {:.2} s): the waves feel the seabed there (kh = {:.2} < π), and ahcsim's \
+                     {:.2} s): the waves feel the seabed there (kh = {:.4} < π), and ahcsim's \
                      sea and ship motion are deep-water (ω² = g·k); it models sites at least \
                      {half:.1} m deep for this sea",
                     2.0 * half,
@@ -69,5 +83,32 @@ pub(super) fn seabed(s: &Scene, p: &mut Problems) {
                 ),
             ));
         }
+    }
+}
+
+/// The seabed below the load at t = 0: the run starts with the rope laid out
+/// below the top where the motion puts it then (`start_heave_m` above its rest
+/// height: B moved by the ship's motion at t = 0, or a bare line's recorded
+/// top). Taken as the lower of that and the rest, whatever the AHC pays out.
+pub(super) fn seabed_at_start(s: &Scene, start_heave_m: f64, p: &mut Problems) {
+    let Some(depth) = s.simulation.water_depth_m else {
+        return;
+    };
+    let rest = static_load_bottom_z(s);
+    let bottom = rest + start_heave_m.min(0.0);
+    if rest > -depth && bottom <= -depth {
+        p.push((
+            "simulation.water_depth_m".into(),
+            format!(
+                "{depth} m puts the seabed at z = {:.3} m, at or above the load's bottom at t = \
+                 0 (z = {bottom:.3} m: {:.3} m at rest ({}), and the top {:.3} m below its rest \
+                 height when the run starts); ahcsim has no seabed contact: give the site's \
+                 true depth or a shorter rope.length_m",
+                -depth,
+                rest,
+                hang(s),
+                -start_heave_m
+            ),
+        ));
     }
 }

@@ -174,6 +174,11 @@ pub fn summarize(
         case: crate::model::case::describe(scene),
         analysis: lift_analysis(scene, series),
         metrics_span: format!("whole run, 0 to {} s", series.time_span()),
+        statistics_from: format!(
+            "min, max, slack events and snap peak over every step (dt {} s); means, spreads, \
+             percentiles, peaks, MPM fits and slack fraction over the rows (every {} s)",
+            scene.simulation.dt_s, scene.simulation.output_interval_s
+        ),
         metrics,
         metrics_undefined: undefined,
         quantities,

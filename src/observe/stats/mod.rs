@@ -61,9 +61,10 @@ pub struct WindowStats {
     pub unit: String,
     /// Samples in the window.
     pub samples: usize,
-    /// Minimum.
+    /// Minimum: of the samples, or over every step where the series kept
+    /// the steps between them ([`crate::observe::TimeSeries::window_extremes`]).
     pub min: f64,
-    /// Maximum (the sample maximum).
+    /// Maximum, as the minimum.
     pub max: f64,
     /// Mean.
     pub mean: f64,
