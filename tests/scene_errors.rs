@@ -504,3 +504,34 @@ fn type_errors_speak_of_numbers_and_tables() {
         );
     }
 }
+
+/// A sweep's check lists every bad run's problems at once, not the first
+/// run's alone: the Table 2 rigid scene with the seabed at 1500 m (fine), 900 m
+/// (above the load) and -1 m (out of range) names runs 1 and 2, exit 2.
+#[test]
+fn a_sweep_check_lists_every_bad_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = root().join("scenes/paper/table2-level3-rigid.toml");
+    let sweep = tmp.path().join("depths.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "name = \"depths\"\nbase = \"{}\"\n[[axis]]\nfield = \"simulation.water_depth_m\"\n\
+             values = [1500.0, 900.0, -1.0]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out = crate::common::ahcsim(&["check".as_ref(), sweep.as_os_str()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("(run 1: simulation.water_depth_m = 900"),
+        "{err}"
+    );
+    assert!(
+        err.contains("(run 2: simulation.water_depth_m = -1"),
+        "{err}"
+    );
+    assert!(!err.contains("(run 0:"), "{err}");
+}

@@ -305,3 +305,29 @@ fn slack_figures_are_over_every_step() {
         }
     }
 }
+
+/// A default analysis window of fewer than 100 output samples (an explicit
+/// one is refused) is noted in the summary: the Table 2 rigid scene over 4 s
+/// (its default window 2 to 4 s, 41 rows of 50 ms) has the note, over 10 s (5
+/// to 10 s, 101 rows) none.
+#[test]
+fn a_default_window_of_few_samples_is_noted() {
+    let dir = tempfile::tempdir().unwrap();
+    let notes = |duration: &str| {
+        let scene = spiked_scene(dir.path(), "");
+        let text = std::fs::read_to_string(&scene)
+            .unwrap()
+            .replace("duration_s = 120.0", &format!("duration_s = {duration}"));
+        std::fs::write(&scene, text).unwrap();
+        let out = dir.path().join(format!("r{duration}"));
+        run_rows(&scene, &out);
+        let s = read_json(&out.join("summary.json"));
+        s["notes"].as_array().cloned().unwrap_or_default()
+    };
+    let few = notes("4.0");
+    assert!(
+        few.len() == 1 && few[0].as_str().unwrap().contains("holds 41 output samples"),
+        "{few:?}"
+    );
+    assert!(notes("10.0").is_empty());
+}

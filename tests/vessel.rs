@@ -380,7 +380,10 @@ fn follow_wave_heaves_with_the_elevation() {
 /// The phasor-stepped ship motion (`state_stepped`, what a flexible run uses)
 /// against the exact sums (`state`), over 60 s at dt 2 ms of the sea state 4
 /// contact scene's RAO ship (512 components, roll included): the rotations'
-/// rounding stays far below anything physical (1e-9 of each channel's range).
+/// rounding stays far below anything physical (1e-9 of each channel's range);
+/// the wave elevation from the same phasors (`wave_elevation_stepped`, the
+/// rows' `wave_elevation_m`) likewise, and the direct sum where the stepper's
+/// time is not the one asked.
 #[test]
 fn phasor_stepped_motion_equals_the_exact_sums() {
     let s = crate::common::scene("scenes/contact/ss4-55kN-no-ahc-contact.toml");
@@ -391,6 +394,12 @@ fn phasor_stepped_motion_equals_the_exact_sums() {
     for k in 0..30_000 {
         let t = k as f64 * dt;
         let (a, b) = (m.state_stepped(&mut stepper, t), m.state(t));
+        let (ea, eb) = (m.wave_elevation_stepped(&stepper, t), m.wave_elevation(t));
+        worst = worst.max((ea - eb).abs());
+        assert_eq!(
+            m.wave_elevation_stepped(&stepper, t + dt),
+            m.wave_elevation(t + dt)
+        );
         for (i, (x, y)) in [(a.heave, b.heave), (a.pitch, b.pitch), (a.roll, b.roll)]
             .into_iter()
             .enumerate()

@@ -395,6 +395,26 @@ impl ShipMotion {
         }
     }
 
+    /// As [`ShipMotion::wave_elevation`], from the phasors `stepper` holds
+    /// when its last state was at `t` (the harmonics are the sea's components,
+    /// in order): no cosine per component (within round-off of the direct sum:
+    /// the phasors are turned, and made exact every [`RESYNC_STEPS`] steps).
+    pub fn wave_elevation_stepped(&self, stepper: &MotionStepper, t: f64) -> f64 {
+        match &self.source {
+            Source::Spectral { sea, .. }
+                if stepper.t.to_bits() == t.to_bits()
+                    && stepper.phasors.len() == sea.components.len() =>
+            {
+                sea.components
+                    .iter()
+                    .zip(&stepper.phasors)
+                    .map(|(c, p)| c.amplitude * p.1)
+                    .sum()
+            }
+            _ => self.wave_elevation(t),
+        }
+    }
+
     /// The irregular sea, when the motion comes from one.
     pub fn sea(&self) -> Option<&IrregularSea> {
         match &self.source {

@@ -14,6 +14,11 @@ pub const START_UP_ALLOWANCE_S: f64 = 60.0;
 /// duration of a short-term sea state (DNV-RP-C205 §3.5, DNV-RP-H103).
 pub const DEFAULT_REFERENCE_DURATION_S: f64 = 10_800.0;
 
+/// The fewest output intervals an analysis window the file sets may span
+/// (fewer is refused); a default window shorter than that is noted in the
+/// summary.
+pub const MIN_WINDOW_SAMPLES: usize = 100;
+
 /// The analysis window and the extreme-value settings. Every field is optional.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]

@@ -26,7 +26,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use crate::control::{Ahc, AhcMode};
-pub use analysis::{Analysis, AnalysisWindow, DEFAULT_REFERENCE_DURATION_S, START_UP_ALLOWANCE_S};
+pub use analysis::{
+    Analysis, AnalysisWindow, DEFAULT_REFERENCE_DURATION_S, MIN_WINDOW_SAMPLES,
+    START_UP_ALLOWANCE_S,
+};
 pub use bare_line::{BareLine, TopMotion};
 pub use contact::{Contact, OnEscape};
 pub use files::{FileKind, file_kind, files_read, scene_hash};

@@ -1,10 +1,7 @@
 //! Checks of `[analysis]` and of the rope's breaking load it rates against.
 
 use super::Validator;
-use crate::input::Scene;
-
-/// The fewest output intervals an analysis window may span.
-const MIN_WINDOW_SAMPLES: f64 = 100.0;
+use crate::input::{MIN_WINDOW_SAMPLES, Scene};
 
 impl Scene {
     /// `[analysis]` and `rope.minimum_breaking_load_n`.
@@ -54,7 +51,7 @@ impl Scene {
         if (a.start_s.is_some() || a.end_s.is_some())
             && start < end
             && dt_out > 0.0
-            && end - start < MIN_WINDOW_SAMPLES * dt_out
+            && end - start < MIN_WINDOW_SAMPLES as f64 * dt_out
         {
             let field = if a.start_s.is_some() {
                 "analysis.start_s"

@@ -101,7 +101,9 @@ impl TopDrive {
     /// Wave elevation for the outputs (a bare line's record: its heave).
     pub(super) fn wave(&self, t: f64) -> f64 {
         match self {
-            TopDrive::Ship { motion, .. } => motion.wave_elevation(t),
+            TopDrive::Ship {
+                motion, stepper, ..
+            } => motion.wave_elevation_stepped(stepper, t),
             TopDrive::Record(r) => r.heave.eval(t)[0],
             TopDrive::Sinusoid { .. } | TopDrive::Still => 0.0,
         }

@@ -153,6 +153,23 @@ pub fn summarize(
             s.events, scene.simulation.dt_s
         ));
     }
+    let analysis = lift_analysis(scene, series);
+    // A window the file sets is refused that short; the default one is noted.
+    if let Some(a) = &analysis
+        && scene.analysis.start_s.is_none()
+        && scene.analysis.end_s.is_none()
+        && a.samples < crate::input::MIN_WINDOW_SAMPLES
+    {
+        notes.push(format!(
+            "the default analysis window ({} to {} s) holds {} output samples, fewer than the \
+             {} an analysis window needs: its means, spreads, percentiles and MPMs say little; \
+             run longer or write rows more often (simulation.output_interval_s)",
+            a.start_s,
+            a.end_s,
+            a.samples,
+            crate::input::MIN_WINDOW_SAMPLES
+        ));
+    }
     let stopped_by_escape = series.events.get("stopped_by_escape") == Some(&1.0);
     Summary {
         ahcsim_version: env!("CARGO_PKG_VERSION").into(),
@@ -172,7 +189,7 @@ pub fn summarize(
         simulated_s: series.time_span(),
         samples: series.len(),
         case: crate::model::case::describe(scene),
-        analysis: lift_analysis(scene, series),
+        analysis,
         metrics_span: format!("whole run, 0 to {} s", series.time_span()),
         statistics_from: format!(
             "min, max, slack events and snap peak over every step (dt {} s); means, spreads, \

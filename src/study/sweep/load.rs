@@ -254,9 +254,36 @@ impl Sweep {
         h.update(text.as_bytes());
         h.update(sweep.base_text.as_bytes());
         let mut files = std::collections::BTreeSet::new();
+        // Every run's problems at once (those of the first MAX_BAD_RUNS runs
+        // that have any), not the first run's alone.
+        let (mut problems, mut bad) = (vec![], 0usize);
         for r in &sweep.runs {
-            let scene = sweep.scene(r)?;
-            files.extend(crate::input::files_read(&scene));
+            match sweep.scene(r) {
+                Ok(scene) => files.extend(crate::input::files_read(&scene)),
+                Err(Error::Input(e)) => {
+                    bad += 1;
+                    if bad <= MAX_BAD_RUNS {
+                        problems.extend(e.0);
+                    }
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        if bad > 0 {
+            if bad > MAX_BAD_RUNS {
+                problems.push(crate::error::InputError {
+                    file: sweep.path.clone(),
+                    line: None,
+                    column: None,
+                    field: "(runs)".into(),
+                    message: format!(
+                        "{} more of the {} runs have problems (the first {MAX_BAD_RUNS} are above)",
+                        bad - MAX_BAD_RUNS,
+                        sweep.runs.len()
+                    ),
+                });
+            }
+            return Err(InputErrors(problems).into());
         }
         for f in &files {
             h.update(f.to_string_lossy().as_bytes());
@@ -338,6 +365,9 @@ impl Sweep {
             .unwrap_or_else(|| PathBuf::from("runs/sweeps").join(&self.spec.name))
     }
 }
+
+/// The most runs whose problems a sweep's check lists one by one.
+const MAX_BAD_RUNS: usize = 10;
 
 fn run_label(run: &RunPlan) -> String {
     let mut parts: Vec<String> = run
