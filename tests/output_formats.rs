@@ -522,3 +522,46 @@ fn the_time_column_is_written_as_the_times_of_the_steps() {
         assert!(n > 50, "{rel}: {n} rows");
     }
 }
+
+/// The along-line envelope's minima and maxima are over every step, as the
+/// summary's: the heaving bare line (generalized-α, dt 10 ms, 30 s) written
+/// along the line every 0.2 s and every step gives the same envelope tension
+/// min and max and curvature max, bit for bit, and its own mean and sample
+/// count.
+#[test]
+fn along_line_envelope_extremes_are_over_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let envelope = |interval: &str| {
+        let text = with_format(
+            "scenes/bare/line-1000m-heave-direct.toml",
+            "csv",
+            &[
+                ("duration_s = 120.0", "duration_s = 30.0"),
+                ("dt_s = 0.02", "dt_s = 0.01"),
+                ("output_interval_s = 0.02", "output_interval_s = 0.2"),
+                (
+                    "line_solver = \"direct\"",
+                    "line_solver = \"generalized-alpha\"",
+                ),
+            ],
+        ) + &format!("along_line_interval_s = {interval}\n");
+        let d = dir.path().join(interval);
+        std::fs::create_dir_all(&d).unwrap();
+        assert_eq!(run_text(&d, &text), Some(0), "{interval}");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("run/summary.json")).unwrap())
+                .unwrap();
+        s["along_line"].clone()
+    };
+    let (coarse, every) = (envelope("0.2"), envelope("0.01"));
+    for k in [
+        "tension_min_n",
+        "tension_max_n",
+        "curvature_max_1_m",
+        "arc_length_m",
+    ] {
+        assert_eq!(coarse[k], every[k], "{k}");
+    }
+    assert!(coarse["samples"].as_u64() < every["samples"].as_u64());
+    assert_ne!(coarse["tension_mean_n"], every["tension_mean_n"]);
+}

@@ -164,6 +164,50 @@ impl AlongLine {
         }))
     }
 
+    /// The envelope, begun empty at the window's first step seen.
+    fn envelope(&mut self, segs: &[SegmentState]) -> &mut Envelope {
+        let n = segs.len();
+        let (start_s, end_s) = self.window;
+        self.env.get_or_insert_with(|| {
+            let mut s = 0.0;
+            let arc_length_m = segs
+                .iter()
+                .map(|g| {
+                    let a = s + 0.5 * g.length_m;
+                    s += g.length_m;
+                    a
+                })
+                .collect();
+            Envelope {
+                start_s,
+                end_s,
+                samples: 0,
+                arc_length_m,
+                tension_min_n: vec![f64::INFINITY; n],
+                tension_max_n: vec![f64::NEG_INFINITY; n],
+                tension_mean_n: vec![0.0; n],
+                curvature_max_1_m: vec![0.0; n],
+            }
+        })
+    }
+
+    /// A step between the rows (`every`): in the window its tensions and
+    /// curvatures count in the envelope's extremes, not in its mean.
+    fn between(&mut self, t: f64, segs: &[SegmentState]) {
+        let eps = 1e-9 * self.window.1.abs().max(1.0);
+        if t < self.window.0 - eps || t > self.window.1 + eps {
+            return;
+        }
+        let kappa = curvatures(segs);
+        let e = self.envelope(segs);
+        for (i, g) in segs.iter().enumerate().take(e.arc_length_m.len()) {
+            let tension = 0.5 * (g.tension_top_n + g.tension_bottom_n);
+            e.tension_min_n[i] = e.tension_min_n[i].min(tension);
+            e.tension_max_n[i] = e.tension_max_n[i].max(tension);
+            e.curvature_max_1_m[i] = e.curvature_max_1_m[i].max(kappa[i]);
+        }
+    }
+
     fn record(&mut self, t: f64, segs: &[SegmentState]) {
         let kappa = curvatures(segs);
         let mut s = 0.0;
@@ -190,18 +234,7 @@ impl AlongLine {
             return;
         }
         self.last_t = Some(t);
-        let n = segs.len();
-        let (start_s, end_s) = self.window;
-        let e = self.env.get_or_insert_with(|| Envelope {
-            start_s,
-            end_s,
-            samples: 0,
-            arc_length_m: arc.clone(),
-            tension_min_n: vec![f64::INFINITY; n],
-            tension_max_n: vec![f64::NEG_INFINITY; n],
-            tension_mean_n: vec![0.0; n],
-            curvature_max_1_m: vec![0.0; n],
-        });
+        let e = self.envelope(segs);
         e.samples += 1;
         for (i, g) in segs.iter().enumerate().take(e.arc_length_m.len()) {
             let tension = 0.5 * (g.tension_top_n + g.tension_bottom_n);
@@ -213,14 +246,21 @@ impl AlongLine {
     }
 }
 
+/// Rows every `every` steps; the envelope's minima and maxima over every step
+/// in the window (its mean over the rows), as the run's summary takes its
+/// extremes (docs/statistics.md).
 impl Observer for AlongLine {
-    fn wants(&self, step: u64) -> bool {
-        step % self.every == 0
+    fn wants(&self, _step: u64) -> bool {
+        true
     }
 
-    fn sample(&mut self, _step: u64, row: &[f64], state: &dyn Drawable) -> Vec<Event> {
+    fn sample(&mut self, step: u64, row: &[f64], state: &dyn Drawable) -> Vec<Event> {
         let segs = state.segments();
-        self.record(row[self.time], &segs);
+        if step % self.every == 0 {
+            self.record(row[self.time], &segs);
+        } else {
+            self.between(row[self.time], &segs);
+        }
         vec![]
     }
 }
