@@ -275,24 +275,14 @@ impl Simulation for RigidSim {
                 hint: "reduce simulation.dt_s, or check drag and mass values; a swing beyond 80° is outside the rigid model".into(),
             });
         }
-        if let Some(floor) = self.model.p.seabed_z_m {
+        if self.model.p.seabed_z_m.is_some() {
+            // The box hangs along the rope, tilted by the swing β.
             let s = self.now().0;
             let [hx, hz] = self.model.p.load_half_m;
             let (sb, cb) = s.beta[0].sin_cos();
             let low = s.load_p[1] - hx * sb.abs() - hz * cb.abs();
-            if low < floor {
-                return Err(Error::ModelLimit {
-                    time_s: Simulation::time(self),
-                    what: format!(
-                        "the load reached the seabed (its lowest corner at z = {low:.2} m, the \
-                         seabed at {floor:.2} m from simulation.water_depth_m), and ahcsim has \
-                         no seabed contact"
-                    ),
-                    hint: "give the site's true depth, or a shorter rope.length_m or smaller \
-                           motions so that the load stays clear of the seabed"
-                        .into(),
-                });
-            }
+            let t = Simulation::time(self);
+            crate::model::sim::seabed_reached(t, low, self.model.p.seabed_z_m)?;
         }
         Ok(())
     }

@@ -65,6 +65,29 @@ pub struct AhcInput {
     pub tension_n: f64,
 }
 
+/// The run's stop where the load's lowest point `lowest_z` (m) is below the
+/// seabed at `seabed_z` (m), if the site has one: ahcsim has no seabed contact.
+pub(crate) fn seabed_reached(
+    time_s: f64,
+    lowest_z: f64,
+    seabed_z: Option<f64>,
+) -> Result<(), Error> {
+    match seabed_z {
+        Some(floor) if lowest_z < floor => Err(Error::ModelLimit {
+            time_s,
+            what: format!(
+                "the load reached the seabed (its lowest point at z = {lowest_z:.2} m, the \
+                 seabed at {floor:.2} m from simulation.water_depth_m), and ahcsim has no \
+                 seabed contact"
+            ),
+            hint: "give the site's true depth, or a shorter rope.length_m or smaller motions so \
+                   that the load stays clear of the seabed"
+                .into(),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Runs `sim` to `steps` steps, handing its rows to `observers`. Returns the
 /// error that stopped it early, if any (a Ctrl-C is [`Error::Interrupted`]).
 pub fn run_steps(
@@ -100,7 +123,7 @@ pub fn run_steps(
     if let Err(e) = sim.check() {
         return fail(sim, observers, e);
     }
-    sample(sim, observers);
+    let mut last = sample(sim, observers);
     while sim.steps() < steps {
         let result = if crate::error::stop_requested() {
             Err(Error::Interrupted { time_s: sim.time() })
@@ -119,9 +142,9 @@ pub fn run_steps(
             end(sim, observers, true);
             return None;
         }
-        sample(sim, observers);
+        last = sample(sim, observers);
     }
-    let r = sim.row();
+    let r = last.unwrap_or_else(|| sim.row());
     for o in observers.iter_mut() {
         o.finish(sim.steps(), &r);
     }
@@ -130,11 +153,11 @@ pub fn run_steps(
 }
 
 /// Hands the state after this step to the observers that want it (the row is
-/// built only then), and their events to all.
-fn sample(sim: &dyn Simulation, observers: &mut [&mut dyn Observer]) {
+/// built only then), and their events to all; the row, if it was built.
+fn sample(sim: &dyn Simulation, observers: &mut [&mut dyn Observer]) -> Option<Vec<f64>> {
     let step = sim.steps();
     if !observers.iter().any(|o| o.wants(step)) {
-        return;
+        return None;
     }
     let row = sim.row();
     let mut events = vec![];
@@ -148,4 +171,5 @@ fn sample(sim: &dyn Simulation, observers: &mut [&mut dyn Observer]) {
             o.event(ev);
         }
     }
+    Some(row)
 }

@@ -194,8 +194,7 @@ impl AlongLine {
     /// A step between the rows (`every`): in the window its tensions and
     /// curvatures count in the envelope's extremes, not in its mean.
     fn between(&mut self, t: f64, segs: &[SegmentState]) {
-        let eps = 1e-9 * self.window.1.abs().max(1.0);
-        if t < self.window.0 - eps || t > self.window.1 + eps {
+        if !super::in_window(t, self.window) {
             return;
         }
         let kappa = curvatures(segs);
@@ -229,8 +228,7 @@ impl AlongLine {
                 p.push(&row);
             }
         }
-        let eps = 1e-9 * self.window.1.abs().max(1.0);
-        if t < self.window.0 - eps || t > self.window.1 + eps || self.last_t == Some(t) {
+        if !super::in_window(t, self.window) || self.last_t == Some(t) {
             return;
         }
         self.last_t = Some(t);

@@ -29,6 +29,13 @@ pub fn output_time(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
 }
 
+/// Whether time `t` (s) is in the window [`start`, `end`]: times are step
+/// counts × dt, so the ends allow for their round-off.
+pub(crate) fn in_window(t: f64, (start, end): (f64, f64)) -> bool {
+    let eps = 1e-9 * end.abs().max(1.0);
+    t >= start - eps && t <= end + eps
+}
+
 /// A line for a run's text log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {

@@ -436,11 +436,8 @@ struct Capture {
 }
 
 impl Capture {
-    /// Whether time `t` is in the window. Times are step counts × dt: allow
-    /// for their round-off at the ends.
     fn holds(&self, t: f64) -> bool {
-        let eps = 1e-9 * self.end_s.abs().max(1.0);
-        t >= self.start_s - eps && t <= self.end_s + eps
+        super::in_window(t, (self.start_s, self.end_s))
     }
 
     fn push(&mut self, row: &[f64]) {

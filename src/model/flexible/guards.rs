@@ -120,21 +120,8 @@ impl FlexibleSim {
                 hint: format!("{} diverged: {}", self.solver_name(), self.remedy()),
             });
         }
-        if let Some(floor) = self.p.seabed_z {
-            let low = self.load_lowest_z();
-            if low < floor {
-                return Err(Error::ModelLimit {
-                    time_s: t,
-                    what: format!(
-                        "the load reached the seabed (its lowest point at z = {low:.2} m, the \
-                         seabed at {floor:.2} m from simulation.water_depth_m), and ahcsim has \
-                         no seabed contact"
-                    ),
-                    hint: "give the site's true depth, or a shorter rope.length_m or smaller \
-                           motions so that the load stays clear of the seabed"
-                        .into(),
-                });
-            }
+        if self.p.seabed_z.is_some() {
+            crate::model::sim::seabed_reached(t, self.load_lowest_z(), self.p.seabed_z)?;
         }
         for (j, jt) in self.rig.joints.iter().enumerate() {
             let strain = joint_stretch(&self.rig.world, jt) / jt.bushing.elastic_length_m;

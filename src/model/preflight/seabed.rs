@@ -31,18 +31,22 @@ fn static_load_bottom_z(s: &Scene) -> f64 {
     }
 }
 
-/// How the load's bottom at rest follows from the rope, in words.
-fn hang(s: &Scene) -> String {
-    match s.model {
-        Model::Rigid => format!(
-            "{} m of rigid rope to the load's centre, half its box below that",
-            s.rope.length_m
+/// The refusal of a seabed at `depth` (m) at or above the load's bottom at
+/// `bottom` (m, z up) when the load is where `when` says.
+fn above_the_load(s: &Scene, depth: f64, bottom: f64, when: &str) -> (String, String) {
+    let hang = match s.model {
+        Model::Rigid => "rigid rope to the load's centre, half its box below that",
+        Model::Flexible => "rope stretched by its static tension, the load's box below its end",
+    };
+    (
+        "simulation.water_depth_m".into(),
+        format!(
+            "{depth} m puts the seabed at z = {:.3} m, at or above the load's bottom {when} (z = \
+             {bottom:.3} m: {} m of {hang}); ahcsim has no seabed contact: give the site's true \
+             depth or a shorter rope.length_m",
+            -depth, s.rope.length_m
         ),
-        Model::Flexible => format!(
-            "{} m of rope stretched by its static tension, the load's box below its end",
-            s.rope.length_m
-        ),
-    }
+    )
 }
 
 /// The seabed below the load at rest, and deep water for the waves.
@@ -52,16 +56,7 @@ pub(super) fn seabed(s: &Scene, p: &mut Problems) {
     };
     let bottom = static_load_bottom_z(s);
     if bottom <= -depth {
-        p.push((
-            "simulation.water_depth_m".into(),
-            format!(
-                "{depth} m puts the seabed at z = {:.3} m, at or above the load's bottom at rest \
-                 (z = {bottom:.3} m: {}); ahcsim has no seabed contact: give the site's true \
-                 depth or a shorter rope.length_m",
-                -depth,
-                hang(s)
-            ),
-        ));
+        p.push(above_the_load(s, depth, bottom, "at rest"));
     }
     // Deep water (ω² = g·k) holds to 0.4 % in frequency where kh ≥ π, a depth
     // of half the wavelength (deep water for h > λ/2, as DNV-RP-C205 §3.2 classes it).
@@ -97,18 +92,10 @@ pub(super) fn seabed_at_start(s: &Scene, start_heave_m: f64, p: &mut Problems) {
     let rest = static_load_bottom_z(s);
     let bottom = rest + start_heave_m.min(0.0);
     if rest > -depth && bottom <= -depth {
-        p.push((
-            "simulation.water_depth_m".into(),
-            format!(
-                "{depth} m puts the seabed at z = {:.3} m, at or above the load's bottom at t = \
-                 0 (z = {bottom:.3} m: {:.3} m at rest ({}), and the top {:.3} m below its rest \
-                 height when the run starts); ahcsim has no seabed contact: give the site's \
-                 true depth or a shorter rope.length_m",
-                -depth,
-                rest,
-                hang(s),
-                -start_heave_m
-            ),
-        ));
+        let when = format!(
+            "at t = 0, {:.3} m below its rest with the top when the run starts",
+            -start_heave_m
+        );
+        p.push(above_the_load(s, depth, bottom, &when));
     }
 }
