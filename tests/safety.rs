@@ -82,6 +82,25 @@ fn out_into_a_folder_of_other_files_is_refused_and_they_are_kept() {
         std::fs::read_to_string(dir.join("report.docx")).unwrap(),
         "draft"
     );
+    // A user's own files under the names a run writes (a measured
+    // timeseries.csv, notes in summary.md) are not an earlier run: kept.
+    for name in ["timeseries.csv", "summary.md"] {
+        let mine = tmp.path().join(format!("mine-{name}"));
+        std::fs::create_dir(&mine).unwrap();
+        std::fs::write(mine.join(name), "time_s,heave_m\n0,1\n").unwrap();
+        let out = run_to(tmp.path(), &scene, &mine);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(name) && err.contains("no summary.json"),
+            "{err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(mine.join(name)).unwrap(),
+            "time_s,heave_m\n0,1\n"
+        );
+        assert_eq!(std::fs::read_dir(&mine).unwrap().count(), 1);
+    }
     // An earlier run folder is replaced, as the README says.
     let run = tmp.path().join("run");
     for _ in 0..2 {

@@ -77,6 +77,11 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
     }
     match std::fs::symlink_metadata(dir) {
         Err(_) => Ok(()),
+        Ok(m) if m.file_type().is_symlink() => Err(format!(
+            "`{}` is a symbolic link; give the folder it names, or a new folder's name (the \
+             link is left as it is)",
+            dir.display()
+        )),
         Ok(m) if !m.is_dir() => Err(format!(
             "`{}` is an existing file, not an output folder; give a folder's name (the file \
              is left as it is)",
@@ -115,12 +120,12 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
                 }
             }
             if foreign.is_empty() {
-                Ok(())
+                earlier_output(dir, files)
             } else {
                 foreign.sort();
                 Err(format!(
-                    "`{}` holds files this program did not write ({}{}); they would be \
-                     replaced: give another folder, or move them away",
+                    "`{}` holds files other than this command's outputs ({}{}); they would \
+                     be replaced: give another folder, or move them away",
                     dir.display(),
                     foreign[..foreign.len().min(3)].join(", "),
                     if foreign.len() > 3 { ", …" } else { "" }
@@ -128,6 +133,59 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
             }
         }
     }
+}
+
+/// Whether the folder `dir`, holding only names of `files`, is an earlier output
+/// of this program: a run's `summary.json` naming its version and scene hash, or a
+/// sweep's `results.jsonl` whose first line names its sweep's hash (empty, and
+/// alone, where a sweep stopped before its first run ended). A user's own
+/// `timeseries.csv` or `summary.md` is refused, not replaced.
+fn earlier_output(dir: &Path, files: &[&str]) -> std::result::Result<(), String> {
+    let names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    if names.is_empty() {
+        return Ok(());
+    }
+    let (marker, keys): (&str, &[&str]) = if files.contains(&"summary.json") {
+        ("summary.json", &["ahcsim_version", "scene_sha256"])
+    } else {
+        ("results.jsonl", &["sweep_sha256"])
+    };
+    let text = std::fs::read_to_string(dir.join(marker)).unwrap_or_default();
+    let ok = if marker == "results.jsonl" && text.is_empty() {
+        names.iter().all(|n| {
+            n == marker || std::fs::read_dir(dir.join(n)).is_ok_and(|mut r| r.next().is_none())
+        })
+    } else {
+        let has_keys = |json: &str| {
+            serde_json::from_str::<serde_json::Value>(json).is_ok_and(|v| {
+                keys.iter()
+                    .all(|k| v.get(*k).is_some_and(serde_json::Value::is_string))
+            })
+        };
+        if marker == "summary.json" {
+            has_keys(&text)
+        } else {
+            // A sweep's lines (one cut short where it was killed writing it).
+            text.lines().any(has_keys) || text.starts_with("{\"run\":")
+        }
+    };
+    if ok {
+        return Ok(());
+    }
+    let mut names = names;
+    names.sort();
+    Err(format!(
+        "`{}` holds {}{} but no {marker} of an ahcsim output (naming its {}): they may be \
+         yours and would be replaced; give another folder, or move them away",
+        dir.display(),
+        names[..names.len().min(3)].join(", "),
+        if names.len() > 3 { ", …" } else { "" },
+        keys.join(" and ")
+    ))
 }
 
 /// A run folder written atomically: files go into a hidden sibling folder while
@@ -260,7 +318,7 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("sweep");
         std::fs::create_dir_all(dir.join("series")).unwrap();
-        std::fs::write(dir.join("results.jsonl"), "").unwrap();
+        std::fs::write(dir.join("results.jsonl"), "{\"sweep_sha256\":\"ab\"}\n").unwrap();
         std::fs::write(dir.join("series/run-0.parquet"), "").unwrap();
         assert_eq!(check_out_dir(&dir, files), Ok(()));
         std::fs::write(dir.join("series/notes.txt"), "").unwrap();
@@ -270,5 +328,49 @@ mod tests {
         assert!(check_out_dir(&dir, files).unwrap_err().contains("other"));
         std::fs::remove_dir(dir.join("other")).unwrap();
         assert!(check_out_dir(&dir, &["results.jsonl"]).is_err());
+    }
+
+    /// A folder holding only names this program writes is replaced only where it
+    /// is this program's output: a run's summary.json with its version and scene
+    /// hash, a sweep's results.jsonl naming its sweep; a user's own
+    /// `timeseries.csv` or `summary.md` under those names is refused.
+    #[test]
+    fn a_folder_is_replaced_only_where_this_program_wrote_it() {
+        let run = &["timeseries.csv", "summary.json", "summary.md"];
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("measured");
+        std::fs::create_dir(&dir).unwrap();
+        assert_eq!(check_out_dir(&dir, run), Ok(()));
+        std::fs::write(dir.join("timeseries.csv"), "time_s,heave_m\n0,1\n").unwrap();
+        let e = check_out_dir(&dir, run).unwrap_err();
+        assert!(
+            e.contains("timeseries.csv") && e.contains("summary.json"),
+            "{e}"
+        );
+        std::fs::write(dir.join("summary.json"), "{\"ahcsim_version\": \"0\"}").unwrap();
+        assert!(check_out_dir(&dir, run).is_err());
+        std::fs::write(
+            dir.join("summary.json"),
+            "{\"ahcsim_version\": \"0\", \"scene_sha256\": \"ab\"}",
+        )
+        .unwrap();
+        assert_eq!(check_out_dir(&dir, run), Ok(()));
+
+        let batch = &["results.jsonl", "summary.md", "series/*.parquet"];
+        let dir = tmp.path().join("study");
+        std::fs::create_dir_all(dir.join("series")).unwrap();
+        std::fs::write(dir.join("summary.md"), "# my notes").unwrap();
+        assert!(
+            check_out_dir(&dir, batch)
+                .unwrap_err()
+                .contains("summary.md")
+        );
+        std::fs::remove_file(dir.join("summary.md")).unwrap();
+        std::fs::write(dir.join("results.jsonl"), "").unwrap();
+        assert_eq!(check_out_dir(&dir, batch), Ok(()));
+        std::fs::write(dir.join("summary.md"), "# my notes").unwrap();
+        assert!(check_out_dir(&dir, batch).is_err());
+        std::fs::write(dir.join("results.jsonl"), "{\"sweep_sha256\":\"ab\"}\n").unwrap();
+        assert_eq!(check_out_dir(&dir, batch), Ok(()));
     }
 }
