@@ -23,7 +23,9 @@ pub struct WinchState {
     pub speed_m_s: f64,
     /// Line acceleration (m/s²).
     pub accel_m_s2: f64,
-    /// Drum motor torque (N·m); the wire tension pulls with T·r.
+    /// Drum motor torque (N·m); the wire tension pulls with T·r. The realistic
+    /// winch's own; otherwise the torque that follows the payout, J·a/r − T·r
+    /// (the brake's −T·r with AHC off).
     pub torque_n_m: f64,
 }
 
@@ -73,6 +75,9 @@ pub struct Controller {
     command: (f64, f64),
     /// Winch state after the last update.
     pub state: WinchState,
+    /// The drum's barrel radius (m) and inertia (kg·m²), for the torque.
+    drum_radius_m: f64,
+    drum_inertia_kg_m2: f64,
 }
 
 impl Controller {
@@ -109,6 +114,8 @@ impl Controller {
             realistic,
             command: (0.0, 0.0),
             state: WinchState::default(),
+            drum_radius_m,
+            drum_inertia_kg_m2: drum_inertia,
         }
     }
 
@@ -123,6 +130,41 @@ impl Controller {
         self.mode
     }
 
+    /// The winch state at t = 0 from B's heave about its rest height and its
+    /// rate then, and the wire tension at the top: the ideal and external
+    /// winches already moving with B or the command (no acceleration from rest
+    /// in no time), the realistic one's first update.
+    pub fn start(
+        &mut self,
+        dt: f64,
+        b_heave: f64,
+        b_heave_rate: f64,
+        tension_n: f64,
+    ) -> WinchState {
+        self.state.speed_m_s = match self.mode {
+            AhcMode::Ideal => b_heave_rate,
+            AhcMode::External => self.command.1,
+            AhcMode::Off | AhcMode::Realistic => 0.0,
+        };
+        self.update(dt, b_heave, b_heave_rate, tension_n)
+    }
+
+    /// After a step, the wire's pull at its end `tension_n`: the torque of a
+    /// winch that follows its payout exactly (off, ideal, external) is the one
+    /// at the step's end; the realistic motor's is its own.
+    pub fn after_step(&mut self, tension_n: f64) {
+        if self.mode != AhcMode::Realistic {
+            self.state.torque_n_m = self.needed_torque_n_m(self.state.accel_m_s2, tension_n);
+        }
+    }
+
+    /// The drum torque that moves the line at `accel_m_s2` against the wire's
+    /// pull `tension_n` (N·m, the controller's sign): J·a/r − T·r, the brake's
+    /// −T·r with the drum held.
+    fn needed_torque_n_m(&self, accel_m_s2: f64, tension_n: f64) -> f64 {
+        self.drum_inertia_kg_m2 * accel_m_s2 / self.drum_radius_m - tension_n * self.drum_radius_m
+    }
+
     /// Advances by `dt` given B's heave about its rest height and its rate, and the
     /// wire tension at the top (for the torque). Returns the new winch state.
     pub fn update(
@@ -133,11 +175,8 @@ impl Controller {
         tension_n: f64,
     ) -> WinchState {
         let prev = self.state;
-        self.state = match self.mode {
-            AhcMode::Off => WinchState {
-                torque_n_m: 0.0,
-                ..WinchState::default()
-            },
+        let mut state = match self.mode {
+            AhcMode::Off => WinchState::default(),
             AhcMode::Ideal => WinchState {
                 payout_m: b_heave,
                 speed_m_s: b_heave_rate,
@@ -156,6 +195,10 @@ impl Controller {
                 r.step(dt, b_heave, b_heave_rate, tension_n, prev)
             }
         };
+        if self.mode != AhcMode::Realistic {
+            state.torque_n_m = self.needed_torque_n_m(state.accel_m_s2, tension_n);
+        }
+        self.state = state;
         self.state
     }
 
@@ -327,7 +370,8 @@ pub struct Ahc {
     /// Derivative gain (dimensionless).
     #[serde(default)]
     pub kd: f64,
-    /// Feed-forward of measured heave velocity (0–1).
+    /// Feed-forward of the measured heave velocity into the line speed (1: all of
+    /// it; 0 to 2).
     #[serde(default = "default_ff")]
     pub feedforward_gain: f64,
     /// Winch line-speed limit.

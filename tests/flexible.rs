@@ -251,6 +251,60 @@ fn realistic_ahc_respects_winch_limits() {
     );
 }
 
+/// The ideal winch on the paper's level 3 record, which starts with B already
+/// moving (0.67 m/s at t = 0): it starts at B's speed, so the first row's line
+/// acceleration is 0 and every later row's is B's heave acceleration (from the
+/// ship's motion at the row's time, within 2 % of its largest: the step's
+/// backward difference lags dt/2), not the 333 m/s² of a drum
+/// that went from rest to B's speed in one step (stop 37's build); and the drum
+/// torque is what follows the payout against the wire's pull, J·a/r − T·r, from
+/// the row's own acceleration and top tension (1e-9 relative: the same sum), with
+/// AHC off the brake's −T·r.
+#[test]
+fn the_ideal_winch_starts_with_b_and_its_torque_follows_the_payout() {
+    for ahc in ["on", "off"] {
+        let s = paper_55kn(ahc, 20.0);
+        let motion = ShipMotion::from_scene(&s).unwrap();
+        let (series, err) = ahcsim::model::run::run(&s, &motion);
+        assert!(err.is_none(), "{err:?}");
+        let c = |n| series.column(n).unwrap();
+        let (acc, torque, top) = (
+            c("payout_acceleration_m_s2"),
+            c("drum_torque_n_m"),
+            c("rope_tension_n"),
+        );
+        let (r, j) = (s.drum.barrel_diameter_m / 2.0, s.drum.inertia_kg_m2);
+        for i in 0..series.len() {
+            let want = j * acc[i] / r - top[i] * r;
+            assert!(
+                (torque[i] - want).abs() <= 1e-9 * want.abs(),
+                "{ahc}, row {i}: torque {} against J·a/r − T·r {want}",
+                torque[i]
+            );
+        }
+        if ahc == "off" {
+            assert!(acc.iter().all(|a| *a == 0.0));
+            continue;
+        }
+        let speed = c("payout_speed_m_s");
+        assert!(speed[0].abs() > 0.5, "B at t = 0: {}", speed[0]);
+        assert_eq!(acc[0], 0.0);
+        // B's heave acceleration from the ship's motion at each row's time.
+        let b = ahcsim::input::a_frame_points(&s.a_frame).1;
+        let b_acc: Vec<f64> = c("time_s")[1..]
+            .iter()
+            .map(|&t| motion.state(t).point(&b).a.z)
+            .collect();
+        let peak = b_acc.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        let worst = acc[1..]
+            .iter()
+            .zip(&b_acc)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!("ideal winch: line acceleration within {worst:.3} m/s² of B's (peak {peak:.3})");
+        assert!(worst <= 0.02 * peak, "{worst} against {peak}");
+    }
+}
+
 /// The winch drum as a body (`drum.body`, in the generalized-α solve), AHC off,
 /// ship still: the motor holds the line's pull, torque = T·r (statics, 1 %), and
 /// the drum pays out the speed and payout loops' steady error T·r²/(G·K_p)

@@ -208,7 +208,7 @@ impl FlexibleSim {
         // a run starts without a transient; the load's static height is referred to
         // the rest position.
         let d0 = top.at(0.0, top_z);
-        let ws = controller.update(dt_s, d0.p[2] - rest[2], d0.v[2], static_top);
+        let ws = controller.start(dt_s, d0.p[2] - rest[2], d0.v[2], static_top);
         let (mut rig, mut solver, contact) = match (&sheave, &top) {
             // One world: the rope over the sheave, and the line hanging from it.
             (Some(station), TopDrive::Ship { .. }) => {
@@ -443,6 +443,7 @@ impl FlexibleSim {
         self.load_az = (vz - self.last_load_vz) / self.p.dt;
         self.last_load_vz = vz;
         self.top_tension = self.rig.axial(0).tension_n;
+        self.controller.after_step(self.top_tension);
         if let Some(c) = &mut self.contact {
             if self.slack > 0 {
                 self.last_slack_s = t_next;

@@ -118,6 +118,22 @@ pub(super) fn ignored_settings(s: &Scene, doc: &toml::Table, p: &mut Problems) {
             refuse(f, "only the rope-sheave contact model ([contact]) uses it");
         }
     }
+    // The drum's inertia: the realistic winch's dynamics, the drum body's, the
+    // modelled drum's, and the torque column of a winch that follows its payout
+    // (J·a/r − T·r); a held drum (AHC off) turns no inertia, nor does the rigid model.
+    let drum_modelled = s.drum.body || s.contact.as_ref().is_some_and(|c| c.drum);
+    if s.model == crate::input::Model::Rigid {
+        refuse(
+            "drum.inertia_kg_m2",
+            "the rigid model has no drum dynamics (model = \"rigid\")",
+        );
+    } else if s.ahc.mode == AhcMode::Off && !drum_modelled {
+        refuse(
+            "drum.inertia_kg_m2",
+            "with AHC off the drum is held (its torque the brake's −T·r); drum.body or \
+             contact.drum model it",
+        );
+    }
     if let Some(c) = &s.contact {
         if !c.drum {
             for f in ["contact.drum_wound_m", "contact.span_segment_length_m"] {
