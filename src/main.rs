@@ -266,6 +266,19 @@ fn main() -> ExitCode {
             }
             let results = ahcsim::study::sweep::run(&sw, &dir, batch.shard, batch.resume, true)?;
             say!("{} runs in {}", results.len(), dir.display());
+            let bad: Vec<_> = results.iter().filter(|r| r.status != "complete").collect();
+            if let Some(first) = bad.first() {
+                warn!(
+                    "note: {} of {} runs did not complete ({}), first run {}: {}; each run's \
+                     error is in {}",
+                    bad.len(),
+                    results.len(),
+                    first.status,
+                    first.run,
+                    first.error.as_deref().unwrap_or("no error given"),
+                    dir.join("results.jsonl").display()
+                );
+            }
             Ok(())
         })(),
         Command::EscapeStudy { study, batch } => (|| {

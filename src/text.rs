@@ -1,9 +1,40 @@
 //! Reading a user's file as text: UTF-8 (a byte-order mark dropped), with an
 //! error that names the file and what it should be.
 
+use std::io::Read;
 use std::path::Path;
 
 use crate::error::InputErrors;
+
+/// The largest input file read (bytes): 256 MiB, far above any scene, record
+/// or RAO table (a 3 h record at 100 Hz is about 40 MB).
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// The bytes of the input file `path`: a regular file (not a device, a pipe or
+/// a folder, which could be read without end) of at most [`MAX_INPUT_BYTES`].
+pub fn read_input(path: &Path) -> std::io::Result<Vec<u8>> {
+    let meta = std::fs::metadata(path)?;
+    let invalid = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
+    if meta.is_dir() {
+        return Err(invalid("it is a folder, not a file".into()));
+    }
+    if !meta.is_file() {
+        return Err(invalid(
+            "it is not a regular file (a device or a pipe)".into(),
+        ));
+    }
+    let mut bytes = vec![];
+    std::fs::File::open(path)?
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(invalid(format!(
+            "it is larger than the {} MiB an input file may be",
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    Ok(bytes)
+}
 
 /// Bytes of a text input file as UTF-8, or an error that says what the file is
 /// (UTF-16 is named: an editor on Windows may save it so).

@@ -740,6 +740,45 @@ fn groove_escapes(solver: Solver) {
     assert_eq!(standard["escape_events"], 0.0);
 }
 
+/// An escape study run in two shards and merged (`ahcsim escape-study --shard`,
+/// `ahcsim merge`) gives the same escape tables, byte for byte, as the study run
+/// on one machine (the merge wrote only the sweep's tables before stop 38).
+#[test]
+fn a_merged_escape_study_equals_the_one_machine_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = crate::common::root().join("scenes/contact/ss4-55kN-no-ahc-shallow-groove.toml");
+    let study = dir.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"t\"\nbase = \"{}\"\nseeds = [4, 5]\nduration_s = 3.0\n\
+             [[axis]]\nfield = \"sheave.groove_depth_ratio\"\nvalues = [0.3, 1.5]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let sw = ahcsim::study::sweep::Sweep::load(&study).unwrap();
+    let d = |n: &str| dir.path().join(n);
+    let plain = ahcsim::study::escape::run(&sw, &d("plain"), None, false, false).unwrap();
+    let mut shards = vec![];
+    for k in 1..=2 {
+        let shard = ahcsim::study::sweep::Shard { k, n: 2 };
+        let out = d(&format!("shard{k}"));
+        ahcsim::study::escape::run(&sw, &out, Some(shard), false, false).unwrap();
+        shards.push(out);
+    }
+    ahcsim::study::sweep::merge(&sw, &shards, &d("merged")).unwrap();
+    for f in ["escape_study.csv", "escape_study.md", "summary.csv"] {
+        let (a, b) = (d("plain").join(f), d("merged").join(f));
+        assert_eq!(
+            std::fs::read(&a).unwrap(),
+            std::fs::read(&b).unwrap_or_else(|e| panic!("{}: {e}", b.display())),
+            "{f}"
+        );
+    }
+    assert_eq!(plain.iter().map(|c| c.runs).sum::<usize>(), 4);
+}
+
 /// An escape study with a stopping rule: two groove depths over seeds, one seed
 /// per batch, stop once the Wilson 95 % interval is narrower than 0.75. Checks
 /// the bookkeeping against the per-run results: counts, intervals, and that every

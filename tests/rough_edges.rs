@@ -406,3 +406,43 @@ fn sea_record_options_are_checked_not_ignored() {
         assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
     }
 }
+
+/// A device or a pipe given as an input file is refused before it is read
+/// (`/dev/zero` was read without end until the machine ran out of memory), and
+/// a record naming one says what it is, not that it does not exist.
+#[test]
+fn a_device_as_an_input_file_is_refused() {
+    for dev in ["/dev/zero", "/dev/null"] {
+        let out = ahcsim(&["check", dev]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{dev}: {err}");
+        assert!(err.contains("not a regular file"), "{dev}: {err}");
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = rao_scene(tmp.path(), 2.0, |t| {
+        t.replacen(
+            "source = \"spectrum\"",
+            "source = \"record\"\nrecord = \"/dev/null\"",
+            1,
+        )
+    });
+    let out = ahcsim(&["check".as_ref(), scene.as_os_str()]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("field `sea.record`") && err.contains("not a regular file"),
+        "{err}"
+    );
+}
+
+/// `rao` on a sweep file says what the file is, as `run` does (it said
+/// "unknown field `axis`").
+#[test]
+fn rao_on_a_sweep_file_says_it_is_one() {
+    let sweep = root().join("scenes/sweeps/paper-table2.toml");
+    let out = ahcsim(&["rao".as_ref(), sweep.as_os_str()]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("is a sweep or study file"), "{err}");
+    assert!(out.stdout.is_empty());
+}

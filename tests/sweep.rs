@@ -159,3 +159,30 @@ fn wilson_interval_known_values() {
     );
     assert_eq!(wilson_interval(0, 0, 1.96), (0.0, 1.0));
 }
+
+/// A sweep whose run stops early (its load reaches the seabed) says so when it
+/// ends, with the first such run's error, not only in results.jsonl.
+#[test]
+fn a_sweep_names_its_runs_that_did_not_complete() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("depths.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"depths\"\nbase = \"{}\"\nduration_s = 12.0\n[[axis]]\n\
+             field = \"simulation.water_depth_m\"\nvalues = [997.0, 1500.0]\n",
+            root()
+                .join("scenes/paper/table2-level3-rigid.toml")
+                .display()
+        ),
+    )
+    .unwrap();
+    let out_dir = tmp.path().join("out");
+    let out = sweep_cmd(&[spec.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert_ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("1 of 2 runs did not complete") && err.contains("seabed"),
+        "{err}"
+    );
+}

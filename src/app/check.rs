@@ -9,7 +9,7 @@ use crate::input::{FileKind, Scene, file_kind};
 /// without running it.
 pub fn check(path: &Path) -> Result<Scene> {
     // One read: the file's kind is told before it is parsed as a scene.
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::text::read_input(path).map_err(|e| {
         InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
     })?;
     let text = crate::text::utf8_text(bytes, path, "a scene is TOML text")?;
@@ -19,6 +19,22 @@ pub fn check(path: &Path) -> Result<Scene> {
 /// As [`check`], for scene text that `path` names in errors (the base of its
 /// relative paths; the file itself need not exist).
 pub fn check_text(text: &str, path: &Path) -> Result<Scene> {
+    not_a_scene(text, path)?;
+    let scene = Scene::from_toml_str(text, path)?;
+    // Statics, geometry, capacities, and the records and RAO tables read whole.
+    crate::model::preflight::check(&scene, path, text)?;
+    Ok(scene)
+}
+
+/// The file `path` holding `text` read as a scene: refused where it is a CSV
+/// table or a sweep or study file, saying which.
+pub(crate) fn scene_text(text: &str, path: &Path) -> Result<Scene> {
+    not_a_scene(text, path)?;
+    Ok(Scene::from_toml_str(text, path)?)
+}
+
+/// Refuses a CSV table or a sweep or study file given where a scene is asked.
+fn not_a_scene(text: &str, path: &Path) -> Result<()> {
     let first = text
         .lines()
         .map(str::trim)
@@ -42,16 +58,13 @@ pub fn check_text(text: &str, path: &Path) -> Result<Scene> {
         )
         .into());
     }
-    let scene = Scene::from_toml_str(text, path)?;
-    // Statics, geometry, capacities, and the records and RAO tables read whole.
-    crate::model::preflight::check(&scene, path, text)?;
-    Ok(scene)
+    Ok(())
 }
 
 /// Checks a scene, sweep or study file as `run`, `sweep` or `escape-study`
 /// would before running anything (a sweep's every run), and says what it holds.
 pub fn check_file(path: &Path) -> Result<String> {
-    let kind = std::fs::read(path)
+    let kind = crate::text::read_input(path)
         .map(|b| file_kind(&String::from_utf8_lossy(&b)))
         .unwrap_or(FileKind::Unknown);
     if kind == FileKind::Sweep {

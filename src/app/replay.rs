@@ -40,7 +40,11 @@ pub const RERUN_VERSION: &str = "0.36.3";
 /// table file). A scene whose run uses no RAO (a bare line, a motion record, a
 /// calm sea, `vessel.motion = "follow-wave"`) is refused: there is no table to show.
 pub fn rao_csv(path: &Path) -> Result<String> {
-    let scene = Scene::load(path)?;
+    let bytes = crate::text::read_input(path).map_err(|e| {
+        InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
+    })?;
+    let text = crate::text::utf8_text(bytes, path, "a scene is TOML text")?;
+    let scene = super::check::scene_text(&text, path)?;
     if let Some((field, why)) = rao_unused(&scene) {
         return Err(InputErrors::single(
             path,

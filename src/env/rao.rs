@@ -167,7 +167,7 @@ impl RaoTable {
                 message: msg,
             }])
         };
-        let bytes = std::fs::read(path)
+        let bytes = crate::text::read_input(path)
             .map_err(|e| err(None, "(file)", format!("cannot read the RAO table: {e}")))?;
         let bytes = crate::text::utf8_text(bytes, path, "an RAO table is CSV text")?.into_bytes();
         let mut rdr = csv::ReaderBuilder::new()

@@ -375,7 +375,7 @@ impl RaoSet {
 }
 
 fn read_text(path: &Path) -> Result<String, InputErrors> {
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::text::read_input(path).map_err(|e| {
         error(
             path,
             None,

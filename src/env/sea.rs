@@ -10,6 +10,10 @@ use rand_distr::{Distribution, Uniform};
 
 use crate::error::{InputError, InputErrors};
 
+/// Fewest wave components that make an irregular sea (fewer are a few regular
+/// waves).
+pub const MIN_COMPONENTS: usize = 32;
+
 /// Standard gravity used by spectrum formulas that have g built in.
 pub const G_STD: f64 = 9.81;
 
@@ -285,7 +289,7 @@ impl MotionRecord {
     /// are comments. Time must start at 0, increase strictly, and have no gap
     /// larger than 3× the median step.
     pub fn from_csv(path: &Path) -> Result<Self, InputErrors> {
-        let bytes = std::fs::read(path).map_err(|e| {
+        let bytes = crate::text::read_input(path).map_err(|e| {
             InputErrors::single(path, "(file)", format!("cannot read the record: {e}"))
         })?;
         let text = crate::text::utf8_text(bytes, path, "a record is CSV text")?;

@@ -13,7 +13,7 @@ impl Scene {
     /// Reads, parses and validates a scene file. Paths inside are resolved
     /// relative to the scene's folder.
     pub fn load(path: &Path) -> Result<Scene, InputErrors> {
-        let bytes = std::fs::read(path).map_err(|e| {
+        let bytes = crate::text::read_input(path).map_err(|e| {
             InputErrors::single(path, "(file)", format!("cannot read the scene file: {e}"))
         })?;
         let text = utf8_text(bytes, path, "a scene is TOML text")?;

@@ -40,6 +40,11 @@ pub(crate) fn locate(map: &SourceMap, path: &Path, problems: Vec<(String, String
 pub(super) fn missing_file(p: &Path) -> String {
     if p.is_dir() {
         format!("{} is a folder, not a file", p.display())
+    } else if p.exists() {
+        format!(
+            "{} is not a regular file (a device or a pipe); give a file's path",
+            p.display()
+        )
     } else {
         format!("file {} does not exist", p.display())
     }

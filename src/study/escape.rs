@@ -196,9 +196,19 @@ pub fn run(
             out
         }
     };
+    study_tables(sweep, dir, &results)
+}
+
+/// Writes `escape_study.csv` and `.md` into `dir` from a study's `results`
+/// (those of its shards merged, or of its own run), and gives their rows.
+pub fn study_tables(
+    sweep: &Sweep,
+    dir: &Path,
+    results: &[RunResult],
+) -> Result<Vec<ConditionStats>> {
     let by_index: BTreeMap<usize, &RunResult> = results.iter().map(|r| (r.run, r)).collect();
     let width = sweep.spec.stop.as_ref().map(|s| s.interval_width);
-    let table: Vec<ConditionStats> = conds
+    let table: Vec<ConditionStats> = conditions(sweep)
         .iter()
         .map(|plans| {
             let rs: Vec<&RunResult> = plans

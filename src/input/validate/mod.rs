@@ -13,8 +13,23 @@ use super::Scene;
 
 impl Scene {
     /// Checks every field; returns (field path, message) pairs.
+    /// A field outside its range is reported once: the checks that follow
+    /// from its value (on the same field, or naming it as `field = …`) are
+    /// dropped.
     pub(super) fn validate(&self) -> Vec<(String, String)> {
-        self.validator().problems
+        let v = self.validator();
+        let failed: Vec<&String> = v.range_failed.iter().map(|&i| &v.problems[i].0).collect();
+        v.problems
+            .iter()
+            .enumerate()
+            .filter(|(i, (field, message))| {
+                v.range_failed.contains(i)
+                    || !failed
+                        .iter()
+                        .any(|f| *f == field || message.contains(&format!("{f} =")))
+            })
+            .map(|(_, p)| p.clone())
+            .collect()
     }
 
     /// The range checks the validator makes on this scene: (dotted field,
@@ -77,6 +92,18 @@ struct Validator {
     problems: Vec<(String, String)>,
     /// Every range checked: (field, least, most, unit).
     ranges: Vec<(String, f64, f64, String)>,
+    /// The problems that are a value outside its range (indices).
+    range_failed: Vec<usize>,
+}
+
+/// A number as a message gives it: plain, or in exponent form where plain
+/// would run to many digits (1e300, not 301 of them).
+pub(crate) fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e9).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 impl Validator {
@@ -105,9 +132,16 @@ impl Validator {
     ) {
         self.ranges.push((field.into(), lo, hi, unit.into()));
         if !x.is_finite() {
+            self.range_failed.push(self.problems.len());
             self.problem(field, format!("must be a finite number (got {x})"));
         } else if x < lo || x > hi {
-            let mut m = format!("{x} is outside the allowed range {lo} to {hi} {unit}");
+            self.range_failed.push(self.problems.len());
+            let mut m = format!(
+                "{} is outside the allowed range {} to {} {unit}",
+                number(x),
+                number(lo),
+                number(hi)
+            );
             if let Some(h) = hint {
                 m.push_str(&format!(" ({h})"));
             }

@@ -103,7 +103,9 @@ impl Scene {
                 n <= 20_000,
                 "rope.segments",
                 format!(
-                    "gives {n} segments (more than 20 000): raise fine_length_m or coarse_length_m"
+                    "gives {n} segments (more than 20 000) on rope.length_m = {} m: raise \
+                     fine_length_m or coarse_length_m",
+                    super::number(r.length_m)
                 ),
             );
         }

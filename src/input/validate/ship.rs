@@ -67,10 +67,13 @@ impl Scene {
                 "must be greater than sea.omega_min_rad_s",
             );
         }
-        v.check(
-            (1..=100_000).contains(&sea.components),
+        v.range_hint(
             "sea.components",
-            format!("must be 1..=100000 (got {})", sea.components),
+            sea.components as f64,
+            crate::env::sea::MIN_COMPONENTS as f64,
+            100_000.0,
+            "",
+            Some("fewer components do not make an irregular sea, only a few regular waves"),
         );
         v.range("sea.heading_deg", sea.heading_deg, -360.0, 360.0, "deg");
         v.range("sea.ramp_s", sea.ramp_s, 0.0, 3600.0, "s");

@@ -11,8 +11,7 @@ pub fn limiting_steepness(tp_s: f64) -> f64 {
     1.0 / 15.0 + u * (1.0 / 25.0 - 1.0 / 15.0)
 }
 
-/// Fewest wave components that make an irregular sea.
-pub const MIN_COMPONENTS: usize = 32;
+pub use crate::env::sea::MIN_COMPONENTS;
 
 /// Smallest share of the spectrum's variance the frequency band must hold.
 pub const MIN_BAND_ENERGY: f64 = 0.9;

@@ -14,7 +14,7 @@ impl Sweep {
     /// Reads and checks a sweep file: every run's scene is built and validated now,
     /// so a bad value stops the sweep before anything runs.
     pub fn load(path: &Path) -> Result<Sweep> {
-        let bytes = std::fs::read(path)
+        let bytes = crate::text::read_input(path)
             .map_err(|e| sweep_err(path, "(file)", format!("cannot read the sweep file: {e}")))?;
         let text = crate::text::utf8_text(bytes, path, "a sweep file is TOML text")?;
         if crate::input::file_kind(&text) == crate::input::FileKind::Scene {
@@ -173,13 +173,22 @@ impl Sweep {
             );
         }
         let base_path = path.parent().unwrap_or(Path::new(".")).join(&spec.base);
-        let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
-            sweep_err(
-                path,
-                "base",
-                format!("cannot read {}: {e}", base_path.display()),
-            )
-        })?;
+        let base_text = crate::text::read_input(&base_path)
+            .and_then(|b| {
+                String::from_utf8(b).map_err(|_| {
+                    std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        "stream did not contain valid UTF-8",
+                    )
+                })
+            })
+            .map_err(|e| {
+                sweep_err(
+                    path,
+                    "base",
+                    format!("cannot read {}: {e}", base_path.display()),
+                )
+            })?;
         if crate::input::file_kind(&base_text) == crate::input::FileKind::Sweep {
             return Err(sweep_err(
                 path,

@@ -10,7 +10,8 @@ use super::tables::write_tables;
 use super::{KeepSeries, RunResult, Sweep, series_path, sweep_err};
 
 /// Merges shard folders into `dir`: the results must come from one sweep (same
-/// hash), no run twice; with `complete`, every run of the sweep must be present.
+/// hash), no run twice, every run of the sweep present; an escape study's
+/// shards give its tables too.
 pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunResult>> {
     let same = |a: &Path, b: &Path| match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
         (Ok(x), Ok(y)) => x == y,
@@ -82,6 +83,11 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
     std::fs::write(dir.join("results.jsonl"), text).map_err(|e| Error::io(dir, e))?;
     copy_series(sweep, shards, dir, &results)?;
     write_tables(sweep, dir, &results)?;
+    // The shards of an escape study (`ahcsim escape-study --shard`): its tables
+    // too, as one machine's study writes them.
+    if shards.iter().any(|s| s.join("escape_study.csv").is_file()) {
+        crate::study::escape::study_tables(sweep, dir, &results)?;
+    }
     Ok(results)
 }
 
