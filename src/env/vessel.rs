@@ -127,40 +127,53 @@ impl ShipState {
     }
 }
 
-/// One wave component's share of the three motion channels (heave, pitch,
-/// roll): Re(A·e^{i(ωt + phase)}) each, with A the component's amplitude times
-/// the channel's RAO.
+/// One wave component's share of the motion channels (heave, pitch, roll,
+/// and surge, sway, yaw where the RAOs have them): Re(A·e^{i(ωt + phase)})
+/// each, with A the component's amplitude times the channel's RAO.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Harmonic {
     omega: f64,
     phase: f64,
-    amp: [Complex<f64>; 3],
+    /// Per channel A, A·ω and A·ω² (m or rad, per s, per s²).
+    amp: [[Complex<f64>; 3]; 6],
+    /// The channels held: 3, or 6 with the horizontal ones.
+    channels: usize,
 }
 
-/// Displacement, velocity and acceleration of the three channels (heave,
-/// pitch, roll) and, when `horizontal` holds each component's surge, sway and
-/// yaw amplitudes, of those three, at `t`: one sin_cos per component for all.
-fn sum_harmonics(h: &[Harmonic], horizontal: &[[Complex<f64>; 3]], t: f64) -> [[f64; 3]; 6] {
+impl Harmonic {
+    fn new(omega: f64, phase: f64, amps: impl IntoIterator<Item = Complex<f64>>) -> Self {
+        let mut amp = [[Complex::new(0.0, 0.0); 3]; 6];
+        let mut channels = 0;
+        for (slot, a) in amp.iter_mut().zip(amps) {
+            let w = a * omega;
+            *slot = [a, w, w * omega];
+            channels += 1;
+        }
+        Harmonic {
+            omega,
+            phase,
+            amp,
+            channels,
+        }
+    }
+}
+
+/// Displacement, velocity and acceleration of the channels at `t` (the
+/// horizontal ones zero where the RAOs have none): one sin_cos per component.
+fn sum_harmonics(h: &[Harmonic], t: f64) -> [[f64; 3]; 6] {
     let mut out = [[0.0; 3]; 6];
-    for (i, c) in h.iter().enumerate() {
+    for c in h {
         let sc = (c.omega * t + c.phase).sin_cos();
-        add_harmonic(&mut out, c, horizontal.get(i), sc);
+        add_harmonic(&mut out, c, sc);
     }
     out
 }
 
 /// One component's share, with (sin, cos) of its phase ωt + φ.
-fn add_harmonic(
-    out: &mut [[f64; 3]; 6],
-    c: &Harmonic,
-    horizontal: Option<&[Complex<f64>; 3]>,
-    (s, co): (f64, f64),
-) {
-    let amps = c.amp.iter().chain(horizontal.into_iter().flatten());
-    for (o, a) in out.iter_mut().zip(amps) {
+fn add_harmonic(out: &mut [[f64; 3]; 6], c: &Harmonic, (s, co): (f64, f64)) {
+    for (o, [a, w, w2]) in out.iter_mut().zip(&c.amp[..c.channels]) {
         // Re(A·e^{iθ}) = A_re·cos θ − A_im·sin θ, and its derivatives (in this
         // order, a real A gives exactly the elevation's sums).
-        let (w, w2) = (a * c.omega, a * c.omega * c.omega);
         o[0] += a.re * co - a.im * s;
         o[1] -= w.re * s + w.im * co;
         o[2] -= w2.re * co - w2.im * s;
@@ -215,9 +228,6 @@ enum Source {
     Spectral {
         sea: IrregularSea,
         harmonics: Vec<Harmonic>,
-        /// Surge, sway and yaw amplitudes of each harmonic; empty when the
-        /// RAOs have none.
-        horizontal: Vec<[Complex<f64>; 3]>,
     },
     Record(MotionRecord),
 }
@@ -244,11 +254,8 @@ impl ShipMotion {
     /// equals the elevation at O, no pitch or roll).
     pub fn from_sea(sea: IrregularSea, rao: Option<&RaoTable>) -> Result<Self, String> {
         let mut harmonics = vec![];
-        let mut horizontal = vec![];
         for c in &sea.components {
-            if let Some(h) = rao.and_then(|t| t.horizontal_at(c.omega)) {
-                horizontal.push(h.map(|r| r * c.amplitude));
-            }
+            let horizontal = rao.and_then(|t| t.horizontal_at(c.omega));
             let h = match rao {
                 None => [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0)],
                 Some(t) => t.at(c.omega).ok_or_else(|| {
@@ -260,18 +267,15 @@ impl ShipMotion {
                     )
                 })?,
             };
-            harmonics.push(Harmonic {
-                omega: c.omega,
-                phase: c.phase,
-                amp: h.map(|r| r * c.amplitude),
-            });
+            let amps = h.iter().chain(horizontal.iter().flatten());
+            harmonics.push(Harmonic::new(
+                c.omega,
+                c.phase,
+                amps.map(|r| r * c.amplitude),
+            ));
         }
         Ok(ShipMotion {
-            source: Source::Spectral {
-                sea,
-                harmonics,
-                horizontal,
-            },
+            source: Source::Spectral { sea, harmonics },
             ramp_s: 0.0,
         })
     }
@@ -320,11 +324,7 @@ impl ShipMotion {
     fn full_state(&self, t: f64) -> ShipState {
         match &self.source {
             Source::Calm => ShipState::default(),
-            Source::Spectral {
-                harmonics,
-                horizontal,
-                ..
-            } => state_of(sum_harmonics(harmonics, horizontal, t)),
+            Source::Spectral { harmonics, .. } => state_of(sum_harmonics(harmonics, t)),
             Source::Record(r) => ShipState {
                 heave: r.heave.eval(t),
                 pitch: r.pitch.as_ref().map_or([0.0; 3], |s| s.eval(t)),
@@ -337,12 +337,7 @@ impl ShipMotion {
     /// As [`ShipMotion::state`], through `stepper`: cheaper when `t` is one step
     /// after the last call's.
     pub fn state_stepped(&self, stepper: &mut MotionStepper, t: f64) -> ShipState {
-        let Source::Spectral {
-            harmonics,
-            horizontal,
-            ..
-        } = &self.source
-        else {
+        let Source::Spectral { harmonics, .. } = &self.source else {
             return self.state(t);
         };
         let st = stepper;
@@ -364,8 +359,8 @@ impl ShipMotion {
         }
         st.t = t;
         let mut out = [[0.0; 3]; 6];
-        for (i, (c, &p)) in harmonics.iter().zip(&st.phasors).enumerate() {
-            add_harmonic(&mut out, c, horizontal.get(i), p);
+        for (c, &p) in harmonics.iter().zip(&st.phasors) {
+            add_harmonic(&mut out, c, p);
         }
         self.ramped(state_of(out), t)
     }
