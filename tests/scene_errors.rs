@@ -104,6 +104,34 @@ fn all_problems_are_reported_at_once_in_file_order() {
     assert!(fields.contains(&"load.mass_kg"), "{fields:?}");
 }
 
+/// A bad file the scene names is reported with the scene's own problems, not
+/// only once those are mended: an empty RAO table beside three closed-form RAO
+/// settings it makes unused (a new user's try found the table's error only after
+/// removing the three).
+#[test]
+fn a_bad_file_is_reported_with_the_fields_problems() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("empty.4"), "").unwrap();
+    let text =
+        std::fs::read_to_string(root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml"))
+            .unwrap();
+    let text = text.replacen(
+        "motion = \"rao\"",
+        "motion = \"rao\"\nrao_file = \"empty.4\"\nrao_format = \"wamit\"",
+        1,
+    );
+    let scene = dir.path().join("s.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = Command::new(bin())
+        .args(["check".as_ref(), scene.as_os_str()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("field `vessel.draft_m`: is not used"), "{err}");
+    assert!(err.contains("empty.4: field `(file)`"), "{err}");
+}
+
 /// `check` takes sweep and study files too, validating every run of the cross
 /// product; it reports every file it is given, good and bad, and exits 2 if any
 /// is bad. A sweep file given to `run` and a scene given to `sweep` say which

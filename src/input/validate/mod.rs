@@ -137,15 +137,18 @@ impl Validator {
         } else if x < lo || x > hi {
             self.range_failed.push(self.problems.len());
             let mut m = format!(
-                "{} is outside the allowed range {} to {} {unit}",
+                "{} is outside the allowed range {} to {}",
                 number(x),
                 number(lo),
                 number(hi)
             );
+            if !unit.is_empty() {
+                m.push_str(&format!(" {unit}"));
+            }
             if let Some(h) = hint {
                 m.push_str(&format!(" ({h})"));
             }
-            self.problem(field, m.trim_end().to_string());
+            self.problem(field, m);
         }
     }
 }

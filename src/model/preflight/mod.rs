@@ -93,11 +93,17 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
         contact_geometry(scene, &mut p);
     }
     statics::direct_step(scene, &mut p);
+    // Records and RAO tables: read whole, so what `run` would refuse `check`
+    // refuses; their problems given with the fields' at once.
+    let motion = ShipMotion::from_scene(scene);
     if !p.is_empty() {
-        return Err(locate(&map, path, p).into());
+        let mut errors = locate(&map, path, p);
+        if let Err(e) = motion {
+            errors.0.extend(e.0);
+        }
+        return Err(errors.into());
     }
-    // Records: read whole, so what `run` would refuse `check` refuses.
-    let motion = ShipMotion::from_scene(scene)?;
+    let motion = motion?;
     // The top's height at t = 0 above its rest.
     let mut start_heave_m = match &scene.bare_line {
         None => {
