@@ -65,9 +65,36 @@ FRESH = [
     _F6b._replace(period=mc.t0(_F6b)),                             # T/T0 = 1.000, taut
     fresh("F7", 500.0, 15000.0, 1.0, 3.0),                         # short line, heavy load
 ]
+# Fresh set G (stop 38, an independent checker's, never tuned to): kinds not in N1-N5 / F1-F7;
+# run by name (`held_out_check.py BINARY OUTDIR check G1 ... G15`), not in CI
+# (docs/held-out-check.md "Stop 38"). HELD_OUT_JOBS sets the worker count (default 2).
+G = [
+    fresh("G1", 300.0, 10000.0, 0.6, 3.0),                     # short line, load dominates
+    fresh("G2", 2000.0, 7500.0, 2.0, 12.0),                    # long period, far below resonance
+    fresh("G3", 1500.0, 8000.0, 0.5, 5.0),                     # lateral top motion 0.4 m
+    fresh("G4", 1000.0, 4500.0, 0.8, 2.5),                     # light load, slack often
+    fresh("G5", 3000.0, 18000.0, 1.0, 7.0),                    # heavy load on 3000 m
+    fresh("G6", 2500.0, 9000.0, 0.4, 4.0, rope=LIGHT),         # near resonance, light rope
+    fresh("G7", 1500.0, 10000.0, 0.25, 2.7, rope=HEAVY),       # below resonance, heavy rope
+    fresh("G8", 400.0, 8000.0, 0.3, 4.0),                      # short line, lateral 0.5 m > heave
+    # A second round, harder versions of the same kinds.
+    fresh("G9", 1000.0, 6000.0, 0.8, 2.5),                     # lateral 0.8 m = heave, slack
+    fresh("G10", 300.0, 12000.0, 3.0, 14.0),                   # short line, 14 s, 3 m heave
+    fresh("G11", 2000.0, 4000.0, 1.0, 3.0),                    # light 4 t load on 2000 m
+    fresh("G12", 1500.0, 6000.0, 0.5, 2.5, rope=LIGHT),        # light rope at resonance
+    fresh("G13", 3000.0, 20000.0, 0.5, 5.4),                   # 20 t on 3000 m at resonance
+    fresh("G14", 160.0, 12000.0, 0.15, 1.0),                   # 160 m, 12 t, near resonance
+    fresh("G15", 400.0, 8000.0, 0.3, 6.7),                     # lateral 0.5 m near the 1st sway mode
+    # Diagnostics of the failures: G9 with the 1 mm seed, G12 with no lateral motion.
+    fresh("G9s", 1000.0, 6000.0, 0.8, 2.5),
+    fresh("G12n", 1500.0, 6000.0, 0.5, 2.5, rope=LIGHT),
+    fresh("G3f", 1500.0, 8000.0, 0.5, 5.0, seg=10.0, dtm=0.00025),  # G3 at 10 m segments
+]
+# Lateral top amplitude per case (m); every other case the script's 1 mm seed.
+LATERAL_BY_KEY = {"G3": 0.4, "G8": 0.5, "G9": 0.8, "G15": 0.5, "G12n": 0.0, "G3f": 0.4}
 mc.WINDOW["fresh"] = 60.0
-mc.CASES += NEW + FRESH
-for c in NEW + FRESH:
+mc.CASES += NEW + FRESH + G
+for c in NEW + FRESH + G:
     mc.CASE[c.key] = c
 # A 1 ms generalized-alpha setting, as crosscheck_by_hand.py --dt 0.001 builds it.
 mc.SOLVER["galpha-1ms"] = ("galpha-1ms", "generalized-alpha, dt 1 ms", 0.001, "generalized-alpha", [])
@@ -105,6 +132,7 @@ def save(res):
 
 
 def job(kind, key, arg, ref_bin=None):
+    mc.LATERAL = LATERAL_BY_KEY.get(key, 0.001)
     if kind == "md":
         figs, wall, cpu = mc.moordyn_run(key, arg)
         return dict(figs=figs, wall=wall, cpu=cpu)
@@ -128,7 +156,7 @@ def run(todo):
     todo = [j for j in todo if name(*j) not in res]
     build = tempfile.TemporaryDirectory()
     ref_bin = mc.reference_build(build.name)
-    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
+    with concurrent.futures.ProcessPoolExecutor(max_workers=int(os.environ.get("HELD_OUT_JOBS", "2"))) as pool:
         futs = {pool.submit(job, *j, ref_bin): j for j in todo}
         for f in concurrent.futures.as_completed(futs):
             j = futs[f]
@@ -178,7 +206,7 @@ def cmd_report(keys):
         allow = mc.reference_allowance(refs, m) if kind == "slack" and len(refs) == 4 else None
         a0, b0 = mc.window(c)
         out.append(f"\n## {k}: {c.length:.0f} m, {c.load.mass:.0f} kg, A {c.amp} m, T {c.period} s, "
-                   f"ramp {c.ramp:g} s; T0 {mc.t0(c):.3f} s, T/T0 {c.period / mc.t0(c):.3f}; "
+                   f"ramp {c.ramp:g} s, lateral {LATERAL_BY_KEY.get(k, 0.001):g} m, rope {c.rope.mu:g} kg/m; T0 {mc.t0(c):.3f} s, T/T0 {c.period / mc.t0(c):.3f}; "
                    f"static top {mc.static_top(c) / 1e3:.1f} kN, slack band {band / 1e3:.2f} kN; "
                    f"window {a0:.1f}-{b0:.0f} s; MoorDyn min strain {100 * m['min_strain']:+.4f} % -> kind: {kind}")
         out.append(f"MoorDyn dtM {c.dtm * 1e3:g} ms: {mc.fmt_figs(m)}; CPU {md['cpu']:.1f} s (wall {md['wall']:.1f})")
