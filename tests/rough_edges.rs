@@ -418,6 +418,10 @@ fn a_device_as_an_input_file_is_refused() {
         assert_eq!(out.status.code(), Some(2), "{dev}: {err}");
         assert!(err.contains("not a regular file"), "{dev}: {err}");
     }
+    // Nor as sea-record's output: it is not read to see whose it is.
+    let out = ahcsim(&["sea-record", "--out", "/dev/zero", "--hs", "0.9"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("not a regular file"));
     let tmp = tempfile::tempdir().unwrap();
     let scene = rao_scene(tmp.path(), 2.0, |t| {
         t.replacen(

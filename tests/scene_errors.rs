@@ -104,6 +104,43 @@ fn all_problems_are_reported_at_once_in_file_order() {
     assert!(fields.contains(&"load.mass_kg"), "{fields:?}");
 }
 
+/// A value outside its range is reported once, its own follow-on dropped (a
+/// negative duration is not also "shorter than one step"), and every other
+/// problem kept: the interval longer than that run, a P–M sea given a peak
+/// period beside its out-of-range value, a long value in exponent form.
+#[test]
+fn a_value_out_of_range_is_reported_once_and_the_rest_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = crate::common::CALM_RIGID.replacen("\nduration_s = ", "\nduration_s = -5.0 #", 1);
+    assert_ne!(text, crate::common::CALM_RIGID);
+    let e = crate::common::scene_from(&text, dir.path()).unwrap_err();
+    let of = |f: &str| e.0.iter().filter(|x| x.field == f).count();
+    assert_eq!(of("simulation.duration_s"), 1, "{e}");
+    assert!(
+        e.to_string().contains("-5 is outside the allowed range"),
+        "{e}"
+    );
+
+    let scene = root().join("scenes/examples/ss3-pm-rao-rigid-ideal-ahc.toml");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    let text = text.replacen("[sea]", "[sea]\ntp_s = 50.0", 1);
+    let e = crate::common::scene_from(&text, dir.path()).unwrap_err();
+    let tp: Vec<&str> =
+        e.0.iter()
+            .filter(|x| x.field == "sea.tp_s")
+            .map(|x| x.message.as_str())
+            .collect();
+    assert!(tp.len() >= 2, "{tp:?}");
+
+    let paper = root().join("scenes/paper");
+    let text = std::fs::read_to_string(paper.join("table5-level3-55kN-1000m-ahc-on.toml"))
+        .unwrap()
+        .replacen("length_m = 1000.0", "length_m = 1e300", 1);
+    let e = crate::common::scene_from(&text, &paper).unwrap_err();
+    assert!(e.to_string().contains("1e300 is outside"), "{e}");
+    assert!(!e.to_string().contains("segments"), "{e}");
+}
+
 /// A bad file the scene names is reported with the scene's own problems, not
 /// only once those are mended: an empty RAO table beside three closed-form RAO
 /// settings it makes unused (a new user's try found the table's error only after

@@ -70,6 +70,28 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     };
     assert_eq!(lines("merged"), lines("plain"));
 
+    // Not merged onto another sweep's results (they were replaced): a folder
+    // whose results.jsonl names another sweep's hash is refused and kept.
+    let other = d("other");
+    std::fs::create_dir(&other).unwrap();
+    let line = String::from_utf8(file(&d("plain"), "results.jsonl")).unwrap();
+    let line = line.lines().next().unwrap();
+    let hash = line.split("\"sweep_sha256\":\"").nth(1).unwrap()[..64].to_string();
+    let foreign = format!("{}\n", line.replace(&hash, &"0".repeat(64)));
+    std::fs::write(other.join("results.jsonl"), &foreign).unwrap();
+    let out = ahcsim(&[
+        "merge",
+        spec,
+        &s(d("shard1")),
+        &s(d("shard2")),
+        &s(d("shard3")),
+        "--out",
+        &s(other.clone()),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("another sweep"));
+    assert_eq!(file(&other, "results.jsonl"), foreign.as_bytes());
+
     // A shard given twice, or a shard missing, is refused.
     let out = ahcsim(&[
         "merge",
@@ -185,4 +207,28 @@ fn a_sweep_names_its_runs_that_did_not_complete() {
         err.contains("1 of 2 runs did not complete") && err.contains("seabed"),
         "{err}"
     );
+}
+
+/// A shard that holds no run (K/N with N above the runs, as a job array may
+/// give) can be run again and resumed: its empty results.jsonl and tables are
+/// this program's.
+#[test]
+fn a_shard_with_no_runs_can_be_run_again() {
+    let spec = root().join("scenes/sweeps/paper-table2.toml");
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("empty-shard");
+    for extra in [None, Some("--resume")] {
+        let mut args = vec![
+            spec.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "--shard",
+            "40/40",
+        ];
+        args.extend(extra);
+        let out = sweep_cmd(&args);
+        assert_ok(&out);
+    }
+    assert!(out_dir.join("summary.md").is_file());
+    assert_eq!(std::fs::read(out_dir.join("results.jsonl")).unwrap(), b"");
 }

@@ -252,7 +252,15 @@ pub fn write_record(
             )
             .into());
         }
-        if let Ok(old) = std::fs::read(&p) {
+        if p.exists() && !p.is_file() {
+            return Err(InputErrors::single(
+                &p,
+                "--out",
+                "is not a regular file (a device or a pipe); give the record's file name",
+            )
+            .into());
+        }
+        if let Ok(old) = crate::text::read_input(&p) {
             let ours = if p == out {
                 old.starts_with(b"# Synthesized by ahcsim")
             } else {

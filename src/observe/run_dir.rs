@@ -137,11 +137,12 @@ pub fn check_out_dir(dir: &Path, files: &[&str]) -> std::result::Result<(), Stri
 
 /// Whether the folder `dir`, holding only names of `files`, is an earlier output
 /// of this program: a run's `summary.json` naming its version and scene hash, or a
-/// sweep's `results.jsonl` whose first line names its sweep's hash (empty, and
-/// alone, where a sweep stopped before its first run ended). A user's own
-/// `timeseries.csv` or `summary.md` is refused, not replaced.
+/// sweep's `results.jsonl`, empty (a shard with no runs, a sweep stopped before
+/// its first result) or with a line naming its sweep's hash among its first MiB
+/// (or begun as one, cut short by a kill). A user's own `timeseries.csv` or
+/// `summary.md` is refused, not replaced.
 fn earlier_output(dir: &Path, files: &[&str]) -> std::result::Result<(), String> {
-    let names: Vec<String> = std::fs::read_dir(dir)
+    let mut names: Vec<String> = std::fs::read_dir(dir)
         .map_err(|e| format!("{}: {e}", dir.display()))?
         .flatten()
         .map(|e| e.file_name().to_string_lossy().to_string())
@@ -154,29 +155,32 @@ fn earlier_output(dir: &Path, files: &[&str]) -> std::result::Result<(), String>
     } else {
         ("results.jsonl", &["sweep_sha256"])
     };
-    let text = std::fs::read_to_string(dir.join(marker)).unwrap_or_default();
-    let ok = if marker == "results.jsonl" && text.is_empty() {
-        names.iter().all(|n| {
-            n == marker || std::fs::read_dir(dir.join(n)).is_ok_and(|mut r| r.next().is_none())
+    let path = dir.join(marker);
+    let has_keys = |json: &str| {
+        serde_json::from_str::<serde_json::Value>(json).is_ok_and(|v| {
+            keys.iter()
+                .all(|k| v.get(*k).is_some_and(serde_json::Value::is_string))
         })
-    } else {
-        let has_keys = |json: &str| {
-            serde_json::from_str::<serde_json::Value>(json).is_ok_and(|v| {
-                keys.iter()
-                    .all(|k| v.get(*k).is_some_and(serde_json::Value::is_string))
-            })
-        };
-        if marker == "summary.json" {
-            has_keys(&text)
-        } else {
-            // A sweep's lines (one cut short where it was killed writing it).
-            text.lines().any(has_keys) || text.starts_with("{\"run\":")
+    };
+    let ok = match std::fs::File::open(&path) {
+        Err(_) => false,
+        Ok(f) => {
+            use std::io::Read;
+            let mut head = vec![];
+            f.take(1 << 20)
+                .read_to_end(&mut head)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            let text = String::from_utf8_lossy(&head);
+            if marker == "summary.json" {
+                has_keys(&text)
+            } else {
+                text.is_empty() || text.lines().any(has_keys) || begun_as_a_result(&text)
+            }
         }
     };
     if ok {
         return Ok(());
     }
-    let mut names = names;
     names.sort();
     Err(format!(
         "`{}` holds {}{} but no {marker} of an ahcsim output (naming its {}): they may be \
@@ -186,6 +190,21 @@ fn earlier_output(dir: &Path, files: &[&str]) -> std::result::Result<(), String>
         if names.len() > 3 { ", …" } else { "" },
         keys.join(" and ")
     ))
+}
+
+/// Whether `text` begins as a sweep's result line does (`{"run":N,"sweep_sha256":"`),
+/// however far it got.
+fn begun_as_a_result(text: &str) -> bool {
+    let Some(rest) = text.strip_prefix("{\"run\":") else {
+        return false;
+    };
+    let digits = rest.bytes().take_while(u8::is_ascii_digit).count();
+    let tail = "\"sweep_sha256\":\"";
+    let after = &rest[digits..];
+    digits > 0
+        && after
+            .strip_prefix(',')
+            .is_some_and(|t| t.starts_with(tail) || tail.starts_with(t))
 }
 
 /// A run folder written atomically: files go into a hidden sibling folder while
@@ -366,11 +385,16 @@ mod tests {
                 .contains("summary.md")
         );
         std::fs::remove_file(dir.join("summary.md")).unwrap();
+        // A shard with no runs: an empty results.jsonl beside its tables.
         std::fs::write(dir.join("results.jsonl"), "").unwrap();
+        std::fs::write(dir.join("summary.md"), "| run |").unwrap();
         assert_eq!(check_out_dir(&dir, batch), Ok(()));
-        std::fs::write(dir.join("summary.md"), "# my notes").unwrap();
-        assert!(check_out_dir(&dir, batch).is_err());
         std::fs::write(dir.join("results.jsonl"), "{\"sweep_sha256\":\"ab\"}\n").unwrap();
         assert_eq!(check_out_dir(&dir, batch), Ok(()));
+        // A first line cut short by a kill, and a user's log of another shape.
+        std::fs::write(dir.join("results.jsonl"), "{\"run\":12,\"sweep_sha2").unwrap();
+        assert_eq!(check_out_dir(&dir, batch), Ok(()));
+        std::fs::write(dir.join("results.jsonl"), "{\"run\":12,\"user\":1}\n").unwrap();
+        assert!(check_out_dir(&dir, batch).is_err());
     }
 }

@@ -13,20 +13,18 @@ use super::Scene;
 
 impl Scene {
     /// Checks every field; returns (field path, message) pairs.
-    /// A field outside its range is reported once: the checks that follow
-    /// from its value (on the same field, or naming it as `field = …`) are
-    /// dropped.
+    /// A field outside its range is reported once: the field's other problems
+    /// that quote the same value first (`-5 s is shorter than one step`) are
+    /// dropped; every other problem is kept.
     pub(super) fn validate(&self) -> Vec<(String, String)> {
         let v = self.validator();
-        let failed: Vec<&String> = v.range_failed.iter().map(|&i| &v.problems[i].0).collect();
         v.problems
             .iter()
             .enumerate()
             .filter(|(i, (field, message))| {
-                v.range_failed.contains(i)
-                    || !failed
-                        .iter()
-                        .any(|f| *f == field || message.contains(&format!("{f} =")))
+                v.range_failed.iter().all(|(j, value)| {
+                    i == j || v.problems[*j].0 != *field || !message.starts_with(value)
+                })
             })
             .map(|(_, p)| p.clone())
             .collect()
@@ -92,8 +90,9 @@ struct Validator {
     problems: Vec<(String, String)>,
     /// Every range checked: (field, least, most, unit).
     ranges: Vec<(String, f64, f64, String)>,
-    /// The problems that are a value outside its range (indices).
-    range_failed: Vec<usize>,
+    /// The problems that are a value outside its range: (index, the value as
+    /// the field's other messages print it, with the space after it).
+    range_failed: Vec<(usize, String)>,
 }
 
 /// A number as a message gives it: plain, or in exponent form where plain
@@ -132,10 +131,12 @@ impl Validator {
     ) {
         self.ranges.push((field.into(), lo, hi, unit.into()));
         if !x.is_finite() {
-            self.range_failed.push(self.problems.len());
+            self.range_failed
+                .push((self.problems.len(), format!("{x} ")));
             self.problem(field, format!("must be a finite number (got {x})"));
         } else if x < lo || x > hi {
-            self.range_failed.push(self.problems.len());
+            self.range_failed
+                .push((self.problems.len(), format!("{x} ")));
             let mut m = format!(
                 "{} is outside the allowed range {} to {}",
                 number(x),

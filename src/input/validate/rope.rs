@@ -3,6 +3,9 @@
 use super::Validator;
 use crate::input::{LineSolver, Model, Scene};
 
+/// The longest rope (m).
+const MAX_LENGTH_M: f64 = 12_000.0;
+
 impl Scene {
     /// `[rope]`, and the step limit of the direct solve on its segments.
     pub(super) fn validate_rope(&self, v: &mut Validator) {
@@ -44,7 +47,7 @@ impl Scene {
             "kg/m",
             None,
         );
-        v.range("rope.length_m", r.length_m, 1.0, 12_000.0, "m");
+        v.range("rope.length_m", r.length_m, 1.0, MAX_LENGTH_M, "m");
         v.range(
             "rope.normal_drag_coefficient",
             r.normal_drag_coefficient,
@@ -96,16 +99,16 @@ impl Scene {
                 "must not exceed rope.length_m",
             );
         }
+        // The count on a length outside its range says nothing more.
         if self.model == Model::Flexible
+            && r.length_m <= MAX_LENGTH_M
             && let Some(n) = crate::rope::plan::segment_count(&r.segments, r.length_m)
         {
             v.check(
                 n <= 20_000,
                 "rope.segments",
                 format!(
-                    "gives {n} segments (more than 20 000) on rope.length_m = {} m: raise \
-                     fine_length_m or coarse_length_m",
-                    super::number(r.length_m)
+                    "gives {n} segments (more than 20 000): raise fine_length_m or coarse_length_m"
                 ),
             );
         }

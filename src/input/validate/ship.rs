@@ -67,14 +67,18 @@ impl Scene {
                 "must be greater than sea.omega_min_rad_s",
             );
         }
-        v.range_hint(
-            "sea.components",
-            sea.components as f64,
-            crate::env::sea::MIN_COMPONENTS as f64,
-            100_000.0,
-            "",
-            Some("fewer components do not make an irregular sea, only a few regular waves"),
-        );
+        // Only a spectrum sea has components (elsewhere the setting is refused
+        // as not used).
+        if sea.source == SeaSource::Spectrum {
+            v.range_hint(
+                "sea.components",
+                sea.components as f64,
+                crate::env::sea::MIN_COMPONENTS as f64,
+                100_000.0,
+                "",
+                Some("fewer components do not make an irregular sea, only a few regular waves"),
+            );
+        }
         v.range("sea.heading_deg", sea.heading_deg, -360.0, 360.0, "deg");
         v.range("sea.ramp_s", sea.ramp_s, 0.0, 3600.0, "s");
         match sea.source {

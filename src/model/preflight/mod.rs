@@ -96,9 +96,20 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     // Records and RAO tables: read whole, so what `run` would refuse `check`
     // refuses; their problems given with the fields' at once.
     let motion = ShipMotion::from_scene(scene);
+    let top_record = scene
+        .bare_line
+        .as_ref()
+        .filter(|b| b.top_motion == TopMotion::Record)
+        .map(|b| {
+            let file = b.record.as_deref().expect("validated");
+            MotionRecord::from_csv(file).map(|r| (file, r))
+        });
     if !p.is_empty() {
         let mut errors = locate(&map, path, p);
         if let Err(e) = motion {
+            errors.0.extend(e.0);
+        }
+        if let Some(Err(e)) = top_record {
             errors.0.extend(e.0);
         }
         return Err(errors.into());
@@ -112,11 +123,8 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
         }
         Some(_) => 0.0,
     };
-    if let Some(b) = &scene.bare_line
-        && b.top_motion == TopMotion::Record
-    {
-        let file = b.record.as_deref().expect("validated");
-        let rec = MotionRecord::from_csv(file)?;
+    if let Some(top_record) = top_record {
+        let (file, rec) = top_record?;
         start_heave_m = rec.heave.eval(0.0)[0];
         if rec.pitch.is_some() || rec.roll.is_some() {
             return Err(InputErrors::single(

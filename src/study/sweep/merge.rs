@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 
-use super::resume::{check_batch_dir, read_results};
+use super::resume::{check_fresh_dir, read_results};
 use super::tables::write_tables;
 use super::{KeepSeries, RunResult, Sweep, series_path, sweep_err};
 
@@ -72,7 +72,8 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
         )
         .into());
     }
-    check_batch_dir(sweep, dir)?;
+    // Not onto another sweep's results (a folder of this sweep's is replaced).
+    check_fresh_dir(sweep, dir)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let results: Vec<RunResult> = all.into_values().collect();
     let mut text = String::new();
