@@ -341,21 +341,24 @@ fn main() -> ExitCode {
                 )
                 .into());
             }
-            // An existing file is replaced only if it is a plot of ours (by its name).
+            // An existing file is replaced only if it is a plot of ours: a PNG whose
+            // Software text names this program, or (earlier versions' plots) by its name.
             if let Some(o) = &out
                 && o.exists()
-                && ![
-                    "time_histories.png",
-                    "escape_probability.png",
-                    "tension_extremes.png",
-                ]
-                .iter()
-                .any(|n| o.file_name().is_some_and(|f| f == *n))
+                && (o.is_dir()
+                    || !(ahcsim::observe::plot::is_our_plot(o)
+                        || [
+                            "time_histories.png",
+                            "escape_probability.png",
+                            "tension_extremes.png",
+                        ]
+                        .iter()
+                        .any(|n| o.file_name().is_some_and(|f| f == *n))))
             {
                 return Err(ahcsim::InputErrors::single(
                     o,
                     "--out",
-                    "exists and is not a plot this program names; give a new file's name (the \
+                    "exists and is not a plot this program wrote; give a new file's name (the \
                      file is left as it is)",
                 )
                 .into());

@@ -336,7 +336,8 @@ fn resume_reruns_a_run_recorded_as_interrupted() {
 }
 
 /// Files other commands write are not overwritten either: `plot --out` onto a
-/// file that is not one of its plots, `sea-record --out` onto a file it did not
+/// file that is not one of its plots (a plot of ours, whatever its name, may be
+/// drawn again), `sea-record --out` onto a file it did not
 /// write; `--record` into a folder that does not exist or into the run folder
 /// (which the run replaces) is refused before the run; `--out DIR/.` is `DIR`.
 #[test]
@@ -358,6 +359,33 @@ fn other_outputs_overwrite_nothing_of_the_users() {
     );
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(std::fs::read_to_string(&photo).unwrap(), "not a plot");
+    // A PNG of another program is refused and kept, a folder named as a PNG too;
+    // a plot of ours under the user's own name is drawn over (its Software text).
+    let other = tmp.path().join("other.png");
+    image::RgbImage::new(2, 2).save(&other).unwrap();
+    let kept = std::fs::read(&other).unwrap();
+    let folder = tmp.path().join("folder.png");
+    std::fs::create_dir(&folder).unwrap();
+    let mine = tmp.path().join("mine.png");
+    for (target, code) in [(&other, 2), (&folder, 2), (&mine, 0), (&mine, 0)] {
+        let out = run_in(
+            tmp.path(),
+            &[
+                "plot".as_ref(),
+                run.as_os_str(),
+                "--out".as_ref(),
+                target.as_os_str(),
+            ],
+        );
+        assert_eq!(
+            out.status.code(),
+            Some(code),
+            "{}: {out:?}",
+            target.display()
+        );
+    }
+    assert_eq!(std::fs::read(&other).unwrap(), kept);
+    assert!(folder.is_dir() && image::open(&mine).is_ok());
     // The default plot lands in the run folder, and the folder can be run again.
     assert_ok(&run_in(tmp.path(), &["plot".as_ref(), run.as_os_str()]));
     assert!(run.join("time_histories.png").is_file());

@@ -207,6 +207,20 @@ fn a_sweep_names_its_runs_that_did_not_complete() {
         err.contains("1 of 2 runs did not complete") && err.contains("seabed"),
         "{err}"
     );
+    // Its tables say why, in the `error` column: one line, the ran run's empty.
+    let mut csv = csv::Reader::from_path(out_dir.join("summary.csv")).unwrap();
+    let col = csv.headers().unwrap().iter().position(|h| h == "error");
+    let errors: Vec<String> = csv
+        .records()
+        .map(|r| r.unwrap()[col.expect("an error column")].to_string())
+        .collect();
+    assert!(
+        errors[0].contains("seabed") && errors[1].is_empty(),
+        "{errors:?}"
+    );
+    let md = std::fs::read_to_string(out_dir.join("summary.md")).unwrap();
+    let row = md.lines().find(|l| l.starts_with("| 0 |")).unwrap();
+    assert!(row.ends_with(" |") && row.contains("seabed"), "{md}");
 }
 
 /// A shard that holds no run (K/N with N above the runs, as a job array may

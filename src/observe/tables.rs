@@ -180,8 +180,11 @@ pub fn write_table(
     );
     csv.write_record(header)
         .map_err(|e| Error::Other(e.to_string()))?;
+    // A Markdown cell holds one line and no bare `|`.
+    let cell = |c: &String| c.replace('|', "\\|").replace('\n', "<br>");
     for row in rows {
-        md.push_str(&format!("| {} |\n", row.join(" | ")));
+        let cells: Vec<String> = row.iter().map(cell).collect();
+        md.push_str(&format!("| {} |\n", cells.join(" | ")));
         csv.write_record(row)
             .map_err(|e| Error::Other(e.to_string()))?;
     }

@@ -20,6 +20,7 @@ use crate::observe::case::Case;
 
 pub use escape::escape_probability;
 pub use sweep::sweep_extremes;
+pub use table::is_our_plot;
 use table::{Area, COLORS, Table, case_text, font, header, header_height, plot_err, write_png};
 
 /// What a folder holds, for `plot`.

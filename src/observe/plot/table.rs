@@ -180,32 +180,63 @@ pub fn header(
     Ok(())
 }
 
-/// Draws a figure of `size` px into `out` with `draw`: on a temporary PNG beside
-/// it, renamed onto `out` only when the drawing succeeded, so a failure leaves
-/// no file (and no half-drawn one) behind.
+/// The PNG tEXt keyword and value prefix that mark a plot of this program.
+const SOFTWARE: (&str, &str) = ("Software", "ahcsim");
+
+/// Whether the file at `path` is a PNG this program wrote (its `Software`
+/// text says ahcsim): such a file may be drawn over, any other is left alone.
+pub fn is_our_plot(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let Ok(reader) = png::Decoder::new(std::io::BufReader::new(file)).read_info() else {
+        return false;
+    };
+    reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .any(|t| t.keyword == SOFTWARE.0 && t.text.split(' ').next() == Some(SOFTWARE.1))
+}
+
+/// Draws a figure of `size` px into `out` with `draw`: into memory, encoded
+/// with a `Software` text naming this program, on a temporary PNG beside
+/// `out`, renamed onto it only when all succeeded, so a failure leaves no file
+/// (and no half-drawn one) behind.
 pub fn write_png(
     out: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&Area) -> Result<()>,
 ) -> Result<()> {
+    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_err(out, e))?;
+        draw(&root)?;
+        root.present().map_err(|e| plot_err(out, e))?;
+    }
+    let mut bytes = Vec::new();
+    (|| {
+        let mut enc = png::Encoder::new(&mut bytes, size.0, size.1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.add_text_chunk(
+            SOFTWARE.0.into(),
+            format!("{} {}", SOFTWARE.1, env!("CARGO_PKG_VERSION")),
+        )?;
+        enc.write_header()?.write_image_data(&pixels)
+    })()
+    .map_err(|e| plot_err(out, e))?;
     let name = out
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_else(|| "plot.png".into());
     let tmp = out.with_file_name(format!(".{name}.partial.png"));
-    let drawn = (|| {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_err(out, e))?;
-        draw(&root)?;
-        root.present().map_err(|e| plot_err(out, e))
-    })();
-    match drawn {
-        Ok(()) => std::fs::rename(&tmp, out).map_err(|e| Error::io(out, e)),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    let written = std::fs::write(&tmp, &bytes).and_then(|()| std::fs::rename(&tmp, out));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(out, e)
+    })
 }
 
 #[cfg(test)]

@@ -44,6 +44,7 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
         "slack_fraction".into(),
     ]);
     header.extend(LIFT.iter().map(|l| l.0.to_string()));
+    header.push("error".into());
     let mut rows = Vec::with_capacity(results.len());
     for r in results {
         let mut row: Vec<String> = vec![r.run.to_string()];
@@ -79,6 +80,8 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
                     .map_or(String::new(), |v| format!("{:.4}", v * scale)),
             );
         }
+        // Why a run did not complete: what its summary.json says.
+        row.push(r.error.clone().unwrap_or_default());
         rows.push(row);
     }
     crate::observe::write_table(
@@ -86,7 +89,8 @@ pub fn write_tables(sweep: &Sweep, dir: &Path, results: &[RunResult]) -> Result<
         "summary",
         &format!(
             "# Sweep {}\n\nWhole-run ranges; the MPM (3 h unless the scene says), DAF and \
-             slack margin columns over each run's analysis window (docs/statistics.md).\n\n",
+             slack margin columns over each run's analysis window (docs/statistics.md); \
+             `error` says why a run did not complete.\n\n",
             sweep.spec.name
         ),
         &header,
