@@ -38,14 +38,16 @@ pub struct Contact {
     #[serde(default = "default_bending_scale")]
     pub bending_scale: f64,
     /// Multiplier on the segments' inertia, not their weight (mass scaling, as in
-    /// explicit finite elements: docs/contact.md).
+    /// explicit finite elements: docs/contact.md); `line_solver` "direct" and
+    /// "rapier" only (refused on the default generalized-α solve).
     #[serde(default = "default_mass_scale")]
     pub mass_scale: f64,
     /// rapier substeps per step of the whole rig (the line hangs from the contact
-    /// model in one world, so `simulation.substeps` does not apply).
+    /// model in one world, so `simulation.substeps` does not apply);
+    /// `line_solver = "rapier"` only.
     #[serde(default = "default_contact_substeps")]
     pub substeps: u32,
-    /// PGS iterations per substep.
+    /// PGS iterations per substep; `line_solver = "rapier"` only.
     #[serde(default = "default_contact_pgs")]
     pub pgs_iterations: u32,
     /// Whether an escape ends the run.
