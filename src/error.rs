@@ -117,6 +117,13 @@ pub enum Error {
         /// The sweep's `results.jsonl`.
         results: PathBuf,
     },
+    /// A command other than a run was interrupted (Ctrl-C): exit code 130;
+    /// `what` says where it stopped and that nothing was written.
+    #[error("interrupted: {what}")]
+    Stopped {
+        /// Where it stopped.
+        what: String,
+    },
     /// A file could not be read or written: exit code 1.
     #[error("{path}: {source}")]
     Io {
@@ -136,7 +143,9 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Numerical { .. } | Error::ModelLimit { .. } => 3,
-            Error::Interrupted { .. } | Error::BatchInterrupted { .. } => 130,
+            Error::Interrupted { .. } | Error::BatchInterrupted { .. } | Error::Stopped { .. } => {
+                130
+            }
             Error::Io { .. } | Error::Other(_) => 1,
         }
     }

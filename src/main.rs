@@ -122,7 +122,7 @@ enum Command {
         /// Run folder (default: the scene's output.dir, else runs/<name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Also write a rerun recording (.rrd) here.
+        /// Also write a rerun recording (.rrd) here (in place of output.record's run.rrd).
         #[arg(long)]
         record: Option<PathBuf>,
     },
@@ -341,29 +341,39 @@ fn main() -> ExitCode {
                 )
                 .into());
             }
-            // An existing file is replaced only if it is a plot of ours: a PNG whose
-            // Software text names this program, or (earlier versions' plots) by its name.
-            if let Some(o) = &out
-                && o.exists()
-                && (o.is_dir()
-                    || !(ahcsim::observe::plot::is_our_plot(o)
-                        || [
-                            "time_histories.png",
-                            "escape_probability.png",
-                            "tension_extremes.png",
-                        ]
-                        .iter()
-                        .any(|n| o.file_name().is_some_and(|f| f == *n))))
+            let target = out.clone().unwrap_or_else(|| dirs[0].join(default));
+            if let Some(dir) = target.parent().filter(|p| !p.as_os_str().is_empty())
+                && !dir.is_dir()
             {
                 return Err(ahcsim::InputErrors::single(
-                    o,
+                    &target,
                     "--out",
-                    "exists and is not a plot this program wrote; give a new file's name (the \
-                     file is left as it is)",
+                    &format!(
+                        "its folder `{}` does not exist; create it first",
+                        dir.display()
+                    ),
                 )
                 .into());
             }
-            let out = out.unwrap_or_else(|| dirs[0].join(default));
+            // An existing file is replaced only if it is a plot of ours: a PNG whose
+            // Software text names this program, or (earlier versions' plots) one under
+            // its default name in an output folder of ours.
+            let ours = |o: &std::path::Path| {
+                ahcsim::observe::plot::is_our_plot(o)
+                    || (o.file_name().is_some_and(|f| f == default)
+                        && o.parent()
+                            .is_some_and(ahcsim::observe::run_dir::is_ahcsim_output))
+            };
+            if target.exists() && (target.is_dir() || !ours(&target)) {
+                return Err(ahcsim::InputErrors::single(
+                    &target,
+                    if out.is_some() { "--out" } else { "plot" },
+                    "exists and is not a plot this program wrote; give a new file's name with \
+                     --out (the file is left as it is)",
+                )
+                .into());
+            }
+            let out = target;
             ahcsim::observe::plot::figure(&dirs, &out)?;
             say!("wrote {}", out.display());
             Ok(())
@@ -438,16 +448,20 @@ fn main() -> ExitCode {
                     ),
                 );
             }
-            if let (Some(n), Some(t)) = (search, target) {
-                p.seed = app::search_seed(&p, t, seed, n).0;
-            }
-            app::write_record(&p, &out, target).map(|(lo, hi)| {
-                say!(
-                    "wrote {} (seed {}, elevation {lo:.3} to {hi:.3} m)",
-                    out.display(),
-                    p.seed
-                )
-            })
+            (|| {
+                // Where it goes is checked before the search (which may be long).
+                app::check_record_out(&out)?;
+                if let (Some(n), Some(t)) = (search, target) {
+                    p.seed = app::search_seed(&p, t, seed, n)?.0;
+                }
+                app::write_record(&p, &out, target).map(|(lo, hi)| {
+                    say!(
+                        "wrote {} (seed {}, elevation {lo:.3} to {hi:.3} m)",
+                        out.display(),
+                        p.seed
+                    )
+                })
+            })()
         }
     };
     match result {

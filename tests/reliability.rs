@@ -175,6 +175,36 @@ fn sigint_stops_a_run_and_keeps_its_files() {
     assert!(!rrd.with_extension("rrd.partial").exists());
 }
 
+/// SIGINT to a long `sea-record --search`: it stops between seeds, exits 130
+/// and writes nothing (the search had no check of Ctrl-C and ran on).
+#[test]
+fn sigint_stops_a_seed_search_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sea.csv");
+    let child = Command::new(bin())
+        .args(["sea-record", "--hs", "1", "--search", "100000000"])
+        .args(["--target-min", "-0.8", "--target-max", "0.7", "--out"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("seed search stopped") && err.contains("nothing was written"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
 /// The converged tension as the chain gets long with rapier's joints: a still
 /// 1000 m line cut into 50 and 200 segments holds its static top tension
 /// within 2 % at 8 substeps; cut into 1000 the solver cannot hold it, and the run stops within its

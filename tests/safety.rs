@@ -385,6 +385,47 @@ fn other_outputs_overwrite_nothing_of_the_users() {
         );
     }
     assert_eq!(std::fs::read(&other).unwrap(), kept);
+    // Into a folder that does not exist: an input error before any work (it
+    // was an I/O error, exit 1, after the drawing or the record).
+    let nowhere = tmp.path().join("no-such-folder");
+    let plot_there = nowhere.join("x.png");
+    let record_there = nowhere.join("sea.csv");
+    for args in [
+        vec![
+            "plot".as_ref(),
+            run.as_os_str(),
+            "--out".as_ref(),
+            plot_there.as_os_str(),
+        ],
+        vec![
+            "sea-record".as_ref(),
+            "--hs".as_ref(),
+            "1".as_ref(),
+            "--out".as_ref(),
+            record_there.as_os_str(),
+        ],
+    ] {
+        let out = run_in(tmp.path(), &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("--out") && err.contains("does not exist"),
+            "{err}"
+        );
+    }
+    assert!(!nowhere.exists());
+    // A user's own file under the default plot's name in a folder that is not an
+    // output of ours is refused (the default path was not checked).
+    let theirs = tmp.path().join("measured");
+    std::fs::create_dir(&theirs).unwrap();
+    std::fs::copy(run.join("timeseries.csv"), theirs.join("timeseries.csv")).unwrap();
+    std::fs::write(theirs.join("time_histories.png"), "my notes").unwrap();
+    let out = run_in(tmp.path(), &["plot".as_ref(), theirs.as_os_str()]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert_eq!(
+        std::fs::read_to_string(theirs.join("time_histories.png")).unwrap(),
+        "my notes"
+    );
     assert!(folder.is_dir() && image::open(&mine).is_ok());
     // The default plot lands in the run folder, and the folder can be run again.
     assert_ok(&run_in(tmp.path(), &["plot".as_ref(), run.as_os_str()]));
@@ -423,10 +464,19 @@ fn other_outputs_overwrite_nothing_of_the_users() {
         assert_ok(&out);
     }
 
-    for rrd in [tmp.path().join("no/such/dir/x.rrd"), run.join("x.rrd")] {
+    // The recording named as the run folder itself is refused before the run
+    // (it was written, then the folder refused, exit 1).
+    let same = tmp.path().join("same.rrd");
+    for rrd in [
+        tmp.path().join("no/such/dir/x.rrd"),
+        run.join("x.rrd"),
+        same.clone(),
+    ] {
         let other = tmp.path().join("other");
         let out_dir = if rrd.starts_with(&run) {
             run.clone()
+        } else if rrd == same {
+            same.clone()
         } else {
             other.clone()
         };
@@ -444,7 +494,7 @@ fn other_outputs_overwrite_nothing_of_the_users() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{}: {err}", rrd.display());
         assert!(err.contains("field `--record`"), "{err}");
-        assert!(!other.exists());
+        assert!(!other.exists() && !same.exists());
     }
     let dotted = tmp.path().join("run/.");
     assert_ok(&run_to(tmp.path(), &scene, &dotted));

@@ -114,10 +114,24 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     ]);
     assert!(!out.status.success());
 
-    // One thread gives the same numbers as two.
+    // One thread gives the same numbers as two, and the same bytes: the
+    // results are put in run order once the sweep is done (they are appended
+    // as the threads finish them).
     let out = sweep_cmd(&[spec, "--out", &s(d("one")), "--threads", "1"]);
     assert!(out.status.success());
     assert_eq!(file(&d("one"), "summary.csv"), summary);
+    let plain = file(&d("plain"), "results.jsonl");
+    assert_eq!(file(&d("one"), "results.jsonl"), plain);
+    let runs: Vec<u64> = String::from_utf8(plain)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["run"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(runs, (0..12).collect::<Vec<u64>>());
 
     // A killed sweep: keep three results and half a line, then resume.
     let lines: Vec<String> = String::from_utf8(file(&d("plain"), "results.jsonl"))

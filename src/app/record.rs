@@ -192,16 +192,32 @@ impl RecordParams {
     }
 }
 
-/// Finds, among seeds `first..first+count`, the one whose record comes closest to
-/// a target elevation range (sum of the two end errors).
+/// The seed in `first..first + count` whose record's elevation range is nearest
+/// `target` (min, max), and that range; a progress bar on a terminal, and
+/// Ctrl-C stops the search with nothing written.
 pub fn search_seed(
     params: &RecordParams,
     target: (f64, f64),
     first: u64,
     count: u64,
-) -> (u64, (f64, f64)) {
+) -> Result<(u64, (f64, f64))> {
+    let bar = indicatif::ProgressBar::new(count);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} seeds, ETA {eta}")
+            .expect("valid template"),
+    );
     let mut best = (first, (0.0, 0.0), f64::INFINITY);
     for seed in first..first + count {
+        if crate::error::stop_requested() {
+            bar.abandon();
+            return Err(Error::Stopped {
+                what: format!(
+                    "the seed search stopped before seed {seed} ({} of {count} tried); nothing \
+                     was written",
+                    seed - first
+                ),
+            });
+        }
         let p = RecordParams {
             seed,
             ..params.clone()
@@ -211,8 +227,10 @@ pub fn search_seed(
         if e < best.2 {
             best = (seed, r, e);
         }
+        bar.inc(1);
     }
-    (best.0, best.1)
+    bar.finish_and_clear();
+    Ok((best.0, best.1))
 }
 
 /// Writes a record CSV and, beside it, `<stem>.meta.toml` with the parameters
@@ -242,6 +260,31 @@ pub fn write_record(
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default()
     );
+    check_record_out(out)?;
+    let write = |p: &Path, s: &str| std::fs::write(p, s).map_err(|e| Error::io(p, e));
+    write(out, &(header + &csv))?;
+    write(&out.with_extension("meta.toml"), &meta)?;
+    Ok(range)
+}
+
+/// Whether `out` (and `<stem>.meta.toml` beside it) may be written as a record:
+/// in an existing folder, not a folder or device, and new or a record this
+/// program wrote. Checked before any work.
+pub fn check_record_out(out: &Path) -> Result<()> {
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(dir) = parent
+        && !dir.is_dir()
+    {
+        return Err(InputErrors::single(
+            out,
+            "--out",
+            &format!(
+                "its folder `{}` does not exist; create it first",
+                dir.display()
+            ),
+        )
+        .into());
+    }
     // Only a record (and parameters) this program wrote may be replaced.
     for p in [out.to_path_buf(), out.with_extension("meta.toml")] {
         if p.is_dir() {
@@ -277,8 +320,5 @@ pub fn write_record(
             }
         }
     }
-    let write = |p: &Path, s: &str| std::fs::write(p, s).map_err(|e| Error::io(p, e));
-    write(out, &(header + &csv))?;
-    write(&out.with_extension("meta.toml"), &meta)?;
-    Ok(range)
+    Ok(())
 }

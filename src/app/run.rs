@@ -58,10 +58,10 @@ fn check_recording_path(p: &Path, run_dir: &Path) -> std::result::Result<(), Str
         return Err(format!("the folder {} does not exist", parent.display()));
     }
     let abs = |q: &Path| std::path::absolute(q).unwrap_or_else(|_| q.to_path_buf());
-    if abs(parent).starts_with(abs(run_dir)) {
+    if abs(p).starts_with(abs(run_dir)) {
         return Err(format!(
-            "`{}` is inside the run folder {}, which the run replaces; use output.record = true \
-             for a recording there",
+            "`{}` is the run folder {} or inside it, which the run replaces; use output.record = \
+             true for a recording there",
             p.display(),
             run_dir.display()
         ));

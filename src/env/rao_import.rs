@@ -313,6 +313,32 @@ impl RaoSet {
                 ));
             }
         }
+        // A motion the file gives somewhere it gives everywhere (a mode absent
+        // from the whole file is 0; a line missing here and there is refused).
+        const MOTIONS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+        for j in 0..6 {
+            if !given.iter().flatten().any(|g| g[j]) {
+                continue;
+            }
+            for (h, hd) in headings.iter().enumerate() {
+                if let Some(w) = given[h].iter().position(|g| !g[j]) {
+                    return Err(error(
+                        path,
+                        None,
+                        "(file)",
+                        format!(
+                            "{} (mode {}) is missing at heading {hd}° and {:.6} rad/s (T = \
+                             {:.4} s) but given elsewhere; a motion is given at every heading \
+                             and frequency, or nowhere (then 0)",
+                            MOTIONS[j],
+                            j + 1,
+                            omega[w],
+                            2.0 * PI / omega[w]
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(RaoSet {
             headings_deg: headings,
             omega,

@@ -192,6 +192,15 @@ fn earlier_output(dir: &Path, files: &[&str]) -> std::result::Result<(), String>
     ))
 }
 
+/// Whether `dir` is an output folder this program wrote: a run's (its
+/// summary.json) or a sweep's or study's (its results.jsonl).
+pub fn is_ahcsim_output(dir: &Path) -> bool {
+    dir.is_dir()
+        && std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some())
+        && (earlier_output(dir, &["summary.json"]).is_ok()
+            || earlier_output(dir, &["results.jsonl"]).is_ok())
+}
+
 /// Whether `text` begins as a sweep's result line does (`{"run":N,"sweep_sha256":"`),
 /// however far it got.
 fn begun_as_a_result(text: &str) -> bool {

@@ -187,6 +187,7 @@ pub fn run(
                     done.insert(r.run, r);
                 }
             }
+            crate::study::sweep::order_results(&results_path)?;
             let out: Vec<RunResult> = sweep
                 .runs
                 .iter()

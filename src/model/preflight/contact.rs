@@ -18,9 +18,10 @@ pub const MAX_SEGMENT_PER_RADIUS: f64 = 0.5;
 /// Smallest sheave pitch diameter over rope diameter taken for a steel wire.
 pub const MIN_SHEAVE_D_OVER_D: f64 = 10.0;
 
-/// The rope over the sheave, its legs, the drum and the free span between them.
-pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
-    let c = s.contact.as_ref().expect("contact scene");
+/// The sheave's proportions, on every scene with a ship (the recording draws
+/// it; the contact model rolls the rope over it): a wheel under its groove,
+/// and D/d in wire-rope practice. False where there is no wheel to go on with.
+pub(super) fn sheave_proportions(s: &Scene, p: &mut Problems) -> bool {
     let g = s.sheave_geometry();
     let mut bad = |field: &str, msg: String| p.push((field.into(), msg));
     // The groove is cut into the wheel: there must be wheel under it.
@@ -35,7 +36,7 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
                 s.sheave.diameter_m, g.root_radius_m, g.depth_m
             ),
         );
-        return;
+        return false;
     }
     let d_over_d = 2.0 * g.pitch_radius_m / s.rope.diameter_m;
     // Steel wire (E ≥ 50 GPa); fibre ropes run over smaller sheaves (D/d ≈ 8).
@@ -50,6 +51,15 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
             ),
         );
     }
+    true
+}
+
+/// The rope over the sheave, its legs, the drum and the free span between them
+/// (after [`sheave_proportions`]).
+pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
+    let c = s.contact.as_ref().expect("contact scene");
+    let g = s.sheave_geometry();
+    let mut bad = |field: &str, msg: String| p.push((field.into(), msg));
     let max_seg = MAX_SEGMENT_PER_RADIUS * g.pitch_radius_m;
     if c.segment_length_m > max_seg {
         bad(
@@ -130,6 +140,33 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
                  (they need {clear:.3} m: barrel and flange radius {flange:.3} m, sheave flange \
                  radius {:.3} m and the rope between)",
                 g.flange_radius_m()
+            ),
+        );
+        return;
+    }
+    // The drum stands on the ship's deck: on the hull, its flanges above the
+    // waterline at O.
+    if d[0].abs() > s.vessel.length_m / 2.0 {
+        bad(
+            "drum.position_m",
+            format!(
+                "x = {} m puts the drum off the ship: O is amidships and the hull is \
+                 vessel.length_m = {} m long (|x| at most {})",
+                d[0],
+                s.vessel.length_m,
+                s.vessel.length_m / 2.0
+            ),
+        );
+        return;
+    }
+    if d[2] - flange <= 0.0 {
+        bad(
+            "drum.position_m",
+            format!(
+                "z = {} m puts the drum's flanges (radius {flange:.3} m about its axis) at or \
+                 below the waterline at O (z = 0): the drum stands on deck; raise its axis \
+                 above {flange:.3} m",
+                d[2]
             ),
         );
         return;

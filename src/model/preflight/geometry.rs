@@ -98,7 +98,10 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
         }
         None => {
             let (a, b) = a_frame_points(&s.a_frame);
-            if b.z <= 0.0 {
+            // At or below the waterline, round-off included (alpha_deg = 180°
+            // leaves B at 1e-15 m).
+            let above = b.z > 1e-9 * s.a_frame.l_ab_m.max(1.0);
+            if !above {
                 p.push((
                     if s.a_frame.l_ab_m == 0.0 {
                         "a_frame.l_ab_m"
@@ -125,7 +128,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                     ),
                 ));
             }
-            if s.contact.is_some() && b.z > 0.0 {
+            if s.contact.is_some() && above {
                 let g = s.sheave_geometry();
                 if b.z < g.flange_radius_m() + g.pitch_radius_m {
                     p.push((
@@ -142,7 +145,7 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                 }
             }
             let load_top = b.z - s.rope.length_m + top_above_end;
-            if b.z > 0.0 && load_top > 0.0 {
+            if above && load_top > 0.0 {
                 p.push((
                     "rope.length_m".into(),
                     format!(

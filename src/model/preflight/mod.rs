@@ -21,7 +21,7 @@ use crate::error::{InputErrors, Result};
 use crate::input::source::SourceMap;
 use crate::input::{Scene, SeaSource, TopMotion, locate};
 
-use contact::{contact_geometry, stroke};
+use contact::{contact_geometry, sheave_proportions, stroke};
 use geometry::geometry;
 use ignored::ignored_settings;
 use motion::{ramp_shock, ship_bounds};
@@ -89,7 +89,7 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
             ),
         ));
     }
-    if scene.bare_line.is_none() && scene.contact.is_some() {
+    if scene.bare_line.is_none() && sheave_proportions(scene, &mut p) && scene.contact.is_some() {
         contact_geometry(scene, &mut p);
     }
     statics::direct_step(scene, &mut p);

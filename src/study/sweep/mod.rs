@@ -20,7 +20,7 @@ use crate::error::InputErrors;
 use crate::observe::Stats;
 
 pub use merge::merge;
-pub use resume::{BATCH_FILES, check_batch_dir, check_fresh_dir, previous_results};
+pub use resume::{BATCH_FILES, check_batch_dir, check_fresh_dir, order_results, previous_results};
 pub use run::{run, run_one, run_plans};
 pub use tables::write_tables;
 

@@ -150,3 +150,37 @@ pub fn check_batch_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
     crate::observe::check_out_dir(dir, BATCH_FILES)
         .map_err(|m| sweep_err(&sweep.path, "--out", m).into())
 }
+
+/// Puts `results.jsonl`'s lines in run order once every run is in (they are
+/// appended as runs finish, in an order the threads decide), so the same
+/// sweep gives the same bytes. Every line is kept; one that names no run (cut
+/// short by a kill) goes last. Written beside and renamed into place.
+pub fn order_results(path: &Path) -> Result<()> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(path, e)),
+    };
+    let mut lines: Vec<(u64, &str)> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let run = serde_json::from_str::<serde_json::Value>(l)
+                .ok()
+                .and_then(|v| v.get("run").and_then(serde_json::Value::as_u64));
+            (run.unwrap_or(u64::MAX), l)
+        })
+        .collect();
+    lines.sort_by_key(|l| l.0);
+    let ordered: String = lines.iter().map(|l| format!("{}\n", l.1)).collect();
+    if ordered == text {
+        return Ok(());
+    }
+    let tmp = path.with_file_name(".results.jsonl.ordering");
+    std::fs::write(&tmp, ordered)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            Error::io(path, e)
+        })
+}

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use crate::env::vessel::ShipMotion;
 use crate::error::{Error, Result};
 
-use super::resume::previous_results;
+use super::resume::{order_results, previous_results};
 use super::tables::write_tables;
 use super::{KeepSeries, RunPlan, RunResult, Shard, Sweep, series_path};
 
@@ -37,6 +37,7 @@ pub fn run(
     for r in run_plans(sweep, &results_path, &todo, progress)? {
         done.insert(r.run, r);
     }
+    order_results(&results_path)?;
     let results: Vec<RunResult> = mine
         .iter()
         .filter_map(|p| done.get(&p.index).cloned())
