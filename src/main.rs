@@ -60,6 +60,18 @@ impl Batch {
                 .map_err(|e| ahcsim::Error::Other(e.to_string()))?;
         }
         let sw = ahcsim::study::sweep::Sweep::load(file)?;
+        let unused = sw.unused_output_fields();
+        if !unused.is_empty() {
+            let note = format!(
+                "note: {}: {} of the base scene {} not used by a sweep: its runs write only \
+                 results.jsonl and the tables (keep_series = \"parquet\" keeps each run's \
+                 series); `ahcsim run` a run's scene for a recording or along-line results",
+                file.display(),
+                unused.join(", "),
+                if unused.len() == 1 { "is" } else { "are" }
+            );
+            put(std::io::stderr().lock(), &format!("{note}\n"));
+        }
         let dir = sw.out_dir(self.out.as_deref());
         Ok((sw, dir))
     }
@@ -179,43 +191,78 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Significant wave height (m).
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, visible_alias = "hs-m", allow_hyphen_values = true)]
         hs: f64,
-        /// Wave spectrum: Pierson–Moskowitz (Eq 1) or DNV JONSWAP.
+        /// Wave spectrum: Pierson–Moskowitz (Eq 2) or DNV JONSWAP.
         #[arg(long, value_enum, default_value = "pm")]
         spectrum: SpectrumArg,
         /// Peak period (s), JONSWAP only.
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, visible_alias = "tp-s", allow_hyphen_values = true)]
         tp: Option<f64>,
         /// Seed of the random phases.
         #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
         seed: u64,
         /// Record length (s).
-        #[arg(long, default_value_t = 600.0, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            visible_alias = "duration-s",
+            default_value_t = 600.0,
+            allow_hyphen_values = true
+        )]
         duration: f64,
         /// Sample interval (s).
-        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            visible_alias = "dt-s",
+            default_value_t = 0.1,
+            allow_hyphen_values = true
+        )]
         dt: f64,
-        /// Harmonic components summed (Eq 2).
+        /// Harmonic components summed (Eq 1, each a_i = √(2·S·Δω) by Eq 2).
         #[arg(long, default_value_t = 256, allow_hyphen_values = true)]
         components: usize,
         /// Lowest wave frequency (rad/s).
-        #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            visible_alias = "omega-min-rad-s",
+            default_value_t = 0.2,
+            allow_hyphen_values = true
+        )]
         omega_min: f64,
         /// Highest wave frequency (rad/s).
-        #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            visible_alias = "omega-max-rad-s",
+            default_value_t = 4.0,
+            allow_hyphen_values = true
+        )]
         omega_max: f64,
         /// Gravity (m/s²), for the spectrum's shape.
-        #[arg(long, default_value_t = 9.8, allow_hyphen_values = true)]
+        #[arg(
+            long,
+            visible_alias = "gravity-m-s2",
+            default_value_t = 9.8,
+            allow_hyphen_values = true
+        )]
         gravity: f64,
         /// Search this many seeds from --seed for the one closest to the target range.
         #[arg(long, requires_all = ["target_min", "target_max"], allow_hyphen_values = true)]
         search: Option<u64>,
         /// Target minimum elevation (m), e.g. -0.8.
-        #[arg(long, allow_hyphen_values = true, requires = "target_max")]
+        #[arg(
+            long,
+            visible_alias = "target-min-m",
+            allow_hyphen_values = true,
+            requires = "target_max"
+        )]
         target_min: Option<f64>,
         /// Target maximum elevation (m), e.g. 0.7.
-        #[arg(long, allow_hyphen_values = true, requires = "target_min")]
+        #[arg(
+            long,
+            visible_alias = "target-max-m",
+            allow_hyphen_values = true,
+            requires = "target_min"
+        )]
         target_max: Option<f64>,
     },
 }

@@ -170,3 +170,13 @@ pub(crate) fn line_bodies(
         .chain([rig.load])
         .collect()
 }
+
+/// Sends `signal` (`INT`, `TERM`) to `child` and waits for its output.
+pub fn signal_and_wait(child: std::process::Child, signal: &str) -> std::process::Output {
+    let sent = std::process::Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    child.wait_with_output().unwrap()
+}

@@ -157,12 +157,7 @@ fn sigint_stops_a_run_and_keeps_its_files() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(2500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
+    let out = crate::common::signal_and_wait(child, "INT");
     assert_eq!(
         out.status.code(),
         Some(130),
@@ -190,12 +185,7 @@ fn sigint_stops_a_seed_search_and_writes_nothing() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(1500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let done = child.wait_with_output().unwrap();
+    let done = crate::common::signal_and_wait(child, "INT");
     let err = String::from_utf8_lossy(&done.stderr);
     assert_eq!(done.status.code(), Some(130), "{err}");
     assert!(

@@ -525,12 +525,7 @@ fn sigterm_stops_a_run_like_ctrl_c() {
             .metadata()
             .is_ok_and(|m| m.len() > 1000)
     });
-    let sent = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(sent.success());
-    let out = child.wait_with_output().unwrap();
+    let out = crate::common::signal_and_wait(child, "TERM");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
     let json = std::fs::read_to_string(out_dir.join("summary.json")).unwrap();

@@ -570,6 +570,89 @@ fn type_errors_speak_of_numbers_and_tables() {
     }
 }
 
+/// Type errors are reported all at once in file order, each at its place
+/// (serde stops at the first, which was the only one shown: `load.mass_kg` at
+/// line 39 hid `rope.diameter_m` at line 29); a float for a count says to drop
+/// the decimal point; a missing field is named with its table (the document's
+/// own was named after its first key, `name`).
+#[test]
+fn every_type_error_is_reported_at_once_in_file_order() {
+    let base = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("../../assets", &root().join("assets").display().to_string());
+    let line_of =
+        |text: &str, start: &str| text.lines().position(|l| l.starts_with(start)).unwrap() + 1;
+    let text = base
+        .replace("mass_kg = 9071.62", "mass_kg = \"heavy\"")
+        .replacen("diameter_m = 0.032", "diameter_m = \"big\"", 1)
+        .replacen("[simulation]\n", "[simulation]\nsubsteps = 4.0\n", 1);
+    let tmp = tempfile::tempdir().unwrap();
+    let f = tmp.path().join("three.toml");
+    std::fs::write(&f, &text).unwrap();
+    let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    let want = [
+        (
+            line_of(&text, "substeps"),
+            "simulation.substeps",
+            "without a decimal point",
+        ),
+        (
+            line_of(&text, "diameter_m = \"big"),
+            "rope.diameter_m",
+            "expected a number",
+        ),
+        (
+            line_of(&text, "mass_kg"),
+            "load.mass_kg",
+            "expected a number",
+        ),
+    ];
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), want.len(), "{err}");
+    for (l, (line, field, frag)) in lines.iter().zip(want) {
+        assert!(
+            l.contains(&format!("three.toml:{line}:"))
+                && l.contains(&format!("field `{field}`"))
+                && l.contains(frag),
+            "{l}"
+        );
+    }
+    for (text, field) in [
+        ("name = \"x\"\nmodel = \"rigid\"\n", "simulation"),
+        (
+            "name = \"x\"\nmodel = \"rigid\"\n[simulation]\ndt_s = 0.01\n[rope]\n",
+            "rope.diameter_m",
+        ),
+    ] {
+        std::fs::write(&f, text).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("field `{field}`: missing field")),
+            "{err}"
+        );
+    }
+    // In a sweep's [[axis]] tables, each error names its axis (it was "(document)").
+    let base_scene = root().join("scenes/paper/table2-level3-rigid.toml");
+    let sweep = format!(
+        "name = \"s\"\nbase = \"{}\"\n[[axis]]\nfield = \"load.mass_kg\"\nvalues = 7000.0\n\
+         [[axis]]\nfield = 3\nvalues = [1.0]\n",
+        base_scene.display()
+    );
+    std::fs::write(&f, sweep).unwrap();
+    let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(
+            "three.toml:5:10: field `axis[0].values`: invalid type: floating point `7000.0`, \
+             expected an array"
+        ) && err.contains("three.toml:7:9: field `axis[1].field`"),
+        "{err}"
+    );
+}
+
 /// A sweep's check lists every bad run's problems at once, not the first
 /// run's alone: the Table 2 rigid scene with the seabed at 1500 m (fine), 900 m
 /// (above the load) and -1 m (out of range) names runs 1 and 2, exit 2.

@@ -331,3 +331,46 @@ fn a_default_window_of_few_samples_is_noted() {
     );
     assert!(notes("10.0").is_empty());
 }
+
+/// A wire loaded to its breaking load in the run (the static check passes: 55 kN
+/// under an MBL of 80 kN) is flagged: `mbl_exceeded` true where the peak top
+/// tension (Table 2 level 3: 83.0 kN) reaches it, and a note says the wire would
+/// have parted; false under a 32 mm wire's 800 kN.
+#[test]
+fn a_wire_past_its_breaking_load_is_flagged() {
+    let dir = tempfile::tempdir().unwrap();
+    let base =
+        std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml")).unwrap();
+    assert!(base.contains("[rope]\n"), "the scene changed");
+    for (mbl, broken) in [(8.0e4, true), (8.0e5, false)] {
+        let scene = dir.path().join(format!("mbl-{mbl}.toml"));
+        let text =
+            base.replace(
+                "../../assets/sea/level3.csv",
+                root().join("assets/sea/level3.csv").to_str().unwrap(),
+            )
+            .replace(
+                "[rope]\n",
+                &format!("[rope]\nminimum_breaking_load_n = {mbl:.1}\n"),
+            ) + "\n[analysis]\ndesign_factor = 2.5\n";
+        std::fs::write(&scene, text).unwrap();
+        let out = dir.path().join(format!("run-{mbl}"));
+        let run = ahcsim(&[
+            "run".as_ref(),
+            scene.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let s = read_json(&out.join("summary.json"));
+        let peak = s["quantities"]["rope_tension_n"]["max"].as_f64().unwrap();
+        assert_eq!(peak >= mbl, broken, "peak {peak} N");
+        assert_eq!(s["metrics"]["mbl_exceeded"], broken);
+        let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+        assert_eq!(md.contains("would have parted"), broken, "{md}");
+    }
+}

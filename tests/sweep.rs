@@ -260,3 +260,73 @@ fn a_shard_with_no_runs_can_be_run_again() {
     assert!(out_dir.join("summary.md").is_file());
     assert_eq!(std::fs::read(out_dir.join("results.jsonl")).unwrap(), b"");
 }
+
+/// A base scene's `[output]` (a recording, a run folder) is not what a sweep's
+/// runs write: the sweep says so on stderr and writes no recording.
+#[test]
+fn a_sweep_says_the_base_scenes_output_is_not_used() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenes = tmp.path().join("scenes/paper");
+    std::fs::create_dir_all(&scenes).unwrap();
+    let sea = root().join("assets/sea");
+    let text = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("../../assets/sea/", &format!("{}/", sea.display()));
+    let base = scenes.join("base.toml");
+    std::fs::write(
+        &base,
+        format!(
+            "{text}\n[output]\nrecord = true\ndir = \"{}\"\n",
+            tmp.path().join("elsewhere").display()
+        ),
+    )
+    .unwrap();
+    let spec = tmp.path().join("s.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"s\"\nbase = \"{}\"\nduration_s = 2.0\n[[axis]]\n\
+             field = \"simulation.dt_s\"\nvalues = [0.002]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out_dir = tmp.path().join("out");
+    let out = sweep_cmd(&[spec.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert_ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("output.dir, output.record of the base scene are not used"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("elsewhere").exists());
+    let files: Vec<_> = walk(&out_dir);
+    assert!(
+        files
+            .iter()
+            .all(|f| f.extension().is_none_or(|e| e != "rrd")),
+        "{files:?}"
+    );
+    // Without [output] there is no note.
+    std::fs::write(&base, &text).unwrap();
+    let out = sweep_cmd(&[
+        spec.to_str().unwrap(),
+        "--out",
+        tmp.path().join("out2").to_str().unwrap(),
+    ]);
+    assert_ok(&out);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("not used"));
+}
+
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut all = vec![];
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            all.extend(walk(&p));
+        } else {
+            all.push(p);
+        }
+    }
+    all
+}

@@ -318,7 +318,9 @@ fn show(v: &Value) -> String {
 }
 
 fn num(x: f64) -> String {
-    if x == x.trunc() && x.abs() < 1e15 {
+    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else if x == x.trunc() {
         format!("{x:.0}")
     } else {
         format!("{x}")

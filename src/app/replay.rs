@@ -10,6 +10,14 @@ use crate::model::lower::hull_of;
 /// Opens a recording in the rerun viewer (`rerun FILE`), which must be on PATH:
 /// the PyPI package `rerun-sdk` at the version of the crate that wrote it.
 pub fn replay(path: &Path) -> Result<()> {
+    if path.is_dir() {
+        return Err(InputErrors::single(
+            path,
+            "(file)",
+            "is a folder; give the recording's file (a run folder's run.rrd, or the --record path)",
+        )
+        .into());
+    }
     if !path.is_file() {
         return Err(InputErrors::single(path, "(file)", "no such recording").into());
     }

@@ -35,7 +35,8 @@ impl Scene {
                  [vessel], [a_frame], [rope] and [load]",
             ));
         }
-        let mut scene: Scene = toml::from_str(text).map_err(|e| map.input_error(&e, path))?;
+        let mut scene: Scene = toml::from_str(text)
+            .map_err(|e| crate::input::source::type_errors::<Scene>(text, &e, path))?;
         let base = path.parent().unwrap_or(Path::new("."));
         if let Some(r) = &scene.sea.record {
             scene.sea.record = Some(base.join(r));

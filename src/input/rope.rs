@@ -118,7 +118,9 @@ pub struct Load {
     /// of `size_m[2]`, the top face. A top-hung box is a pendulum about that
     /// point, its swing coupled to the line's lateral motion; 0 hangs it by its
     /// centre, where its rotation leaves its translation alone (a point load, as
-    /// MoorDyn's Point or OrcaFlex's 3D buoy).
+    /// MoorDyn's Point or OrcaFlex's 3D buoy). Above the top face it is a taut
+    /// sling set held rigid (OrcaFlex's 6D buoy connection), at most twice the
+    /// box's largest side above it; longer slings belong in `rope.length_m`.
     #[serde(default)]
     pub attachment_height_m: Option<f64>,
     /// How the drag's axes combine: "per_axis" (default; the paper's Eq 8 and 10)

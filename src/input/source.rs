@@ -71,7 +71,19 @@ impl<'a> SourceMap<'a> {
                 // A key given twice: the map holds the first, so the path at
                 // the second is its table's; the key written there names it.
                 let dup = e.message().contains("duplicate key");
-                let field = if dup {
+                let missing = e
+                    .message()
+                    .strip_prefix("missing field `")
+                    .and_then(|m| m.split('`').next());
+                let field = if let Some(name) = missing {
+                    // A missing field is named with its table's path (the
+                    // document's, where the span is the whole text).
+                    let table = matches!(self.text.as_bytes().get(span.start), Some(b'[' | b'{'));
+                    match self.path_at(span.start).filter(|_| table) {
+                        Some(t) => Some(format!("{t}.{name}")),
+                        None => Some(name.to_string()),
+                    }
+                } else if dup {
                     self.bare_key_at(span.start)
                         .or_else(|| self.path_at(span.start))
                 } else {
@@ -147,8 +159,12 @@ fn plain_types(msg: &str) -> String {
         ("expected i64", "expected a whole number"),
         ("invalid type: map,", "invalid type: a table,"),
         ("invalid type: sequence,", "invalid type: an array,"),
+        ("expected a sequence", "expected an array"),
     ] {
         m = m.replace(rust, words);
+    }
+    if m.contains("invalid type: floating point") && m.contains("expected a whole number") {
+        m.push_str(" (write it without a decimal point)");
     }
     // "expected struct Ahc" (a section given as a value): a table.
     if let Some(i) = m.find("expected struct ") {
@@ -170,10 +186,16 @@ fn split_index(part: &str) -> (&str, Option<usize>) {
     (part, None)
 }
 
-fn walk(table: &DeTable, offset: usize, path: &mut Vec<String>) {
+fn walk<'t, 'd>(table: &'t DeTable<'d>, offset: usize, path: &mut Vec<String>) {
     // A key whose key or value span holds the offset is the answer; otherwise the
-    // offset lies in the body of a `[table]`, whose header is the last one before it.
-    let mut header: Option<(&str, &DeTable, usize)> = None;
+    // offset lies in the body of a `[table]` or `[[array]]` element, whose header
+    // is the last one before it.
+    let mut header: Option<(String, &'t DeTable<'d>, usize)> = None;
+    let mut consider = |name: String, t: &'t DeTable<'d>, start: usize| {
+        if start <= offset && header.as_ref().is_none_or(|(_, _, s)| start > *s) {
+            header = Some((name, t, start));
+        }
+    };
     for (key, value) in table.iter() {
         let (kspan, vspan) = (key.span(), value.span());
         let sub = value.get_ref().as_table();
@@ -188,15 +210,153 @@ fn walk(table: &DeTable, offset: usize, path: &mut Vec<String>) {
             walk(t, offset, path);
             return;
         }
-        if let Some(t) = sub
-            && kspan.start <= offset
-            && header.is_none_or(|(_, _, start)| kspan.start > start)
-        {
-            header = Some((key.get_ref(), t, kspan.start));
+        if let Some(t) = sub {
+            consider(key.get_ref().to_string(), t, kspan.start);
+        }
+        if let Some(items) = value.get_ref().as_array() {
+            for (i, item) in items.iter().enumerate() {
+                if let Some(t) = item.get_ref().as_table() {
+                    consider(format!("{}[{i}]", key.get_ref()), t, item.span().start);
+                }
+            }
         }
     }
     if let Some((name, t, _)) = header {
-        path.push(name.to_string());
+        path.push(name);
         walk(t, offset, path);
+    }
+}
+
+/// Every type error of a document that serde stops at one by one: after the
+/// first (`first`, on `text`), the field it names is taken out and the rest
+/// deserialized again, until it reads or an error names no field that can be
+/// taken out (a missing field that was taken out is not reported). Each error
+/// keeps its place in `text`; in file order.
+pub fn type_errors<T: serde::de::DeserializeOwned>(
+    text: &str,
+    first: &toml::de::Error,
+    file: &Path,
+) -> InputErrors {
+    let map = SourceMap::new(text);
+    let mut errors = map.input_error(first, file);
+    let Ok(mut table) = text.parse::<toml::Table>() else {
+        return errors;
+    };
+    // A required field taken out is put back as the first stand-in of a type
+    // it reads as (never reported: only the type errors are).
+    let stand_ins = [
+        toml::Value::Float(1.0),
+        toml::Value::Integer(1),
+        toml::Value::String("x".into()),
+        toml::Value::Boolean(false),
+        toml::Value::Array(vec![]),
+        toml::Value::Table(toml::Table::new()),
+    ];
+    let next_error = |table: &toml::Table| -> Option<InputError> {
+        let again = toml::to_string(table).ok()?;
+        let e = toml::from_str::<T>(&again).err()?;
+        Some(SourceMap::new(&again).input_error(&e, file).0.remove(0))
+    };
+    let mut removed: Vec<String> = vec![];
+    'errors: for _ in 0..64 {
+        let last = errors.0.last().expect("one error").field.clone();
+        if removed.contains(&last) || !set_path(&mut table, &last, None) {
+            break;
+        }
+        removed.push(last.clone());
+        let Some(mut next) = next_error(&table) else {
+            break;
+        };
+        // The same field, however named (a missing field's is without its
+        // array index: `axis.values` for `axis[0].values`).
+        let same = |f: &str| unindexed(f) == unindexed(&last);
+        if same(&next.field) {
+            for v in &stand_ins {
+                set_path(&mut table, &last, Some(v.clone()));
+                match next_error(&table) {
+                    None => break 'errors,
+                    Some(e) if !same(&e.field) => {
+                        next = e;
+                        break;
+                    }
+                    Some(_) => {}
+                }
+            }
+            if same(&next.field) {
+                break;
+            }
+        }
+        if removed.contains(&next.field) {
+            break;
+        }
+        // Its place in the file as written.
+        (next.line, next.column) = match map.span_of(&next.field) {
+            Some(sp) => {
+                let (l, c) = map.line_col(sp.start);
+                (Some(l), Some(c))
+            }
+            None => (None, None),
+        };
+        errors.0.push(next);
+    }
+    errors.0.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
+    errors
+}
+
+/// A dotted path without its array indices.
+fn unindexed(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    let mut depth = 0;
+    for c in path.chars() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            _ if depth == 0 => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Takes the value at a dotted path (`axis[1].field`: an element of an array
+/// of tables) out of `table`, or puts `value` there; whether the path's table
+/// was there (and, taking out, its value).
+fn set_path(table: &mut toml::Table, path: &str, value: Option<toml::Value>) -> bool {
+    if path.starts_with('(') {
+        return false;
+    }
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut t = table;
+    for part in &parts[..parts.len() - 1] {
+        let (name, index) = match part.split_once('[') {
+            Some((n, rest)) => match rest.strip_suffix(']').and_then(|i| i.parse::<usize>().ok()) {
+                Some(i) => (n, Some(i)),
+                None => return false,
+            },
+            None => (*part, None),
+        };
+        let v = match (t.get_mut(name), index) {
+            (Some(v), None) => v,
+            (Some(toml::Value::Array(a)), Some(i)) => match a.get_mut(i) {
+                Some(v) => v,
+                None => return false,
+            },
+            _ => return false,
+        };
+        match v.as_table_mut() {
+            Some(sub) => t = sub,
+            None => return false,
+        }
+    }
+    let key = parts[parts.len() - 1];
+    if key.contains('[') {
+        return false;
+    }
+    match value {
+        None => t.remove(key).is_some(),
+        Some(v) => {
+            t.insert(key.to_string(), v);
+            true
+        }
     }
 }

@@ -110,6 +110,12 @@ impl Validator {
         self.problems.push((field.to_string(), msg.into()));
     }
 
+    /// Declares `field`'s range for the scene reference where it is checked
+    /// another way (an integer's bounds) or only when given (an optional field).
+    fn declare(&mut self, field: &str, lo: f64, hi: f64, unit: &str) {
+        self.ranges.push((field.into(), lo, hi, unit.into()));
+    }
+
     fn check(&mut self, ok: bool, field: &str, msg: impl Into<String>) {
         if !ok {
             self.problem(field, msg);

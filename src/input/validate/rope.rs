@@ -1,6 +1,7 @@
 //! Checks of `[rope]` and `[load]`.
 
 use super::Validator;
+use super::number;
 use crate::input::{LineSolver, Model, Scene};
 
 /// The longest rope (m).
@@ -141,6 +142,8 @@ impl Scene {
             }
         }
         let dmp = &r.damping;
+        v.declare("rope.damping.axial_n_s_m", 0.0, 1e9, "N·s/m");
+        v.declare("rope.damping.axial_n_s", 0.0, 1e11, "N·s");
         match (dmp.axial_n_s_m, dmp.axial_n_s) {
             (Some(c), None) => v.range("rope.damping.axial_n_s_m", c, 0.0, 1e9, "N·s/m"),
             (None, Some(ba)) => v.range("rope.damping.axial_n_s", ba, 0.0, 1e11, "N·s"),
@@ -189,8 +192,31 @@ impl Scene {
         for (i, x) in l.size_m.iter().enumerate() {
             v.range(&format!("load.size_m[{i}]"), *x, 0.01, 100.0, "m");
         }
+        v.declare("load.attachment_height_m", 0.0, 100.0, "m");
         if let Some(h) = l.attachment_height_m {
             v.range("load.attachment_height_m", h, 0.0, 100.0, "m");
+            // Above the top face the box hangs from a rigid offset (OrcaFlex's
+            // 6D buoy connection): a sling set, taut. Slings longer than twice
+            // the box's largest side swing apart from it: they are rope.
+            let top = l.size_m[2] / 2.0;
+            let side = l.size_m.iter().cloned().fold(0.0, f64::max);
+            let most = top + 2.0 * side;
+            if h.is_finite() && (0.0..=100.0).contains(&h) && h > most * (1.0 + 1e-9) {
+                v.problem(
+                    "load.attachment_height_m",
+                    format!(
+                        "{} m is {:.3} m above the box's top face: the box would hang from a \
+                         rigid arm {:.1} times its largest side ({} m); the attachment may be \
+                         at most {:.3} m (the top face + 2 × the largest side, a taut sling \
+                         set); count longer slings in rope.length_m",
+                        number(h),
+                        h - top,
+                        (h - top) / side,
+                        number(side),
+                        most
+                    ),
+                );
+            }
         }
         v.range(
             "load.drag_coefficient_x",

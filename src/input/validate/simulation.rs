@@ -83,6 +83,10 @@ impl Scene {
             60.0,
             "deg",
         );
+        v.declare("simulation.substeps", 1.0, 1000.0, "");
+        v.declare("simulation.pgs_iterations", 1.0, 1000.0, "");
+        v.declare("simulation.stabilization_iterations", 0.0, 100.0, "");
+        v.declare("simulation.step_tolerance_m", 1e-9, 0.1, "m");
         v.check(
             (1..=1000).contains(&s.substeps),
             "simulation.substeps",

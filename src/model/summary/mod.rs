@@ -129,6 +129,27 @@ pub fn summarize(
         metrics.insert(k.clone(), figure(k, *v));
     }
     let mut notes = vec![];
+    // The wire at or past its breaking load: it would have parted there, and
+    // what follows is not a physical result (the run goes on to show how far).
+    if let Some(mbl) = scene.rope.minimum_breaking_load_n {
+        let peak = ["rope_tension_n", "load_tension_n"]
+            .iter()
+            .filter_map(|k| quantities.get(*k).map(|q| (*k, q.max)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((k, peak)) = peak {
+            metrics.insert("mbl_exceeded".into(), Metric::Flag(peak >= mbl));
+            if peak >= mbl {
+                notes.push(format!(
+                    "{k} reached {:.1} kN, at or above the wire's minimum breaking load \
+                     (rope.minimum_breaking_load_n = {:.1} kN, {:.2} of it): the wire would \
+                     have parted; the figures after that are not a physical result",
+                    peak / 1e3,
+                    mbl / 1e3,
+                    peak / mbl
+                ));
+            }
+        }
+    }
     // A slack line's snaps and tension dips are waves a few tens of ms wide:
     // at a fixed step much above 2 ms they are not resolved (the MoorDyn
     // cross-check's slack cases at 20 ms: minimum top tension off by up to

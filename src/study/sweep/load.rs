@@ -6,7 +6,6 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{Error, InputErrors, Result};
 use crate::input::Scene;
-use crate::input::source::SourceMap;
 
 use super::{RunPlan, Sweep, SweepSpec, sweep_err};
 
@@ -25,8 +24,8 @@ impl Sweep {
             )
             .into());
         }
-        let map = SourceMap::new(&text);
-        let spec: SweepSpec = toml::from_str(&text).map_err(|e| map.input_error(&e, path))?;
+        let spec: SweepSpec = toml::from_str(&text)
+            .map_err(|e| crate::input::source::type_errors::<SweepSpec>(&text, &e, path))?;
         if let Some(st) = &spec.stop {
             if !(st.interval_width > 0.0 && st.interval_width <= 1.0) {
                 return Err(sweep_err(
@@ -364,6 +363,23 @@ impl Sweep {
             Ok(_) => Ok(scene),
             Err(Error::Input(e)) => Err(relabel(e)),
             Err(e) => Err(e),
+        }
+    }
+
+    /// The base scene's `[output]` fields a sweep's runs do not use (they write
+    /// only results.jsonl, the tables and, with `keep_series`, each series), by
+    /// name: a note to the user that these are not written.
+    pub fn unused_output_fields(&self) -> Vec<String> {
+        let Ok(doc) = toml::from_str::<toml::Table>(&self.base_text) else {
+            return vec![];
+        };
+        match doc.get("output").and_then(|o| o.as_table()) {
+            Some(t) => t
+                .iter()
+                .filter(|(k, v)| !(k.as_str() == "record" && v.as_bool() == Some(false)))
+                .map(|(k, _)| format!("output.{k}"))
+                .collect(),
+            None => vec![],
         }
     }
 
