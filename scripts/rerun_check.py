@@ -3,7 +3,9 @@
 
 1. Runs 20 s of the paper's 55 kN / 1000 m / level 3 scene (AHC off, so slack
    events appear) with --record.
-2. `rerun rrd verify` must accept the file.
+2. `rerun rrd verify` must accept the file; a second recording of the scene must
+   hold the same data (`rerun rrd compare`; the bytes differ by rerun's ids), one
+   with a lighter load must not.
 3. `rerun rrd stats` must list the sim_time timeline and the expected entities; a
    2 s recording of a sheave-contact scene must list the contact model's entities.
 4. A headless viewer screenshot (Vulkan on the CPU, mesa's llvmpipe) must not be
@@ -117,6 +119,27 @@ def main():
             sys.exit("the AHC-off recording plots an AHC efficiency")
         print(f"entities and sim_time timeline present ({len(EXPECTED)} checked), "
               "no AHC efficiency with AHC off")
+
+        # The same scene again: rerun stamps chunks and rows with time-based ids,
+        # so the bytes differ, but `rerun rrd compare` must find the same data;
+        # with a lighter load it must not (the comparison can fail).
+        again = os.path.join(wd, "again.rrd")
+        subprocess.run([binary, "run", scene, "--out", os.path.join(wd, "again"), "--record",
+                        again], check=True, capture_output=True)
+        same = subprocess.run(["rerun", "rrd", "compare", "--unordered", rrd, again], capture_output=True)
+        if same.returncode != 0:
+            sys.exit("two recordings of the same scene differ in content:\n"
+                     + same.stderr.decode(errors="replace")[-2000:])
+        lighter = os.path.join(wd, "lighter.toml")
+        open(lighter, "w").write(re.sub(r"(?m)^mass_kg = [0-9.]+", "mass_kg = 9000.0", text))
+        other = os.path.join(wd, "other.rrd")
+        subprocess.run([binary, "run", lighter, "--out", os.path.join(wd, "other"), "--record",
+                        other], check=True, capture_output=True)
+        if subprocess.run(["rerun", "rrd", "compare", "--unordered", rrd, other],
+                          capture_output=True).returncode == 0:
+            sys.exit("rerun rrd compare found a lighter load's recording the same")
+        print("the same scene recorded twice: the same content (rerun rrd compare); "
+              "a lighter load's differs")
 
         # The sheave contact model adds its rope over the wheel and its scalar plots.
         cbase = os.path.join(root, "scenes/contact/ss3-55kN-ahc-contact.toml")

@@ -83,6 +83,14 @@ fn put(mut w: impl std::io::Write, text: &str) {
     let _ = w.write_all(text.as_bytes());
 }
 
+/// Whether two paths name one file or folder (after links and `..`).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
 /// Text to stdout through [`put`].
 fn say_raw(text: &str) {
     put(std::io::stdout().lock(), text);
@@ -196,7 +204,7 @@ enum Command {
         /// Wave spectrum: Pierson–Moskowitz (Eq 2) or DNV JONSWAP.
         #[arg(long, value_enum, default_value = "pm")]
         spectrum: SpectrumArg,
-        /// Peak period (s), JONSWAP only.
+        /// Peak period (s): required with --spectrum jonswap, refused with pm.
         #[arg(long, visible_alias = "tp-s", allow_hyphen_values = true)]
         tp: Option<f64>,
         /// Seed of the random phases.
@@ -377,6 +385,37 @@ fn main() -> ExitCode {
             Ok(())
         })(),
         Command::Plot { dirs, out } => (|| {
+            if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
+                return Err(ahcsim::InputErrors::single(
+                    d,
+                    "plot",
+                    if d.exists() {
+                        "is not a folder: plot takes run, sweep or escape-study folders"
+                    } else {
+                        "does not exist: plot takes run, sweep or escape-study folders"
+                    },
+                )
+                .into());
+            }
+            if let Some((i, d)) = dirs
+                .iter()
+                .enumerate()
+                .find(|(i, d)| dirs[..*i].iter().any(|e| same_file(e, d)))
+            {
+                return Err(ahcsim::InputErrors::single(
+                    d,
+                    "plot",
+                    format!(
+                        "is given twice (folders {} and {}): each run is drawn once",
+                        dirs.iter()
+                            .position(|e| same_file(e, d))
+                            .expect("an earlier one")
+                            + 1,
+                        i + 1
+                    ),
+                )
+                .into());
+            }
             let default = ahcsim::observe::plot::Folder::of(&dirs[0]).default_name();
             if let Some(o) = &out
                 && o.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))

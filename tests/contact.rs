@@ -421,8 +421,15 @@ fn coupled_still(solver: Solver) {
     let world = &sim.rig.world;
     let (wrap, tension, drum_side) = (wrap / n, tension / n, drum_side / n);
     let theta = c.geometric_wrap_rad;
-    // Resolution: one segment's angle on the pitch circle.
-    let seg = s.contact.as_ref().unwrap().segment_length_m / c.rig.geometry.pitch_radius_m;
+    // Resolution: rapier's report, the span of the touching segments, to one
+    // segment's angle on the pitch circle; the line solves' report, the turn
+    // between the legs, to 0.01 rad (their sag and the bend's transition).
+    let seg = match solver {
+        Solver::Rapier => {
+            s.contact.as_ref().unwrap().segment_length_m / c.rig.geometry.pitch_radius_m
+        }
+        _ => 0.01,
+    };
     // Statics of a flexible rope over frictionless supports (the free wheel):
     // T − w·z is the same all along it, w its weight per metre (in air here).
     let w = s.rope.mass_per_length_kg_m * s.simulation.gravity_m_s2;
@@ -480,10 +487,13 @@ fn top_and_contact(sim: &ahcsim::model::flexible::FlexibleSim) -> (f64, f64, f64
 /// pressed into it) gave no contact at t = 0, a line-top tension 1.0 % above
 /// its t = 0 value 2 ms later, and a wave down the line that set the 20 s
 /// sea state 3 run's load-tension extremes (measured on the build before).
-/// Tolerances: the contact resultant against the wrap's tension formula
-/// 2·T·sin(θ/2) to 5 % (the wrap θ is resolved to a segment's angle on the
-/// wheel, 0.15 rad here: half of it moves the formula by 3 %); nothing changes by more than 0.02 % over the first
-/// 0.2 s, the time the line's axial wave takes to the load and back (0.19 s).
+/// Tolerances: the reported wrap (the turn between the legs) against the
+/// A-frame and drum geometry's to 0.01 rad (the legs' sag and the bend's
+/// transition; the span of touching segments it replaced read 1.716 against
+/// 1.782 rad, a segment's 0.156 rad resolution); the contact resultant against
+/// the wrap's tension formula 2·T·sin(θ/2) to 1 % (0.4 % measured; 3.2 % on the
+/// segment span); nothing changes by more than 0.02 % over the first 0.2 s,
+/// the time the line's axial wave takes to the load and back (0.19 s).
 #[test]
 fn galpha_contact_run_starts_in_static_equilibrium() {
     let s = still_without_ahc("scenes/contact/ss3-55kN-ahc-contact.toml");
@@ -494,8 +504,13 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
     eprintln!(
         "at t = 0: line top {t0:.0} N, contact {f0:.0} N over {wrap0:.4} rad (2·T·sin(θ/2) {resultant:.0} N)"
     );
+    let theta = sim.contact.as_ref().unwrap().geometric_wrap_rad;
     assert!(
-        (f0 / resultant - 1.0).abs() < 0.05,
+        (wrap0 - theta).abs() < 0.01,
+        "wrap {wrap0:.4} rad at t = 0 against the geometry's {theta:.4} rad"
+    );
+    assert!(
+        (f0 / resultant - 1.0).abs() < 0.01,
         "contact {f0:.0} N at t = 0 against 2·T·sin(θ/2) = {resultant:.0} N"
     );
     let mut worst: f64 = 0.0;
@@ -511,8 +526,9 @@ fn galpha_contact_run_starts_in_static_equilibrium() {
 /// The drum scene starts from its statics too (the drum held at its angle, as
 /// a braked wheel's spin, in src/solver/galpha/statics.rs), not from 0.2 s of
 /// relaxation: ship still, AHC off, the contact resultant on the sheave is
-/// the pull of the free rope on either side of it (to 1 %; the reported wrap
-/// is too coarse here for 2·T·sin(θ/2)); T − w·z is the same along the free
+/// the pull of the free rope on either side of it and 2·T·sin(θ/2) with the
+/// reported wrap (each to 1 %; the span of touching segments the wrap was
+/// before read 12 % low here); T − w·z is the same along the free
 /// span and the leg as at the line's top (frictionless supports; to 0.5 %, the
 /// bending's shear, as `coupled_still`); and nothing moves over the first
 /// 0.2 s (as for the sheave scene).
@@ -592,6 +608,12 @@ fn drum_starts_in_static_equilibrium(rho_infinity: Option<f64>) {
     assert!(
         (f0 / balance - 1.0).abs() < 0.01,
         "contact {f0:.0} N at t = 0 against the free ends' pull {balance:.0} N"
+    );
+    // The reported wrap (the turn between the legs) gives the same to 1 %:
+    // the tension differs across the wheel by the weight between (0.1 %).
+    assert!(
+        (f0 / resultant - 1.0).abs() < 0.01,
+        "contact {f0:.0} N at t = 0 against 2·T·sin(θ/2) = {resultant:.0} N (θ {wrap0:.4} rad)"
     );
     assert!(worst_span < 5e-3, "T − w·z off by {worst_span:.2e}");
     // After t = 0 the drum, held in the statics, is driven by its motor,

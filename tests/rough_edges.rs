@@ -210,6 +210,33 @@ fn sea_record_refuses_a_band_that_misses_the_spectrum() {
         "10".as_ref(),
     ]);
     assert_ok(&out);
+    // Sampled every 1 s, the default band's top (4 rad/s) is above the Nyquist
+    // frequency π rad/s: refused, as aliased; at 0.5 s (2π rad/s) written.
+    for (dt, ok) in [("1", false), ("0.5", true)] {
+        let csv = tmp.path().join(format!("dt-{dt}.csv"));
+        let out = ahcsim(&[
+            "sea-record".as_ref(),
+            "--out".as_ref(),
+            csv.as_os_str(),
+            "--hs".as_ref(),
+            "2".as_ref(),
+            "--duration".as_ref(),
+            "60".as_ref(),
+            "--dt".as_ref(),
+            dt.as_ref(),
+        ]);
+        let err = stderr(&out);
+        if ok {
+            assert_ok(&out);
+        } else {
+            assert_eq!(out.status.code(), Some(2), "{err}");
+            assert!(
+                err.contains("field `--omega-max`") && err.contains("Nyquist"),
+                "{err}"
+            );
+            assert!(!csv.exists());
+        }
+    }
 }
 
 /// `merge` without one of the shards is bad input: exit 2, `error:` naming the

@@ -683,3 +683,80 @@ fn a_sweep_check_lists_every_bad_run() {
     );
     assert!(!err.contains("(run 0:"), "{err}");
 }
+
+/// A value is spoken of as it is written: a TOML date is not "a table", a
+/// section written as an array of tables (`[[ahc]]`) is told to be `[ahc]` (and
+/// its inside is not reported as well), an integer past 64 bits is not an
+/// "i128"; a sweep's own `duration_s` and `out` are named as the sweep file's
+/// fields; `plot` of a folder that is not there says so.
+#[test]
+fn values_are_named_as_written() {
+    let base = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("../../assets", &root().join("assets").display().to_string());
+    let tmp = tempfile::tempdir().unwrap();
+    let check = |name: &str, text: &str| -> String {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        err
+    };
+    let err = check(
+        "date.toml",
+        &base.replacen("dt_s = 0.01", "dt_s = 1979-05-27", 1),
+    );
+    assert!(
+        err.contains("field `simulation.dt_s`: invalid type: a TOML date or time"),
+        "{err}"
+    );
+    let err = check("array.toml", &base.replacen("[ahc]", "[[ahc]]", 1));
+    assert!(
+        err.contains("field `ahc`: written as an array of tables ([[ahc]]); it is one table")
+            && err.lines().count() == 1,
+        "{err}"
+    );
+    let big = base.replacen("mass_kg = 9071.62", "mass_kg = 99999999999999999999", 1);
+    let err = check("big.toml", &big);
+    assert!(
+        err.contains("field `load.mass_kg`: 99999999999999999999 is beyond a TOML integer")
+            && !err.contains("i128"),
+        "{err}"
+    );
+    let scene = tmp.path().join("scene.toml");
+    std::fs::write(&scene, &base).unwrap();
+    let sweep = |extra: &str| {
+        format!(
+            "name = \"s\"\nbase = \"{}\"\n{extra}\n[[axis]]\nfield = \"load.mass_kg\"\n\
+             values = [9000.0]\n",
+            scene.display()
+        )
+    };
+    let err = check("nan.toml", &sweep("duration_s = nan"));
+    assert!(
+        err.contains("nan.toml: field `duration_s`: NaN is outside"),
+        "{err}"
+    );
+    let err = check(
+        "out.toml",
+        &sweep(&format!("out = \"{}\"", scene.display())),
+    );
+    assert!(
+        err.contains("field `out`:") && err.contains("is an existing file"),
+        "{err}"
+    );
+    let missing = tmp.path().join("no-such-run");
+    let out = Command::new(bin())
+        .arg("plot")
+        .arg(&missing)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no-such-run: field `plot`: does not exist"),
+        "{err}"
+    );
+    assert!(!missing.exists());
+}

@@ -103,6 +103,27 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
         &s(d("bad")),
     ]);
     assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("is given twice (shards 1 and 2)"), "{err}");
+    // A copy of a shard under another name: its runs are in two shards.
+    let copy = d("shard1-copy");
+    std::fs::create_dir_all(&copy).unwrap();
+    for f in std::fs::read_dir(d("shard1")).unwrap() {
+        let f = f.unwrap().path();
+        if f.is_file() {
+            std::fs::copy(&f, copy.join(f.file_name().unwrap())).unwrap();
+        }
+    }
+    let out = ahcsim(&[
+        "merge",
+        spec,
+        &s(d("shard1")),
+        &s(copy.clone()),
+        &s(d("shard3")),
+        "--out",
+        &s(d("bad")),
+    ]);
+    assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("more than one shard"));
     let out = ahcsim(&[
         "merge",

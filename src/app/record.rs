@@ -89,6 +89,22 @@ impl RecordParams {
                 ),
             );
         }
+        // Sampled at dt, a component above the Nyquist frequency π/dt is aliased
+        // onto a lower one: the record would not be the spectrum asked for.
+        let nyquist = std::f64::consts::PI / self.dt_s;
+        if range(self.dt_s, 1e-3, crate::env::sea::MAX_RECORD_STEP_S)
+            && self.omega_max_rad_s > nyquist
+        {
+            bad(
+                "--omega-max",
+                format!(
+                    "{} rad/s is above the Nyquist frequency of --dt = {} s (π/dt = {nyquist:.3} \
+                     rad/s): those components would be aliased onto lower ones; lower \
+                     --omega-max or --dt",
+                    self.omega_max_rad_s, self.dt_s
+                ),
+            );
+        }
         if !range(self.duration_s, 1.0, 86_400.0) {
             bad(
                 "--duration",

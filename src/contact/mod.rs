@@ -13,4 +13,6 @@ pub use escape::{EscapeState, escaped, groove_coordinates};
 pub use geometry::SheaveGeometry;
 pub use groove::{GrooveProfile, Touch};
 pub use law::{ImpactLaw, SHEAVE_STEEL, hertz_stiffness};
-pub use report::{ContactReport, ROPE_COLLIDER, arc_span, contact_report};
+pub use report::{
+    ContactReport, ROPE_COLLIDER, WRAP_LEG_OFFSET, arc_span, contact_report, deflection_wrap,
+};

@@ -97,6 +97,32 @@ pub fn contact_report(
     rep
 }
 
+/// How many segments beyond the last pressing ones the legs' directions are
+/// read for [`deflection_wrap`]: past the bend's transition (√(EI/T) ≈ 0.09 m,
+/// under one 0.1 m segment, at the baseline's tension and bending).
+pub const WRAP_LEG_OFFSET: usize = 4;
+
+/// The wrap from the rope's directions `into` and `out_of` the contact (the
+/// segments either side of it) about the axle `axle`: the angle the rope turns
+/// through, which on a wheel is the arc it lies on (exact for straight legs,
+/// where the span of touching segments is within a segment or two). The turn
+/// is within [0, π]; `span`, the coarse [`arc_span`], picks the branch beyond π.
+pub fn deflection_wrap(
+    into: nalgebra::Vector3<f64>,
+    out_of: nalgebra::Vector3<f64>,
+    axle: nalgebra::Vector3<f64>,
+    span: f64,
+) -> f64 {
+    let plane = |u: nalgebra::Vector3<f64>| u - axle * u.dot(&axle);
+    let (u, v) = (plane(into), plane(out_of));
+    let turn = u.cross(&v).norm().atan2(u.dot(&v));
+    if span > std::f64::consts::PI {
+        std::f64::consts::TAU - turn
+    } else {
+        turn
+    }
+}
+
 /// Angular span of a set of (angle, angular length) contacts on a circle: the
 /// complement of the largest gap between sorted contact angles, plus the mean
 /// angular length of one contact. Sorts `angles` in place.

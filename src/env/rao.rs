@@ -263,11 +263,15 @@ impl RaoTable {
                     ),
                 ));
             }
-            if vals[0] < 0.0 || vals[1] < 0.0 || vals[3] < 0.0 || vals[5] < 0.0 {
+            if let Some(k) = [0, 1, 3, 5].into_iter().find(|&k| vals[k] < 0.0) {
                 return Err(err(
                     line,
-                    "(row)",
-                    "frequencies and amplitudes must be ≥ 0".into(),
+                    COLS[k],
+                    format!(
+                        "{} is negative: frequencies and amplitudes are ≥ 0 (a sign is a \
+                         phase of 180°)",
+                        vals[k]
+                    ),
                 ));
             }
             t.omega.push(vals[0]);

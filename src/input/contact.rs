@@ -59,7 +59,9 @@ pub struct Contact {
     /// drum-side end is moved along the span by the payout.
     #[serde(default)]
     pub drum: bool,
-    /// Rope wound on the drum at t = 0 (the most it can pay out).
+    /// Rope wound on the drum at t = 0 (the most it can pay out). The model winds
+    /// one turn in the sheave's plane: at most 2π·(r_barrel + d/2) less 10 contact
+    /// segments (2.1 m on the default drum), checked before the run.
     #[serde(default = "default_drum_wound")]
     pub drum_wound_m: f64,
     /// Longest segment of the free span between drum and sheave.

@@ -41,6 +41,7 @@ pub use ship::{
 };
 pub use simulation::{LineSolver, Simulation};
 pub(crate) use text::locate;
+pub(crate) use validate::number;
 pub use winch::{Drum, Sheave};
 
 /// Which dynamic model a scene runs.

@@ -95,12 +95,16 @@ impl<'a> SourceMap<'a> {
             }
             None => (None, None, "(document)".into()),
         };
+        let at = e
+            .span()
+            .and_then(|sp| self.text.get(sp.start..))
+            .unwrap_or("");
         InputErrors(vec![InputError {
             file: file.to_path_buf(),
             line,
             column,
+            message: written_as(at, &field, plain_types(e.message().trim())),
             field,
-            message: plain_types(e.message().trim()),
         }])
     }
 
@@ -144,6 +148,35 @@ impl<'a> SourceMap<'a> {
             Some(path.join("."))
         }
     }
+}
+
+/// A message about a value said in terms of how it is written (`at`, the text
+/// from the value on): a date, not "a table"; an array of tables for a table;
+/// an integer beyond 64 bits.
+fn written_as(at: &str, field: &str, msg: String) -> String {
+    let b = at.as_bytes();
+    let digits =
+        |r: std::ops::Range<usize>| r.clone().all(|i| b.get(i).is_some_and(u8::is_ascii_digit));
+    let date = digits(0..4) && b.get(4) == Some(&b'-') && digits(5..7);
+    let time = digits(0..2) && b.get(2) == Some(&b':') && digits(3..5);
+    if (date || time) && msg.contains("invalid type: a table") {
+        return msg.replace("invalid type: a table", "invalid type: a TOML date or time");
+    }
+    if at.starts_with("[[") && !field.contains('[') {
+        return format!(
+            "written as an array of tables ([[{field}]]); it is one table: write [{field}]"
+        );
+    }
+    if msg.contains(" as i128,") {
+        return format!(
+            "{} is beyond a TOML integer's range (at most 2⁶³ − 1); write it as a float if \
+             it is meant (e.g. 1e20)",
+            at.split(|c: char| c.is_whitespace() || c == ',' || c == ']')
+                .next()
+                .unwrap_or("the integer")
+        );
+    }
+    msg
 }
 
 /// serde's Rust type names in a message put in words a scene's author uses.
@@ -299,6 +332,16 @@ pub fn type_errors<T: serde::de::DeserializeOwned>(
         };
         errors.0.push(next);
     }
+    // An error inside a value already in error (a table written as an array
+    // of tables) is moot.
+    let whole: Vec<String> = errors.0.iter().map(|e| e.field.clone()).collect();
+    errors.0.retain(|e| {
+        !whole.iter().any(|w| {
+            e.field.len() > w.len()
+                && e.field.starts_with(w.as_str())
+                && matches!(e.field.as_bytes()[w.len()], b'.' | b'[')
+        })
+    });
     errors.0.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
     errors
 }

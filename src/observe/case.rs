@@ -15,3 +15,10 @@ pub struct Case {
     /// Requested run length `simulation.duration_s` (s).
     pub duration_s: f64,
 }
+
+impl Case {
+    /// Whether the case is a bare line (its top driven, no ship).
+    pub fn is_bare_line(&self) -> bool {
+        self.sea.starts_with("bare line")
+    }
+}

@@ -140,7 +140,16 @@ impl Recorder {
         let tmp = path.with_extension("rrd.partial");
         let blueprint =
             super::layout::blueprint(stage.ship.is_some(), stage.sheave_contact, stage.ahc);
+        // Chunks cut by size and row count alone, not by the wall clock (rerun's
+        // default flushes every 200 ms): the same run gives the same chunks, so
+        // `rerun rrd compare` finds two recordings of it the same.
+        let batching = rerun::log::ChunkBatcherConfig {
+            flush_tick: std::time::Duration::MAX,
+            flush_num_rows: 1024,
+            ..rerun::log::ChunkBatcherConfig::DEFAULT
+        };
         let rec = rerun::RecordingStreamBuilder::new("ahcsim")
+            .batcher_config(batching)
             .with_blueprint(blueprint)
             .save(&tmp)
             .map_err(|e| err(path, e))?;

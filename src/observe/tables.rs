@@ -119,11 +119,17 @@ pub fn table2_markdown(summary: &Summary) -> String {
          |---|---|---|---|---|\n",
         summary.metrics_span
     );
-    for (label, prefix) in [
-        ("Ship (heave at O)", "ship_heave"),
-        ("Hoisting point B", "b_heave"),
-        ("Load", "load"),
-    ] {
+    // A bare line has no ship: its driven top is B.
+    let rows: &[(&str, &str)] = if summary.case.is_bare_line() {
+        &[("Driven top B (bare line)", "b_heave"), ("Load", "load")]
+    } else {
+        &[
+            ("Ship (heave at O)", "ship_heave"),
+            ("Hoisting point B", "b_heave"),
+            ("Load", "load"),
+        ]
+    };
+    for &(label, prefix) in rows {
         let disp = if prefix == "load" {
             "load_displacement_z_m".to_string()
         } else {

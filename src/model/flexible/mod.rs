@@ -312,6 +312,9 @@ impl FlexibleSim {
         // chain; the implicit solve is exact each step, so a departure from statics
         // there is the motion's own transient.
         let static_check_n = (line.prestretch && !solver.exact()).then_some(top_tension);
+        // The first row's torque against the wire as built (an unstretched line
+        // pulls nothing at t = 0).
+        controller.after_step(rig.axial(0).tension_n);
         Ok(FlexibleSim {
             p: RunParams {
                 rest,
@@ -404,7 +407,7 @@ impl FlexibleSim {
         match &mut self.contact {
             Some(c) => {
                 let hint = if c.rig.drum.is_some() {
-                    "the drum holds one layer: raise contact.drum_wound_m (paying out) or \
+                    "the drum model holds one turn: raise contact.drum_wound_m (paying out) or \
                      lower it (hauling in), or a larger drum diameter"
                 } else {
                     "lengthen contact.drum_side_length_m (paying out) or \

@@ -54,6 +54,35 @@ pub(super) fn sheave_proportions(s: &Scene, p: &mut Problems) -> bool {
     true
 }
 
+/// The drum's proportions, on every scene with a ship (the recording draws it,
+/// the realistic winch turns it, the contact model winds the rope on it): a
+/// barrel of wire-rope D/d and a width that holds a turn.
+pub(super) fn drum_proportions(s: &Scene, p: &mut Problems) {
+    let (d, dr) = (s.rope.diameter_m, &s.drum);
+    let d_over_d = dr.barrel_diameter_m / d;
+    if d_over_d < MIN_SHEAVE_D_OVER_D && s.rope.youngs_modulus_pa >= 5e10 {
+        p.push((
+            "drum.barrel_diameter_m".into(),
+            format!(
+                "a barrel of {} m is {d_over_d:.1} rope diameters (rope.diameter_m = {d} m): \
+                 below {MIN_SHEAVE_D_OVER_D}, far outside wire-rope practice (winch drums are \
+                 specified at D/d 18–30; the default is 30)",
+                dr.barrel_diameter_m
+            ),
+        ));
+    }
+    if dr.width_m < d {
+        p.push((
+            "drum.width_m".into(),
+            format!(
+                "{} m is narrower than the rope (rope.diameter_m = {d} m): the drum holds no \
+                 turn between its flanges",
+                dr.width_m
+            ),
+        ));
+    }
+}
+
 /// The rope over the sheave, its legs, the drum and the free span between them
 /// (after [`sheave_proportions`]).
 pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
@@ -182,6 +211,18 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
                  from the sheave"
             ),
         );
+    } else if c.drum_side_length_m > span {
+        // The leg is laid from the sheave along the lead to the drum: longer, it
+        // would run through the barrel and the deck.
+        bad(
+            "contact.drum_side_length_m",
+            format!(
+                "{} m is longer than the free span from the sheave to the drum ({span:.3} m, \
+                 from drum.position_m and the A-frame): the leg would run through the drum; \
+                 at most {span:.3} m, or model the drum (contact.drum = true)",
+                c.drum_side_length_m
+            ),
+        );
     }
     if c.drum {
         let rd = rb + s.rope.diameter_m / 2.0;
@@ -202,9 +243,10 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
             bad(
                 "contact.drum_wound_m",
                 format!(
-                    "{} m does not fit on the drum: the model winds one layer, one turn of \
-                     {layer:.3} m on the {:.3} m barrel (drum.barrel_diameter_m), and keeps \
-                     {:.3} m of it free to haul in; at most {room:.3} m",
+                    "{} m does not fit on the drum: the model winds one turn (not a layer \
+                     across the barrel), {layer:.3} m on the {:.3} m barrel \
+                     (drum.barrel_diameter_m), and keeps {:.3} m of it free to haul in; at \
+                     most {room:.3} m",
                     c.drum_wound_m,
                     s.drum.barrel_diameter_m,
                     layer - room

@@ -128,6 +128,22 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
                     ),
                 ));
             }
+            // Stern A-frames stand about a fifth of their ship's length at most:
+            // a longer one is a slip of units or of the ship.
+            if s.a_frame.l_ab_m > s.vessel.length_m / 4.0 {
+                p.push((
+                    "a_frame.l_ab_m".into(),
+                    format!(
+                        "{} m is more than a quarter of vessel.length_m = {} m (at most {}): \
+                         stern A-frames stand about a fifth of their ship's length, and this \
+                         one would reach {:.1} m beyond the hull's end",
+                        s.a_frame.l_ab_m,
+                        s.vessel.length_m,
+                        s.vessel.length_m / 4.0,
+                        (b.x.abs() - s.vessel.length_m / 2.0).max(0.0)
+                    ),
+                ));
+            }
             if s.contact.is_some() && above {
                 let g = s.sheave_geometry();
                 if b.z < g.flange_radius_m() + g.pitch_radius_m {

@@ -21,7 +21,7 @@ use crate::error::{InputErrors, Result};
 use crate::input::source::SourceMap;
 use crate::input::{Scene, SeaSource, TopMotion, locate};
 
-use contact::{contact_geometry, sheave_proportions, stroke};
+use contact::{contact_geometry, drum_proportions, sheave_proportions, stroke};
 use geometry::geometry;
 use ignored::ignored_settings;
 use motion::{ramp_shock, ship_bounds};
@@ -88,6 +88,9 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
                 1.0 / scene.simulation.dt_s
             ),
         ));
+    }
+    if scene.bare_line.is_none() {
+        drum_proportions(scene, &mut p);
     }
     if scene.bare_line.is_none() && sheave_proportions(scene, &mut p) && scene.contact.is_some() {
         contact_geometry(scene, &mut p);

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use extremes::{Gumbel, Weibull3, rayleigh_mpm};
+use extremes::{Gumbel, MIN_PEAKS, Weibull3, rayleigh_mpm};
 
 /// The percentiles given per quantity (%).
 pub const PERCENTILES: [f64; 5] = [1.0, 5.0, 50.0, 95.0, 99.0];
@@ -125,7 +125,17 @@ pub fn window_stats(t: &[f64], x: &[f64], unit: &str, reference_s: f64) -> Optio
     let rayleigh = c
         .tz_s
         .ok_or_else(no_tz)
-        .and_then(|tz| rayleigh_mpm(mean, std, tz, reference_s))
+        .and_then(|tz| {
+            // As many cycles as the fits need: a Tz and σ of a cycle or two are
+            // no basis for the reference duration's extreme.
+            if c.peaks.len() < MIN_PEAKS {
+                return Err(format!(
+                    "{} cycles in the window; at least {MIN_PEAKS} are needed for Tz and σ",
+                    c.peaks.len()
+                ));
+            }
+            rayleigh_mpm(mean, std, tz, reference_s)
+        })
         .map(|m| (vec![("mean", mean), ("std", std)], m));
     let count = || -> Result<f64, String> {
         match cycles {

@@ -136,3 +136,25 @@ fn constant_record_is_undefined_not_a_number() {
     }
     assert!(window_stats(&[], &[], "N", 1.0).is_none());
 }
+
+/// A record of a few cycles has a Tz, but no MPM: the Rayleigh figure needs
+/// as many cycles as the fits (10); a sine over 9 and over 12 periods.
+#[test]
+fn a_few_cycles_give_no_rayleigh_mpm() {
+    for (periods, defined) in [(9.0, false), (12.0, true)] {
+        let t: Vec<f64> = (0..(periods * 100.0) as usize + 1)
+            .map(|i| i as f64 * 0.1)
+            .collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|t| (2.0 * std::f64::consts::PI * t / 10.0 - 0.3).sin())
+            .collect();
+        let s = window_stats(&t, &x, "N", 10_800.0).unwrap();
+        assert!(s.tz_s.is_some());
+        let r = &s.mpm_rayleigh;
+        assert_eq!(r.mpm.is_some(), defined, "{periods} periods: {r:?}");
+        if !defined {
+            assert!(r.undefined.as_ref().unwrap().contains("cycles"), "{r:?}");
+        }
+    }
+}

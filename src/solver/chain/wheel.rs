@@ -18,7 +18,9 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 use rapier3d_f64::prelude::*;
 
 use super::blocks::{anchor_velocity, lever, point_block, velocity};
-use crate::contact::{ContactReport, GrooveProfile, ImpactLaw, arc_span};
+use crate::contact::{
+    ContactReport, GrooveProfile, ImpactLaw, WRAP_LEG_OFFSET, arc_span, deflection_wrap,
+};
 use crate::math::{skew, v3};
 use crate::rig::{BodyMotion, body_motion};
 
@@ -333,6 +335,28 @@ impl WheelContact {
         if !self.angles.is_empty() {
             rep.slip_m_s = slip / self.angles.len() as f64;
             rep.wrap_rad = arc_span(&mut self.angles);
+            // The turn between the legs, where free rope runs on either side
+            // (as the generalized-α solve's report: src/solver/galpha/wheel.rs).
+            let pressed = self.contacts.iter().filter(|c| c.engaged && c.fn_n > 0.0);
+            let (lo, hi) = pressed.fold((usize::MAX, 0), |(lo, hi), c| {
+                (lo.min(c.body), hi.max(c.body))
+            });
+            let leg = |k: Option<usize>| {
+                let k = k?;
+                self.candidates
+                    .iter()
+                    .find(|c| c.0 == k)
+                    .map(|c| v3(*world.bodies[c.1].rotation() * Vector::new(0.0, 1.0, 0.0)))
+            };
+            let holds_end = self.candidates[0].0 == 0;
+            if !holds_end
+                && let (Some(u), Some(v)) = (
+                    leg(lo.checked_sub(WRAP_LEG_OFFSET)),
+                    leg(hi.checked_add(WRAP_LEG_OFFSET)),
+                )
+            {
+                rep.wrap_rad = deflection_wrap(u, v, self.axle, rep.wrap_rad);
+            }
         }
         self.report = rep;
     }

@@ -16,7 +16,9 @@ use rapier3d_f64::prelude::*;
 
 use super::element::State;
 use super::scheme::Scheme;
-use crate::contact::{ContactReport, GrooveProfile, ImpactLaw, arc_span};
+use crate::contact::{
+    ContactReport, GrooveProfile, ImpactLaw, WRAP_LEG_OFFSET, arc_span, deflection_wrap,
+};
 
 /// A scalar degree of freedom of the scheme (an angle): its position,
 /// velocity, true and pseudo acceleration at the step's start, the last
@@ -452,6 +454,24 @@ impl WheelTerm {
         if !angles.is_empty() {
             rep.slip_m_s = slip / angles.len() as f64;
             rep.wrap_rad = arc_span(&mut angles);
+            // Where free rope runs on either side (not on a drum, which holds
+            // the rope's end), the turn between the legs: segments WRAP_LEG_OFFSET
+            // beyond the last pressing ones, past the bend's transition
+            // (√(EI/T) ≈ 0.09 m at the baseline's tension and bending).
+            let (lo, hi) = pressing
+                .iter()
+                .fold((usize::MAX, 0), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+            let holds_end = self.candidates[0].0 == 0
+                || self.candidates[self.candidates.len() - 1].0 + 1 == s.len();
+            if !holds_end && lo >= WRAP_LEG_OFFSET && hi + WRAP_LEG_OFFSET < s.len() {
+                let axis = |st: &State| st.q * Vector3::y();
+                rep.wrap_rad = deflection_wrap(
+                    axis(&s[lo - WRAP_LEG_OFFSET]),
+                    axis(&s[hi + WRAP_LEG_OFFSET]),
+                    a,
+                    rep.wrap_rad,
+                );
+            }
         }
         self.report = rep;
         (self.angles, self.pressing) = (angles, pressing);

@@ -157,6 +157,21 @@ impl Sweep {
                 .into());
             }
         }
+        // The sweep file's own field, checked as the scene's duration is.
+        if let Some(d) = spec.duration_s
+            && !(1e-3..=86_400.0).contains(&d)
+        {
+            return Err(sweep_err(
+                path,
+                "duration_s",
+                format!(
+                    "{} is outside 0.001 to 86400 s (simulation.duration_s's range): it sets \
+                     every run's simulation.duration_s",
+                    crate::input::number(d)
+                ),
+            )
+            .into());
+        }
         if spec.stop.is_some() && spec.seeds.len() < 2 {
             return Err(sweep_err(
                 path,
@@ -380,6 +395,16 @@ impl Sweep {
                 .map(|(k, _)| format!("output.{k}"))
                 .collect(),
             None => vec![],
+        }
+    }
+
+    /// The field that named the output folder `dir`: the sweep file's `out` (or
+    /// its default, `runs/sweeps/<name>`) or the command's `--out`.
+    pub fn out_field(&self, dir: &Path) -> &'static str {
+        if self.out_dir(None) == dir {
+            "out"
+        } else {
+            "--out"
         }
     }
 

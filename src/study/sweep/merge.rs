@@ -28,6 +28,20 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
         )
         .into());
     }
+    for (i, s) in shards.iter().enumerate() {
+        if let Some(j) = shards[..i].iter().position(|e| same(e, s) || e == s) {
+            return Err(sweep_err(
+                s,
+                "SHARDS",
+                format!(
+                    "is given twice (shards {} and {}): name each shard's folder once",
+                    j + 1,
+                    i + 1
+                ),
+            )
+            .into());
+        }
+    }
     let mut all: BTreeMap<usize, RunResult> = BTreeMap::new();
     for s in shards {
         let p = s.join("results.jsonl");

@@ -65,7 +65,7 @@ pub fn previous_results(
             )
         } else {
             (
-                "--out",
+                sweep.out_field(dir),
                 "they would be lost: give another --out, or remove the file",
             )
         };
@@ -113,7 +113,7 @@ pub fn check_fresh_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
     {
         return Err(sweep_err(
             &sweep.path,
-            "out",
+            sweep.out_field(dir),
             format!(
                 "{} holds results of another sweep (hash {}); they would be lost",
                 results_path.display(),
@@ -148,7 +148,7 @@ const TABLE_FILES: &[&str] = &[
 /// an input error on the sweep file if not.
 pub fn check_batch_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
     crate::observe::check_out_dir(dir, BATCH_FILES)
-        .map_err(|m| sweep_err(&sweep.path, "--out", m).into())
+        .map_err(|m| sweep_err(&sweep.path, sweep.out_field(dir), m).into())
 }
 
 /// Puts `results.jsonl`'s lines in run order once every run is in (they are
