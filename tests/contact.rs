@@ -609,6 +609,11 @@ fn drum_starts_in_static_equilibrium(rho_infinity: Option<f64>) {
         (f0 / balance - 1.0).abs() < 0.01,
         "contact {f0:.0} N at t = 0 against the free ends' pull {balance:.0} N"
     );
+    let theta = c.geometric_wrap_rad;
+    assert!(
+        (wrap0 - theta).abs() < 0.01,
+        "wrap {wrap0:.4} rad at t = 0 against the geometry's {theta:.4} rad"
+    );
     // The reported wrap (the turn between the legs) gives the same to 1 %:
     // the tension differs across the wheel by the weight between (0.1 %).
     assert!(

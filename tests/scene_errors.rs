@@ -760,3 +760,72 @@ fn values_are_named_as_written() {
     );
     assert!(!missing.exists());
 }
+
+/// Errors past a missing field or a misspelt variant are reported too (each is
+/// stood in for: a value, or the enum's first variant), and an `[[axis]]`
+/// missing its values is not taken for a table written as an array; two axes
+/// with the same bad values are both named.
+#[test]
+fn errors_past_a_missing_field_or_a_bad_variant_are_reported() {
+    let base = std::fs::read_to_string(root().join("scenes/paper/table2-level3-rigid.toml"))
+        .unwrap()
+        .replace("../../assets", &root().join("assets").display().to_string());
+    let tmp = tempfile::tempdir().unwrap();
+    let errors = |name: &str, text: &str| -> Vec<String> {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        String::from_utf8_lossy(&out.stderr)
+            .lines()
+            .map(str::to_string)
+            .collect()
+    };
+    let bad_mass = |t: String| t.replacen("mass_kg = 9071.62", "mass_kg = \"heavy\"", 1);
+    let e = errors(
+        "missing.toml",
+        &bad_mass(base.replacen("diameter_m = 0.032", "", 1)),
+    );
+    assert!(
+        e.len() == 2
+            && e[0].contains("field `rope.diameter_m`: missing field")
+            && e[1].contains("field `load.mass_kg`"),
+        "{e:?}"
+    );
+    let e = errors(
+        "variant.toml",
+        &bad_mass(base.replacen("mode = \"off\"", "mode = \"of\"", 1)),
+    );
+    assert!(
+        e.len() == 2
+            && e.iter()
+                .any(|l| l.contains("field `ahc.mode`: unknown variant")),
+        "{e:?}"
+    );
+    let scene = root().join("scenes/paper/table2-level3-rigid.toml");
+    let e = errors(
+        "axes.toml",
+        &format!(
+            "name = \"s\"\nbase = \"{}\"\n[[axis]]\nfield = \"load.mass_kg\"\n\
+             values = 7000.0\n[[axis]]\nfield = \"rope.length_m\"\nvalues = 900.0\n",
+            scene.display()
+        ),
+    );
+    assert!(
+        e.len() == 2
+            && e[0].contains("field `axis[0].values`")
+            && e[1].contains("field `axis[1].values`"),
+        "{e:?}"
+    );
+    let e = errors(
+        "no-values.toml",
+        &format!(
+            "name = \"s\"\nbase = \"{}\"\n[[axis]]\nfield = \"load.mass_kg\"\n",
+            scene.display()
+        ),
+    );
+    assert!(
+        e.len() == 1 && e[0].contains("missing field `values`") && !e[0].contains("written as"),
+        "{e:?}"
+    );
+}

@@ -78,7 +78,9 @@ impl<'a> SourceMap<'a> {
                 let field = if let Some(name) = missing {
                     // A missing field is named with its table's path (the
                     // document's, where the span is the whole text).
-                    let table = matches!(self.text.as_bytes().get(span.start), Some(b'[' | b'{'));
+                    let whole = span.start == 0 && span.end >= self.text.trim_end().len();
+                    let table =
+                        !whole && matches!(self.text.as_bytes().get(span.start), Some(b'[' | b'{'));
                     match self.path_at(span.start).filter(|_| table) {
                         Some(t) => Some(format!("{t}.{name}")),
                         None => Some(name.to_string()),
@@ -162,7 +164,10 @@ fn written_as(at: &str, field: &str, msg: String) -> String {
     if (date || time) && msg.contains("invalid type: a table") {
         return msg.replace("invalid type: a table", "invalid type: a TOML date or time");
     }
-    if at.starts_with("[[") && !field.contains('[') {
+    let table_as_array = msg.contains("invalid type: an array")
+        || msg.contains("wanted exactly 1 element")
+        || msg.contains("expected a table");
+    if at.starts_with("[[") && !field.contains('[') && table_as_array {
         return format!(
             "written as an array of tables ([[{field}]]); it is one table: write [{field}]"
         );
@@ -261,9 +266,11 @@ fn walk<'t, 'd>(table: &'t DeTable<'d>, offset: usize, path: &mut Vec<String>) {
 }
 
 /// Every type error of a document that serde stops at one by one: after the
-/// first (`first`, on `text`), the field it names is taken out and the rest
-/// deserialized again, until it reads or an error names no field that can be
-/// taken out (a missing field that was taken out is not reported). Each error
+/// first (`first`, on `text`), the field it names is taken out (a missing
+/// field stood in for) and the rest deserialized again; where the field is
+/// then missing, stand-ins are tried in its place (an enum's first variant, a
+/// value of each type), and never reported. It ends when the document reads or
+/// an error names no field that can be taken out or stood in for. Each error
 /// keeps its place in `text`; in file order.
 pub fn type_errors<T: serde::de::DeserializeOwned>(
     text: &str,
@@ -292,20 +299,33 @@ pub fn type_errors<T: serde::de::DeserializeOwned>(
     };
     let mut removed: Vec<String> = vec![];
     'errors: for _ in 0..64 {
-        let last = errors.0.last().expect("one error").field.clone();
-        if removed.contains(&last) || !set_path(&mut table, &last, None) {
+        let last_err = errors.0.last().expect("one error").clone();
+        let last = last_err.field.clone();
+        if removed.contains(&last) {
             break;
         }
+        // A field in error is taken out; a missing one (nothing to take out)
+        // is stood in for at once.
+        let had = set_path(&mut table, &last, None);
         removed.push(last.clone());
-        let Some(mut next) = next_error(&table) else {
-            break;
-        };
         // The same field, however named (a missing field's is without its
         // array index: `axis.values` for `axis[0].values`).
-        let same = |f: &str| unindexed(f) == unindexed(&last);
+        let same = |f: &str| f == last || (!f.contains('[') && unindexed(f) == unindexed(&last));
+        let mut next = if had {
+            match next_error(&table) {
+                Some(e) => e,
+                None => break,
+            }
+        } else {
+            last_err.clone()
+        };
         if same(&next.field) {
-            for v in &stand_ins {
-                set_path(&mut table, &last, Some(v.clone()));
+            // An enum's first variant, then a value of each type.
+            let variant = first_variant(&last_err.message).map(toml::Value::String);
+            for v in variant.iter().chain(&stand_ins) {
+                if !set_path(&mut table, &last, Some(v.clone())) {
+                    break 'errors;
+                }
                 match next_error(&table) {
                     None => break 'errors,
                     Some(e) if !same(&e.field) => {
@@ -322,8 +342,12 @@ pub fn type_errors<T: serde::de::DeserializeOwned>(
         if removed.contains(&next.field) {
             break;
         }
-        // Its place in the file as written.
-        (next.line, next.column) = match map.span_of(&next.field) {
+        // Its place in the file as written (a missing field's: its table's).
+        let parent = next.field.rsplit_once('.').map(|(t, _)| t);
+        (next.line, next.column) = match map
+            .span_of(&next.field)
+            .or_else(|| parent.and_then(|t| map.span_of(t)))
+        {
             Some(sp) => {
                 let (l, c) = map.line_col(sp.start);
                 (Some(l), Some(c))
@@ -344,6 +368,16 @@ pub fn type_errors<T: serde::de::DeserializeOwned>(
     });
     errors.0.sort_by_key(|e| e.line.unwrap_or(usize::MAX));
     errors
+}
+
+/// The first variant an "unknown variant" message offers (`expected one of
+/// `off`, `ideal`` or `expected `a` or `b``).
+fn first_variant(msg: &str) -> Option<String> {
+    let rest = &msg[msg.find("unknown variant")?..];
+    let rest = &rest[rest.find("expected ")? + 9..];
+    let start = rest.find('`')? + 1;
+    let len = rest[start..].find('`')?;
+    Some(rest[start..start + len].to_string())
 }
 
 /// A dotted path without its array indices.

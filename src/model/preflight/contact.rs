@@ -211,16 +211,20 @@ pub(super) fn contact_geometry(s: &Scene, p: &mut Problems) {
                  from the sheave"
             ),
         );
-    } else if c.drum_side_length_m > span {
-        // The leg is laid from the sheave along the lead to the drum: longer, it
-        // would run through the barrel and the deck.
+    } else if !c.drum && c.drum_side_length_m > span - c.segment_length_m {
+        // The leg is laid from the sheave along the lead to the drum (cut at the
+        // barrel): its end on the barrel, the statics do not settle (measured:
+        // 13.77 m runs on the bundled scene's 13.775 m span, 14 m stops at t = 0).
         bad(
             "contact.drum_side_length_m",
             format!(
-                "{} m is longer than the free span from the sheave to the drum ({span:.3} m, \
-                 from drum.position_m and the A-frame): the leg would run through the drum; \
-                 at most {span:.3} m, or model the drum (contact.drum = true)",
-                c.drum_side_length_m
+                "{} m reaches the drum: the free span from the sheave to the drum is \
+                 {span:.3} m (from drum.position_m and the A-frame), and the leg's end keeps \
+                 a segment ({} m) off the barrel; at most {:.3} m, or model the drum \
+                 (contact.drum = true)",
+                c.drum_side_length_m,
+                c.segment_length_m,
+                span - c.segment_length_m
             ),
         );
     }

@@ -131,16 +131,22 @@ pub(super) fn geometry(s: &Scene, p: &mut Problems) {
             // Stern A-frames stand about a fifth of their ship's length at most:
             // a longer one is a slip of units or of the ship.
             if s.a_frame.l_ab_m > s.vessel.length_m / 4.0 {
+                let beyond = b.x.abs() - s.vessel.length_m / 2.0;
                 p.push((
                     "a_frame.l_ab_m".into(),
                     format!(
                         "{} m is more than a quarter of vessel.length_m = {} m (at most {}): \
-                         stern A-frames stand about a fifth of their ship's length, and this \
-                         one would reach {:.1} m beyond the hull's end",
+                         stern A-frames stand about a fifth of their ship's length{}",
                         s.a_frame.l_ab_m,
                         s.vessel.length_m,
                         s.vessel.length_m / 4.0,
-                        (b.x.abs() - s.vessel.length_m / 2.0).max(0.0)
+                        if beyond > 0.0 {
+                            format!(
+                                ", and this one would reach {beyond:.1} m beyond the hull's end"
+                            )
+                        } else {
+                            String::new()
+                        }
                     ),
                 ));
             }

@@ -53,17 +53,20 @@ impl SheaveRope {
         let mut law = law;
         law.friction = 0.0;
         let profile = d.barrel_profile();
-        Some(WheelContact::new(
-            d.body,
-            self.mount,
-            false,
-            d.spec.inertia_kg_m2,
-            profile,
-            self.geometry.rope_radius_m,
-            law,
-            self.candidates(chain),
-            self.segment_length_m,
-        ))
+        Some(
+            WheelContact::new(
+                d.body,
+                self.mount,
+                false,
+                d.spec.inertia_kg_m2,
+                profile,
+                self.geometry.rope_radius_m,
+                law,
+                self.candidates(chain),
+                self.segment_length_m,
+            )
+            .wound(),
+        )
     }
 
     /// The drum's drive in the direct solve, when both are modelled.

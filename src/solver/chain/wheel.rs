@@ -75,6 +75,9 @@ pub struct WheelContact {
     pub law: ImpactLaw,
     /// Chain index, body and half core length of each rope capsule.
     candidates: Vec<(usize, RigidBodyHandle, f64)>,
+    /// A drum's barrel: the rope wound on it ends there (its wrap is the span
+    /// of the wound segments, not a turn between two legs).
+    wound: bool,
     contacts: Vec<WheelTouch>,
     /// Wheel spin about the axle (absolute) at the start of the step and solved.
     spin: f64,
@@ -123,6 +126,7 @@ impl WheelContact {
     ) -> WheelContact {
         let n = candidates.len();
         WheelContact {
+            wound: false,
             wheel,
             mount_body: mount,
             turns: free,
@@ -146,6 +150,12 @@ impl WheelContact {
             segment_length_m,
             angles: Vec::with_capacity(n),
         }
+    }
+
+    /// The same wheel as a drum's barrel, on which the rope ends.
+    pub fn wound(mut self) -> WheelContact {
+        self.wound = true;
+        self
     }
 
     /// Whether the wheel's spin is an unknown of the solve.
@@ -348,8 +358,7 @@ impl WheelContact {
                     .find(|c| c.0 == k)
                     .map(|c| v3(*world.bodies[c.1].rotation() * Vector::new(0.0, 1.0, 0.0)))
             };
-            let holds_end = self.candidates[0].0 == 0;
-            if !holds_end
+            if !self.wound
                 && let (Some(u), Some(v)) = (
                     leg(lo.checked_sub(WRAP_LEG_OFFSET)),
                     leg(hi.checked_add(WRAP_LEG_OFFSET)),

@@ -103,21 +103,24 @@ impl GenAlphaLine {
             law.friction = 0.0;
             let profile = d.barrel_profile();
             let dp = world.bodies[d.body].position();
-            s.wheels.push(WheelTerm::new(
-                d.body,
-                None,
-                slot,
-                v3(m.inverse_transform_point(dp.translation)),
-                v3(m.rotation.inverse() * (dp.rotation * Vector::Y)),
-                false,
-                d.spec.inertia_kg_m2,
-                profile,
-                sheave.geometry.rope_radius_m,
-                law,
-                candidates,
-                sheave.segment_length_m,
-                lightest,
-            ));
+            s.wheels.push(
+                WheelTerm::new(
+                    d.body,
+                    None,
+                    slot,
+                    v3(m.inverse_transform_point(dp.translation)),
+                    v3(m.rotation.inverse() * (dp.rotation * Vector::Y)),
+                    false,
+                    d.spec.inertia_kg_m2,
+                    profile,
+                    sheave.geometry.rope_radius_m,
+                    law,
+                    candidates,
+                    sheave.segment_length_m,
+                    lightest,
+                )
+                .wound(),
+            );
             // The drum is the chain's body 0: its state follows its angle.
             assert_eq!(handles[0], d.body, "the drum is the chain's first body");
             let mount = GenAlphaLine::read(world, sheave.mount);

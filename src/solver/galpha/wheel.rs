@@ -146,6 +146,9 @@ pub(super) struct WheelTerm {
     /// (angle about the axle, angular length) of each pressing segment: the
     /// report's working space.
     angles: Vec<(f64, f64)>,
+    /// A drum's barrel: the rope wound on it ends there (its wrap is the span
+    /// of the wound segments, not a turn between two legs).
+    wound: bool,
 }
 
 /// The rope's velocity relative to the wheel's rim at `p`: the segment at `s`
@@ -217,7 +220,14 @@ impl WheelTerm {
             report: ContactReport::default(),
             pressing: Vec::with_capacity(n),
             angles: Vec::with_capacity(n),
+            wound: false,
         }
+    }
+
+    /// The same wheel as a drum's barrel, on which the rope ends.
+    pub(super) fn wound(mut self) -> WheelTerm {
+        self.wound = true;
+        self
     }
 
     /// The spin relative to the mount `m` now, from the world.
@@ -454,16 +464,17 @@ impl WheelTerm {
         if !angles.is_empty() {
             rep.slip_m_s = slip / angles.len() as f64;
             rep.wrap_rad = arc_span(&mut angles);
-            // Where free rope runs on either side (not on a drum, which holds
-            // the rope's end), the turn between the legs: segments WRAP_LEG_OFFSET
-            // beyond the last pressing ones, past the bend's transition
-            // (√(EI/T) ≈ 0.09 m at the baseline's tension and bending).
+            // Where free rope runs on either side (not on a drum's barrel), the
+            // turn between the legs: rope segments WRAP_LEG_OFFSET beyond the
+            // last pressing ones, past the bend's transition.
             let (lo, hi) = pressing
                 .iter()
                 .fold((usize::MAX, 0), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
-            let holds_end = self.candidates[0].0 == 0
-                || self.candidates[self.candidates.len() - 1].0 + 1 == s.len();
-            if !holds_end && lo >= WRAP_LEG_OFFSET && hi + WRAP_LEG_OFFSET < s.len() {
+            let first_rope = self.candidates[0].0;
+            if !self.wound
+                && lo >= first_rope + WRAP_LEG_OFFSET
+                && hi + WRAP_LEG_OFFSET + 1 < s.len()
+            {
                 let axis = |st: &State| st.q * Vector3::y();
                 rep.wrap_rad = deflection_wrap(
                     axis(&s[lo - WRAP_LEG_OFFSET]),
