@@ -83,14 +83,6 @@ fn put(mut w: impl std::io::Write, text: &str) {
     let _ = w.write_all(text.as_bytes());
 }
 
-/// Whether two paths name one file or folder (after links and `..`).
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
-    }
-}
-
 /// Text to stdout through [`put`].
 fn say_raw(text: &str) {
     put(std::io::stdout().lock(), text);
@@ -384,86 +376,9 @@ fn main() -> ExitCode {
             say!("wrote {}", dir.join("escape_study.md").display());
             Ok(())
         })(),
-        Command::Plot { dirs, out } => (|| {
-            if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
-                return Err(ahcsim::InputErrors::single(
-                    d,
-                    "plot",
-                    if d.exists() {
-                        "is not a folder: plot takes run, sweep or escape-study folders"
-                    } else {
-                        "does not exist: plot takes run, sweep or escape-study folders"
-                    },
-                )
-                .into());
-            }
-            if let Some((i, d)) = dirs
-                .iter()
-                .enumerate()
-                .find(|(i, d)| dirs[..*i].iter().any(|e| same_file(e, d)))
-            {
-                return Err(ahcsim::InputErrors::single(
-                    d,
-                    "plot",
-                    format!(
-                        "is given twice (folders {} and {}): each run is drawn once",
-                        dirs.iter()
-                            .position(|e| same_file(e, d))
-                            .expect("an earlier one")
-                            + 1,
-                        i + 1
-                    ),
-                )
-                .into());
-            }
-            let default = ahcsim::observe::plot::Folder::of(&dirs[0]).default_name();
-            if let Some(o) = &out
-                && o.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))
-            {
-                return Err(ahcsim::InputErrors::single(
-                    o,
-                    "--out",
-                    "does not end in .png; the plot is a PNG image",
-                )
-                .into());
-            }
-            let target = out.clone().unwrap_or_else(|| dirs[0].join(default));
-            if let Some(dir) = target.parent().filter(|p| !p.as_os_str().is_empty())
-                && !dir.is_dir()
-            {
-                return Err(ahcsim::InputErrors::single(
-                    &target,
-                    "--out",
-                    &format!(
-                        "its folder `{}` does not exist; create it first",
-                        dir.display()
-                    ),
-                )
-                .into());
-            }
-            // An existing file is replaced only if it is a plot of ours: a PNG whose
-            // Software text names this program, or (earlier versions' plots) one under
-            // its default name in an output folder of ours.
-            let ours = |o: &std::path::Path| {
-                ahcsim::observe::plot::is_our_plot(o)
-                    || (o.file_name().is_some_and(|f| f == default)
-                        && o.parent()
-                            .is_some_and(ahcsim::observe::run_dir::is_ahcsim_output))
-            };
-            if target.exists() && (target.is_dir() || !ours(&target)) {
-                return Err(ahcsim::InputErrors::single(
-                    &target,
-                    if out.is_some() { "--out" } else { "plot" },
-                    "exists and is not a plot this program wrote; give a new file's name with \
-                     --out (the file is left as it is)",
-                )
-                .into());
-            }
-            let out = target;
-            ahcsim::observe::plot::figure(&dirs, &out)?;
-            say!("wrote {}", out.display());
-            Ok(())
-        })(),
+        Command::Plot { dirs, out } => {
+            app::plot(&dirs, out.as_deref()).map(|p| say!("wrote {}", p.display()))
+        }
         Command::Merge { sweep, shards, out } => (|| {
             let sw = ahcsim::study::sweep::Sweep::load(&sweep)?;
             let results = ahcsim::study::sweep::merge(&sw, &shards, &out)?;

@@ -101,6 +101,13 @@ pub fn assert_ok(out: &std::process::Output) {
     );
 }
 
+/// Asserts that a command was refused as bad input (exit 2); its stderr.
+pub fn refused(out: &std::process::Output) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    err
+}
+
 /// Range (max − min) of a run's column.
 pub fn range(series: &ahcsim::observe::TimeSeries, name: &str) -> f64 {
     let st = &series.stats()[name];

@@ -170,19 +170,20 @@ fn sea_record_refuses_a_band_that_misses_the_spectrum() {
     // a band to 0.85 the part above.
     for (lo, hi, field) in [(0.95, 4.0, "--omega-min"), (0.2, 0.85, "--omega-max")] {
         let csv = tmp.path().join(format!("rec-{lo}-{hi}.csv"));
-        let out = ahcsim(&[
-            "sea-record".as_ref(),
-            "--out".as_ref(),
-            csv.as_os_str(),
-            "--hs".as_ref(),
-            "2".as_ref(),
-            "--duration".as_ref(),
-            "10".as_ref(),
-            "--omega-min".as_ref(),
-            lo.to_string().as_ref(),
-            "--omega-max".as_ref(),
-            hi.to_string().as_ref(),
-        ]);
+        let (lo_s, hi_s) = (lo.to_string(), hi.to_string());
+        let out = sea_record(
+            &csv,
+            &[
+                "--hs",
+                "2",
+                "--duration",
+                "10",
+                "--omega-min",
+                &lo_s,
+                "--omega-max",
+                &hi_s,
+            ],
+        );
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{err}");
         let pct = format!("holds {:.0} %", 100.0 * share(lo, hi));
@@ -200,31 +201,13 @@ fn sea_record_refuses_a_band_that_misses_the_spectrum() {
     let b20 = 3.11 / 400.0;
     assert!((-b20 / 4.0_f64.powi(4)).exp() - (-b20 / 0.2_f64.powi(4)).exp() > 0.99);
     let csv = tmp.path().join("hs20.csv");
-    let out = ahcsim(&[
-        "sea-record".as_ref(),
-        "--out".as_ref(),
-        csv.as_os_str(),
-        "--hs".as_ref(),
-        "20".as_ref(),
-        "--duration".as_ref(),
-        "10".as_ref(),
-    ]);
+    let out = sea_record(&csv, &["--hs", "20", "--duration", "10"]);
     assert_ok(&out);
     // Sampled every 1 s, the default band's top (4 rad/s) is above the Nyquist
     // frequency π rad/s: refused, as aliased; at 0.5 s (2π rad/s) written.
     for (dt, ok) in [("1", false), ("0.5", true)] {
         let csv = tmp.path().join(format!("dt-{dt}.csv"));
-        let out = ahcsim(&[
-            "sea-record".as_ref(),
-            "--out".as_ref(),
-            csv.as_os_str(),
-            "--hs".as_ref(),
-            "2".as_ref(),
-            "--duration".as_ref(),
-            "60".as_ref(),
-            "--dt".as_ref(),
-            dt.as_ref(),
-        ]);
+        let out = sea_record(&csv, &["--hs", "2", "--duration", "60", "--dt", dt]);
         let err = stderr(&out);
         if ok {
             assert_ok(&out);
@@ -237,6 +220,17 @@ fn sea_record_refuses_a_band_that_misses_the_spectrum() {
             assert!(!csv.exists());
         }
     }
+}
+
+/// `ahcsim sea-record --out csv args…`.
+fn sea_record(csv: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(bin())
+        .arg("sea-record")
+        .arg("--out")
+        .arg(csv)
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 /// `merge` without one of the shards is bad input: exit 2, `error:` naming the

@@ -5,7 +5,7 @@
 
 use std::process::Command;
 
-use crate::common::{bin, root};
+use crate::common::{bin, refused, root};
 
 fn lookup(bytes: &[u8], key: &str) -> Option<String> {
     let text = String::from_utf8_lossy(bytes);
@@ -695,14 +695,7 @@ fn values_are_named_as_written() {
         .unwrap()
         .replace("../../assets", &root().join("assets").display().to_string());
     let tmp = tempfile::tempdir().unwrap();
-    let check = |name: &str, text: &str| -> String {
-        let f = tmp.path().join(name);
-        std::fs::write(&f, text).unwrap();
-        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr).to_string();
-        assert_eq!(out.status.code(), Some(2), "{err}");
-        err
-    };
+    let check = |name: &str, text: &str| check_refused(&tmp.path().join(name), text);
     let err = check(
         "date.toml",
         &base.replacen("dt_s = 0.01", "dt_s = 1979-05-27", 1),
@@ -747,13 +740,13 @@ fn values_are_named_as_written() {
         "{err}"
     );
     let missing = tmp.path().join("no-such-run");
-    let out = Command::new(bin())
-        .arg("plot")
-        .arg(&missing)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused(
+        &Command::new(bin())
+            .arg("plot")
+            .arg(&missing)
+            .output()
+            .unwrap(),
+    );
     assert!(
         err.contains("no-such-run: field `plot`: does not exist"),
         "{err}"
@@ -772,11 +765,7 @@ fn errors_past_a_missing_field_or_a_bad_variant_are_reported() {
         .replace("../../assets", &root().join("assets").display().to_string());
     let tmp = tempfile::tempdir().unwrap();
     let errors = |name: &str, text: &str| -> Vec<String> {
-        let f = tmp.path().join(name);
-        std::fs::write(&f, text).unwrap();
-        let out = Command::new(bin()).arg("check").arg(&f).output().unwrap();
-        assert_eq!(out.status.code(), Some(2));
-        String::from_utf8_lossy(&out.stderr)
+        check_refused(&tmp.path().join(name), text)
             .lines()
             .map(str::to_string)
             .collect()
@@ -828,4 +817,10 @@ fn errors_past_a_missing_field_or_a_bad_variant_are_reported() {
         e.len() == 1 && e[0].contains("missing field `values`") && !e[0].contains("written as"),
         "{e:?}"
     );
+}
+
+/// Writes `text` to `file`, has `ahcsim check` refuse it (exit 2); its stderr.
+fn check_refused(file: &std::path::Path, text: &str) -> String {
+    std::fs::write(file, text).unwrap();
+    refused(&Command::new(bin()).arg("check").arg(file).output().unwrap())
 }

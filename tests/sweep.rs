@@ -93,15 +93,13 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
     assert_eq!(file(&other, "results.jsonl"), foreign.as_bytes());
 
     // A shard given twice, or a shard missing, is refused.
-    let out = ahcsim(&[
-        "merge",
-        spec,
-        &s(d("shard1")),
-        &s(d("shard1")),
-        &s(d("shard3")),
-        "--out",
-        &s(d("bad")),
-    ]);
+    let merge_into = |shards: &[&str], out: &str| {
+        let mut args = vec!["merge".to_string(), spec.to_string()];
+        args.extend(shards.iter().map(|n| s(d(n))));
+        args.extend(["--out".to_string(), s(d(out))]);
+        ahcsim(&args)
+    };
+    let out = merge_into(&["shard1", "shard1", "shard3"], "bad");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("is given twice (shards 1 and 2)"), "{err}");
@@ -114,25 +112,10 @@ fn sharded_resumed_and_threaded_sweeps_equal_the_plain_one() {
             std::fs::copy(&f, copy.join(f.file_name().unwrap())).unwrap();
         }
     }
-    let out = ahcsim(&[
-        "merge",
-        spec,
-        &s(d("shard1")),
-        &s(copy.clone()),
-        &s(d("shard3")),
-        "--out",
-        &s(d("bad")),
-    ]);
+    let out = merge_into(&["shard1", "shard1-copy", "shard3"], "bad");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("more than one shard"));
-    let out = ahcsim(&[
-        "merge",
-        spec,
-        &s(d("shard1")),
-        &s(d("shard2")),
-        "--out",
-        &s(d("bad2")),
-    ]);
+    let out = merge_into(&["shard1", "shard2"], "bad2");
     assert!(!out.status.success());
 
     // One thread gives the same numbers as two, and the same bytes: the

@@ -217,11 +217,7 @@ pub fn search_seed(
     first: u64,
     count: u64,
 ) -> Result<(u64, (f64, f64))> {
-    let bar = indicatif::ProgressBar::new(count);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} seeds, ETA {eta}")
-            .expect("valid template"),
-    );
+    let bar = crate::observe::progress_bar(count, "{bar:30} {pos}/{len} seeds, ETA {eta}");
     let mut best = (first, (0.0, 0.0), f64::INFINITY);
     for seed in first..first + count {
         if crate::error::stop_requested() {
@@ -287,20 +283,7 @@ pub fn write_record(
 /// in an existing folder, not a folder or device, and new or a record this
 /// program wrote. Checked before any work.
 pub fn check_record_out(out: &Path) -> Result<()> {
-    let parent = out.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(dir) = parent
-        && !dir.is_dir()
-    {
-        return Err(InputErrors::single(
-            out,
-            "--out",
-            &format!(
-                "its folder `{}` does not exist; create it first",
-                dir.display()
-            ),
-        )
-        .into());
-    }
+    crate::observe::check_parent_dir(out, "--out")?;
     // Only a record (and parameters) this program wrote may be replaced.
     for p in [out.to_path_buf(), out.with_extension("meta.toml")] {
         if p.is_dir() {

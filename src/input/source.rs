@@ -382,17 +382,8 @@ fn first_variant(msg: &str) -> Option<String> {
 
 /// A dotted path without its array indices.
 fn unindexed(path: &str) -> String {
-    let mut out = String::with_capacity(path.len());
-    let mut depth = 0;
-    for c in path.chars() {
-        match c {
-            '[' => depth += 1,
-            ']' => depth -= 1,
-            _ if depth == 0 => out.push(c),
-            _ => {}
-        }
-    }
-    out
+    let parts: Vec<&str> = path.split('.').map(|p| split_index(p).0).collect();
+    parts.join(".")
 }
 
 /// Takes the value at a dotted path (`axis[1].field`: an element of an array
@@ -405,13 +396,7 @@ fn set_path(table: &mut toml::Table, path: &str, value: Option<toml::Value>) -> 
     let parts: Vec<&str> = path.split('.').collect();
     let mut t = table;
     for part in &parts[..parts.len() - 1] {
-        let (name, index) = match part.split_once('[') {
-            Some((n, rest)) => match rest.strip_suffix(']').and_then(|i| i.parse::<usize>().ok()) {
-                Some(i) => (n, Some(i)),
-                None => return false,
-            },
-            None => (*part, None),
-        };
+        let (name, index) = split_index(part);
         let v = match (t.get_mut(name), index) {
             (Some(v), None) => v,
             (Some(toml::Value::Array(a)), Some(i)) => match a.get_mut(i) {

@@ -7,7 +7,7 @@ use crate::observe::case::Case;
 pub fn describe(scene: &Scene) -> Case {
     let s = &scene.sea;
     let sea = if let Some(b) = &scene.bare_line {
-        format!("bare line, top motion {:?}", b.top_motion).to_lowercase()
+        format!("{}, top motion {:?}", Case::BARE_LINE, b.top_motion).to_lowercase()
     } else {
         match s.source {
             SeaSource::Calm => "calm".to_string(),

@@ -132,12 +132,9 @@ struct Progress {
 
 impl Progress {
     fn new(steps: u64, every: u64, dt_s: f64) -> Self {
-        let bar = indicatif::ProgressBar::new(steps);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:30} t = {msg} s, {elapsed} elapsed, ETA {eta}",
-            )
-            .expect("valid template"),
+        let bar = crate::observe::progress_bar(
+            steps,
+            "{bar:30} t = {msg} s, {elapsed} elapsed, ETA {eta}",
         );
         Progress {
             bar,

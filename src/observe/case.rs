@@ -19,6 +19,9 @@ pub struct Case {
 impl Case {
     /// Whether the case is a bare line (its top driven, no ship).
     pub fn is_bare_line(&self) -> bool {
-        self.sea.starts_with("bare line")
+        self.sea.starts_with(Case::BARE_LINE)
     }
+
+    /// How a bare line's `sea` begins.
+    pub const BARE_LINE: &'static str = "bare line";
 }

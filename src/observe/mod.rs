@@ -16,7 +16,7 @@ pub mod stats;
 pub mod tables;
 
 pub use metric::Metric;
-pub use run_dir::{RUN_FILES, RunDir, check_out_dir};
+pub use run_dir::{RUN_FILES, RunDir, check_out_dir, check_parent_dir, same_path, write_atomic};
 pub use series::{SlackStats, Stats, Summary, TimeSeries};
 pub use tables::{range_text, summary_markdown, table2_markdown, write_table};
 
@@ -27,6 +27,14 @@ use recorder::Recorder;
 /// product 0.35000000000000003. Output only: the dynamics keep the product.
 pub fn output_time(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
+}
+
+/// A progress bar of `len` steps drawn with `template` (indicatif's; drawn on
+/// a terminal only).
+pub(crate) fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(indicatif::ProgressStyle::with_template(template).expect("valid template"));
+    bar
 }
 
 /// Whether time `t` (s) is in the window [`start`, `end`]: times are step

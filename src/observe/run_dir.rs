@@ -201,6 +201,47 @@ pub fn is_ahcsim_output(dir: &Path) -> bool {
             || earlier_output(dir, &["results.jsonl"]).is_ok())
 }
 
+/// Whether two paths name one file or folder (after links and `..`; as
+/// written where either is not there).
+pub fn same_path(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+/// That the folder `out` is to be written in exists: an input error on
+/// `field` if not, before any work.
+pub fn check_parent_dir(out: &Path, field: &str) -> Result<()> {
+    match out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => Err(crate::error::InputErrors::single(
+            out,
+            field,
+            format!(
+                "its folder `{}` does not exist; create it first",
+                dir.display()
+            ),
+        )
+        .into()),
+        _ => Ok(()),
+    }
+}
+
+/// Writes `bytes` to `path` through a hidden file beside it, renamed onto it
+/// when written whole: a failure leaves neither a half file nor the hidden one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .map_or_else(|| "file".into(), |n| n.to_string_lossy().to_string());
+    let tmp = path.with_file_name(format!(".{name}.partial"));
+    std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            Error::io(path, e)
+        })
+}
+
 /// Whether `text` begins as a sweep's result line does (`{"run":N,"sweep_sha256":"`),
 /// however far it got.
 fn begun_as_a_result(text: &str) -> bool {

@@ -110,10 +110,33 @@ impl Validator {
         self.problems.push((field.to_string(), msg.into()));
     }
 
-    /// Declares `field`'s range for the scene reference where it is checked
-    /// another way (an integer's bounds) or only when given (an optional field).
-    fn declare(&mut self, field: &str, lo: f64, hi: f64, unit: &str) {
-        self.ranges.push((field.into(), lo, hi, unit.into()));
+    /// A count (an integer field) in `lo..=hi`, its range in the scene
+    /// reference.
+    fn count(&mut self, field: &str, n: u64, lo: u64, hi: u64) {
+        self.ranges
+            .push((field.into(), lo as f64, hi as f64, String::new()));
+        if !(lo..=hi).contains(&n) {
+            self.problem(field, format!("must be {lo}..={hi} (got {n})"));
+        }
+    }
+
+    /// An optional field, checked as [`Self::range_hint`] when given (its range
+    /// in the scene reference either way); whether it is absent or in range.
+    fn range_opt(
+        &mut self,
+        field: &str,
+        x: Option<f64>,
+        (lo, hi): (f64, f64),
+        unit: &str,
+        hint: Option<&str>,
+    ) -> bool {
+        match x {
+            Some(x) => self.range_hint(field, x, lo, hi, unit, hint),
+            None => {
+                self.ranges.push((field.into(), lo, hi, unit.into()));
+                true
+            }
+        }
     }
 
     fn check(&mut self, ok: bool, field: &str, msg: impl Into<String>) {
@@ -126,6 +149,8 @@ impl Validator {
         self.range_hint(field, x, lo, hi, unit, None);
     }
 
+    /// `field`'s value `x` in `lo..=hi` (`unit` and `hint` for the message);
+    /// whether it is.
     fn range_hint(
         &mut self,
         field: &str,
@@ -134,12 +159,13 @@ impl Validator {
         hi: f64,
         unit: &str,
         hint: Option<&str>,
-    ) {
+    ) -> bool {
         self.ranges.push((field.into(), lo, hi, unit.into()));
         if !x.is_finite() {
             self.range_failed
                 .push((self.problems.len(), format!("{x} ")));
             self.problem(field, format!("must be a finite number (got {x})"));
+            false
         } else if x < lo || x > hi {
             self.range_failed
                 .push((self.problems.len(), format!("{x} ")));
@@ -156,6 +182,9 @@ impl Validator {
                 m.push_str(&format!(" ({h})"));
             }
             self.problem(field, m);
+            false
+        } else {
+            true
         }
     }
 }

@@ -142,11 +142,22 @@ impl Scene {
             }
         }
         let dmp = &r.damping;
-        v.declare("rope.damping.axial_n_s_m", 0.0, 1e9, "N·s/m");
-        v.declare("rope.damping.axial_n_s", 0.0, 1e11, "N·s");
+        v.range_opt(
+            "rope.damping.axial_n_s_m",
+            dmp.axial_n_s_m,
+            (0.0, 1e9),
+            "N·s/m",
+            None,
+        );
+        v.range_opt(
+            "rope.damping.axial_n_s",
+            dmp.axial_n_s,
+            (0.0, 1e11),
+            "N·s",
+            None,
+        );
         match (dmp.axial_n_s_m, dmp.axial_n_s) {
-            (Some(c), None) => v.range("rope.damping.axial_n_s_m", c, 0.0, 1e9, "N·s/m"),
-            (None, Some(ba)) => v.range("rope.damping.axial_n_s", ba, 0.0, 1e11, "N·s"),
+            (Some(_), None) | (None, Some(_)) => {}
             (Some(_), Some(_)) => v.problem(
                 "rope.damping.axial_n_s",
                 "given with rope.damping.axial_n_s_m: give one (axial_n_s_m, N·s/m, the same \
@@ -192,16 +203,17 @@ impl Scene {
         for (i, x) in l.size_m.iter().enumerate() {
             v.range(&format!("load.size_m[{i}]"), *x, 0.01, 100.0, "m");
         }
-        v.declare("load.attachment_height_m", 0.0, 100.0, "m");
-        if let Some(h) = l.attachment_height_m {
-            v.range("load.attachment_height_m", h, 0.0, 100.0, "m");
+        let h = l.attachment_height_m;
+        if v.range_opt("load.attachment_height_m", h, (0.0, 100.0), "m", None)
+            && let Some(h) = h
+        {
             // Above the top face the box hangs from a rigid offset (OrcaFlex's
             // 6D buoy connection): a sling set, taut. Slings longer than twice
             // the box's largest side swing apart from it: they are rope.
             let top = l.size_m[2] / 2.0;
             let side = l.size_m.iter().cloned().fold(0.0, f64::max);
             let most = top + 2.0 * side;
-            if h.is_finite() && (0.0..=100.0).contains(&h) && h > most * (1.0 + 1e-9) {
+            if h > most * (1.0 + 1e-9) {
                 v.problem(
                     "load.attachment_height_m",
                     format!(

@@ -83,38 +83,29 @@ impl Scene {
             60.0,
             "deg",
         );
-        v.declare("simulation.substeps", 1.0, 1000.0, "");
-        v.declare("simulation.pgs_iterations", 1.0, 1000.0, "");
-        v.declare("simulation.stabilization_iterations", 0.0, 100.0, "");
-        v.declare("simulation.step_tolerance_m", 1e-9, 0.1, "m");
-        v.check(
-            (1..=1000).contains(&s.substeps),
-            "simulation.substeps",
-            format!("must be 1..=1000 (got {})", s.substeps),
-        );
-        v.check(
-            (1..=1000).contains(&s.pgs_iterations),
+        v.count("simulation.substeps", s.substeps.into(), 1, 1000);
+        v.count(
             "simulation.pgs_iterations",
-            format!("must be 1..=1000 (got {})", s.pgs_iterations),
+            s.pgs_iterations.into(),
+            1,
+            1000,
         );
-        v.check(
-            s.stabilization_iterations <= 100,
+        v.count(
             "simulation.stabilization_iterations",
-            format!("must be 0..=100 (got {})", s.stabilization_iterations),
+            s.stabilization_iterations.into(),
+            0,
+            100,
         );
         v.range("simulation.rho_infinity", s.rho_infinity, 0.0, 1.0, "");
-        if let Some(t) = s.step_tolerance_m {
-            v.range_hint(
-                "simulation.step_tolerance_m",
-                t,
-                1e-9,
-                0.1,
-                "m",
-                Some(
-                    "the local position error allowed per step; 1e-4 m at dt 20 ms gives the \
-                     MoorDyn cross-check's slack cases, docs/convergence.md",
-                ),
-            );
-        }
+        v.range_opt(
+            "simulation.step_tolerance_m",
+            s.step_tolerance_m,
+            (1e-9, 0.1),
+            "m",
+            Some(
+                "the local position error allowed per step; 1e-4 m at dt 20 ms gives the \
+                 MoorDyn cross-check's slack cases, docs/convergence.md",
+            ),
+        );
     }
 }

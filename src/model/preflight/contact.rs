@@ -38,9 +38,7 @@ pub(super) fn sheave_proportions(s: &Scene, p: &mut Problems) -> bool {
         );
         return false;
     }
-    let d_over_d = 2.0 * g.pitch_radius_m / s.rope.diameter_m;
-    // Steel wire (E ≥ 50 GPa); fibre ropes run over smaller sheaves (D/d ≈ 8).
-    if d_over_d < MIN_SHEAVE_D_OVER_D && s.rope.youngs_modulus_pa >= 5e10 {
+    if let Some(d_over_d) = small_d_over_d(s, 2.0 * g.pitch_radius_m) {
         bad(
             "sheave.diameter_m",
             format!(
@@ -54,13 +52,20 @@ pub(super) fn sheave_proportions(s: &Scene, p: &mut Problems) -> bool {
     true
 }
 
+/// A wheel of `diameter_m` under the steel wire of `s`, in rope diameters,
+/// where below [`MIN_SHEAVE_D_OVER_D`] (steel: E ≥ 50 GPa; fibre ropes run over
+/// smaller wheels, D/d ≈ 8).
+fn small_d_over_d(s: &Scene, diameter_m: f64) -> Option<f64> {
+    let d_over_d = diameter_m / s.rope.diameter_m;
+    (d_over_d < MIN_SHEAVE_D_OVER_D && s.rope.youngs_modulus_pa >= 5e10).then_some(d_over_d)
+}
+
 /// The drum's proportions, on every scene with a ship (the recording draws it,
 /// the realistic winch turns it, the contact model winds the rope on it): a
 /// barrel of wire-rope D/d and a width that holds a turn.
 pub(super) fn drum_proportions(s: &Scene, p: &mut Problems) {
     let (d, dr) = (s.rope.diameter_m, &s.drum);
-    let d_over_d = dr.barrel_diameter_m / d;
-    if d_over_d < MIN_SHEAVE_D_OVER_D && s.rope.youngs_modulus_pa >= 5e10 {
+    if let Some(d_over_d) = small_d_over_d(s, dr.barrel_diameter_m) {
         p.push((
             "drum.barrel_diameter_m".into(),
             format!(

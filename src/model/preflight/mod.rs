@@ -91,9 +91,9 @@ pub fn check_varied(scene: &Scene, path: &Path, text: &str, varied: &[&str]) -> 
     }
     if scene.bare_line.is_none() {
         drum_proportions(scene, &mut p);
-    }
-    if scene.bare_line.is_none() && sheave_proportions(scene, &mut p) && scene.contact.is_some() {
-        contact_geometry(scene, &mut p);
+        if sheave_proportions(scene, &mut p) && scene.contact.is_some() {
+            contact_geometry(scene, &mut p);
+        }
     }
     statics::direct_step(scene, &mut p);
     // Records and RAO tables: read whole, so what `run` would refuse `check`

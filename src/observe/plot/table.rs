@@ -200,9 +200,9 @@ pub fn is_our_plot(path: &Path) -> bool {
 }
 
 /// Draws a figure of `size` px into `out` with `draw`: into memory, encoded
-/// with a `Software` text naming this program, on a temporary PNG beside
-/// `out`, renamed onto it only when all succeeded, so a failure leaves no file
-/// (and no half-drawn one) behind.
+/// with a `Software` text naming this program, and written whole
+/// ([`crate::observe::write_atomic`]), so a failure leaves no file (and no
+/// half-drawn one) behind.
 pub fn write_png(
     out: &Path,
     size: (u32, u32),
@@ -227,16 +227,7 @@ pub fn write_png(
         enc.write_header()?.write_image_data(&pixels)
     })()
     .map_err(|e| plot_err(out, e))?;
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "plot.png".into());
-    let tmp = out.with_file_name(format!(".{name}.partial.png"));
-    let written = std::fs::write(&tmp, &bytes).and_then(|()| std::fs::rename(&tmp, out));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(out, e)
-    })
+    crate::observe::write_atomic(out, &bytes)
 }
 
 #[cfg(test)]

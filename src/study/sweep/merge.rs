@@ -13,10 +13,7 @@ use super::{KeepSeries, RunResult, Sweep, series_path, sweep_err};
 /// hash), no run twice, every run of the sweep present; an escape study's
 /// shards give its tables too.
 pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunResult>> {
-    let same = |a: &Path, b: &Path| match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    };
+    let same = crate::observe::same_path;
     if let Some(s) = shards.iter().find(|s| same(s, dir)) {
         return Err(sweep_err(
             &sweep.path,
@@ -29,7 +26,7 @@ pub fn merge(sweep: &Sweep, shards: &[PathBuf], dir: &Path) -> Result<Vec<RunRes
         .into());
     }
     for (i, s) in shards.iter().enumerate() {
-        if let Some(j) = shards[..i].iter().position(|e| same(e, s) || e == s) {
+        if let Some(j) = shards[..i].iter().position(|e| same(e, s)) {
             return Err(sweep_err(
                 s,
                 "SHARDS",

@@ -154,7 +154,7 @@ pub fn check_batch_dir(sweep: &Sweep, dir: &Path) -> Result<()> {
 /// Puts `results.jsonl`'s lines in run order once every run is in (they are
 /// appended as runs finish, in an order the threads decide), so the same
 /// sweep gives the same bytes. Every line is kept; one that names no run (cut
-/// short by a kill) goes last. Written beside and renamed into place.
+/// short by a kill) goes last. Written whole or not at all.
 pub fn order_results(path: &Path) -> Result<()> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
@@ -176,11 +176,5 @@ pub fn order_results(path: &Path) -> Result<()> {
     if ordered == text {
         return Ok(());
     }
-    let tmp = path.with_file_name(".results.jsonl.ordering");
-    std::fs::write(&tmp, ordered)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::io(path, e)
-        })
+    crate::observe::write_atomic(path, ordered.as_bytes())
 }

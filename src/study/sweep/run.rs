@@ -61,14 +61,10 @@ pub fn run_plans(
         .map_err(|e| Error::io(results_path, e))?;
     let sink = Mutex::new(file);
     let bar = if progress {
-        let b = indicatif::ProgressBar::new(todo.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta} {msg}",
-            )
-            .expect("valid template"),
-        );
-        b
+        crate::observe::progress_bar(
+            todo.len() as u64,
+            "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta} {msg}",
+        )
     } else {
         indicatif::ProgressBar::hidden()
     };
